@@ -213,7 +213,13 @@ def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
             Ex, Fu = point(row, k)
             add(name, k, region_of(config, sides[j]), Ex, Fu - footstep(j))
     for j in range(1, m + 1):
-        add("step", j, step_region(config, sides[j - 1]), np.zeros((2, STATE_DIM)), footstep(j) - footstep(j - 1))
+        add(
+            "step",
+            j,
+            step_region(config, sides[j - 1]),
+            np.zeros((2, STATE_DIM)),
+            footstep(j) - footstep(j - 1),
+        )
 
     E_eq, F_eq = point(capture_point_row(omega)[0] - cop, N)
     return ConstraintSet(

@@ -205,7 +205,9 @@ class CostWeights:
             if not (math.isfinite(value) and value >= 0.0):
                 raise ConfigError(f"mpc.weights.{f.name}", f"must be a finite number >= 0, got {value}")
         if self.jerk <= 0.0:
-            raise ConfigError("mpc.weights.jerk", "must be > 0 so that the QP is strictly convex in the jerks")
+            raise ConfigError(
+                "mpc.weights.jerk", "must be > 0 so that the QP is strictly convex in the jerks"
+            )
 
 
 #: Which prediction samples k carry the CoP (10) and CoM (11) constraints.
@@ -261,7 +263,8 @@ class MPCParameters:
             )
         if self.constraint_samples not in CONSTRAINT_SAMPLES:
             raise ConfigError(
-                "mpc.constraint_samples", f"must be one of {CONSTRAINT_SAMPLES}, got {self.constraint_samples!r}"
+                "mpc.constraint_samples",
+                f"must be one of {CONSTRAINT_SAMPLES}, got {self.constraint_samples!r}",
             )
         if self.steps > self.max_steps_in_horizon:
             raise ConfigError(

@@ -1,0 +1,349 @@
+"""The walking MPC: a Herdt-style QP over ``U`` (21) under the shared constraints (10)-(13).
+
+Cost (weights in :class:`~humanoid_srf.params.CostWeights`), per axis, over the predicted samples
+``k = 1..N``::
+
+    velocity/2 * sum ||c'_k - v_ref||^2            track the commanded CoM velocity
+    + cop/2    * sum ||p_k - s_j(k)||^2            keep the CoP (9) near the centre of its foot
+    + jerk/2   * sum ||u_k||^2                     smooth CoM motion
+    + footstep/2 * sum_j ||s_j - s_{j-1} - n_j||^2  a weak pull towards the nominal step n_j
+
+with ``n_j = (v_x t_s, +-delta + v_y t_s)``.  The constraints are exactly those of
+:func:`humanoid_srf.constraints.build_constraints`, so the certified set is the solved set.
+
+The QP is solved with proxsuite (dense), one solver object per phase of the cycle (its Hessian and
+constraint matrix depend only on the phase), warm-started from the previous plan shifted by a sample.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import proxsuite
+from scipy.optimize import linprog
+
+from humanoid_srf.constraints import GROUPS, ConstraintSet, build_constraints
+from humanoid_srf.lipm import state_prediction
+from humanoid_srf.params import WalkingConfig
+from humanoid_srf.schedule import Phase, foot_indices, foot_sides
+
+_INF = 1e20
+#: Largest constraint violation [m] accepted in a returned plan.
+FEASIBILITY_TOL = 1e-6
+_POSITION_ROWS = (0, 3)
+_ACCEPTED = (
+    proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED,
+    # With `primal_infeasibility_solving`, a feasible QP may end with this status; its solution is
+    # accepted only after the explicit constraint check of `_solve`.
+    proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED_CLOSEST_PRIMAL_FEASIBLE,
+)
+
+
+def support_frame_state(x_world: np.ndarray, support_foot: np.ndarray) -> np.ndarray:
+    """CoM state relative to the support foot (positions shifted, velocities/accelerations unchanged)."""
+    x = np.array(x_world, dtype=float)
+    x[list(_POSITION_ROWS)] -= np.asarray(support_foot, dtype=float)
+    return x
+
+
+def world_frame_state(x_support: np.ndarray, support_foot: np.ndarray) -> np.ndarray:
+    x = np.array(x_support, dtype=float)
+    x[..., list(_POSITION_ROWS)] += np.asarray(support_foot, dtype=float)
+    return x
+
+
+class InfeasibleMPCError(RuntimeError):
+    """The MPC QP has no solution: carries the state, the phase and the constraint groups that fail.
+
+    ``groups`` lists the groups (keys of :data:`humanoid_srf.constraints.GROUPS`) that cannot be met
+    together with the others: each one needs a positive slack in the least-slack relaxation.
+    """
+
+    def __init__(self, x: np.ndarray, support_foot: np.ndarray, phase: Phase, groups: dict[str, float]):
+        self.x = np.asarray(x, dtype=float)
+        self.support_foot = np.asarray(support_foot, dtype=float)
+        self.phase = phase
+        self.groups = groups
+        failing = ", ".join(f"{g} {GROUPS[g]} (slack {s:.3g} m)" for g, s in groups.items()) or "unknown"
+        super().__init__(
+            f"MPC infeasible at phase {phase.label()} from CoM state {np.round(self.x, 4).tolist()} "
+            f"(support foot at {np.round(self.support_foot, 4).tolist()}): constraint groups {failing}"
+        )
+
+
+def infeasible_groups(constraints: ConstraintSet, x: np.ndarray) -> dict[str, float]:
+    """Least total slack, one slack per group, that makes ``F U <= d - E x`` feasible; the groups
+    needing a positive slack are those that fail (empty when the constraints are feasible)."""
+    E, F, d = constraints.as_inequalities()
+    names = np.array(constraints.inequality_groups())
+    group_list = [g for g in GROUPS if np.any(names == g)]
+    n = F.shape[1]
+    slack_columns = np.stack([-(names == g).astype(float) for g in group_list], axis=1)
+    A = np.hstack([F, slack_columns])
+    cost = np.r_[np.zeros(n), np.ones(len(group_list))]
+    bounds = [(None, None)] * n + [(0, None)] * len(group_list)
+    result = linprog(cost, A_ub=A, b_ub=d - E @ x, bounds=bounds, method="highs")
+    if result.status != 0:
+        return dict.fromkeys(group_list, float("inf"))
+    slacks = result.x[n:]
+    return {g: float(s) for g, s in zip(group_list, slacks, strict=True) if s > FEASIBILITY_TOL}
+
+
+@dataclass(frozen=True)
+class MPCPlan:
+    """One MPC solution, in the world frame.
+
+    Attributes:
+        phase: phase the plan was made at.
+        support_foot: current support foot position (2,).
+        jerk: the applied control u_(i|i) (2,).
+        U: the full solution (21), support frame.
+        states: predicted CoM states at samples 0..N, shape (N+1, 6).
+        cop: predicted CoP at samples 0..N, shape (N+1, 2).
+        footsteps: the m predicted footsteps, shape (m, 2).
+        foot_of_sample: foot index (0 current, j step j) of each sample 0..N.
+        solve_seconds: wall time of the constraint update and the solve.
+        iterations: proxsuite iterations.
+    """
+
+    phase: Phase
+    support_foot: np.ndarray
+    jerk: np.ndarray
+    U: np.ndarray
+    states: np.ndarray
+    cop: np.ndarray
+    footsteps: np.ndarray
+    foot_of_sample: np.ndarray
+    solve_seconds: float
+    iterations: int
+
+    @property
+    def capture_point_end(self) -> np.ndarray:
+        return self.states[-1, [0, 3]]
+
+
+def _new_solver(n: int, n_eq: int, n_in: int) -> proxsuite.proxqp.dense.QP:
+    solver = proxsuite.proxqp.dense.QP(n, n_eq, n_in)
+    solver.settings.eps_abs = 1e-8
+    # proxsuite's infeasibility detection misfires on some feasible instances of this problem (jerks
+    # are large numbers next to metre-scale constraints).  Solving for the closest feasible problem
+    # instead returns the true optimum when the QP is feasible; feasibility of every returned plan is
+    # checked against the constraints, and a genuine infeasibility is diagnosed by an LP.
+    solver.settings.primal_infeasibility_solving = True
+    solver.settings.eps_rel = 0.0
+    solver.settings.verbose = False
+    return solver
+
+
+@dataclass
+class _PhaseQP:
+    """QP data of one phase: ``min 1/2 U'HU + g'U`` with ``g = G_x x + G_v v + g_0``."""
+
+    constraints: ConstraintSet
+    H: np.ndarray
+    G_x: np.ndarray
+    G_v: np.ndarray
+    g_0: np.ndarray
+    solver: proxsuite.proxqp.dense.QP
+    initialised: bool = False
+
+
+class WalkingMPC:
+    """Receding-horizon walking MPC.  ``plan`` is called every sampling period T.
+
+    Args:
+        config: validated walking configuration.
+        warm_start: start each solve from the previous plan shifted by one sample.
+    """
+
+    def __init__(self, config: WalkingConfig, warm_start: bool = True) -> None:
+        self.config = config
+        self.warm_start = warm_start
+        self._phases: dict[Phase, _PhaseQP] = {}
+        self._previous: tuple[Phase, np.ndarray, np.ndarray, np.ndarray] | None = None
+        #: Number of solves that needed a fresh solver set-up (diagnostics).
+        self.fallbacks = 0
+        N = config.mpc.horizon
+        self._Phi, self._Gamma = state_prediction(config.mpc.sampling_time, N)
+
+    # ------------------------------------------------------------------------------------ QP data
+    def _phase_qp(self, phase: Phase) -> _PhaseQP:
+        if phase not in self._phases:
+            self._phases[phase] = self._build_phase_qp(phase)
+        return self._phases[phase]
+
+    def _build_phase_qp(self, phase: Phase) -> _PhaseQP:
+        cfg = self.config
+        N, m = cfg.mpc.horizon, cfg.mpc.steps
+        constraints = build_constraints(cfg, phase)
+        layout = constraints.layout
+        nU = layout.size
+        w = cfg.mpc.weights
+        feet = foot_indices(phase, cfg.mpc)
+        Phi, Gamma = self._Phi, self._Gamma
+        omega2 = cfg.robot.omega**2
+
+        # Residual blocks r = Q U + R x + Rv v + r0, stacked with their weights.
+        Q, R, Rv, r0, weight = [], [], [], [], []
+
+        def term(q: np.ndarray, r: np.ndarray, rv: np.ndarray, c0: float, wt: float) -> None:
+            Q.append(q)
+            R.append(r)
+            Rv.append(rv)
+            r0.append(c0)
+            weight.append(wt)
+
+        for axis in range(2):
+            cols, xs = layout.jerk(axis), slice(3 * axis, 3 * axis + 3)
+            for k in range(1, N + 1):
+                for row, wt, vel in (
+                    (np.array([0.0, 1.0, 0.0]), w.velocity, 1.0),
+                    (np.array([1.0, 0.0, -1.0 / omega2]), w.cop, 0.0),
+                ):
+                    q, r, rv = np.zeros(nU), np.zeros(6), np.zeros(2)
+                    q[cols] = row @ Gamma[k]
+                    r[xs] = row @ Phi[k]
+                    rv[axis] = -vel
+                    if vel == 0.0 and feet[k] >= 1:  # CoP relative to its foot
+                        q[layout.step_columns(int(feet[k]))[axis]] -= 1.0
+                    term(q, r, rv, 0.0, wt)
+            for k in range(N):
+                q = np.zeros(nU)
+                q[cols.start + k] = 1.0
+                term(q, np.zeros(6), np.zeros(2), 0.0, w.jerk)
+        sides = foot_sides(phase, m + 1)
+        t_s, delta = cfg.mpc.step_duration, cfg.robot.feet_separation
+        for j in range(1, m + 1):
+            for axis in range(2):
+                q = np.zeros(nU)
+                q[layout.step_columns(j)[axis]] = 1.0
+                if j >= 2:
+                    q[layout.step_columns(j - 1)[axis]] = -1.0
+                rv = np.zeros(2)
+                rv[axis] = -t_s
+                offset = -sides[j].sign * delta if axis == 1 else 0.0
+                term(q, np.zeros(6), rv, offset, w.footstep)
+
+        Qm, Rm, Rvm = np.array(Q), np.array(R), np.array(Rv)
+        W = np.array(weight)
+        H = Qm.T @ (W[:, None] * Qm)
+        solver = _new_solver(nU, len(constraints.d_eq), len(constraints.d))
+        return _PhaseQP(
+            constraints=constraints,
+            H=H,
+            G_x=Qm.T @ (W[:, None] * Rm),
+            G_v=Qm.T @ (W[:, None] * Rvm),
+            g_0=Qm.T @ (W * np.array(r0)),
+            solver=solver,
+        )
+
+    # ------------------------------------------------------------------------------------- solve
+    def reset(self) -> None:
+        """Forget the previous plan (next solve is a cold start)."""
+        self._previous = None
+
+    def plan(
+        self, x_world: np.ndarray, support_foot: np.ndarray, phase: Phase, velocity: np.ndarray
+    ) -> MPCPlan:
+        """Solve the MPC at ``phase`` from the CoM state ``x_world`` (6,) with the support foot at
+        ``support_foot`` (2,), tracking the CoM velocity command ``velocity`` (2,).
+
+        Raises:
+            InfeasibleMPCError: when no U satisfies (10)-(13) from this state.
+        """
+        start = time.perf_counter()
+        support_foot = np.asarray(support_foot, dtype=float)
+        x = support_frame_state(x_world, support_foot)
+        data = self._phase_qp(phase)
+        cs = data.constraints
+        g = data.G_x @ x + data.G_v @ np.asarray(velocity, dtype=float) + data.g_0
+        upper = cs.d - cs.E @ x
+        b_eq = cs.d_eq - cs.E_eq @ x
+        solver = data.solver
+        lower = np.full_like(upper, -_INF)
+        if not data.initialised:
+            solver.init(data.H, g, cs.F_eq, b_eq, cs.F, lower, upper)
+            data.initialised = True
+        else:
+            solver.update(g=g, b=b_eq, u=upper)
+        guess = self._shifted_guess(phase) if self.warm_start else None
+        U, solved, iterations = self._solve(solver, guess, cs, upper, b_eq)
+        if not solved:
+            # The solver keeps penalty parameters and scaling from earlier solves, which can mislead it
+            # on a thin feasible set: set it up afresh and solve cold before declaring infeasibility.
+            self.fallbacks += 1
+            solver = data.solver = _new_solver(data.H.shape[0], len(b_eq), len(upper))
+            solver.init(data.H, g, cs.F_eq, b_eq, cs.F, lower, upper)
+            U, solved, iterations = self._solve(solver, None, cs, upper, b_eq)
+        if not solved:
+            self._previous = None
+            raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x))
+        result = solver.results
+        elapsed = time.perf_counter() - start
+        self._previous = (phase, U, np.array(result.y), np.array(result.z))
+        return self._make_plan(phase, support_foot, x, U, elapsed, iterations)
+
+    @staticmethod
+    def _solve(
+        solver: proxsuite.proxqp.dense.QP,
+        guess: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
+        cs: ConstraintSet,
+        upper: np.ndarray,
+        b_eq: np.ndarray,
+    ) -> tuple[np.ndarray, bool, int]:
+        """One proxsuite solve: ``(U, solved, iterations)``; ``solved`` requires U to meet the constraints."""
+        if guess is not None:
+            solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
+            solver.solve(*guess)
+        else:
+            solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.NO_INITIAL_GUESS
+            solver.solve()
+        result = solver.results
+        U = np.array(result.x)
+        violation = max(
+            float(np.max(cs.F @ U - upper, initial=-np.inf)), float(np.max(np.abs(cs.F_eq @ U - b_eq)))
+        )
+        solved = result.info.status in _ACCEPTED and violation <= FEASIBILITY_TOL
+        return U, solved, int(result.info.iter)
+
+    def _shifted_guess(self, phase: Phase) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The previous solution shifted by one sample, re-expressed after a foot switch."""
+        if self._previous is None:
+            return None
+        previous_phase, U, y, z = self._previous
+        layout = self._phase_qp(phase).constraints.layout
+        shifted = U.copy()
+        for axis in range(2):
+            jerks = U[layout.jerk(axis)]
+            shifted[layout.jerk(axis)] = np.r_[jerks[1:], jerks[-1]]
+            if phase.support != previous_phase.support:
+                steps = U[layout.step(axis)]
+                rel = steps - steps[0]
+                shifted[layout.step(axis)] = np.r_[rel[1:], 2 * rel[-1] - (rel[-2] if len(rel) > 1 else 0.0)]
+        return shifted, y, z
+
+    def _make_plan(
+        self, phase: Phase, support_foot: np.ndarray, x: np.ndarray, U: np.ndarray, seconds: float, iters: int
+    ) -> MPCPlan:
+        layout = self._phase_qp(phase).constraints.layout
+        states = np.empty((self.config.mpc.horizon + 1, 6))
+        for axis in range(2):
+            states[:, 3 * axis : 3 * axis + 3] = (
+                self._Phi @ x[3 * axis : 3 * axis + 3] + self._Gamma @ U[layout.jerk(axis)]
+            )
+        omega2 = self.config.robot.omega**2
+        cop = states[:, [0, 3]] - states[:, [2, 5]] / omega2
+        return MPCPlan(
+            phase=phase,
+            support_foot=support_foot,
+            jerk=U[layout.kappa(switch=False)],
+            U=U,
+            states=world_frame_state(states, support_foot),
+            cop=cop + support_foot,
+            footsteps=np.stack([U[layout.step(0)], U[layout.step(1)]], axis=1) + support_foot,
+            foot_of_sample=foot_indices(phase, self.config.mpc),
+            solve_seconds=seconds,
+            iterations=iters,
+        )
