@@ -1,0 +1,61 @@
+"""Benchmark: time of one MPC step (constraint update + QP solve) on the LIPM closed loop.
+
+Usage: python benchmarks/bench_mpc.py [--duration 20] [--repeats 3]
+Prints the median and 95th percentile per preset, warm versus cold start (the first visit of each
+phase, which builds its matrices and solver, is excluded: that is set-up, not a step).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from humanoid_srf.gait import advance_gait, initial_gait
+from humanoid_srf.lipm import axis_dynamics, two_axis
+from humanoid_srf.mpc import WalkingMPC
+from humanoid_srf.params import preset
+from humanoid_srf.simulation import VelocityCommand, command_at, standing_state
+
+
+def solve_times(name: str, warm: bool, duration: float) -> tuple[np.ndarray, int]:
+    config = preset(name)
+    A0, B0 = axis_dynamics(config.mpc.sampling_time)
+    A, B = two_axis(A0), two_axis(B0)
+    commands = [VelocityCommand(0.0, vx=0.3), VelocityCommand(0.6 * duration, vy=0.05)]
+    mpc = WalkingMPC(config, warm_start=warm)
+    gait = initial_gait(config)
+    x = standing_state(gait)
+    times, seen = [], set()
+    for i in range(round(duration / config.mpc.sampling_time)):
+        c = command_at(commands, i * config.mpc.sampling_time)
+        plan = mpc.plan(x, gait.support_foot, gait.phase, np.array([c.vx, c.vy]))
+        if gait.phase in seen:  # the first visit of a phase builds its matrices and solver (set-up)
+            times.append(plan.solve_seconds)
+        seen.add(gait.phase)
+        x = A @ x + B @ plan.jerk
+        gait = advance_gait(gait, plan, config, walking=True)
+    return np.array(times), mpc.fallbacks
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=20.0, help="walked seconds per run")
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    print(f"{'preset':8} {'start':5} {'median ms':>10} {'p95 ms':>8} {'solves':>7} {'fallbacks':>9}")
+    medians = {}
+    for name in ("hrp2", "talos"):
+        for warm in (True, False):
+            runs = [solve_times(name, warm, args.duration) for _ in range(args.repeats)]
+            t = np.concatenate([r[0] for r in runs]) * 1e3
+            medians[name, warm] = np.median(t)
+            label = "warm" if warm else "cold"
+            fallbacks = sum(r[1] for r in runs)
+            print(f"{name:8} {label:5} {np.median(t):10.3f} {np.percentile(t, 95):8.3f} {t.size:7d} {fallbacks:9d}")
+    for name in ("hrp2", "talos"):
+        print(f"{name}: cold/warm median ratio {medians[name, False] / medians[name, True]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
