@@ -124,9 +124,10 @@ class MPCPlan:
         return self.states[-1, [0, 3]]
 
 
-def _new_solver(n: int, n_eq: int, n_in: int) -> proxsuite.proxqp.dense.QP:
+def _new_solver(n: int, n_eq: int, n_in: int, eps_abs: float = 1e-8) -> proxsuite.proxqp.dense.QP:
     solver = proxsuite.proxqp.dense.QP(n, n_eq, n_in)
-    solver.settings.eps_abs = 1e-8
+    solver.settings.eps_abs = eps_abs
+    solver.settings.max_iter = 1000
     # proxsuite's infeasibility detection misfires on some feasible instances of this problem (jerks
     # are large numbers next to metre-scale constraints).  Solving for the closest feasible problem
     # instead returns the true optimum when the QP is feasible; feasibility of every returned plan is
@@ -271,12 +272,12 @@ class WalkingMPC:
         guess = self._shifted_guess(phase) if self.warm_start else None
         U, solved, iterations = self._solve(solver, guess, cs, upper, b_eq)
         if not solved:
-            # The solver keeps penalty parameters and scaling from earlier solves, which can mislead it
-            # on a thin feasible set: set it up afresh and solve cold before declaring infeasibility.
+            # On a thin feasible set (a state on the boundary of X) the tight tolerance may not be
+            # reached: solve afresh, cold, to the acceptance tolerance before declaring infeasibility.
             self.fallbacks += 1
-            solver = data.solver = _new_solver(data.H.shape[0], len(b_eq), len(upper))
-            solver.init(data.H, g, cs.F_eq, b_eq, cs.F, lower, upper)
-            U, solved, iterations = self._solve(solver, None, cs, upper, b_eq)
+            fallback = _new_solver(data.H.shape[0], len(b_eq), len(upper), eps_abs=FEASIBILITY_TOL / 10)
+            fallback.init(data.H, g, cs.F_eq, b_eq, cs.F, lower, upper)
+            U, solved, iterations = self._solve(fallback, None, cs, upper, b_eq)
         if not solved:
             self._previous = None
             raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x))

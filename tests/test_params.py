@@ -30,7 +30,12 @@ def test_presets_round_trip_through_toml(tmp_path, make):
 def test_table_one_values():
     c = hrp2()
     assert (c.robot.com_height, c.mpc.sampling_time, c.mpc.horizon, c.mpc.steps, c.mpc.step_duration) == (
-        0.8, 0.1, 16, 2, 0.8)
+        0.8,
+        0.1,
+        16,
+        2,
+        0.8,
+    )
     assert c.robot.sole.bounds()[1].tolist() == pytest.approx([0.12, 0.07])
     assert c.robot.feet_separation == 0.2
 
@@ -55,13 +60,28 @@ def _with(section: str, key: str, value):
         ("mpc", "horizon", 16.5, "mpc.horizon", "integer"),
         ("mpc", "constraint_samples", "2..N", "mpc.constraint_samples", "one of"),
         ("mpc", "colour", "red", "mpc.colour", "unknown key"),
-        ("robot", "com_region", {"A": [[1, 0], [-1, 0], [0, 1], [0, -1]], "b": [0.1, 0.1, 0.05, 0.05]},
-         "robot.com_region", "does not fit"),
+        (
+            "robot",
+            "com_region",
+            {"A": [[1, 0], [-1, 0], [0, 1], [0, -1]], "b": [0.1, 0.1, 0.05, 0.05]},
+            "robot.com_region",
+            "does not fit",
+        ),
         ("robot", "sole", {"A": [[1, 0], [-1, 0], [0, 1]], "b": [0.1, 0.1, 0.05]}, "robot.sole", "unbounded"),
-        ("robot", "sole", {"A": [[1, 0], [-1, 0], [0, 1], [0, -1]], "b": [0.1, -0.2, 0.05, 0.05]},
-         "robot.sole", "empty"),
-        ("robot", "step_region", {"A": [[1, 0], [-1, 0], [0, 1], [0, -1]], "b": [0.1, 0.1, 0.3, 0.05]},
-         "robot.step_region", "cross"),
+        (
+            "robot",
+            "sole",
+            {"A": [[1, 0], [-1, 0], [0, 1], [0, -1]], "b": [0.1, -0.2, 0.05, 0.05]},
+            "robot.sole",
+            "empty",
+        ),
+        (
+            "robot",
+            "step_region",
+            {"A": [[1, 0], [-1, 0], [0, 1], [0, -1]], "b": [0.1, 0.1, 0.3, 0.05]},
+            "robot.step_region",
+            "cross",
+        ),
     ],
 )
 def test_bad_parameters_get_a_clear_error(section, key, value, field, reason):
@@ -73,7 +93,9 @@ def test_bad_parameters_get_a_clear_error(section, key, value, field, reason):
 
 def test_negative_weight_and_unknown_preset_and_missing_file(tmp_path):
     with pytest.raises(ConfigError, match=r"mpc\.weights\.velocity"):
-        dataclasses.replace(hrp2().mpc, weights=dataclasses.replace(hrp2().mpc.weights, velocity=-1.0)).validate()
+        dataclasses.replace(
+            hrp2().mpc, weights=dataclasses.replace(hrp2().mpc.weights, velocity=-1.0)
+        ).validate()
     with pytest.raises(ConfigError, match="unknown preset"):
         preset("asimo")
     with pytest.raises(ConfigError, match="does not exist"):
