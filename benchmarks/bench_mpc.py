@@ -52,9 +52,8 @@ def main() -> None:
             medians[name, warm] = np.median(t)
             label = "warm" if warm else "cold"
             fallbacks = sum(r[1] for r in runs)
-            print(
-                f"{name:8} {label:5} {np.median(t):10.3f} {np.percentile(t, 95):8.3f} {t.size:7d} {fallbacks:9d}"
-            )
+            p95 = np.percentile(t, 95)
+            print(f"{name:8} {label:5} {np.median(t):10.3f} {p95:8.3f} {t.size:7d} {fallbacks:9d}")
     for name in ("hrp2", "talos"):
         print(f"{name}: cold/warm median ratio {medians[name, False] / medians[name, True]:.2f}")
 

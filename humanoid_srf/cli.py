@@ -7,6 +7,7 @@ Exit codes: 0 success (certificate holds), 1 failure (certificate fails, MPC inf
 from __future__ import annotations
 
 import argparse
+import itertools
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -84,7 +85,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         raise CommandError(str(error)) from None
     x = np.array([s.x for s in walk])
     solve_ms = np.array([s.plan.solve_seconds for s in walk]) * 1e3
-    switches = sum(1 for a, b in zip(walk, walk[1:]) if a.gait.phase.support != b.gait.phase.support)
+    switches = sum(1 for a, b in itertools.pairwise(walk) if a.gait.phase.support != b.gait.phase.support)
     moving = np.array([s.time for s in walk]) < args.stop_at
     print(f"{config.robot.name}: {args.duration:.1f} s on the LIPM, {switches} steps")
     print(f"  distance x {x[-1, 0] - x[0, 0]:.3f} m, y {x[-1, 3] - x[0, 3]:.3f} m")

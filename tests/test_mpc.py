@@ -1,5 +1,7 @@
 """The walking MPC in closed loop on the LIPM: constraints at every sample, tracking, stopping, errors."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -65,7 +67,7 @@ def _landings(walk):
 def test_footsteps_alternate_stay_in_their_regions_and_never_cross(walk):
     feet = _landings(walk)
     assert len(feet) >= 20
-    for (side0, p0), (side1, p1) in zip(feet, feet[1:]):
+    for (side0, p0), (side1, p1) in itertools.pairwise(feet):
         assert side1 is side0.other
         assert step_region(CONFIG, side0).contains(p1 - p0, TOL)
         left, right = (p1, p0) if side1 is Side.LEFT else (p0, p1)
