@@ -1,0 +1,26 @@
+"""The command line: TOML round trip through `config`, exit codes on bad input."""
+
+from humanoid_srf.cli import main
+from humanoid_srf.params import load_config, preset
+
+
+def test_config_prints_a_file_that_config_accepts(tmp_path, capsys):
+    assert main(["config", "--preset", "hrp2"]) == 0
+    path = tmp_path / "hrp2.toml"
+    path.write_text(capsys.readouterr().out)
+    assert load_config(path) == preset("hrp2")
+    assert main(["config", "--config", str(path), "--horizon", "12"]) == 0
+    assert "horizon = 12" in capsys.readouterr().out
+
+
+def test_bad_input_exits_2_with_the_field_named(tmp_path, capsys):
+    assert main(["config", "--preset", "hrp2", "--step-duration", "0.75"]) == 2
+    assert "mpc.step_duration" in capsys.readouterr().err
+    assert main(["config", "--config", str(tmp_path / "missing.toml")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+
+
+def test_simulate_walks_and_stops(capsys):
+    assert main(["simulate", "--preset", "talos", "--duration", "8", "--stop-at", "5"]) == 0
+    out = capsys.readouterr().out
+    assert "standing: True" in out
