@@ -1,0 +1,80 @@
+"""What the walking loop measures in MuJoCo: CoM state, CoP from contact forces, falls."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from humanoid_srf.robot.mjcf import SOLE_BOX_GEOMS
+from humanoid_srf.robot.model import JointMap, RobotModel
+
+
+@dataclass(frozen=True)
+class ContactState:
+    """Ground contact of the soles: measured CoP (None without contact) and which soles touch."""
+
+    cop: np.ndarray | None
+    normal_force: float
+    left: bool
+    right: bool
+    other_geoms: tuple[str, ...]
+
+
+@dataclass
+class Sensors:
+    """Reads the simulated robot (MuJoCo) into Pinocchio quantities."""
+
+    robot: RobotModel
+    joint_map: JointMap
+    mj_model: mujoco.MjModel
+
+    def __post_init__(self) -> None:
+        self._data = self.robot.model.createData()
+        self._floor = mujoco.mj_name2id(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, "floor")
+        self._soles = [mujoco.mj_name2id(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, g) for g in SOLE_BOX_GEOMS]
+        self._force = np.zeros(6)
+
+    def configuration(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """Pinocchio ``(q, v)`` of the simulated robot."""
+        q = self.joint_map.mujoco_to_pin_q(mj_data.qpos)
+        v = self.joint_map.mujoco_to_pin_v(mj_data.qpos, mj_data.qvel)
+        return q, v
+
+    def com(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """Measured CoM position and velocity (world)."""
+        q, v = self.configuration(mj_data)
+        pin.centerOfMass(self.robot.model, self._data, q, v)
+        return self._data.com[0].copy(), self._data.vcom[0].copy()
+
+    def contacts(self, mj_data: mujoco.MjData) -> ContactState:
+        """CoP of the floor contact forces (``sum f_z p / sum f_z``) and which geoms touch the floor."""
+        total, moment = 0.0, np.zeros(2)
+        touching = [False, False]
+        others = []
+        for i in range(mj_data.ncon):
+            contact = mj_data.contact[i]
+            pair = {contact.geom1, contact.geom2}
+            if self._floor not in pair:
+                continue
+            geom = (pair - {self._floor}).pop() if len(pair) == 2 else self._floor
+            if geom not in self._soles:
+                others.append(mujoco.mj_id2name(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, geom) or str(geom))
+                continue
+            touching[self._soles.index(geom)] = True
+            mujoco.mj_contactForce(self.mj_model, mj_data, i, self._force)
+            world = np.asarray(contact.frame).reshape(3, 3).T @ self._force[:3]
+            fz = abs(world[2])
+            total += fz
+            moment += fz * np.asarray(contact.pos[:2])
+        cop = moment / total if total > 1e-6 else None
+        return ContactState(cop, total, touching[0], touching[1], tuple(others))
+
+
+def trunk_tilt(mj_data: mujoco.MjData) -> float:
+    """Angle [rad] between the base's z axis and the vertical."""
+    _, x, y, _ = mj_data.qpos[3:7]
+    z_axis_z = 1.0 - 2.0 * (x * x + y * y)
+    return float(np.arccos(np.clip(z_axis_z, -1.0, 1.0)))
