@@ -327,13 +327,14 @@ def hrp2() -> WalkingConfig:
 def talos() -> WalkingConfig:
     """Talos of example-robot-data (``talos_reduced.urdf``) at the CoM height the demo walks at.
 
-    Sole 0.221 x 0.134 m (collision box under ``*_sole_link``).  Regions follow the HRP-2 construction
+    Sole 0.2208 x 0.1344 m (the collision box under ``*_sole_link``); CoM height 0.85 m, where the IK
+    keeps the stance knee at about 1.04 rad and half its torque limit in single support.  Regions follow the HRP-2 construction
     with a longer forward reach so that 0.3 m/s is walked with 0.8 s steps.
     """
-    length, width, delta = 0.221, 0.134, 0.2
+    length, width, delta = 0.2208, 0.1344, 0.2
     robot = RobotGeometry(
         name="talos",
-        com_height=0.82,
+        com_height=0.85,
         sole=Polygon.centred_rectangle(length, width),
         com_region=Polygon.centred_rectangle(0.36, 0.3),
         step_region=Polygon.rectangle(-0.2, 0.35, width + 0.02, 2 * delta - width - 0.02),

@@ -205,9 +205,11 @@ def walk(
 
     def step_physics(targets: IKTargets) -> float:
         nonlocal q
+        q_previous = q
         q, _, info = r.ik.solve(q, targets)
-        r.mj_data.ctrl[:] = r.joint_map.pin_q_to_ctrl(q)
-        for _ in range(physics_steps):
+        # Ramp the targets over the physics steps: a jump of one IK step makes torque spikes.
+        for ctrl in r.joint_map.interpolated_ctrl(q_previous, q, physics_steps):
+            r.mj_data.ctrl[:] = ctrl
             mujoco.mj_step(r.mj_model, r.mj_data)
         return info.solve_time * 1e3
 

@@ -1,0 +1,239 @@
+"""Whole-body differential IK for Talos: one QP over the generalised velocity v (nv = 38) per step.
+
+    min_v   sum_k w_k ||J_k v - e_k||^2 + damping ||v||^2
+    s.t.    J_stance v = e_stance                      (stance sole(s) fixed, 6 rows each)
+            q_lo <= q + v dt <= q_hi,  |v| <= v_max    (actuated joints, as box bounds)
+
+solved with proxsuite dense, warm started from the previous solution. The configuration is then
+integrated on the manifold: ``q_next = integrate(q, v dt)``.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+import proxsuite
+
+from humanoid_srf.robot.model import RobotModel
+from humanoid_srf.robot.tasks import ComTask, FramePoseTask, Kinematics, OrientationTask, PostureTask, Task
+
+_BIG = 1e10
+
+
+@dataclass
+class IKTargets:
+    """Targets for one IK step.
+
+    Attributes:
+        com: world CoM target (3,).
+        left_foot, right_foot: world sole poses (SE3). A stance foot is held there exactly; a swing foot
+            tracks it as a weighted cost.
+        left_contact, right_contact: which feet are in stance (at least one must be).
+        com_velocity: optional feed-forward CoM velocity (3,).
+        left_foot_velocity, right_foot_velocity: optional swing feed-forward (6,) world (linear, angular).
+        pelvis_rotation, torso_rotation: orientation targets; ``None`` = upright with the mean foot yaw.
+        posture: reference configuration for the posture regulariser; ``None`` = the robot's ``q_ref``.
+    """
+
+    com: np.ndarray
+    left_foot: pin.SE3
+    right_foot: pin.SE3
+    left_contact: bool = True
+    right_contact: bool = True
+    com_velocity: np.ndarray | None = None
+    left_foot_velocity: np.ndarray | None = None
+    right_foot_velocity: np.ndarray | None = None
+    pelvis_rotation: np.ndarray | None = None
+    torso_rotation: np.ndarray | None = None
+    posture: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class IKWeights:
+    """Cost weights and error gains (fraction of the error corrected per step) of the walking tasks."""
+
+    com: float = 1000.0
+    com_gain: float = 0.5
+    swing: float = 300.0
+    swing_gain: float = 0.5
+    stance_gain: float = 0.5
+    pelvis: float = 30.0
+    torso: float = 30.0
+    orientation_gain: float = 0.3
+    posture: float = 0.5
+    posture_gain: float = 0.05
+    damping: float = 1e-4
+
+
+@dataclass
+class IKInfo:
+    """Diagnostics of one IK step."""
+
+    solve_time: float
+    """Wall time of the whole step [s] (kinematics + assembly + QP)."""
+    qp_iterations: int
+    com_error: float
+    """||CoM target - CoM(q_next)|| [m]."""
+    stance_error: float
+    """Largest stance-sole position error at q_next [m]."""
+    status: str
+
+
+@dataclass
+class WholeBodyIK:
+    """Differential whole-body IK (one QP over v per call). Holds its own Pinocchio data and QP cache.
+
+    Args:
+        robot: the Pinocchio robot model.
+        dt: IK step [s]; ``solve`` returns ``q_next = q (+) v dt``.
+        weights: task weights and gains.
+        velocity_scale: fraction of the URDF velocity limits allowed.
+    """
+
+    robot: RobotModel
+    dt: float
+    weights: IKWeights = field(default_factory=IKWeights)
+    velocity_scale: float = 1.0
+    eps_abs: float = 1e-7
+    _data: pin.Data = field(init=False, repr=False)
+    _qps: dict[int, proxsuite.proxqp.dense.QP] = field(init=False, repr=False, default_factory=dict)
+    _lo: np.ndarray = field(init=False, repr=False)
+    _hi: np.ndarray = field(init=False, repr=False)
+    _vmax: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        model = self.robot.model
+        self._data = model.createData()
+        self._lo = np.asarray(model.lowerPositionLimit[7:], dtype=float).copy()
+        self._hi = np.asarray(model.upperPositionLimit[7:], dtype=float).copy()
+        self._vmax = self.velocity_scale * np.asarray(model.velocityLimit[6:], dtype=float)
+
+    def walking_tasks(self, targets: IKTargets) -> list[Task]:
+        """The task list for a walking step: CoM, feet (stance = equality, swing = cost), pelvis, torso,
+        posture."""
+        if not (targets.left_contact or targets.right_contact):
+            raise ValueError("at least one foot must be in contact")
+        w, r = self.weights, self.robot
+        tasks: list[Task] = [ComTask(targets.com, w.com, w.com_gain, targets.com_velocity)]
+        feet = (
+            (r.left_sole_id, targets.left_foot, targets.left_contact, targets.left_foot_velocity),
+            (r.right_sole_id, targets.right_foot, targets.right_contact, targets.right_foot_velocity),
+        )
+        for fid, pose, contact, vel in feet:
+            if contact:
+                tasks.append(FramePoseTask(fid, pose, gain=w.stance_gain, equality=True))
+            else:
+                tasks.append(FramePoseTask(fid, pose, w.swing, w.swing_gain, vel))
+        upright = _mean_yaw_rotation(targets.left_foot.rotation, targets.right_foot.rotation)
+        pelvis_rot = upright if targets.pelvis_rotation is None else targets.pelvis_rotation
+        torso_rot = upright if targets.torso_rotation is None else targets.torso_rotation
+        tasks.append(OrientationTask(r.pelvis_id, pelvis_rot, w.pelvis, w.orientation_gain))
+        tasks.append(OrientationTask(r.torso_id, torso_rot, w.torso, w.orientation_gain))
+        posture = r.q_ref if targets.posture is None else targets.posture
+        tasks.append(PostureTask(posture, w.posture, w.posture_gain))
+        return tasks
+
+    def solve(self, q: np.ndarray, targets: IKTargets) -> tuple[np.ndarray, np.ndarray, IKInfo]:
+        """One IK step toward ``targets`` from ``q``. Returns ``(q_next, v, info)``."""
+        return self.solve_tasks(q, self.walking_tasks(targets))
+
+    def solve_tasks(self, q: np.ndarray, tasks: list[Task]) -> tuple[np.ndarray, np.ndarray, IKInfo]:
+        """One IK step for an arbitrary task list. Returns ``(q_next, v, info)``."""
+        t0 = time.perf_counter()
+        model, nv = self.robot.model, self.robot.nv
+        kin = Kinematics(model, self._data, q, self.dt)
+        cost_J, cost_e, eq_J, eq_e = [], [], [], []
+        for task in tasks:
+            J, e = task.rows(kin)
+            if task.equality:
+                eq_J.append(J)
+                eq_e.append(e)
+            else:
+                s = np.sqrt(task.weight)
+                cost_J.append(s * J)
+                cost_e.append(s * e)
+        Jc = np.vstack(cost_J)
+        ec = np.concatenate(cost_e)
+        H = Jc.T @ Jc
+        H[np.diag_indices(nv)] += self.weights.damping
+        g = -(Jc.T @ ec)
+        A = np.vstack(eq_J) if eq_J else np.zeros((0, nv))
+        b = np.concatenate(eq_e) if eq_e else np.zeros(0)
+        l_box = np.full(nv, -_BIG)
+        u_box = np.full(nv, _BIG)
+        l_box[6:] = np.maximum((self._lo - q[7:]) / self.dt, -self._vmax)
+        u_box[6:] = np.minimum((self._hi - q[7:]) / self.dt, self._vmax)
+        # Infeasible boxes (q outside limits) are relaxed toward the limit.
+        np.minimum(l_box, 0.0, out=l_box, where=l_box > u_box)
+        qp = self._solve_qp(A.shape[0], H, g, A, b, l_box, u_box)
+        v = np.array(qp.results.x)
+        # Box bounds hold to solver tolerance; clip so that q_next is always within the joint limits.
+        np.clip(v[6:], l_box[6:], u_box[6:], out=v[6:])
+        q_next = pin.integrate(model, q, v * self.dt)
+        info = self._info(q_next, tasks, qp, time.perf_counter() - t0)
+        return q_next, v, info
+
+    def _solve_qp(
+        self,
+        n_eq: int,
+        H: np.ndarray,
+        g: np.ndarray,
+        A: np.ndarray,
+        b: np.ndarray,
+        l_box: np.ndarray,
+        u_box: np.ndarray,
+    ) -> proxsuite.proxqp.dense.QP:
+        """Solve the QP with the cached (warm-started) solver for this number of equality rows."""
+        nv = self.robot.nv
+        qp = self._qps.get(n_eq)
+        if qp is None:
+            qp = proxsuite.proxqp.dense.QP(nv, n_eq, 0, True)
+            qp.settings.eps_abs = self.eps_abs
+            qp.settings.eps_rel = 0.0
+            qp.settings.verbose = False
+            qp.settings.primal_infeasibility_solving = True  # closest feasible point if limits conflict
+            qp.init(H, g, A, b, None, None, None, l_box, u_box)
+            qp.solve()  # cold start; later calls warm start from this result
+            qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+            self._qps[n_eq] = qp
+            return qp
+        qp.update(H, g, A, b, None, None, None, l_box, u_box, update_preconditioner=False)
+        qp.solve()
+        return qp
+
+    def _info(
+        self, q_next: np.ndarray, tasks: list[Task], qp: proxsuite.proxqp.dense.QP, elapsed: float
+    ) -> IKInfo:
+        com_err, stance_err = 0.0, 0.0
+        kin_model, data = self.robot.model, self._data
+        need_fk = any(isinstance(t, (ComTask, FramePoseTask)) for t in tasks)
+        if need_fk:
+            pin.forwardKinematics(kin_model, data, q_next)
+            for task in tasks:
+                if isinstance(task, ComTask):
+                    com = pin.centerOfMass(kin_model, data, q_next, False)
+                    com_err = float(np.linalg.norm(np.asarray(task.target) - com))
+                elif isinstance(task, FramePoseTask) and task.equality:
+                    pose = pin.updateFramePlacement(kin_model, data, task.frame_id)
+                    stance_err = max(
+                        stance_err, float(np.linalg.norm(pose.translation - task.target.translation))
+                    )
+        return IKInfo(
+            solve_time=elapsed,
+            qp_iterations=int(qp.results.info.iter),
+            com_error=com_err,
+            stance_error=stance_err,
+            status=str(qp.results.info.status),
+        )
+
+
+def _mean_yaw_rotation(rot_a: np.ndarray, rot_b: np.ndarray) -> np.ndarray:
+    """Upright rotation whose yaw is the circular mean of the two rotations' yaws."""
+    yaw_a = np.arctan2(rot_a[1, 0], rot_a[0, 0])
+    yaw_b = np.arctan2(rot_b[1, 0], rot_b[0, 0])
+    yaw = np.arctan2(np.sin(yaw_a) + np.sin(yaw_b), np.cos(yaw_a) + np.cos(yaw_b))
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

@@ -1,0 +1,243 @@
+"""Pinocchio model of Talos (free-flyer root) and the name-based map to the MuJoCo model.
+
+Conventions (verified, see ``tests/test_robot_model.py``):
+
+* Pinocchio ``q[3:7]`` is the base quaternion (x, y, z, w); MuJoCo ``qpos[3:7]`` is (w, x, y, z).
+* Pinocchio ``v[0:3]`` is the base linear velocity in the base frame; MuJoCo ``qvel[0:3]`` is in the world
+  frame. Angular velocity ``[3:6]`` is in the base frame in both.
+* Joint orders differ (Pinocchio: legs, torso, arms, head; MuJoCo: torso, head, arms, legs): everything is
+  mapped by joint name.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from humanoid_srf.robot.paths import talos_srdf, talos_urdf
+
+LEFT_SOLE_FRAME = "left_sole_link"
+RIGHT_SOLE_FRAME = "right_sole_link"
+TORSO_FRAME = "torso_2_link"
+PELVIS_FRAME = "base_link"
+REFERENCE_POSTURE = "half_sitting"
+
+
+@dataclass(frozen=True)
+class RobotModel:
+    """Pinocchio Talos model plus the frame ids and reference posture the walking stack uses.
+
+    Build it with :func:`load_robot_model`. ``model`` must be treated as read-only; create per-user
+    ``pin.Data`` with ``model.createData()``.
+    """
+
+    model: pin.Model
+    q_ref: np.ndarray
+    left_sole_id: int
+    right_sole_id: int
+    torso_id: int
+    pelvis_id: int
+    joint_names: tuple[str, ...]
+    """Names of the 1-dof (actuated) joints in Pinocchio order (``q[7:]``, ``v[6:]``)."""
+    mass: float = field(init=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "mass", float(sum(inertia.mass for inertia in self.model.inertias)))
+
+    @property
+    def nq(self) -> int:
+        return int(self.model.nq)
+
+    @property
+    def nv(self) -> int:
+        return int(self.model.nv)
+
+    def sole_id(self, side: str) -> int:
+        """Frame id of the ``"left"`` or ``"right"`` sole."""
+        if side == "left":
+            return self.left_sole_id
+        if side == "right":
+            return self.right_sole_id
+        raise ValueError(f"side must be 'left' or 'right', got {side!r}")
+
+    def com(self, q: np.ndarray, data: pin.Data | None = None) -> np.ndarray:
+        """Centre of mass position (world) at ``q``."""
+        data = data or self.model.createData()
+        return pin.centerOfMass(self.model, data, q).copy()
+
+    def frame_pose(self, q: np.ndarray, frame_id: int, data: pin.Data | None = None) -> pin.SE3:
+        """World pose of ``frame_id`` at ``q``."""
+        data = data or self.model.createData()
+        pin.framesForwardKinematics(self.model, data, q)
+        return pin.SE3(data.oMf[frame_id])
+
+
+def load_robot_model(posture: str = REFERENCE_POSTURE) -> RobotModel:
+    """Build the Talos (``talos_reduced.urdf``) Pinocchio model with a free-flyer root and SRDF postures.
+
+    Rotor inertias from the SRDF give ``model.armature`` = 0.1 on actuated joints, as in the MJCF.
+    """
+    model = pin.buildModelFromUrdf(str(talos_urdf()), pin.JointModelFreeFlyer())
+    pin.loadReferenceConfigurations(model, str(talos_srdf()), False)
+    pin.loadRotorParameters(model, str(talos_srdf()), False)
+    q_ref = np.array(model.referenceConfigurations[posture], dtype=float)
+    names = tuple(str(n) for n in model.names[2:])
+    return RobotModel(
+        model=model,
+        q_ref=q_ref,
+        left_sole_id=int(model.getFrameId(LEFT_SOLE_FRAME)),
+        right_sole_id=int(model.getFrameId(RIGHT_SOLE_FRAME)),
+        torso_id=int(model.getFrameId(TORSO_FRAME)),
+        pelvis_id=int(model.getFrameId(PELVIS_FRAME)),
+        joint_names=names,
+    )
+
+
+@dataclass(frozen=True)
+class JointMap:
+    """Index arrays mapping Pinocchio ``q``/``v`` to MuJoCo ``qpos``/``qvel``/``ctrl`` by joint name.
+
+    Build it with :meth:`from_models`. All conversions are vectorised (no Python loop over joints).
+    """
+
+    pin_q_idx: np.ndarray
+    """Pinocchio ``q`` indices of the 1-dof joints, paired with :attr:`mj_qpos_idx`."""
+    mj_qpos_idx: np.ndarray
+    pin_v_idx: np.ndarray
+    mj_dof_idx: np.ndarray
+    ctrl_pin_q_idx: np.ndarray
+    """``ctrl[a] = q[ctrl_pin_q_idx[a]]`` for position actuators."""
+    ctrl_pin_v_idx: np.ndarray
+    """``v`` indices of the actuated joints in MuJoCo actuator order."""
+    ctrl_kv_over_kp: np.ndarray
+    """Per-actuator kv / kp of the position servos (0 for non-position actuators)."""
+    mj_base_qpos: int
+    mj_base_dof: int
+    nq_mj: int
+    nv_mj: int
+
+    @classmethod
+    def from_models(cls, robot: RobotModel, mj_model: mujoco.MjModel) -> JointMap:
+        """Match every Pinocchio 1-dof joint to the MuJoCo joint of the same name (and its actuator).
+
+        Raises:
+            KeyError: a joint or actuator is missing on the MuJoCo side.
+        """
+        pm = robot.model
+        pin_q, mj_q, pin_v, mj_v = [], [], [], []
+        for name in robot.joint_names:
+            jid = mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_JOINT, name)
+            if jid < 0:
+                raise KeyError(f"joint {name!r} not in the MuJoCo model")
+            pj = pm.joints[pm.getJointId(name)]
+            pin_q.append(pj.idx_q)
+            pin_v.append(pj.idx_v)
+            mj_q.append(mj_model.jnt_qposadr[jid])
+            mj_v.append(mj_model.jnt_dofadr[jid])
+        free = np.flatnonzero(mj_model.jnt_type == mujoco.mjtJoint.mjJNT_FREE)
+        if free.size != 1:
+            raise KeyError("the MuJoCo model must have exactly one free joint")
+        ctrl_idx, ctrl_vidx = [], []
+        for a in range(mj_model.nu):
+            if mj_model.actuator_trntype[a] != mujoco.mjtTrn.mjTRN_JOINT:
+                raise KeyError(f"actuator {a} does not act on a joint")
+            jname = mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_JOINT, mj_model.actuator_trnid[a, 0])
+            if jname not in robot.joint_names:
+                raise KeyError(f"actuator {a} drives {jname!r}, unknown to Pinocchio")
+            ctrl_idx.append(pm.joints[pm.getJointId(jname)].idx_q)
+            ctrl_vidx.append(pm.joints[pm.getJointId(jname)].idx_v)
+        kp = -mj_model.actuator_biasprm[:, 1]
+        kv = -mj_model.actuator_biasprm[:, 2]
+        ratio = np.divide(kv, kp, out=np.zeros(mj_model.nu), where=kp > 0)
+        return cls(
+            pin_q_idx=np.asarray(pin_q, dtype=int),
+            mj_qpos_idx=np.asarray(mj_q, dtype=int),
+            pin_v_idx=np.asarray(pin_v, dtype=int),
+            mj_dof_idx=np.asarray(mj_v, dtype=int),
+            ctrl_pin_q_idx=np.asarray(ctrl_idx, dtype=int),
+            ctrl_pin_v_idx=np.asarray(ctrl_vidx, dtype=int),
+            ctrl_kv_over_kp=ratio,
+            mj_base_qpos=int(mj_model.jnt_qposadr[free[0]]),
+            mj_base_dof=int(mj_model.jnt_dofadr[free[0]]),
+            nq_mj=int(mj_model.nq),
+            nv_mj=int(mj_model.nv),
+        )
+
+    def pin_to_mujoco_qpos(self, q: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Pinocchio ``q`` (nq = 39, quaternion xyzw) -> MuJoCo ``qpos`` (quaternion wxyz)."""
+        qpos = np.zeros(self.nq_mj) if out is None else out
+        b = self.mj_base_qpos
+        qpos[b : b + 3] = q[0:3]
+        qpos[b + 3] = q[6]
+        qpos[b + 4 : b + 7] = q[3:6]
+        qpos[self.mj_qpos_idx] = q[self.pin_q_idx]
+        return qpos
+
+    def mujoco_to_pin_q(self, qpos: np.ndarray) -> np.ndarray:
+        """MuJoCo ``qpos`` -> Pinocchio ``q`` (quaternion normalised)."""
+        q = np.zeros(self.pin_q_idx.size + 7)
+        b = self.mj_base_qpos
+        q[0:3] = qpos[b : b + 3]
+        quat = qpos[b + 3 : b + 7] / np.linalg.norm(qpos[b + 3 : b + 7])
+        q[3:6] = quat[1:4]
+        q[6] = quat[0]
+        q[self.pin_q_idx] = qpos[self.mj_qpos_idx]
+        return q
+
+    def mujoco_to_pin_v(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
+        """MuJoCo ``qvel`` (world-frame base linear velocity) -> Pinocchio ``v`` (base-frame)."""
+        v = np.zeros(self.pin_v_idx.size + 6)
+        b, d = self.mj_base_qpos, self.mj_base_dof
+        rot = _quat_wxyz_to_matrix(qpos[b + 3 : b + 7])
+        v[0:3] = rot.T @ qvel[d : d + 3]
+        v[3:6] = qvel[d + 3 : d + 6]
+        v[self.pin_v_idx] = qvel[self.mj_dof_idx]
+        return v
+
+    def pin_to_mujoco_qvel(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Pinocchio ``v`` at configuration ``q`` -> MuJoCo ``qvel``."""
+        qvel = np.zeros(self.nv_mj)
+        d = self.mj_base_dof
+        rot = pin.Quaternion(q[6], q[3], q[4], q[5]).normalized().toRotationMatrix()
+        qvel[d : d + 3] = rot @ v[0:3]
+        qvel[d + 3 : d + 6] = v[3:6]
+        qvel[self.mj_dof_idx] = v[self.pin_v_idx]
+        return qvel
+
+    def pin_q_to_ctrl(self, q: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
+        """Position-actuator targets (MuJoCo actuator order) from a Pinocchio configuration.
+
+        MuJoCo's position servo applies ``kp (ctrl - q) - kv qdot``: its damping opposes every motion.
+        Given the desired velocity ``v`` (Pinocchio order), the target is shifted by ``(kv / kp) v_joint`` so
+        that the servo applies ``kp (q* - q) + kv (v* - qdot)`` instead (velocity feed-forward).
+        """
+        ctrl = q[self.ctrl_pin_q_idx]
+        if v is not None:
+            ctrl = ctrl + self.ctrl_kv_over_kp * v[self.ctrl_pin_v_idx]
+        return ctrl
+
+    def interpolated_ctrl(self, q_prev: np.ndarray, q_next: np.ndarray, n_substeps: int) -> np.ndarray:
+        """Actuator targets for ``n_substeps`` physics steps ramping linearly from ``q_prev`` to ``q_next``.
+
+        Row ``i`` (shape ``(n_substeps, nu)``) is for physics step ``i``, ending exactly at ``q_next``.
+        Sending ``q_next`` at once instead makes the stiff servos jump by one IK step (about 270 Nm
+        knee spikes at lift-off with 10 ms IK steps).
+        """
+        a = q_prev[self.ctrl_pin_q_idx]
+        b = q_next[self.ctrl_pin_q_idx]
+        alpha = np.arange(1, n_substeps + 1, dtype=float)[:, None] / n_substeps
+        return a + alpha * (b - a)
+
+
+def _quat_wxyz_to_matrix(quat: np.ndarray) -> np.ndarray:
+    w, x, y, z = quat / np.linalg.norm(quat)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )

@@ -1,0 +1,73 @@
+"""Swing-foot trajectories: lift, move, touch down flat, with zero velocity and acceleration at both ends."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+
+@dataclass(frozen=True)
+class SwingSample:
+    """Swing-foot reference at one instant.
+
+    Attributes:
+        pose: world sole pose (flat: roll = pitch = 0).
+        velocity: world-aligned spatial velocity (6,): linear (3) then angular (3).
+    """
+
+    pose: pin.SE3
+    velocity: np.ndarray
+
+
+def pose_from_xy_yaw(x: float, y: float, yaw: float, z: float = 0.0) -> pin.SE3:
+    """Flat sole pose at (x, y, z) with heading ``yaw``."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    return pin.SE3(rot, np.array([x, y, z], dtype=float))
+
+
+def _quintic(tau: float) -> tuple[float, float]:
+    """Minimum-jerk blend s(tau) in [0, 1] and ds/dtau; zero 1st and 2nd derivatives at both ends."""
+    s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
+    ds = 30.0 * tau**2 * (1.0 - tau) ** 2
+    return s, ds
+
+
+def _bell(tau: float) -> tuple[float, float]:
+    """Height profile 64 tau^3 (1 - tau)^3 (peak 1 at tau = 0.5) and its tau-derivative."""
+    b = 64.0 * tau**3 * (1.0 - tau) ** 3
+    db = 192.0 * tau**2 * (1.0 - tau) ** 2 * (1.0 - 2.0 * tau)
+    return b, db
+
+
+def swing_foot_trajectory(
+    start_xy_yaw: np.ndarray | tuple[float, float, float],
+    end_xy_yaw: np.ndarray | tuple[float, float, float],
+    t: float,
+    duration: float,
+    height: float,
+    ground_z: float = 0.0,
+) -> SwingSample:
+    """Swing-foot pose and velocity at time ``t`` in ``[0, duration]`` (clamped outside).
+
+    Horizontal position and yaw follow a quintic (minimum-jerk) blend; height follows the bell
+    ``height * 64 tau^3 (1 - tau)^3``. Both have zero velocity and acceleration at lift-off and touch-down,
+    and the sole stays flat.
+    """
+    if duration <= 0.0:
+        raise ValueError("duration must be positive")
+    start = np.asarray(start_xy_yaw, dtype=float)
+    end = np.asarray(end_xy_yaw, dtype=float)
+    tau = min(max(t / duration, 0.0), 1.0)
+    s, ds = _quintic(tau)
+    b, db = _bell(tau)
+    delta = end - start
+    delta[2] = np.arctan2(np.sin(delta[2]), np.cos(delta[2]))  # shortest yaw turn
+    x, y, yaw = start + s * delta
+    pose = pose_from_xy_yaw(x, y, yaw, ground_z + height * b)
+    inside = 0.0 < t / duration < 1.0
+    rate = 1.0 / duration if inside else 0.0
+    velocity = np.array([ds * delta[0], ds * delta[1], height * db, 0.0, 0.0, ds * delta[2]]) * rate
+    return SwingSample(pose=pose, velocity=velocity)
