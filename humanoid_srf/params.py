@@ -328,8 +328,8 @@ def talos() -> WalkingConfig:
     """Talos of example-robot-data (``talos_reduced.urdf``) at the CoM height the demo walks at.
 
     Sole 0.2208 x 0.1344 m (the collision box under ``*_sole_link``); CoM height 0.85 m, where the IK
-    keeps the stance knee at about 1.04 rad and half its torque limit in single support.  Regions follow the HRP-2 construction
-    with a longer forward reach so that 0.3 m/s is walked with 0.8 s steps.
+    keeps the stance knee at about 1.04 rad and half its torque limit in single support.  Regions follow
+    the HRP-2 construction with a longer forward reach so that 0.3 m/s is walked with 0.8 s steps.
     """
     length, width, delta = 0.2208, 0.1344, 0.2
     robot = RobotGeometry(
