@@ -1,0 +1,48 @@
+"""Certificate of strong recursive feasibility (Definition 1, property (6)) for the walking MPC.
+
+Public API::
+
+    certify(config, method="exact"|"random", lps=..., seed=..., tol=1e-9, progress=None) -> Certificate
+    certify_transition(config, phase, ...) -> TransitionCertificate
+    summary_table(certificate) -> str
+    export_npz(certificate, directory) -> list[Path]
+    sweep(base_config, horizons, steps, step_durations, samplings, workers=...) -> list[SweepRow]
+
+See :mod:`.verify` (the method), :mod:`.exact` (complete vertex enumeration with a facet certificate),
+:mod:`.random_vertices` (the paper's randomised baseline), :mod:`.margin` (LP (8) with a margin),
+:mod:`.polytope` (axis decoupling, boundedness, affine hull), :mod:`.certificate` (results, JSON, npz)
+and :mod:`.sweep` (parameter sweeps).
+"""
+
+from humanoid_srf.feasibility.certificate import (
+    NPZ_ARRAYS,
+    Certificate,
+    Counterexample,
+    TransitionCertificate,
+    Verdict,
+    export_npz,
+    package_versions,
+    summary_table,
+)
+from humanoid_srf.feasibility.sweep import SweepRow, sweep, sweep_table, write_csv, write_json
+from humanoid_srf.feasibility.verify import METHODS, TOL, certify, certify_transition
+
+__all__ = [
+    "METHODS",
+    "NPZ_ARRAYS",
+    "TOL",
+    "Certificate",
+    "Counterexample",
+    "SweepRow",
+    "TransitionCertificate",
+    "Verdict",
+    "certify",
+    "certify_transition",
+    "export_npz",
+    "package_versions",
+    "summary_table",
+    "sweep",
+    "sweep_table",
+    "write_csv",
+    "write_json",
+]

@@ -1,0 +1,325 @@
+"""Results of the verifier: per-transition certificates, JSON, ``.npz`` export and a readable table.
+
+A :class:`TransitionCertificate` says whether property (6) of Definition 1 holds at one transition
+``t -> t+1`` of the walking cycle, with the vertex set of W_kappa (4) it was checked on, the margin
+(see :mod:`humanoid_srf.feasibility.margin`) at each vertex and, when it fails, a
+:class:`Counterexample`.  A :class:`Certificate` gathers all transitions of the cycle.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from humanoid_srf.constraints import Transition
+from humanoid_srf.params import WalkingConfig
+from humanoid_srf.schedule import Phase
+
+
+class Verdict:
+    """Verdict labels of a transition."""
+
+    HOLDS = "holds"  # (6) holds at every vertex (exact: proven; random: on the vertices found)
+    FAILS = "fails"  # a point of W_kappa whose successor is outside X_{t+1} (a counterexample)
+    UNBOUNDED = "unbounded"  # W_kappa has no finite vertex set: (6) cannot be checked on vertices
+    EMPTY = "empty"  # W_t is empty: the MPC is infeasible at this phase
+    REFUSED = "refused"  # the exact enumeration exceeded its budget; no violation among points found
+    ERROR = "error"  # an LP failed
+
+
+@dataclass
+class Counterexample:
+    """``(x, kappa)`` in W_kappa(t) (a vertex) whose successor is not in X_{t+1}.
+
+    Attributes:
+        x, kappa: the point (kappa in the order of ``Transition.kappa_idx``).
+        U: a witness, ``E x + F U <= d`` and ``U[kappa_idx] = kappa``.
+        x_next: the successor ``M (x, kappa) + c``.
+        margin: the smallest uniform relaxation of the rows of t+1 that admits some U' (> 0).
+        U_next: a U' attaining ``margin``.
+        group_violations: largest violation of each constraint group by ``(x_next, U_next)``.
+        witness_violation: largest residual of ``E x + F U - d`` (<= ~1e-9).
+    """
+
+    x: np.ndarray
+    kappa: np.ndarray
+    U: np.ndarray
+    x_next: np.ndarray
+    margin: float
+    U_next: np.ndarray
+    group_violations: dict[str, float]
+    witness_violation: float
+
+    def to_json_dict(self) -> dict[str, Any]:
+        return {
+            "x": self.x.tolist(),
+            "kappa": self.kappa.tolist(),
+            "U": self.U.tolist(),
+            "x_next": self.x_next.tolist(),
+            "margin": self.margin,
+            "U_next": self.U_next.tolist(),
+            "group_violations": self.group_violations,
+            "witness_violation": self.witness_violation,
+        }
+
+
+@dataclass
+class BlockResult:
+    """One independent block (axis) of a transition: its own W_kappa, vertices, facets and margins."""
+
+    name: str
+    status: str
+    dim: int
+    vertices: np.ndarray
+    witnesses: np.ndarray
+    margins: np.ndarray
+    facet_normals: np.ndarray
+    facet_offsets: np.ndarray
+    facet_lp_max: np.ndarray
+    hull_Q: np.ndarray
+    hull_r: np.ndarray
+    v_positions: np.ndarray
+    lps: int
+    reason: str = ""
+
+    @property
+    def n_facets(self) -> int:
+        return len(self.facet_offsets)
+
+
+@dataclass
+class TransitionCertificate:
+    """Property (6) at the transition from ``phase`` (see the module docstring).
+
+    ``vertices`` has rows ``concat(x, kappa)``; ``margins[i]`` is the margin at ``vertices[i]``.
+    ``complete`` is True when the vertex set is proven complete (exact method); the random method only
+    samples it.  ``curve`` (random method) lists ``(lps, unique vertices)`` pairs.
+    """
+
+    phase: Phase
+    kind: str
+    new_step: bool
+    method: str
+    verdict: str
+    reason: str
+    dim: int | None
+    vertices: np.ndarray
+    margins: np.ndarray
+    facets: int | None
+    lps: int
+    seconds: float
+    complete: bool
+    tol: float
+    transition: Transition
+    blocks: list[BlockResult] = field(default_factory=list)
+    counterexample: Counterexample | None = None
+    curve: list[tuple[int, int]] = field(default_factory=list)
+
+    @property
+    def holds(self) -> bool:
+        return self.verdict == Verdict.HOLDS
+
+    @property
+    def worst_margin(self) -> float:
+        return float(np.max(self.margins)) if len(self.margins) else float("nan")
+
+    @property
+    def n_vertices(self) -> int:
+        return len(self.vertices)
+
+    def to_json_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {
+            "phase": self.phase.sample,
+            "support": self.phase.support.value,
+            "steps": self.phase.steps,
+            "label": self.phase.label(),
+            "kind": self.kind,
+            "new_step": self.new_step,
+            "method": self.method,
+            "verdict": self.verdict,
+            "holds": self.holds,
+            "complete": self.complete,
+            "reason": self.reason,
+            "dim": self.dim,
+            "vertices": self.n_vertices,
+            "facets": self.facets,
+            "lps": self.lps,
+            "worst_margin": _json_float(self.worst_margin),
+            "seconds": self.seconds,
+            "blocks": [
+                {
+                    "name": b.name,
+                    "status": b.status,
+                    "dim": b.dim,
+                    "vertices": len(b.vertices),
+                    "facets": b.n_facets,
+                    "lps": b.lps,
+                    "worst_margin": _json_float(float(np.max(b.margins)) if len(b.margins) else float("nan")),
+                }
+                for b in self.blocks
+            ],
+        }
+        if self.curve:
+            out["curve"] = [list(p) for p in self.curve]
+        if self.counterexample is not None:
+            out["counterexample"] = self.counterexample.to_json_dict()
+        return out
+
+
+@dataclass
+class Certificate:
+    """Property (6) at every transition of the walking cycle of ``config``."""
+
+    config: WalkingConfig
+    method: str
+    tol: float
+    seed: int | None
+    transitions: list[TransitionCertificate]
+    seconds: float
+
+    @property
+    def holds(self) -> bool:
+        """True iff every transition holds (for the random method: no violation was found)."""
+        return all(t.holds for t in self.transitions)
+
+    @property
+    def complete(self) -> bool:
+        return all(t.complete for t in self.transitions)
+
+    @property
+    def lps(self) -> int:
+        return sum(t.lps for t in self.transitions)
+
+    def first_failure(self) -> TransitionCertificate | None:
+        return next((t for t in self.transitions if not t.holds), None)
+
+    def to_json_dict(self) -> dict[str, Any]:
+        return {
+            "parameters": self.config.to_dict(),
+            "parameter_hash": self.config.parameter_hash(),
+            "versions": package_versions(),
+            "method": self.method,
+            "tol": self.tol,
+            "seed": self.seed,
+            "holds": self.holds,
+            "complete": self.complete,
+            "lps": self.lps,
+            "seconds": self.seconds,
+            "transitions": [t.to_json_dict() for t in self.transitions],
+        }
+
+
+def _json_float(value: float) -> float | str | None:
+    if math.isnan(value):
+        return None
+    if math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return value
+
+
+def package_versions() -> dict[str, str]:
+    """Versions of the packages the result depends on."""
+    out = {}
+    for name in ("numpy", "scipy", "highspy", "humanoid_srf"):
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            if name == "humanoid_srf":
+                import humanoid_srf
+
+                out[name] = humanoid_srf.__version__
+            else:
+                out[name] = "unknown"
+    return out
+
+
+#: Array names of :func:`export_npz`, in order.
+NPZ_ARRAYS = ("E_t", "F_t", "d_t", "kappa_idx", "M", "c", "E_next", "F_next", "d_next", "vertices", "margins")
+
+
+def npz_name(cert: TransitionCertificate, index: int) -> str:
+    return f"transition_{index:02d}_{cert.phase.support.value}_{cert.phase.sample:02d}.npz"
+
+
+def export_npz(certificate: Certificate, directory: str | Path) -> list[Path]:
+    """One ``.npz`` per transition with exactly the arrays of :data:`NPZ_ARRAYS`.
+
+    ``E_t, F_t, d_t`` / ``E_next, F_next, d_next``: rows of (2) at t and t+1 in inequality form;
+    ``M, c``: successor map; ``vertices``: rows ``concat(x, kappa)``; ``margins``: per vertex.
+    """
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for i, cert in enumerate(certificate.transitions):
+        tr = cert.transition
+        E, F, d = tr.current.as_inequalities()
+        En, Fn, dn = tr.following.as_inequalities()
+        path = directory / npz_name(cert, i)
+        np.savez(
+            path,
+            E_t=E,
+            F_t=F,
+            d_t=d,
+            kappa_idx=np.asarray(tr.kappa_idx, dtype=np.int64),
+            M=tr.M,
+            c=tr.c,
+            E_next=En,
+            F_next=Fn,
+            d_next=dn,
+            vertices=cert.vertices,
+            margins=cert.margins,
+        )
+        paths.append(path)
+    return paths
+
+
+def _fmt_margin(value: float) -> str:
+    return "-" if math.isnan(value) else f"{value:.3e}"
+
+
+def summary_table(certificate: Certificate) -> str:
+    """Human-readable table: one line per transition (dimension, vertices, facets, LPs, worst margin,
+    verdict, time), and a last line with the overall verdict."""
+    header = (
+        f"{'transition':<14}{'kind':<10}{'dim':>5}{'vertices':>10}{'facets':>8}{'LPs':>9}"
+        f"{'worst margin':>14}{'verdict':>18}{'time [s]':>10}"
+    )
+    mpc = certificate.config.mpc
+    lines = [
+        f"{certificate.config.robot.name}: N={mpc.horizon} m={mpc.steps} "
+        f"t_s={mpc.step_duration} T={mpc.sampling_time} "
+        f"method={certificate.method} tol={certificate.tol:g}",
+        header,
+        "-" * len(header),
+    ]
+    for t in certificate.transitions:
+        verdict = t.verdict if t.complete or t.verdict != Verdict.HOLDS else "holds (sampled)"
+        lines.append(
+            f"{t.phase.label():<14}{t.kind:<10}{t.dim if t.dim is not None else '-':>5}{t.n_vertices:>10}"
+            f"{t.facets if t.facets is not None else '-':>8}{t.lps:>9}{_fmt_margin(t.worst_margin):>14}"
+            f"{verdict:>18}{t.seconds:>10.3f}"
+        )
+    lines.append("-" * len(header))
+    overall = "HOLDS" if certificate.holds else "DOES NOT HOLD"
+    if certificate.holds and not certificate.complete:
+        overall = "NO VIOLATION FOUND (sampled vertices, not a proof)"
+    first = certificate.first_failure()
+    tail = f" (first failure: {first.phase.label()} {first.kind}: {first.verdict}" if first else ""
+    if first is not None:
+        if first.verdict == Verdict.FAILS:
+            tail += f", margin {_fmt_margin(first.worst_margin)})"
+        else:
+            tail += f": {first.reason})"
+    lines.append(
+        f"strong recursive feasibility (6): {overall}{tail}; "
+        f"{certificate.lps} LPs, {certificate.seconds:.3f} s"
+    )
+    for t in certificate.transitions:
+        if t.reason and not t.holds:
+            lines.append(f"  {t.phase.label()}: {t.reason}")
+    return "\n".join(lines)

@@ -1,0 +1,146 @@
+"""A thin HiGHS (``highspy``) wrapper for the many small LPs of the verifier.
+
+One :class:`LinearProgram` holds one model ``min cost^T z  s.t.  row_lower <= A z <= row_upper,
+col_lower <= z <= col_upper`` in a :class:`highspy.Highs` instance, solved by the dual simplex with
+presolve off, so that a re-solve after :meth:`LinearProgram.set_cost` or :meth:`LinearProgram.set_row_upper`
+starts from the previous optimal basis (hot start) and the answer is always a *basic* solution, i.e. a
+vertex of the feasible set when it is bounded (Section III of the paper).
+
+No global state: every instance owns its solver.  Only one thread is used per instance (see
+``/work/shared/notes/stack_facts.md``: setting ``threads`` on a second instance breaks ``run()``).
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import highspy
+import numpy as np
+
+#: Primal/dual feasibility tolerance given to HiGHS (its default is 1e-7).
+SOLVER_TOLERANCE = 1e-9
+
+
+#: HiGHS ``simplex_strategy`` values.
+_STRATEGY = {"dual": 1, "primal": 4}
+
+
+class LPStatus(enum.Enum):
+    OPTIMAL = "optimal"
+    INFEASIBLE = "infeasible"
+    UNBOUNDED = "unbounded"
+    ERROR = "error"
+
+
+@dataclass(frozen=True)
+class LPResult:
+    """Outcome of one solve: ``z`` (basic optimal solution) and ``value`` are set when ``OPTIMAL``."""
+
+    status: LPStatus
+    value: float
+    z: np.ndarray | None
+
+    @property
+    def optimal(self) -> bool:
+        return self.status is LPStatus.OPTIMAL
+
+
+_STATUS = {
+    highspy.HighsModelStatus.kOptimal: LPStatus.OPTIMAL,
+    highspy.HighsModelStatus.kInfeasible: LPStatus.INFEASIBLE,
+    highspy.HighsModelStatus.kUnbounded: LPStatus.UNBOUNDED,
+}
+
+
+class LinearProgram:
+    """``min cost^T z`` over ``{z : A z <= upper}`` (free columns unless bounds are given).
+
+    Args:
+        A: dense constraint matrix (rows x columns).
+        upper: right-hand side of ``A z <= upper``.
+        cost: initial cost vector (zeros by default).
+        col_lower, col_upper: column bounds (``-inf`` / ``+inf`` by default).
+        strategy: ``"primal"`` simplex (best when only the cost changes between solves: the last basis
+            stays primal feasible) or ``"dual"`` simplex (best when only the right-hand side changes).
+    """
+
+    def __init__(
+        self,
+        A: np.ndarray,
+        upper: np.ndarray,
+        cost: np.ndarray | None = None,
+        col_lower: np.ndarray | None = None,
+        col_upper: np.ndarray | None = None,
+        strategy: str = "primal",
+    ) -> None:
+        A = np.asarray(A, dtype=float)
+        n_row, n_col = A.shape
+        self.n_col, self.n_row = n_col, n_row
+        inf = highspy.kHighsInf
+        h = highspy.Highs()
+        h.setOptionValue("output_flag", False)
+        h.setOptionValue("presolve", "off")
+        h.setOptionValue("solver", "simplex")
+        if strategy not in _STRATEGY:
+            raise ValueError(f"strategy must be one of {sorted(_STRATEGY)}, got {strategy!r}")
+        h.setOptionValue("simplex_strategy", _STRATEGY[strategy])
+        h.setOptionValue("primal_feasibility_tolerance", SOLVER_TOLERANCE)
+        h.setOptionValue("dual_feasibility_tolerance", SOLVER_TOLERANCE)
+        lp = highspy.HighsLp()
+        lp.num_col_ = n_col
+        lp.num_row_ = n_row
+        lp.col_cost_ = np.zeros(n_col) if cost is None else np.asarray(cost, dtype=float)
+        lp.col_lower_ = np.full(n_col, -inf) if col_lower is None else np.asarray(col_lower, dtype=float)
+        lp.col_upper_ = np.full(n_col, inf) if col_upper is None else np.asarray(col_upper, dtype=float)
+        lp.row_lower_ = np.full(n_row, -inf)
+        lp.row_upper_ = np.asarray(upper, dtype=float)
+        # Column-wise sparse storage of A.
+        mask = A != 0.0
+        counts = mask.sum(axis=0)
+        lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
+        lp.a_matrix_.start_ = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
+        rows, cols = np.nonzero(mask.T)
+        lp.a_matrix_.index_ = cols.astype(np.int32)
+        lp.a_matrix_.value_ = A.T[rows, cols]
+        h.passModel(lp)
+        self._h = h
+        self._all_cols = np.arange(n_col, dtype=np.int32)
+        self._all_rows = np.arange(n_row, dtype=np.int32)
+        self._row_lower = np.full(n_row, -inf)
+        #: Number of solves so far.
+        self.solves = 0
+
+    def set_cost(self, cost: np.ndarray) -> None:
+        """Replace the whole cost vector (``changeColsCost``; the basis is kept for a hot start)."""
+        self._h.changeColsCost(self.n_col, self._all_cols, np.asarray(cost, dtype=float))
+
+    def set_row_upper(self, upper: np.ndarray) -> None:
+        """Replace the right-hand side ``upper`` of ``A z <= upper`` (the basis is kept)."""
+        self._h.changeRowsBounds(self.n_row, self._all_rows, self._row_lower, np.asarray(upper, dtype=float))
+
+    def solve(self, cost: np.ndarray | None = None) -> LPResult:
+        """Solve (after setting ``cost`` if given); a non-optimal answer is returned, never raised."""
+        if cost is not None:
+            self.set_cost(cost)
+        h = self._h
+        h.run()
+        self.solves += 1
+        status = h.getModelStatus()
+        if status == highspy.HighsModelStatus.kUnboundedOrInfeasible:
+            status = self._resolve_ambiguous()
+        kind = _STATUS.get(status, LPStatus.ERROR)
+        if kind is not LPStatus.OPTIMAL:
+            return LPResult(kind, float("nan"), None)
+        z = np.array(h.getSolution().col_value)
+        return LPResult(kind, float(h.getInfo().objective_function_value), z)
+
+    def _resolve_ambiguous(self) -> highspy.HighsModelStatus:
+        """Tell "unbounded" from "infeasible" with a zero-cost feasibility solve."""
+        h = self._h
+        saved = np.array(h.getLp().col_cost_)
+        h.changeColsCost(self.n_col, self._all_cols, np.zeros(self.n_col))
+        h.run()
+        feasible = h.getModelStatus() == highspy.HighsModelStatus.kOptimal
+        h.changeColsCost(self.n_col, self._all_cols, saved)
+        return highspy.HighsModelStatus.kUnbounded if feasible else highspy.HighsModelStatus.kInfeasible

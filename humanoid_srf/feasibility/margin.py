@@ -1,0 +1,61 @@
+"""The margin LP: property (6) at one point, in the spirit of the paper's LP (8).
+
+For a point ``v = (x, kappa)`` of W_kappa at time t the successor is ``x_next = M v + c`` (1) and
+
+    margin(v) = min_{U', s} s   s.t.   E' x_next + F' U' <= d' + s 1        (uniform relaxation)
+
+over all rows of time t+1 (equalities as two rows, so ``margin >= 0`` whenever there are equalities).
+``x_next in X_{t+1}`` (5) iff ``margin(v) <= 0``; a positive margin is the distance, in metres (the
+unit of every row), by which the least-violated U' misses the constraints of t+1.  Unlike "(8) has a
+solution", the margin is a number that shows how close to failing a transition is.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from humanoid_srf.feasibility.lp import LinearProgram, LPStatus
+
+
+class MarginLP:
+    """``min s`` over ``F' U' - s <= d' - E' x_next``; hot-started (dual simplex) across points.
+
+    Args:
+        E_next, F_next, d_next: rows of time t+1 (inequality form).
+        M, c: successor map ``x_next = M v + c``.
+    """
+
+    def __init__(
+        self, E_next: np.ndarray, F_next: np.ndarray, d_next: np.ndarray, M: np.ndarray, c: np.ndarray
+    ) -> None:
+        self.E_next, self.d_next = np.asarray(E_next, float), np.asarray(d_next, float)
+        self.M, self.c = np.asarray(M, float), np.asarray(c, float)
+        n_u = F_next.shape[1]
+        A = np.hstack([F_next, -np.ones((F_next.shape[0], 1))])
+        cost = np.zeros(n_u + 1)
+        cost[-1] = 1.0
+        self.n_u = n_u
+        self._lp = LinearProgram(A, self.d_next.copy(), cost=cost, strategy="dual")
+
+    @property
+    def solves(self) -> int:
+        return self._lp.solves
+
+    def successor(self, v: np.ndarray) -> np.ndarray:
+        return self.M @ v + self.c
+
+    def solve(self, v: np.ndarray) -> tuple[float, np.ndarray]:
+        """``(margin, U')`` at ``v``; ``U'`` attains the margin.  Raises if the LP fails (it is always
+        feasible, and bounded below when t+1 has equality rows or bounded constraints)."""
+        x_next = self.successor(v)
+        self._lp.set_row_upper(self.d_next - self.E_next @ x_next)
+        res = self._lp.solve()
+        if res.status is LPStatus.UNBOUNDED:
+            return float("-inf"), np.zeros(self.n_u)
+        if not res.optimal:
+            raise RuntimeError(f"margin LP failed ({res.status.value})")
+        return res.value, res.z[:-1]
+
+    def margins(self, V: np.ndarray) -> np.ndarray:
+        """Margins at every row of ``V``."""
+        return np.array([self.solve(v)[0] for v in V])

@@ -1,0 +1,244 @@
+"""Tests of the strong-recursive-feasibility certificate (humanoid_srf.feasibility)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+
+from humanoid_srf.constraints import build_transition
+from humanoid_srf.feasibility import (
+    NPZ_ARRAYS,
+    Verdict,
+    certify,
+    certify_transition,
+    export_npz,
+    summary_table,
+    sweep,
+    sweep_table,
+)
+from humanoid_srf.feasibility.polytope import decompose
+from humanoid_srf.params import Polygon, WalkingConfig, hrp2, talos
+from humanoid_srf.schedule import Side, cycle_phases
+
+LINPROG_OPTIONS = {"primal_feasibility_tolerance": 1e-10, "dual_feasibility_tolerance": 1e-10}
+
+
+@pytest.fixture(scope="module")
+def hrp2_cert():
+    return certify(hrp2())
+
+
+@pytest.fixture(scope="module")
+def talos_cert():
+    return certify(talos())
+
+
+def _linprog_margin(transition, x_next: np.ndarray) -> float:
+    """Independent phase-1 LP at t+1 (scipy, not the library's HiGHS wrapper): min s over
+    E' x_next + F' U' <= d' + s, all variables free."""
+    En, Fn, dn = transition.following.as_inequalities()
+    n = Fn.shape[1]
+    res = linprog(
+        np.r_[np.zeros(n), 1.0],
+        A_ub=np.hstack([Fn, -np.ones((len(dn), 1))]),
+        b_ub=dn - En @ x_next,
+        bounds=(None, None),
+        method="highs-ds",
+        options=LINPROG_OPTIONS,
+    )
+    assert res.status == 0
+    return float(res.fun)
+
+
+def _check_counterexample_independently(cert) -> None:
+    tr, ce = cert.transition, cert.counterexample
+    assert ce is not None
+    E, F, d = tr.current.as_inequalities()
+    # (x, kappa) in W_kappa(t): the witness U satisfies (2) and carries kappa.
+    assert np.max(E @ ce.x + F @ ce.U - d) <= 1e-9
+    np.testing.assert_allclose(ce.U[tr.kappa_idx], ce.kappa, atol=1e-12)
+    # Its successor, recomputed from the dynamics, is outside X_{t+1}.
+    x_next = tr.M @ np.concatenate([ce.x, ce.kappa]) + tr.c
+    np.testing.assert_allclose(x_next, ce.x_next, atol=1e-12)
+    margin = _linprog_margin(tr, x_next)
+    assert margin > 1e-8  # well above the LP tolerances (1e-10)
+    assert margin == pytest.approx(ce.margin, rel=1e-5, abs=1e-10)
+
+
+# ----------------------------------------------------------------------------------------- Table I
+
+
+def test_hrp2_table1_exact_verdicts(hrp2_cert):
+    """Table I under our formulation: (6) holds at the paper's critical (new_step) transitions, and
+    fails by < 1e-6 m at the ordinary and switch transitions (see the report: the terminal constraint
+    (13) is not invariant under the sampled dynamics (15))."""
+    cert = hrp2_cert
+    assert cert.complete
+    assert len(cert.transitions) == 16
+    assert not cert.holds
+    for t in cert.transitions:
+        assert t.complete
+        if t.kind == "new_step":
+            assert t.holds, t.phase.label()
+            assert t.worst_margin <= 1e-9
+            assert (t.dim, t.n_vertices, t.facets) == (8, 256, 16)
+        else:
+            assert t.verdict == Verdict.FAILS, t.phase.label()
+            assert 1e-8 < t.worst_margin < 1e-6
+            assert t.dim == (10 if t.kind == "switch" else 8)
+            _check_counterexample_independently(t)
+    # Both sides: the left cycle mirrors the right one.
+    right = [t for t in cert.transitions if t.phase.support is Side.RIGHT]
+    left = [t for t in cert.transitions if t.phase.support is Side.LEFT]
+    for r, lt in zip(right, left, strict=True):
+        assert r.n_vertices == lt.n_vertices
+        assert r.worst_margin == pytest.approx(lt.worst_margin, rel=1e-6, abs=1e-12)
+    text = summary_table(cert)
+    assert "new_step" in text and "DOES NOT HOLD" in text
+
+
+def test_talos_preset_fails_at_new_step(talos_cert):
+    cert = talos_cert
+    assert cert.complete
+    new_steps = [t for t in cert.transitions if t.kind == "new_step"]
+    assert len(new_steps) == 2
+    for t in new_steps:
+        assert t.verdict == Verdict.FAILS
+        assert t.worst_margin > 1e-4
+    _check_counterexample_independently(new_steps[0])
+
+
+def test_failing_config_m1_counterexample_rechecked():
+    """m = 1: the new step enters at the foot switch, where (6) fails by about 1 cm."""
+    config = hrp2().replace_mpc(steps=1)
+    phase = cycle_phases(config.mpc)[config.mpc.samples_per_step - 1]
+    cert = certify_transition(config, phase)
+    assert cert.kind == "switch" and cert.new_step
+    assert cert.verdict == Verdict.FAILS and cert.complete
+    assert cert.worst_margin > 5e-3
+    _check_counterexample_independently(cert)
+
+
+# --------------------------------------------------------------------------------- exact vs random
+
+
+def test_exact_vertex_set_rechecked_by_facet_lps():
+    """Every facet of the certificate is a valid inequality of W_kappa (re-solved with scipy) and every
+    vertex has a witness U in W."""
+    config = hrp2()
+    transition = build_transition(config, cycle_phases(config.mpc)[0])
+    cert = certify_transition(config, cycle_phases(config.mpc)[0])
+    for block, res in zip(decompose(transition), cert.blocks, strict=True):
+        A = np.hstack([block.E, block.F])
+        for normal, offset in zip(res.facet_normals, res.facet_offsets, strict=True):
+            cost = np.zeros(block.n_z)
+            cost[block.projection] = -normal
+            lp = linprog(cost, A_ub=A, b_ub=block.d, bounds=(None, None), method="highs-ds")
+            assert lp.status == 0
+            assert -lp.fun <= offset + 1e-7 * np.linalg.norm(normal)
+            # and the facet is tight at >= dim vertices
+            on = np.abs(res.vertices @ normal - offset) <= 1e-7 * np.linalg.norm(normal)
+            assert on.sum() >= res.dim
+        assert np.max(A @ res.witnesses.T - block.d[:, None]) <= 1e-9
+        np.testing.assert_allclose(res.witnesses[:, block.projection], res.vertices, atol=1e-12)
+        # vertices satisfy every facet
+        assert np.max(res.vertices @ res.facet_normals.T - res.facet_offsets) <= 1e-9
+
+
+def test_exact_and_random_agree_on_small_case():
+    config = hrp2()
+    phase = cycle_phases(config.mpc)[0]
+    exact = certify_transition(config, phase, method="exact")
+    rand = certify_transition(config, phase, method="random", lps=3000, seed=1)
+    assert not rand.complete and exact.complete
+    assert rand.verdict == exact.verdict == Verdict.HOLDS
+    assert 0 < rand.n_vertices <= exact.n_vertices
+    scale = np.ptp(exact.vertices, axis=0)
+    nearest = []
+    for v in rand.vertices:
+        dist = np.max(np.abs(exact.vertices - v) / scale, axis=1)
+        assert dist.min() < 1e-6
+        nearest.append(int(dist.argmin()))
+    assert len(set(nearest)) == len(nearest)  # no duplicate survived the duplicate detection
+    assert rand.curve and rand.curve[-1] == (3000, rand.n_vertices)
+    # Seeded: the same seed gives the same vertices.
+    again = certify_transition(config, phase, method="random", lps=300, seed=1)
+    first = certify_transition(config, phase, method="random", lps=300, seed=1)
+    np.testing.assert_array_equal(again.vertices, first.vertices)
+
+
+def test_random_method_finds_a_violation():
+    config = hrp2().replace_mpc(steps=1)
+    phase = cycle_phases(config.mpc)[config.mpc.samples_per_step - 1]
+    rand = certify_transition(config, phase, method="random", lps=2000, seed=0)
+    assert rand.verdict == Verdict.FAILS
+    _check_counterexample_independently(rand)
+
+
+# ------------------------------------------------------------------------------ structure, errors
+
+
+def test_unbounded_w_kappa_detected():
+    config = hrp2().replace_mpc(constraint_samples="1..N")
+    cert = certify(config, phases=cycle_phases(config.mpc)[:1])
+    t = cert.transitions[0]
+    assert t.verdict == Verdict.UNBOUNDED and not t.holds and not cert.holds
+    assert "unbounded" in t.reason
+    assert t.to_json_dict()["holds"] is False
+
+
+def test_coupled_case_is_never_answered_wrongly():
+    """A hexagonal sole couples the axes: full-dimensional enumeration, certified or refused."""
+    base = hrp2()
+    sole = Polygon(
+        A=((1.0, 0.0), (-1.0, 0.0), (1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)),
+        b=(0.12, 0.12, 0.14, 0.14, 0.14, 0.14),
+    )
+    config = WalkingConfig(dataclasses.replace(base.robot, sole=sole), base.mpc).validate()
+    phase = cycle_phases(config.mpc)[0]
+    assert [b.name for b in decompose(build_transition(config, phase))] == ["full"]
+    cert = certify_transition(config, phase, max_vertices=2000, max_facets=20_000)
+    assert cert.verdict in (Verdict.HOLDS, Verdict.FAILS, Verdict.REFUSED)
+    if cert.verdict == Verdict.HOLDS:
+        assert cert.complete
+    if cert.verdict == Verdict.REFUSED:
+        assert not cert.holds and cert.reason
+
+
+# ----------------------------------------------------------------------------------- output formats
+
+
+def test_json_and_npz_export(tmp_path, hrp2_cert):
+    data = hrp2_cert.to_json_dict()
+    json.dumps(data)
+    assert data["parameter_hash"] == hrp2().parameter_hash()
+    assert set(data["versions"]) == {"numpy", "scipy", "highspy", "humanoid_srf"}
+    assert data["holds"] is False
+    t0 = data["transitions"][0]
+    keys = ("phase", "support", "kind", "dim", "vertices", "facets", "lps", "worst_margin", "holds")
+    assert all(key in t0 for key in (*keys, "seconds"))
+    failing = next(t for t in data["transitions"] if not t["holds"])
+    assert "counterexample" in failing
+    paths = export_npz(hrp2_cert, tmp_path)
+    assert len(paths) == 16
+    with np.load(paths[0]) as f:
+        assert set(f.files) == set(NPZ_ARRAYS)
+        assert f["vertices"].shape == (256, 8)
+        assert f["margins"].shape == (256,)
+        E, F, d, V = f["E_t"], f["F_t"], f["d_t"], f["vertices"]
+        assert E.shape[0] == F.shape[0] == d.shape[0]
+        x_next = V @ f["M"].T + f["c"]
+        assert x_next.shape == (256, 6)
+
+
+def test_sweep_reports_invalid_and_failures():
+    rows = sweep(hrp2(), horizons=[8], steps=[1, 2], step_durations=[0.8], samplings=[0.1], workers=1)
+    assert [r.status for r in rows] == [Verdict.FAILS, "invalid"]
+    assert "mpc.horizon" in rows[1].reason
+    assert rows[0].first_failure and rows[0].first_margin > 0
+    text = sweep_table(rows)
+    assert "invalid" in text and "fails" in text
