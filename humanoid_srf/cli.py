@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -115,13 +115,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--stop-at", type=float, default=15.0, help="time of the stop command [s] (default 15)")
     p.set_defaults(func=cmd_simulate)
 
-    for register in _EXTRA_COMMANDS:
-        register(sub)
+    from humanoid_srf import verify_cli  # the certificate commands live above the core CLI helpers
+
+    verify_cli.register(sub)
     return parser
-
-
-#: Commands registered by other modules' ``register(subparsers)`` functions.
-_EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = []
 
 
 def main(argv: Sequence[str] | None = None) -> int:

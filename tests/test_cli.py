@@ -24,3 +24,23 @@ def test_simulate_walks_and_stops(capsys):
     assert main(["simulate", "--preset", "talos", "--duration", "8", "--stop-at", "5"]) == 0
     out = capsys.readouterr().out
     assert "standing: True" in out
+
+
+def test_verify_reports_the_verdict_in_exit_code_and_json(tmp_path, capsys):
+    import json
+
+    out = tmp_path / "cert.json"
+    code = main(["verify", "--preset", "hrp2", "--json", str(out), "--export", str(tmp_path / "npz")])
+    data = json.loads(out.read_text())
+    assert code == (0 if data["holds"] else 1)
+    assert len(data["transitions"]) == 16
+    kinds = {t["kind"] for t in data["transitions"]}
+    assert kinds == {"new_step", "switch", "ordinary"}
+    assert all(t["holds"] for t in data["transitions"] if t["kind"] == "new_step")
+    assert len(list((tmp_path / "npz").glob("*.npz"))) == 16
+    assert "worst margin" in capsys.readouterr().out
+
+
+def test_verify_bad_override_exits_2(capsys):
+    assert main(["verify", "--preset", "hrp2", "--steps", "0"]) == 2
+    assert "mpc.steps" in capsys.readouterr().err
