@@ -253,8 +253,17 @@ def certify(
     certs = []
     for phase in phases if phases is not None else cycle_phases(config.mpc):
         cert = certify_transition(
-            config, phase, method=method, lps=lps, seed=seed, tol=tol, progress=progress, decouple=decouple,
-            random_per_axis=random_per_axis, rng=rng, **kwargs,
+            config,
+            phase,
+            method=method,
+            lps=lps,
+            seed=seed,
+            tol=tol,
+            progress=progress,
+            decouple=decouple,
+            random_per_axis=random_per_axis,
+            rng=rng,
+            **kwargs,
         )
         certs.append(cert)
         if progress is not None:
