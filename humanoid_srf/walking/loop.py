@@ -27,7 +27,7 @@ from humanoid_srf.robot.mjcf import SOLE_CENTER_X, SOLE_HALF_LENGTH, SOLE_HALF_W
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
 from humanoid_srf.robot.swing import pose_from_xy_yaw, swing_foot_trajectory
 from humanoid_srf.schedule import Phase, Side
-from humanoid_srf.walking.sensing import Sensors, trunk_tilt
+from humanoid_srf.walking.sensing import ContactState, Sensors, trunk_tilt
 
 
 @dataclass(frozen=True)
@@ -213,12 +213,12 @@ def walk(
             mujoco.mj_step(r.mj_model, r.mj_data)
         return info.solve_time * 1e3
 
-    def check_fall() -> str:
-        contacts = r.sensors.contacts(r.mj_data)
+    def check_fall(contacts: ContactState) -> str:
         if r.mj_data.qpos[2] < 0.6:
             return f"base height {r.mj_data.qpos[2]:.2f} m"
-        if trunk_tilt(r.mj_data) > 0.5:
-            return f"trunk tilt {trunk_tilt(r.mj_data):.2f} rad"
+        tilt = trunk_tilt(r.mj_data)
+        if tilt > 0.5:
+            return f"trunk tilt {tilt:.2f} rad"
         if contacts.other_geoms:
             return f"non-foot contact with the floor: {', '.join(contacts.other_geoms)}"
         return ""
@@ -237,7 +237,7 @@ def walk(
             right_foot=_sole_pose(right0),
         )
         step_physics(targets)
-        reason = check_fall()
+        reason = check_fall(r.sensors.contacts(r.mj_data))
         if reason:
             fell = True
             break
@@ -247,7 +247,6 @@ def walk(
     plan: MPCPlan | None = None
     x_plan = np.zeros(6)
     n_ticks = round(settings.duration * settings.ik_rate)
-    com_meas, vcom_meas = r.sensors.com(r.mj_data)
     for tick in range(n_ticks if not fell else 0):
         t = tick * ik_dt
         sub = tick % ticks_per_sample
@@ -331,7 +330,7 @@ def walk(
             stats["cop"] = max(stats["cop"], _outside_distance(contacts.cop, polygon))
         com_now, vcom_now = r.sensors.com(r.mj_data)
         stats["com"] = max(stats["com"], float(np.linalg.norm(com_now[:2] - com_ref[:2])))
-        reason = check_fall()
+        reason = check_fall(contacts)
         if sink and (tick % record_every == 0 or reason):
             omega = config.robot.omega
             sink(
