@@ -31,6 +31,7 @@ Equalities
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -166,7 +167,8 @@ def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
         cop (10): ``A_P (p_k - s_j(k)) <= b_P`` for each constraint sample k, with ``p_k = C_0 x_k`` (9);
         com (11): ``A_C (c_k - s_j(k)) <= b_C`` likewise;
         step (12): ``A_S (s_j - s_{j-1}) <= b_S`` for j = 1..m (``s_0 = 0``, the current foot);
-        terminal (13): ``xi_N - p_N = 0`` per axis (equality rows).
+        terminal (13): ``xi_N - p_N = 0`` per axis, or the CoM at rest (equality rows, see
+        :func:`terminal_rows`).
     """
     mpc, robot = config.mpc, config.robot
     N, m = mpc.horizon, mpc.steps
@@ -221,7 +223,7 @@ def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
             footstep(j) - footstep(j - 1),
         )
 
-    E_eq, F_eq = point(capture_point_row(omega)[0] - cop, N)
+    E_eq, F_eq, eq_groups = terminal_rows(config, point)
     return ConstraintSet(
         phase=phase,
         layout=layout,
@@ -230,10 +232,31 @@ def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
         d=np.concatenate(rows_d),
         E_eq=E_eq,
         F_eq=F_eq,
-        d_eq=np.zeros(2),
+        d_eq=np.zeros(len(eq_groups)),
         groups=tuple(groups),
         samples=tuple(samples),
-        eq_groups=("terminal", "terminal"),
+        eq_groups=eq_groups,
+    )
+
+
+def terminal_rows(
+    config: WalkingConfig, point: Callable[[np.ndarray, int], tuple[np.ndarray, np.ndarray]]
+) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """Equality rows ``E_eq x + F_eq U = 0`` of the terminal constraint at sample N.
+
+    ``"capture_point"`` (13): ``xi_N - p_N = 0`` per axis.  ``"rest"``: ``c'_N = 0`` and ``c''_N = 0``
+    per axis, which implies (13) and is invariant under (15) with zero jerk.
+    """
+    N, omega = config.mpc.horizon, config.robot.omega
+    if config.mpc.terminal == "capture_point":
+        rows = [capture_point_row(omega)[0] - cop_row(omega)[0]]
+    else:
+        rows = [np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])]
+    blocks = [point(row, N) for row in rows]
+    return (
+        np.vstack([Ex for Ex, _ in blocks]),
+        np.vstack([Fu for _, Fu in blocks]),
+        ("terminal",) * (2 * len(rows)),
     )
 
 

@@ -215,6 +215,13 @@ class CostWeights:
 #: which leaves the kernel of (x, u_0) -> A x + B u_0 free, so W and W_kappa are unbounded.
 CONSTRAINT_SAMPLES = ("0..N", "1..N")
 
+#: The terminal constraint at sample N.
+#: ``"capture_point"``: the paper's (13), ``xi_N = p_N`` (0-step capturable), one equation per axis.
+#: ``"rest"``: the CoM at rest at N, ``c'_N = c''_N = 0`` (two equations per axis).  It implies (13)
+#: (``xi_N = z_N = c_N``) and is a fixed point of the sampled dynamics (15) under zero jerk, so the
+#: terminal set is invariant when the horizon shifts -- which (13) alone is not (see the README).
+TERMINAL_CONSTRAINTS = ("capture_point", "rest")
+
 
 @dataclass(frozen=True)
 class MPCParameters:
@@ -226,6 +233,7 @@ class MPCParameters:
         steps: m, number of predicted footsteps in U_s (19).
         step_duration: t_s [s], a multiple of T; a step holds P = t_s / T samples.
         constraint_samples: which samples carry (10)-(11), see :data:`CONSTRAINT_SAMPLES`.
+        terminal: the terminal constraint at sample N, see :data:`TERMINAL_CONSTRAINTS`.
         weights: cost weights.
     """
 
@@ -234,6 +242,7 @@ class MPCParameters:
     steps: int
     step_duration: float
     constraint_samples: str = "0..N"
+    terminal: str = "capture_point"
     weights: CostWeights = field(default_factory=CostWeights)
 
     @property
@@ -265,6 +274,10 @@ class MPCParameters:
             raise ConfigError(
                 "mpc.constraint_samples",
                 f"must be one of {CONSTRAINT_SAMPLES}, got {self.constraint_samples!r}",
+            )
+        if self.terminal not in TERMINAL_CONSTRAINTS:
+            raise ConfigError(
+                "mpc.terminal", f"must be one of {TERMINAL_CONSTRAINTS}, got {self.terminal!r}"
             )
         if self.steps > self.max_steps_in_horizon:
             raise ConfigError(
@@ -336,11 +349,11 @@ def talos() -> WalkingConfig:
         name="talos",
         com_height=0.85,
         sole=Polygon.centred_rectangle(length, width),
-        com_region=Polygon.centred_rectangle(0.36, 0.3),
+        com_region=Polygon.centred_rectangle(0.36, 0.24),
         step_region=Polygon.rectangle(-0.2, 0.35, width + 0.02, 2 * delta - width - 0.02),
         feet_separation=delta,
     )
-    mpc = MPCParameters(sampling_time=0.1, horizon=16, steps=2, step_duration=0.8)
+    mpc = MPCParameters(sampling_time=0.1, horizon=16, steps=2, step_duration=0.8, terminal="rest")
     return WalkingConfig(robot, mpc).validate()
 
 
@@ -480,6 +493,7 @@ def config_from_dict(data: dict[str, Any]) -> WalkingConfig:
             "steps": "required",
             "step_duration": "required",
             "constraint_samples": "optional",
+            "terminal": "optional",
             "weights": "optional",
         },
     )
@@ -492,6 +506,7 @@ def config_from_dict(data: dict[str, Any]) -> WalkingConfig:
         steps=_number(m, "steps", "mpc", integer=True),
         step_duration=_number(m, "step_duration", "mpc"),
         constraint_samples=str(m.get("constraint_samples", "0..N")),
+        terminal=str(m.get("terminal", "capture_point")),
         weights=weights,
     )
     return WalkingConfig(robot, mpc).validate()

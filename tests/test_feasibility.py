@@ -101,15 +101,39 @@ def test_hrp2_table1_exact_verdicts(hrp2_cert):
     assert "new_step" in text and "DOES NOT HOLD" in text
 
 
-def test_talos_preset_fails_at_new_step(talos_cert):
+def test_demo_config_certified_at_every_transition(talos_cert):
+    """The certificate of the walking demo (talos preset, CoM-at-rest terminal constraint)."""
     cert = talos_cert
-    assert cert.complete
-    new_steps = [t for t in cert.transitions if t.kind == "new_step"]
-    assert len(new_steps) == 2
-    for t in new_steps:
-        assert t.verdict == Verdict.FAILS
-        assert t.worst_margin > 1e-4
-    _check_counterexample_independently(new_steps[0])
+    assert cert.complete and cert.holds
+    assert len(cert.transitions) == 16
+    kinds = [t.kind for t in cert.transitions]
+    assert kinds.count("new_step") == kinds.count("switch") == 2
+    for t in cert.transitions:
+        assert t.verdict == Verdict.HOLDS, t.phase.label()
+        assert t.complete and t.worst_margin <= 1e-9
+        assert t.dim == (10 if t.kind == "switch" else 8)
+
+
+def test_table1_with_rest_terminal_holds_everywhere():
+    """Table I with the invariant terminal set: (6) holds at all 16 transitions, including new_step."""
+    cert = certify(hrp2().replace_mpc(terminal="rest"))
+    assert cert.complete and cert.holds
+    assert all(t.worst_margin <= 1e-9 for t in cert.transitions)
+    new_step = next(t for t in cert.transitions if t.kind == "new_step")
+    assert (new_step.dim, new_step.n_vertices, new_step.facets) == (8, 256, 16)
+
+
+def test_wide_lateral_com_region_fails_at_new_step():
+    """Talos with C = +-0.15 m laterally (the first region tried): the new step cannot capture a CoM
+    thrown 0.13 m outside the stance foot; the counterexample is re-checked with scipy."""
+    base = talos()
+    robot = dataclasses.replace(base.robot, com_region=Polygon.centred_rectangle(0.36, 0.3))
+    config = WalkingConfig(robot, base.mpc).validate()
+    cert = certify_transition(config, cycle_phases(config.mpc)[0])
+    assert cert.kind == "new_step" and cert.complete
+    assert cert.verdict == Verdict.FAILS
+    assert cert.worst_margin > 1e-3
+    _check_counterexample_independently(cert)
 
 
 def test_failing_config_m1_counterexample_rechecked():

@@ -59,6 +59,7 @@ def _with(section: str, key: str, value):
         ("mpc", "horizon", 8, "mpc.horizon", "never enter"),
         ("mpc", "horizon", 16.5, "mpc.horizon", "integer"),
         ("mpc", "constraint_samples", "2..N", "mpc.constraint_samples", "one of"),
+        ("mpc", "terminal", "stop", "mpc.terminal", "one of"),
         ("mpc", "colour", "red", "mpc.colour", "unknown key"),
         (
             "robot",

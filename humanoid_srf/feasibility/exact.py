@@ -94,6 +94,8 @@ def _facet_groups(equations: np.ndarray, Y: np.ndarray, eps: float) -> np.ndarra
     k = Y.shape[1]
     for members in groups.values():
         on = Y[incidence[:, members[0]]]
+        if len(on) < k:  # fewer than k points span no hyperplane: not a facet
+            continue
         # qhull's triangulated output ("Qt") may contain degenerate simplices whose hyperplane only
         # supports a lower-dimensional face: they are not facets (and are implied by the true facets).
         if np.linalg.matrix_rank(on - on.mean(axis=0), tol=RANK_TOL) != k - 1:

@@ -13,6 +13,8 @@ No global state: every instance owns its solver.  Only one thread is used per in
 from __future__ import annotations
 
 import enum
+import os
+import sys
 from dataclasses import dataclass
 
 import highspy
@@ -53,6 +55,26 @@ _STATUS = {
 }
 
 
+def new_highs() -> highspy.Highs:
+    """A silent :class:`highspy.Highs` instance.
+
+    HiGHS 1.16 prints its banner to the C-level stdout when the first instance of a process is created,
+    before any option can be set; that would corrupt the verifier's stdout (tables, JSON).  The
+    construction therefore runs with file descriptor 1 pointed at ``os.devnull``.
+    """
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), 1)
+            h = highspy.Highs()
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+    h.setOptionValue("output_flag", False)
+    return h
+
+
 class LinearProgram:
     """``min cost^T z`` over ``{z : A z <= upper}`` (free columns unless bounds are given).
 
@@ -78,8 +100,7 @@ class LinearProgram:
         n_row, n_col = A.shape
         self.n_col, self.n_row = n_col, n_row
         inf = highspy.kHighsInf
-        h = highspy.Highs()
-        h.setOptionValue("output_flag", False)
+        h = new_highs()
         h.setOptionValue("presolve", "off")
         h.setOptionValue("solver", "simplex")
         if strategy not in _STRATEGY:
