@@ -3,9 +3,9 @@
 cdd gets the H-representation of W (x and all U) of one axis at the critical transition and must
 compute its V-representation (then project the vertices onto (x, kappa)); the exact method of
 :mod:`humanoid_srf.feasibility.exact` works on the projection directly.  cdd runs in a child process
-with a timeout.  If pycddlib is not importable the script says so and exits 0.
+with a timeout, for growing horizons N (the lifted set grows with N, its projection does not).  If pycddlib is not importable the script says so and exits 0.
 
-    python benchmarks/bench_double_description.py [--timeout 60]
+    python benchmarks/bench_double_description.py [--timeout 60] [--horizons 4,6,8,10,16]
 """
 
 from __future__ import annotations
@@ -40,50 +40,55 @@ def _cdd_vertices(A: np.ndarray, b: np.ndarray, queue: mp.Queue) -> None:
     queue.put((time.perf_counter() - t0, gen))
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--timeout", type=float, default=60.0)
-    args = parser.parse_args()
-    try:
-        import cdd  # noqa: F401
-    except ImportError:
-        print(
-            "pycddlib is not importable here (it needs the cddlib and gmp headers to build); "
-            "nothing to compare, exiting."
-        )
-        sys.exit(0)
-    config = hrp2()
+def _compare(config, timeout: float) -> str:
+    """One table row: exact method vs cdd on axis x of the first transition of the cycle."""
     phase = cycle_phases(config.mpc)[0]
     block = decompose(build_transition(config, phase))[0]
     t0 = time.perf_counter()
     vs = enumerate_vertices(block)
     exact_s = time.perf_counter() - t0
-    print(f"Table I, {phase.label()}, axis {block.name}: W has {block.n_z} variables, {len(block.d)} rows")
-    print(
-        f"exact method: {len(vs.vertices)} vertices, {len(vs.facet_offsets)} facets of W_kappa "
-        f"(dim {vs.dim}), {vs.lps} LPs, {exact_s:.3f} s"
-    )
     A = np.hstack([block.E, block.F])
     queue: mp.Queue = mp.Queue()
     proc = mp.Process(target=_cdd_vertices, args=(A, block.d, queue))
     t0 = time.perf_counter()
     proc.start()
-    proc.join(args.timeout)
+    proc.join(timeout)
     if proc.is_alive():
         proc.terminate()
         proc.join()
-        print(
-            f"cdd double description on W (lifted, {block.n_z} variables): did not finish within "
-            f"{args.timeout:.0f} s"
-        )
-        return
-    seconds, gen = queue.get()
-    points = gen[gen[:, 0] == 1][:, 1:]
-    proj = np.unique(np.round(points[:, block.projection], 9), axis=0)
-    print(
-        f"cdd double description: {len(points)} vertices of W -> {len(proj)} distinct projections "
-        f"(a superset of the vertices of W_kappa) in {seconds:.2f} s (wall {time.perf_counter() - t0:.2f} s)"
+        cdd_text = f"did not finish in {timeout:.0f} s"
+    else:
+        seconds, gen = queue.get()
+        points = gen[gen[:, 0] == 1][:, 1:]
+        proj = np.unique(np.round(points[:, block.projection], 9), axis=0)
+        cdd_text = f"{seconds:8.3f} s, {len(points)} vertices of W -> {len(proj)} projections"
+    ratio = "" if "did not" in cdd_text else f"  (cdd/exact {seconds / exact_s:.2g}x)"
+    return (
+        f"{config.mpc.horizon:3d} {config.mpc.steps:2d} {block.n_z:6d} {len(block.d):5d} "
+        f"{len(vs.vertices):8d} {exact_s:9.3f}   {cdd_text}{ratio}"
     )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--timeout", type=float, default=60.0, help="seconds allowed to cdd per case")
+    parser.add_argument(
+        "--horizons", default="4,6,8,10,16", help="comma-separated N (m = 1 below N = 10, else Table I)"
+    )
+    args = parser.parse_args()
+    try:
+        import cdd  # noqa: F401
+    except ImportError:
+        print(
+            "pycddlib is not importable here (install the 'cdd' extra; it needs the cddlib and gmp "
+            "headers to build, e.g. apt-get install libcdd-dev); nothing to compare, exiting."
+        )
+        sys.exit(0)
+    print("Exact method vs cdd double description, axis x of the first transition (hrp2, Table I)")
+    print("  N  m  vars  rows  vertices  exact [s]   cdd (lifted set: x and all of U)")
+    for horizon in (int(n) for n in args.horizons.split(",")):
+        config = hrp2().replace_mpc(horizon=horizon, steps=2 if horizon >= 10 else 1)
+        print(_compare(config, args.timeout), flush=True)
 
 
 if __name__ == "__main__":
