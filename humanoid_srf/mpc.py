@@ -25,7 +25,7 @@ import proxsuite
 from scipy.optimize import linprog
 
 from humanoid_srf.constraints import GROUPS, ConstraintSet, build_constraints
-from humanoid_srf.lipm import state_prediction
+from humanoid_srf.lipm import STATE_DIM, state_prediction
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase, foot_indices, foot_sides
 
@@ -149,6 +149,103 @@ class _PhaseQP:
     g_0: np.ndarray
     solver: proxsuite.proxqp.dense.QP
     initialised: bool = False
+
+
+#: Default weights of the state projection on (c, c', c'') per axis: a metre of position error costs as
+#: much as 3 m/s of velocity error and 30 m/s^2 of acceleration error.
+PROJECTION_WEIGHTS = (1.0, 0.1, 1e-3)
+
+
+@dataclass(frozen=True)
+class StateProjection:
+    """The closest state of X (5) to a measured one (see :meth:`FeasibleStateProjector.project`).
+
+    Attributes:
+        state: the projected state (world frame, 6,); equal to the measured one when it is in X.
+        distance: weighted distance between them (0 when the measured state is feasible).
+        position_shift: Euclidean shift of the CoM position [m].
+        velocity_shift: Euclidean shift of the CoM velocity [m/s].
+    """
+
+    state: np.ndarray
+    distance: float
+    position_shift: float
+    velocity_shift: float
+
+
+class FeasibleStateProjector:
+    """Closest point of X(phase) (5), the states from which the MPC of ``config`` is feasible.
+
+    ``min ||W (x - x_measured)||^2 + eps ||U||^2  s.t.  E x + F U <= d, E_eq x + F_eq U = d_eq``, one
+    proxsuite QP per phase over ``(x, U)``, on the very matrices of the MPC.  A robot tracking the plan
+    imperfectly may measure a state just outside X (model mismatch); planning from its projection keeps
+    every plan inside the certified set, and the distance says how far reality was from it.
+
+    The inequality rows are tightened by ``margin`` [m] in the projection, so that a projected state is
+    strictly inside X: on the boundary the MPC's feasible set is thin and its QP converges slowly.
+    """
+
+    def __init__(
+        self,
+        config: WalkingConfig,
+        weights: tuple[float, float, float] = PROJECTION_WEIGHTS,
+        margin: float = 1e-4,
+    ) -> None:
+        if len(weights) != 3 or min(weights) <= 0.0:
+            raise ValueError(f"weights must be three numbers > 0, got {weights!r}")
+        if margin < 0.0:
+            raise ValueError(f"margin must be >= 0, got {margin}")
+        self.margin = margin
+        self.config = config
+        self._w = np.tile(np.asarray(weights, dtype=float), 2)
+        self._qps: dict[Phase, tuple[ConstraintSet, proxsuite.proxqp.dense.QP]] = {}
+
+    def _qp(self, phase: Phase) -> tuple[ConstraintSet, proxsuite.proxqp.dense.QP]:
+        if phase not in self._qps:
+            cs = build_constraints(self.config, phase)
+            n_x, n_u = STATE_DIM, cs.layout.size
+            H = np.zeros((n_x + n_u, n_x + n_u))
+            H[:n_x, :n_x] = np.diag(self._w)
+            H[n_x:, n_x:] = 1e-6 * np.eye(n_u)
+            solver = _new_solver(n_x + n_u, len(cs.d_eq), len(cs.d))
+            solver.init(
+                H,
+                np.zeros(n_x + n_u),
+                np.hstack([cs.E_eq, cs.F_eq]),
+                cs.d_eq,
+                np.hstack([cs.E, cs.F]),
+                np.full(len(cs.d), -_INF),
+                cs.d - self.margin,
+            )
+            self._qps[phase] = (cs, solver)
+        return self._qps[phase]
+
+    def project(self, x_world: np.ndarray, support_foot: np.ndarray, phase: Phase) -> StateProjection:
+        """The state of X(phase) closest to ``x_world`` (world frame, support foot at ``support_foot``).
+
+        Raises:
+            InfeasibleMPCError: when X(phase) is empty (no state at all admits a plan).
+        """
+        support_foot = np.asarray(support_foot, dtype=float)
+        x_meas = support_frame_state(x_world, support_foot)
+        cs, solver = self._qp(phase)
+        n_x = STATE_DIM
+        solver.update(g=np.r_[-self._w * x_meas, np.zeros(cs.layout.size)], update_preconditioner=False)
+        solver.solve()
+        # Later solves of this phase start from this one (set only after a first solve: proxsuite 0.8
+        # crashes when it warm starts from no result).
+        solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        z = np.array(solver.results.x)
+        x, U = z[:n_x], z[n_x:]
+        if max(cs.violation(x, U).values()) > FEASIBILITY_TOL:
+            raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x_meas))
+        delta = x - x_meas
+        return StateProjection(
+            state=world_frame_state(x, support_foot),
+            distance=float(np.sqrt(self._w @ delta**2)),
+            position_shift=float(np.hypot(delta[0], delta[3])),
+            velocity_shift=float(np.hypot(delta[1], delta[4])),
+        )
 
 
 class WalkingMPC:

@@ -37,6 +37,10 @@ class Sensors:
         self._soles = [mujoco.mj_name2id(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, g) for g in SOLE_BOX_GEOMS]
         self._force = np.zeros(6)
 
+    def sole_centres(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """Measured (x, y) of the centres of the left and right sole boxes (world)."""
+        return mj_data.geom_xpos[self._soles[0], :2].copy(), mj_data.geom_xpos[self._soles[1], :2].copy()
+
     def configuration(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """Pinocchio ``(q, v)`` of the simulated robot."""
         q = self.joint_map.mujoco_to_pin_q(mj_data.qpos)

@@ -1,0 +1,48 @@
+"""Support-polygon geometry of the walking loop (pure functions of sole centres, world frame)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def sole_rectangle(centre: np.ndarray, half_length: float, half_width: float) -> np.ndarray:
+    """Corners (4, 2), counter-clockwise, of a sole aligned with x and centred at ``centre``."""
+    corners = np.array([[half_length, half_width], [-half_length, half_width], [-half_length, -half_width]])
+    corners = np.vstack([corners, [half_length, -half_width]])
+    return np.asarray(centre, dtype=float)[:2] + corners
+
+
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """Convex hull (counter-clockwise, no repeated vertex) of 2-D points, by Andrew's monotone chain."""
+    pts = sorted(map(tuple, np.asarray(points, dtype=float)))
+    if len(pts) <= 2:
+        return np.array(pts)
+
+    def chain(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while len(out) >= 2 and np.cross(np.subtract(out[-1], out[-2]), np.subtract(p, out[-1])) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = chain(pts), chain(pts[::-1])
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def support_polygon(centres: list[np.ndarray], half_length: float, half_width: float) -> np.ndarray:
+    """Convex hull (counter-clockwise) of the soles in contact, given their centres."""
+    if not centres:
+        raise ValueError("no sole in contact")
+    return convex_hull(np.vstack([sole_rectangle(c, half_length, half_width) for c in centres]))
+
+
+def outside_distance(point: np.ndarray, polygon: np.ndarray) -> float:
+    """How far ``point`` lies outside the convex polygon (counter-clockwise vertices) [m]; 0 inside."""
+    point = np.asarray(point, dtype=float)[:2]
+    worst = -np.inf
+    for a, b in zip(polygon, np.roll(polygon, -1, axis=0), strict=True):
+        edge = b - a
+        normal = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)
+        worst = max(worst, float(normal @ (point - a)))
+    return max(worst, 0.0)
