@@ -353,15 +353,16 @@ def talos() -> WalkingConfig:
         step_region=Polygon.rectangle(-0.2, 0.35, width + 0.02, 2 * delta - width - 0.02),
         feet_separation=delta,
     )
-    # A CoP weight of 10 (not 1e-2) keeps the planned CoP near the sole centre: the full robot's CoP
-    # departs from the LIPM's by a few cm, which a plan riding the sole edges cannot absorb.
+    # CoP weight 10 (not 1e-2) keeps the planned CoP near the sole centre (the full robot's CoP
+    # departs from the LIPM's by a few cm, which a plan riding the sole edges cannot absorb); footstep
+    # weight 10 makes the steps follow the nominal step of the command (lateral walking).
     mpc = MPCParameters(
         sampling_time=0.1,
         horizon=16,
         steps=2,
         step_duration=0.8,
         terminal="rest",
-        weights=CostWeights(cop=10.0),
+        weights=CostWeights(cop=10.0, footstep=10.0),
     )
     return WalkingConfig(robot, mpc).validate()
 
