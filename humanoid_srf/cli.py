@@ -115,9 +115,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--stop-at", type=float, default=15.0, help="time of the stop command [s] (default 15)")
     p.set_defaults(func=cmd_simulate)
 
-    from humanoid_srf import verify_cli  # the certificate commands live above the core CLI helpers
+    from humanoid_srf import verify_cli, walk_cli  # these commands live above the core CLI helpers
 
     verify_cli.register(sub)
+    walk_cli.register(sub)
     return parser
 
 

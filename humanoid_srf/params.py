@@ -276,9 +276,7 @@ class MPCParameters:
                 f"must be one of {CONSTRAINT_SAMPLES}, got {self.constraint_samples!r}",
             )
         if self.terminal not in TERMINAL_CONSTRAINTS:
-            raise ConfigError(
-                "mpc.terminal", f"must be one of {TERMINAL_CONSTRAINTS}, got {self.terminal!r}"
-            )
+            raise ConfigError("mpc.terminal", f"must be one of {TERMINAL_CONSTRAINTS}, got {self.terminal!r}")
         if self.steps > self.max_steps_in_horizon:
             raise ConfigError(
                 "mpc.horizon",

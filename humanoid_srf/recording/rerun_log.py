@@ -421,6 +421,13 @@ class WalkRecorder:
             raise ValueError("FrameRecord.body_names changed during the recording")
         self._frames.append(frame)
 
+    def add(self, record: FrameRecord | PlanRecord) -> None:
+        """Buffer a frame or a plan (a sink for the walking loop)."""
+        if isinstance(record, PlanRecord):
+            self.add_plan(record)
+        else:
+            self.add_frame(record)
+
     def add_plan(self, plan: PlanRecord) -> None:
         """Buffer one MPC plan."""
         self._check_open()

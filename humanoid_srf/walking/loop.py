@@ -53,6 +53,26 @@ MAX_TRUNK_TILT = 0.5
 
 
 @dataclass(frozen=True)
+class Push:
+    """A horizontal force on the pelvis (``base_link``) during the walk (a robustness test).
+
+    Attributes:
+        time: start [s, from the start of walking].
+        force: (fx, fy) world frame [N].
+        duration: how long it acts [s].
+    """
+
+    time: float
+    force: tuple[float, float]
+    duration: float = 0.1
+
+    def wrench(self, t: float) -> np.ndarray:
+        """The 6-D ``xfrc_applied`` row at time ``t`` (zero outside the push)."""
+        active = self.time <= t < self.time + self.duration
+        return np.r_[self.force, 0.0, 0.0, 0.0, 0.0] if active else np.zeros(6)
+
+
+@dataclass(frozen=True)
 class WalkSettings:
     """How to walk.
 
@@ -75,6 +95,7 @@ class WalkSettings:
         velocity_integral_gain: gain [1/s] of the integral of the velocity error added to the MPC's
             velocity reference (0 disables it).
         max_velocity_correction: bound [m/s] on that correction.
+        push: an optional horizontal push on the pelvis.
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
             prediction (False: open loop, a diagnostic of the tracking alone).
     """
@@ -91,6 +112,7 @@ class WalkSettings:
     ramp: float = 1.0
     com_lead: float = 0.0
     feedback: bool = True
+    push: Push | None = None
     lag_compensation: float = 0.5
     settle: float = 1.5
     velocity_integral_gain: float = 0.5
@@ -104,11 +126,17 @@ class WalkSettings:
                 raise ConfigError(f"walk.{name}", f"must be a finite number > 0, got {value}")
         for name in ("ramp", "com_lead", "settle", "velocity_integral_gain", "max_velocity_correction"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and 0.0 <= value):
+            if not (math.isfinite(value) and value >= 0.0):
                 raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
         for name in ("speed", "lateral"):
             if not math.isfinite(getattr(self, name)):
                 raise ConfigError(f"walk.{name}", f"must be finite, got {getattr(self, name)}")
+        if self.push is not None and not (
+            math.isfinite(self.push.time)
+            and self.push.duration > 0
+            and all(map(math.isfinite, self.push.force))
+        ):
+            raise ConfigError("walk.push", f"needs a finite time, force and a duration > 0, got {self.push}")
         if self.stop_at is not None and not (math.isfinite(self.stop_at) and self.stop_at >= 0.0):
             raise ConfigError("walk.stop_at", f"must be a time >= 0 s, got {self.stop_at}")
         T = config.mpc.sampling_time
@@ -165,6 +193,7 @@ class _Robot:
     ik: WholeBodyIK
     body_names: tuple[str, ...]
     body_ids: np.ndarray
+    pelvis_body: int
 
 
 def _load_robot(ik_dt: float) -> _Robot:
@@ -185,6 +214,7 @@ def _load_robot(ik_dt: float) -> _Robot:
         WholeBodyIK(robot, ik_dt),
         names,
         body_ids,
+        mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_BODY, "base_link"),
     )
 
 
@@ -284,7 +314,9 @@ def walk(
     for i in range(n_shift):
         s = min(1.0, (i + 1) / (0.8 * n_shift))
         blend = s**3 * (10 - 15 * s + 6 * s**2)
-        step_physics(IKTargets(com_start + blend * (com_goal - com_start), _sole_pose(left0), _sole_pose(right0)))
+        step_physics(
+            IKTargets(com_start + blend * (com_goal - com_start), _sole_pose(left0), _sole_pose(right0))
+        )
         reason = fall_reason(r.sensors.contacts(r.mj_data))
         if reason:
             break
@@ -340,12 +372,19 @@ def walk(
         track.plan = mpc.plan(projection.state, track.gait.support_foot, track.gait.phase, reference)
         track.x_plan = projection.state
         track.mpc_ms.append((time.perf_counter() - wall) * 1e3)
-        if projection.position_shift > PROJECTION_REPORT or projection.velocity_shift > 10 * PROJECTION_REPORT:
+        if (
+            projection.position_shift > PROJECTION_REPORT
+            or projection.velocity_shift > 10 * PROJECTION_REPORT
+        ):
             track.projected += 1
         track.max_projection = max(track.max_projection, projection.position_shift)
         if sink:
             plan = track.plan
-            sink(PlanRecord(t, plan.footsteps, plan.states[:, [0, 3]], plan.cop, plan.support_foot, com_height=h))
+            sink(
+                PlanRecord(
+                    t, plan.footsteps, plan.states[:, [0, 3]], plan.cop, plan.support_foot, com_height=h
+                )
+            )
 
     def ik_targets(t: float, sub: int) -> tuple[IKTargets, np.ndarray]:
         """IK targets ``sub + 1`` IK steps after the last MPC sample, and the CoM reference (MPC world).
@@ -381,7 +420,11 @@ def walk(
             if ds < t_step < t_s - ds:
                 contact[swing] = False
                 sample = swing_foot_trajectory(
-                    (*track.ik_swing_start, 0.0), (*target, 0.0), t_step - ds, t_s - 2 * ds, settings.swing_height
+                    (*track.ik_swing_start, 0.0),
+                    (*target, 0.0),
+                    t_step - ds,
+                    t_s - 2 * ds,
+                    settings.swing_height,
                 )
                 poses[swing] = sample.pose
                 poses[swing].translation[0] -= SOLE_CENTER_X
@@ -436,6 +479,8 @@ def walk(
         command = np.zeros(2) if stopping else rise * np.array([settings.speed, settings.lateral])
         if sub == 0:
             mpc_step(t, command, stopping)
+        if settings.push is not None:
+            r.mj_data.xfrc_applied[r.pelvis_body] = settings.push.wrench(t)
         targets, com_ref = ik_targets(t, sub)
         step_physics(targets)
         sim_time = t + ik_dt

@@ -1,0 +1,90 @@
+"""``humanoid-srf walk``: certify the MPC, then walk Talos in MuJoCo (headless), optionally recording
+a Rerun ``.rrd`` file and a JSON summary."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from humanoid_srf.cli import EXIT_FAIL, EXIT_OK, CommandError, add_config_arguments, config_from_arguments
+from humanoid_srf.params import ConfigError
+from humanoid_srf.robot.paths import RobotDataNotFoundError
+
+
+def _progress(message: str) -> None:
+    print(f"  {message}", file=sys.stderr, flush=True)
+
+
+def _check_output(path: Path | None, suffix: str, name: str) -> None:
+    if path is None:
+        return
+    if path.suffix != suffix:
+        raise ConfigError(name, f"must name a {suffix} file, got {str(path)!r}")
+    if path.parent != Path() and not path.parent.is_dir():
+        raise ConfigError(name, f"directory {str(path.parent)!r} does not exist")
+
+
+def cmd_walk(args: argparse.Namespace) -> int:
+    from humanoid_srf.recording import SceneConfig, WalkRecorder
+    from humanoid_srf.recording.mujoco_meshes import visual_meshes
+    from humanoid_srf.robot.mjcf import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, load_mujoco_model
+    from humanoid_srf.walking.gate import CertificateRefusedError, default_cache_dir, walking_certificate
+    from humanoid_srf.walking.loop import WalkSettings, walk
+
+    config = config_from_arguments(args)
+    _check_output(args.out, ".rrd", "--out")
+    _check_output(args.summary, ".json", "--summary")
+    settings = WalkSettings(
+        duration=args.duration, speed=args.speed, lateral=args.lateral, stop_at=args.stop_at
+    ).validate(config)
+    cache = None if args.no_cache else (args.cache_dir or default_cache_dir())
+    verdict = walking_certificate(config, cache, _progress)
+    if not verdict.holds:
+        raise CommandError(str(CertificateRefusedError(verdict)), EXIT_FAIL)
+    _progress("certificate holds at every transition of the step cycle: walking")
+    recorder = None
+    try:
+        if args.out:
+            scene = SceneConfig(2 * SOLE_HALF_LENGTH, 2 * SOLE_HALF_WIDTH)
+            recorder = WalkRecorder(args.out, visual_meshes(load_mujoco_model()), scene)
+            recorder.set_certificate(f"certificate holds: {verdict.holds}\n\n```\n{verdict.summary}\n```")
+        summary = walk(config, settings, True, None if recorder is None else recorder.add, _progress)
+    except (RobotDataNotFoundError, FileNotFoundError) as error:
+        raise ConfigError("model", str(error)) from None
+    finally:
+        if recorder is not None:
+            recorder.close()
+            print(f"wrote {args.out}", file=sys.stderr)
+    data = summary.to_dict()
+    print(
+        f"{config.robot.name}: walked {summary.duration_s:.1f} s, {summary.steps} steps, "
+        f"{summary.distance_m:.2f} m forward ({summary.mean_speed_mps:.3f} m/s), "
+        f"{summary.lateral_m:.2f} m sideways; fell: {summary.fell}"
+        + (f" ({summary.fall_reason})" if summary.fell else "")
+    )
+    print(
+        f"  worst CoP excursion {summary.max_cop_margin_violation_m * 1000:.1f} mm, worst CoM error "
+        f"{summary.max_com_error_m * 1000:.1f} mm, {summary.projected_states} projected states, "
+        f"final CoM speed {summary.final_com_speed_mps:.3f} m/s, "
+        f"real-time factor {summary.realtime_factor:.1f}"
+    )
+    if args.summary:
+        args.summary.write_text(json.dumps(data, indent=2))
+        print(f"wrote {args.summary}", file=sys.stderr)
+    return EXIT_FAIL if summary.fell else EXIT_OK
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("walk", help="certify the MPC, then walk Talos in MuJoCo (headless)")
+    add_config_arguments(p)
+    p.add_argument("--duration", type=float, default=20.0, help="walking time [s] (default 20)")
+    p.add_argument("--speed", type=float, default=0.3, help="forward velocity command [m/s] (default 0.3)")
+    p.add_argument("--lateral", type=float, default=0.0, help="lateral velocity command [m/s] (default 0)")
+    p.add_argument("--stop-at", type=float, help="time of a stop command [s] (default: never)")
+    p.add_argument("--out", type=Path, help="write a Rerun recording (.rrd)")
+    p.add_argument("--summary", type=Path, help="write the walk summary (.json)")
+    p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
+    p.add_argument("--no-cache", action="store_true", help="always re-certify")
+    p.set_defaults(func=cmd_walk)

@@ -1,0 +1,173 @@
+"""Talos walks in MuJoCo under the certified MPC (humanoid_srf.walking, ``humanoid-srf walk``).
+
+The short walks here run in CI (a few seconds of wall time each); the acceptance runs of the closing
+note (20 s forward, lateral, start-walk-stop) are marked ``slow``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from humanoid_srf.cli import main
+from humanoid_srf.params import ConfigError, Polygon, WalkingConfig, save_config, talos
+from humanoid_srf.recording import FrameRecord, PlanRecord, read_recording, verify_recording
+from humanoid_srf.walking.gate import CertificateRefusedError, certified_walk, walking_certificate
+from humanoid_srf.walking.loop import Push, WalkSettings, walk
+
+
+def _uncertified_config() -> WalkingConfig:
+    """Talos with a lateral CoM region of +-0.15 m: fails (6) at the new-step transition."""
+    base = talos()
+    robot = dataclasses.replace(base.robot, com_region=Polygon.centred_rectangle(0.36, 0.3))
+    return WalkingConfig(robot, base.mpc).validate()
+
+
+@pytest.fixture(scope="module")
+def short_walk():
+    records: list[FrameRecord | PlanRecord] = []
+    summary, verdict = certified_walk(talos(), WalkSettings(duration=4.0), sink=records.append)
+    return summary, verdict, records
+
+
+def test_short_walk_makes_progress_without_falling(short_walk) -> None:
+    summary, verdict, records = short_walk
+    assert verdict.holds and summary.certificate_holds
+    assert not summary.fell, summary.fall_reason
+    assert summary.steps >= 4  # one switch every 0.8 s
+    assert summary.distance_m > 0.5  # 0.3 m/s after a 1 s ramp
+    assert abs(summary.lateral_m) < 0.1
+    assert summary.max_com_error_m < 0.05
+    assert summary.max_cop_margin_violation_m < 0.01
+    plans = [r for r in records if isinstance(r, PlanRecord)]
+    frames = [r for r in records if isinstance(r, FrameRecord)]
+    assert len(plans) == 40  # one MPC solve every T = 0.1 s
+    assert len(frames) == 200  # 50 Hz
+    # The footsteps come from the MPC: each plan's first step lies in S (12) relative to the support foot.
+    (x_lo, y_lo), (x_hi, y_hi) = talos().robot.step_region.bounds()
+    for plan in plans:
+        dx, dy = plan.footsteps[0] - plan.support_foot
+        assert x_lo - 1e-6 <= dx <= x_hi + 1e-6 and y_lo - 1e-6 <= abs(dy) <= y_hi + 1e-6
+
+
+def test_walk_records_a_readable_rrd(tmp_path: Path) -> None:
+    out, summary_path = tmp_path / "walk.rrd", tmp_path / "walk.json"
+    code = main(["walk", "--duration", "2", "--out", str(out), "--summary", str(summary_path), "--no-cache"])
+    assert code == 0
+    summary = json.loads(summary_path.read_text())
+    for key in (
+        "fell",
+        "duration_s",
+        "distance_m",
+        "steps",
+        "mean_speed_mps",
+        "max_cop_margin_violation_m",
+        "realtime_factor",
+        "certificate_holds",
+    ):
+        assert key in summary
+    assert summary["fell"] is False and summary["certificate_holds"] is True
+    verify_recording(out)
+    contents = read_recording(out)
+    entities = contents.entities
+    robot_meshes = [p for p in entities if p.startswith("world/robot/") and p.count("/") == 3]
+    assert len(robot_meshes) > 40  # the visual meshes of Talos
+    frames = 100  # 2 s at 50 Hz
+    assert contents.times("world/robot/base_link") == frames
+    for path in ("world/com", "world/cop", "world/capture_point", "world/support_polygon"):
+        assert contents.times(path) == frames, path
+    assert contents.times("world/plan/footsteps") == 20  # one plan per T
+    for path in ("plots/velocity/actual_x", "plots/cop/x", "plots/timing/mpc_ms", "plots/timing/ik_ms"):
+        assert contents.times(path) == frames, path
+    assert "certificate" in entities
+
+
+def test_gate_refuses_an_uncertified_configuration(tmp_path: Path, capsys) -> None:
+    config = _uncertified_config()
+    with pytest.raises(CertificateRefusedError) as refused:
+        certified_walk(config, WalkSettings(duration=1.0))
+    assert not refused.value.verdict.holds
+    assert "new_step" in str(refused.value)
+    path = tmp_path / "wide_com.toml"
+    save_config(config, path)
+    out = tmp_path / "never.rrd"
+    code = main(["walk", "--config", str(path), "--out", str(out), "--no-cache"])
+    assert code == 1
+    assert "refusing to walk" in capsys.readouterr().err
+    assert not out.exists()  # no physics, no recording
+
+
+def test_certificate_cache_is_keyed_by_parameters(tmp_path: Path) -> None:
+    config = talos()
+    first = walking_certificate(config, tmp_path)
+    again = walking_certificate(config, tmp_path)
+    assert first.holds and not first.cached and again.cached and again.holds
+    entry = tmp_path / f"{config.parameter_hash()}.json"
+    assert entry.is_file()
+    # A verdict copied under the name of other parameters is never reused for them.
+    other = _uncertified_config()
+    (tmp_path / f"{other.parameter_hash()}.json").write_text(entry.read_text())
+    verdict = walking_certificate(other, tmp_path)
+    assert not verdict.cached and not verdict.holds
+
+
+def test_fall_is_detected() -> None:
+    """A 0.2 s, 600 N sideways shove of the pelvis in single support: Talos falls, and the run says so."""
+    settings = WalkSettings(duration=5.0, push=Push(time=1.2, force=(0.0, 600.0), duration=0.2))
+    summary = walk(talos(), settings, certificate_holds=True)
+    assert summary.fell
+    assert (
+        "tilt" in summary.fall_reason or "height" in summary.fall_reason or "contact" in summary.fall_reason
+    )
+    assert summary.duration_s < 5.0
+
+
+@pytest.mark.parametrize(
+    ("changes", "field"),
+    [
+        ({"ik_rate": 95.0}, "walk.ik_rate"),
+        ({"duration": -1.0}, "walk.duration"),
+        ({"double_support": 0.5}, "walk.double_support"),
+        ({"speed": float("nan")}, "walk.speed"),
+    ],
+)
+def test_bad_walk_settings_name_the_field(changes: dict, field: str) -> None:
+    with pytest.raises(ConfigError) as error:
+        WalkSettings(**changes).validate(talos())
+    assert error.value.field == field
+
+
+def test_walk_cli_rejects_a_bad_output_path(tmp_path: Path, capsys) -> None:
+    assert main(["walk", "--out", str(tmp_path / "walk.txt")]) == 2
+    assert "--out" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------------------ acceptance (slow)
+
+
+@pytest.mark.slow
+def test_twenty_seconds_forward() -> None:
+    summary, _ = certified_walk(talos(), WalkSettings(duration=20.0, speed=0.3))
+    assert not summary.fell
+    assert summary.distance_m >= 4.5
+
+
+@pytest.mark.slow
+def test_lateral_walk() -> None:
+    summary, _ = certified_walk(talos(), WalkSettings(duration=12.0, speed=0.0, lateral=0.05))
+    assert not summary.fell
+    assert summary.lateral_m > 0.3
+    assert abs(summary.distance_m) < 0.3
+
+
+@pytest.mark.slow
+def test_start_walk_stop_ends_standing_still() -> None:
+    summary, _ = certified_walk(talos(), WalkSettings(duration=12.0, speed=0.3, stop_at=7.0))
+    assert not summary.fell
+    assert summary.distance_m > 1.2
+    assert summary.final_com_speed_mps < 0.01
+    assert np.isfinite(summary.realtime_factor)
