@@ -15,7 +15,15 @@ from pathlib import Path
 import numpy as np
 
 from humanoid_srf.mpc import InfeasibleMPCError
-from humanoid_srf.params import PRESETS, ConfigError, WalkingConfig, load_config, preset, to_toml
+from humanoid_srf.params import (
+    PRESETS,
+    TERMINAL_CONSTRAINTS,
+    ConfigError,
+    WalkingConfig,
+    load_config,
+    preset,
+    to_toml,
+)
 
 EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -38,6 +46,11 @@ def add_config_arguments(parser: argparse.ArgumentParser, overrides: bool = True
         parser.add_argument("--steps", type=int, help="override mpc.steps m")
         parser.add_argument("--step-duration", type=float, help="override mpc.step_duration t_s [s]")
         parser.add_argument("--sampling", type=float, help="override mpc.sampling_time T [s]")
+        parser.add_argument(
+            "--terminal",
+            choices=TERMINAL_CONSTRAINTS,
+            help="override mpc.terminal: the paper's (13) 'capture_point' or the invariant 'rest'",
+        )
 
 
 def config_from_arguments(args: argparse.Namespace, default_preset: str = "talos") -> WalkingConfig:
@@ -51,6 +64,7 @@ def config_from_arguments(args: argparse.Namespace, default_preset: str = "talos
             ("steps", "steps"),
             ("step_duration", "step_duration"),
             ("sampling", "sampling_time"),
+            ("terminal", "terminal"),
         )
         if getattr(args, name, None) is not None
     }

@@ -11,7 +11,7 @@ from pathlib import Path
 from humanoid_srf.cli import EXIT_FAIL, EXIT_OK, add_config_arguments, config_from_arguments
 from humanoid_srf.feasibility import certify, export_npz, summary_table
 from humanoid_srf.feasibility.sweep import sweep, sweep_table, write_csv, write_json
-from humanoid_srf.params import ConfigError, preset
+from humanoid_srf.params import TERMINAL_CONSTRAINTS, ConfigError, load_config, preset
 
 
 def _progress(message: str) -> None:
@@ -50,7 +50,9 @@ def _list(kind: type, text: str, name: str) -> list:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    base = preset(args.preset)
+    base = load_config(args.config) if args.config else preset(args.preset)
+    if args.terminal:
+        base = base.replace_mpc(terminal=args.terminal)
     horizons = _list(int, args.horizon, "--horizon")
     steps = _list(int, args.steps, "--steps")
     durations = _list(float, args.step_duration, "--step-duration")
@@ -93,7 +95,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "sweep", help="certify a grid of horizons, step counts, step durations (and samplings)"
     )
-    p.add_argument("--preset", default="hrp2", help="robot geometry (default hrp2)")
+    source = p.add_mutually_exclusive_group()
+    source.add_argument("--preset", default="hrp2", help="robot geometry and weights (default hrp2)")
+    source.add_argument("--config", type=Path, help="TOML configuration instead of a preset")
+    p.add_argument("--terminal", choices=TERMINAL_CONSTRAINTS, help="override mpc.terminal")
     p.add_argument("--horizon", default="8,12,16", help="comma-separated N values")
     p.add_argument("--steps", default="1,2,3", help="comma-separated m values")
     p.add_argument("--step-duration", default="0.4,0.8,1.2", help="comma-separated t_s values [s]")

@@ -44,3 +44,11 @@ def test_verify_reports_the_verdict_in_exit_code_and_json(tmp_path, capsys):
 def test_verify_bad_override_exits_2(capsys):
     assert main(["verify", "--preset", "hrp2", "--steps", "0"]) == 2
     assert "mpc.steps" in capsys.readouterr().err
+
+
+def test_verify_exit_codes_follow_the_terminal_set(capsys):
+    """Table I fails with the paper's (13) and holds with the CoM-at-rest terminal set."""
+    assert main(["verify", "--preset", "hrp2"]) == 1
+    assert "DOES NOT HOLD" in capsys.readouterr().out
+    assert main(["verify", "--preset", "hrp2", "--terminal", "rest"]) == 0
+    assert "HOLDS" in capsys.readouterr().out
