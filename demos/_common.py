@@ -17,7 +17,9 @@ from humanoid_srf.walking.loop import WalkSettings
 
 def run_demo(name: str, settings: WalkSettings, description: str) -> int:
     parser = argparse.ArgumentParser(description=description)
-    parser.add_argument("--out", type=Path, default=Path(f"{name}.rrd"), help=f"recording (default {name}.rrd)")
+    parser.add_argument(
+        "--out", type=Path, default=Path(f"{name}.rrd"), help=f"recording (default {name}.rrd)"
+    )
     args = parser.parse_args()
     scene = SceneConfig(2 * SOLE_HALF_LENGTH, 2 * SOLE_HALF_WIDTH)
     recorder = WalkRecorder(args.out, visual_meshes(load_mujoco_model()), scene)

@@ -1,6 +1,6 @@
 """Talos walks sideways (0.05 m/s command, to its left) for 12 s; writes lateral_walk.rrd.
 
-    python demos/lateral_walk.py [--out FILE.rrd]
+python demos/lateral_walk.py [--out FILE.rrd]
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Talos walks forward for 8 s at 0.3 m/s in MuJoCo under the certified MPC; writes short_walk.rrd.
 
-    python demos/short_walk.py [--out FILE.rrd]
+python demos/short_walk.py [--out FILE.rrd]
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Talos stands, walks forward at 0.3 m/s, is told to stop at t = 7 s and ends standing still.
 
-    python demos/start_walk_stop.py [--out FILE.rrd]
+python demos/start_walk_stop.py [--out FILE.rrd]
 """
 
 from __future__ import annotations

@@ -12,8 +12,8 @@ from humanoid_srf.recording.readback import (
     rerun_executable,
     verify_recording,
 )
-from humanoid_srf.recording.records import FrameRecord, MeshGeometry, PlanRecord, SceneConfig
 from humanoid_srf.recording.rerun_log import TIMELINE, WalkRecorder, default_blueprint, record_walk
+from humanoid_srf.records import FrameRecord, MeshGeometry, PlanRecord, SceneConfig
 
 __all__ = [
     "TIMELINE",

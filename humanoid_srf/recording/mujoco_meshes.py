@@ -1,4 +1,4 @@
-"""Visual meshes of a compiled MuJoCo model as :class:`~humanoid_srf.recording.records.MeshGeometry`.
+"""Visual meshes of a compiled MuJoCo model as :class:`~humanoid_srf.records.MeshGeometry`.
 
 Taken from ``mesh_vert`` / ``mesh_face`` with each geom's pose in its body, so no package path is
 needed (the meshes were resolved when the model was compiled).
@@ -9,7 +9,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from humanoid_srf.recording.records import MeshGeometry
+from humanoid_srf.records import MeshGeometry
 
 #: Geom group of the visual meshes in the walking model (collision boxes are in group 3).
 VISUAL_GROUP = 1

@@ -31,7 +31,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from humanoid_srf.recording.records import FrameRecord, MeshGeometry, PlanRecord, SceneConfig
+from humanoid_srf.records import FrameRecord, MeshGeometry, PlanRecord, SceneConfig
 
 TIMELINE = "sim_time"
 

@@ -15,8 +15,8 @@
   apart by small foot slips; references are therefore passed relative to the support foot, i.e.
   shifted by ``ik_offset = IK support sole - measured support sole``.
 
-The loop emits plain records (:class:`~humanoid_srf.recording.records.FrameRecord`,
-:class:`~humanoid_srf.recording.records.PlanRecord`) through an optional sink and knows nothing of how
+The loop emits plain records (:class:`~humanoid_srf.records.FrameRecord`,
+:class:`~humanoid_srf.records.PlanRecord`) through an optional sink and knows nothing of how
 they are stored.
 """
 
@@ -35,7 +35,7 @@ from humanoid_srf.gait import GaitState, advance_gait
 from humanoid_srf.lipm import axis_dynamics, two_axis
 from humanoid_srf.mpc import FeasibleStateProjector, MPCPlan, WalkingMPC
 from humanoid_srf.params import ConfigError, WalkingConfig
-from humanoid_srf.recording.records import FrameRecord, PlanRecord
+from humanoid_srf.records import FrameRecord, PlanRecord
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.robot.mjcf import SOLE_CENTER_X, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, load_mujoco_model
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model

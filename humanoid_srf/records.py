@@ -1,4 +1,5 @@
-"""Plain records that the walking loop fills and the recorder turns into a Rerun file.
+"""Plain records that the walking loop fills and the recorder (:mod:`humanoid_srf.recording`) turns into
+a Rerun file: a leaf module, below both (neither the walking loop nor the recorder depends on the other).
 
 Nothing here knows about the controller: every record holds plain numbers and numpy arrays.
 
