@@ -148,3 +148,19 @@ def cycle_phases(mpc: MPCParameters) -> list[Phase]:
     """Every phase of the walking cycle, both support sides: the start points of its 2P transitions."""
     P = mpc.samples_per_step
     return [Phase(s, side, mpc.steps) for side in (Side.RIGHT, Side.LEFT) for s in range(P)]
+
+
+def stopping_phases(mpc: MPCParameters) -> list[Phase]:
+    """Every phase a stop can pass through: the start points of the transitions with ``walking=False``.
+
+    A stop may be commanded at any phase of the cycle (so the cycle phases come first); from there the
+    schedule runs with a frozen, then decreasing, step count until the robot stands (``steps == 0``,
+    a fixed point).  Ordered by first visit, without repetitions.
+    """
+    seen: dict[Phase, None] = {}
+    for start in cycle_phases(mpc):
+        phase = start
+        while phase not in seen:
+            seen[phase] = None
+            phase = next_phase(phase, mpc, walking=False)
+    return list(seen)

@@ -31,6 +31,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
         seed=args.seed,
         tol=args.tol,
         progress=_progress if args.verbose else None,
+        stopping=args.stopping,
     )
     print(summary_table(certificate))
     if args.json:
@@ -87,6 +88,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--lps", type=int, default=10_000, help="random method: LPs per transition (default 1e4)")
     p.add_argument("--seed", type=int, default=0, help="random method: seed (default 0)")
     p.add_argument("--tol", type=float, default=1e-9, help="largest accepted margin [m] (default 1e-9)")
+    p.add_argument(
+        "--stopping",
+        action="store_true",
+        help="also certify every transition of a stop (no new step enters, then standing)",
+    )
     p.add_argument("--json", type=Path, help="write the whole certificate as JSON")
     p.add_argument("--export", type=Path, help="write one .npz per transition for independent re-checks")
     p.add_argument("--verbose", action="store_true", help="progress messages on stderr")

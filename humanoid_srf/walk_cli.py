@@ -43,7 +43,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
     verdict = walking_certificate(config, cache, _progress)
     if not verdict.holds:
         raise CommandError(str(CertificateRefusedError(verdict)), EXIT_FAIL)
-    _progress("certificate holds at every transition of the step cycle: walking")
+    _progress("certificate holds at every transition of the step cycle and of a stop: walking")
     recorder = None
     try:
         if args.out:

@@ -114,6 +114,18 @@ def test_demo_config_certified_at_every_transition(talos_cert):
         assert t.dim == (10 if t.kind == "switch" else 8)
 
 
+def test_demo_config_certified_through_a_stop():
+    """The 34 transitions of a stop (commanded at any phase, then standing) hold too; they are labelled."""
+    cert = certify(talos(), stopping=True)
+    stops = [t for t in cert.transitions if not t.walking]
+    assert len(cert.transitions) == 16 + len(stops) and len(stops) == 34
+    assert cert.holds and cert.complete
+    assert all(t.label.startswith("stop:") for t in stops)
+    assert any(t.phase.steps == 0 for t in stops)  # standing is a transition too
+    data = cert.to_json_dict()
+    assert {t["mode"] for t in data["transitions"]} == {"walking", "stopping"}
+
+
 def test_table1_with_rest_terminal_holds_everywhere():
     """Table I with the invariant terminal set: (6) holds at all 16 transitions, including new_step."""
     cert = certify(hrp2().replace_mpc(terminal="rest"))

@@ -119,10 +119,17 @@ class TransitionCertificate:
     blocks: list[BlockResult] = field(default_factory=list)
     counterexample: Counterexample | None = None
     curve: list[tuple[int, int]] = field(default_factory=list)
+    walking: bool = True
+    """False for a transition of a stop (no new step enters the horizon)."""
 
     @property
     def holds(self) -> bool:
         return self.verdict == Verdict.HOLDS
+
+    @property
+    def label(self) -> str:
+        """The phase label, with ``stop:`` in front for a transition of a stop."""
+        return self.phase.label() if self.walking else f"stop:{self.phase.label()}"
 
     @property
     def worst_margin(self) -> float:
@@ -137,7 +144,8 @@ class TransitionCertificate:
             "phase": self.phase.sample,
             "support": self.phase.support.value,
             "steps": self.phase.steps,
-            "label": self.phase.label(),
+            "label": self.label,
+            "mode": "walking" if self.walking else "stopping",
             "kind": self.kind,
             "new_step": self.new_step,
             "method": self.method,
@@ -243,7 +251,9 @@ NPZ_ARRAYS = ("E_t", "F_t", "d_t", "kappa_idx", "M", "c", "E_next", "F_next", "d
 
 
 def npz_name(cert: TransitionCertificate, index: int) -> str:
-    return f"transition_{index:02d}_{cert.phase.support.value}_{cert.phase.sample:02d}.npz"
+    mode = "" if cert.walking else "stop_"
+    phase = cert.phase
+    return f"transition_{index:02d}_{mode}{phase.support.value}_{phase.sample:02d}_m{phase.steps}.npz"
 
 
 def export_npz(certificate: Certificate, directory: str | Path) -> list[Path]:
@@ -286,7 +296,7 @@ def summary_table(certificate: Certificate) -> str:
     """Human-readable table: one line per transition (dimension, vertices, facets, LPs, worst margin,
     verdict, time), and a last line with the overall verdict."""
     header = (
-        f"{'transition':<14}{'kind':<10}{'dim':>5}{'vertices':>10}{'facets':>8}{'LPs':>9}"
+        f"{'transition':<18}{'kind':<10}{'dim':>5}{'vertices':>10}{'facets':>8}{'LPs':>9}"
         f"{'worst margin':>14}{'verdict':>18}{'time [s]':>10}"
     )
     mpc = certificate.config.mpc
@@ -300,7 +310,7 @@ def summary_table(certificate: Certificate) -> str:
     for t in certificate.transitions:
         verdict = t.verdict if t.complete or t.verdict != Verdict.HOLDS else "holds (sampled)"
         lines.append(
-            f"{t.phase.label():<14}{t.kind:<10}{t.dim if t.dim is not None else '-':>5}{t.n_vertices:>10}"
+            f"{t.label:<18}{t.kind:<10}{t.dim if t.dim is not None else '-':>5}{t.n_vertices:>10}"
             f"{t.facets if t.facets is not None else '-':>8}{t.lps:>9}{_fmt_margin(t.worst_margin):>14}"
             f"{verdict:>18}{t.seconds:>10.3f}"
         )
@@ -309,7 +319,7 @@ def summary_table(certificate: Certificate) -> str:
     if certificate.holds and not certificate.complete:
         overall = "NO VIOLATION FOUND (sampled vertices, not a proof)"
     first = certificate.first_failure()
-    tail = f" (first failure: {first.phase.label()} {first.kind}: {first.verdict}" if first else ""
+    tail = f" (first failure: {first.label} {first.kind}: {first.verdict}" if first else ""
     if first is not None:
         if first.verdict == Verdict.FAILS:
             tail += f", margin {_fmt_margin(first.worst_margin)})"
@@ -321,5 +331,5 @@ def summary_table(certificate: Certificate) -> str:
     )
     for t in certificate.transitions:
         if t.reason and not t.holds:
-            lines.append(f"  {t.phase.label()}: {t.reason}")
+            lines.append(f"  {t.label}: {t.reason}")
     return "\n".join(lines)

@@ -76,7 +76,7 @@ def _one(args: tuple[WalkingConfig, dict[str, Any], str, int, int, float]) -> Sw
         reason="" if first is None else first.reason,
         transitions=len(cert.transitions),
         failing=len(bad),
-        first_failure="" if first is None else first.phase.label(),
+        first_failure="" if first is None else first.label,
         first_kind="" if first is None else first.kind,
         first_margin=math.nan if first is None else first.worst_margin,
         worst_margin=max(margins) if margins else math.nan,

@@ -40,7 +40,7 @@ from humanoid_srf.feasibility.polytope import Block, SetStatus, decompose, full_
 from humanoid_srf.feasibility.random_vertices import sample_vertices
 from humanoid_srf.lipm import STATE_DIM
 from humanoid_srf.params import WalkingConfig
-from humanoid_srf.schedule import Phase, cycle_phases
+from humanoid_srf.schedule import Phase, cycle_phases, stopping_phases
 
 #: Default tolerance on the margin: (6) holds at a vertex iff margin <= TOL (metres).
 TOL = 1e-9
@@ -111,8 +111,9 @@ def certify_transition(
     hull_tol: float = HULL_TOL,
     max_vertices: int = MAX_VERTICES,
     max_facets: int = MAX_FACETS,
+    walking: bool = True,
 ) -> TransitionCertificate:
-    """Property (6) at the transition ``phase -> next_phase(phase)``.
+    """Property (6) at the transition ``phase -> next_phase(phase, walking)``.
 
     Args:
         config: the walking parameters (validated).
@@ -126,11 +127,13 @@ def certify_transition(
         random_per_axis: random method: run the LPs (7) per axis (``lps`` each) and pair the vertices
             (mathematically identical on a product; off by default: the paper solves the full LP (7)).
         hull_tol, max_vertices, max_facets: see :func:`~humanoid_srf.feasibility.exact.enumerate_vertices`.
+        walking: the schedule of the transition: walking (new steps keep entering the horizon) or
+            stopping (:func:`~humanoid_srf.schedule.next_phase` with ``walking=False``).
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     start = time.perf_counter()
-    transition = build_transition(config, phase)
+    transition = build_transition(config, phase, walking)
     # The random method solves the paper's full LP (7) unless asked to decouple.
     use_blocks = decouple if method == "exact" else random_per_axis
     blocks = decompose(transition) if use_blocks else [full_block(transition)]
@@ -208,6 +211,7 @@ def certify_transition(
         blocks=results,
         counterexample=counterexample,
         curve=curve if len(blocks) == 1 else [],
+        walking=walking,
     )
 
 
@@ -241,17 +245,24 @@ def certify(
     decouple: bool = True,
     random_per_axis: bool = False,
     phases: list[Phase] | None = None,
+    stopping: bool = False,
     **kwargs,
 ) -> Certificate:
     """Property (6) at every transition of the walking cycle (both sides), see the module docstring.
 
-    ``phases`` restricts the check to some transitions (default: all of ``cycle_phases``).  The random
+    ``phases`` restricts the check to some transitions (default: all of ``cycle_phases``).
+    ``stopping=True`` adds every transition of a stop (:func:`~humanoid_srf.schedule.stopping_phases`
+    under ``walking=False``: a stop commanded at any phase, the remaining steps, standing).  The random
     method draws all its directions from one ``numpy.random.default_rng(seed)``.
     """
     start = time.perf_counter()
     rng = np.random.default_rng(seed)
     certs = []
-    for phase in phases if phases is not None else cycle_phases(config.mpc):
+    walking_phases = phases if phases is not None else cycle_phases(config.mpc)
+    schedule = [(p, True) for p in walking_phases]
+    if stopping:
+        schedule += [(p, False) for p in stopping_phases(config.mpc)]
+    for phase, walking in schedule:
         cert = certify_transition(
             config,
             phase,
@@ -263,6 +274,7 @@ def certify(
             decouple=decouple,
             random_per_axis=random_per_axis,
             rng=rng,
+            walking=walking,
             **kwargs,
         )
         certs.append(cert)

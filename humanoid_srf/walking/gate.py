@@ -92,7 +92,10 @@ def walking_certificate(
     cache_dir: Path | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> WalkingCertificate:
-    """Certify ``config`` with the exact method (whole step cycle), or reuse the cached verdict.
+    """Certify ``config`` with the exact method, or reuse the cached verdict.
+
+    Certified: every transition of the walking cycle (both sides) and of a stop commanded at any phase
+    (:func:`~humanoid_srf.schedule.stopping_phases`), since ``walk`` may be told to stop.
 
     ``cache_dir=None`` disables the cache.
     """
@@ -107,7 +110,7 @@ def walking_certificate(
             return cached
     if progress:
         progress(f"certifying {config.robot.name} (parameter hash {digest[:12]}) with the exact method")
-    certificate = certify(config, method="exact")
+    certificate = certify(config, method="exact", stopping=True)
     verdict = WalkingCertificate(
         config.robot.name, digest, certificate.holds, summary_table(certificate), version
     )
@@ -134,5 +137,5 @@ def certified_walk(
     if not verdict.holds:
         raise CertificateRefusedError(verdict)
     if progress:
-        progress("certificate holds at every transition of the step cycle: walking")
+        progress("certificate holds at every transition of the step cycle and of a stop: walking")
     return walk(config, settings, certificate_holds=True, sink=sink, progress=progress), verdict
