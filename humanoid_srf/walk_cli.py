@@ -66,7 +66,9 @@ def cmd_walk(args: argparse.Namespace) -> int:
     )
     print(
         f"  worst CoP excursion {summary.max_cop_margin_violation_m * 1000:.1f} mm, worst CoM error "
-        f"{summary.max_com_error_m * 1000:.1f} mm, {summary.projected_states} projected states, "
+        f"{summary.max_com_error_m * 1000:.1f} mm, CoP tracking median "
+        f"{summary.cop_tracking_median_m * 1000:.1f} mm (p95 {summary.cop_tracking_p95_m * 1000:.1f} mm), "
+        f"{summary.projected_states} projected states, "
         f"final CoM speed {summary.final_com_speed_mps:.3f} m/s, "
         f"real-time factor {summary.realtime_factor:.1f}"
     )

@@ -154,7 +154,14 @@ class WalkSettings:
 
 @dataclass
 class WalkSummary:
-    """Outcome of a walk (the JSON of ``humanoid-srf walk --summary``)."""
+    """Outcome of a walk (the JSON of ``humanoid-srf walk --summary``).
+
+    ``max_cop_margin_violation_m``: worst distance of the measured CoP (contact forces) outside the
+    support polygon of the soles in contact; ``max_com_error_m``: worst horizontal distance between
+    the measured CoM and the planned one; ``cop_tracking_*``: distance between the measured CoP and
+    the plan's CoP (9) in single support; ``projected_states``: MPC samples whose measured state was
+    moved into X by more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move.
+    """
 
     fell: bool
     fall_reason: str
@@ -165,6 +172,8 @@ class WalkSummary:
     mean_speed_mps: float
     max_cop_margin_violation_m: float
     max_com_error_m: float
+    cop_tracking_median_m: float
+    cop_tracking_p95_m: float
     realtime_factor: float
     certificate_holds: bool
     mpc_ms_median: float
@@ -248,6 +257,7 @@ class _Tracking:
     max_com_error: float = 0.0
     mpc_ms: list[float] = field(default_factory=list)
     ik_ms: list[float] = field(default_factory=list)
+    cop_errors: list[float] = field(default_factory=list)
 
 
 def walk(
@@ -386,7 +396,7 @@ def walk(
                 )
             )
 
-    def ik_targets(t: float, sub: int) -> tuple[IKTargets, np.ndarray]:
+    def ik_targets(t: float, sub: int) -> tuple[IKTargets, np.ndarray, np.ndarray]:
         """IK targets ``sub + 1`` IK steps after the last MPC sample, and the CoM reference (MPC world).
 
         Standing after a stop, both feet stay down and the CoM follows :func:`settle_path` to the middle
@@ -441,7 +451,8 @@ def walk(
             left_foot_velocity=velocity[Side.LEFT],
             right_foot_velocity=velocity[Side.RIGHT],
         )
-        return targets, com_ref
+        cop_ref = np.array([x_ref[0] - x_ref[2] / omega**2, x_ref[3] - x_ref[5] / omega**2])
+        return targets, com_ref, cop_ref
 
     def emit_frame(t: float, contacts: ContactState, polygon: np.ndarray, com_ref: np.ndarray) -> None:
         com, vcom = r.sensors.com(r.mj_data)
@@ -481,7 +492,7 @@ def walk(
             mpc_step(t, command, stopping)
         if settings.push is not None:
             r.mj_data.xfrc_applied[r.pelvis_body] = settings.push.wrench(t)
-        targets, com_ref = ik_targets(t, sub)
+        targets, com_ref, cop_ref = ik_targets(t, sub)
         step_physics(targets)
         sim_time = t + ik_dt
 
@@ -491,6 +502,8 @@ def walk(
         polygon = support_polygon(soles or [left, right], SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
         if contacts.cop is not None:
             track.max_cop = max(track.max_cop, outside_distance(contacts.cop, polygon))
+            if len(soles) == 1 and track.settle_from is None:  # single support: the LIPM's CoP is real
+                track.cop_errors.append(float(np.linalg.norm(contacts.cop - cop_ref)))
         com_now, _ = r.sensors.com(r.mj_data)
         track.max_com_error = max(track.max_com_error, float(np.linalg.norm(com_now[:2] - com_ref[:2])))
         reason = fall_reason(contacts)
@@ -516,6 +529,8 @@ def walk(
         mean_speed_mps=distance / sim_time if sim_time > 0 else 0.0,
         max_cop_margin_violation_m=track.max_cop,
         max_com_error_m=track.max_com_error,
+        cop_tracking_median_m=float(np.median(track.cop_errors)) if track.cop_errors else 0.0,
+        cop_tracking_p95_m=float(np.percentile(track.cop_errors, 95)) if track.cop_errors else 0.0,
         realtime_factor=simulated / wall if wall > 0 else 0.0,
         certificate_holds=certificate_holds,
         mpc_ms_median=float(np.median(track.mpc_ms)) if track.mpc_ms else 0.0,
