@@ -16,18 +16,13 @@ import time
 from pathlib import Path
 
 from humanoid_srf.params import talos
-from humanoid_srf.recording import SceneConfig, WalkRecorder
-from humanoid_srf.recording.mujoco_meshes import visual_meshes
-from humanoid_srf.robot.mjcf import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, load_mujoco_model
+from humanoid_srf.recording.mujoco_meshes import talos_recorder
 from humanoid_srf.walking.loop import WalkSettings, walk
 
 
 def one_run(settings: WalkSettings, out: Path | None) -> tuple[float, float, int]:
     """(real-time factor, wall seconds, file bytes) of one walk."""
-    recorder = None
-    if out is not None:
-        scene = SceneConfig(2 * SOLE_HALF_LENGTH, 2 * SOLE_HALF_WIDTH)
-        recorder = WalkRecorder(out, visual_meshes(load_mujoco_model()), scene)
+    recorder = None if out is None else talos_recorder(out)
     start = time.perf_counter()
     summary = walk(talos(), settings, True, None if recorder is None else recorder.add)
     if recorder is not None:

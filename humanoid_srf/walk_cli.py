@@ -27,10 +27,8 @@ def _check_output(path: Path | None, suffix: str, name: str) -> None:
 
 
 def cmd_walk(args: argparse.Namespace) -> int:
-    from humanoid_srf.recording import SceneConfig, WalkRecorder
-    from humanoid_srf.recording.mujoco_meshes import visual_meshes
-    from humanoid_srf.robot.mjcf import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, load_mujoco_model
-    from humanoid_srf.walking.gate import CertificateRefusedError, default_cache_dir, walking_certificate
+    from humanoid_srf.recording.mujoco_meshes import talos_recorder
+    from humanoid_srf.walking.gate import CertificateRefusedError, default_cache_dir, require_certificate
     from humanoid_srf.walking.loop import WalkSettings, walk
 
     config = config_from_arguments(args)
@@ -40,16 +38,14 @@ def cmd_walk(args: argparse.Namespace) -> int:
         duration=args.duration, speed=args.speed, lateral=args.lateral, stop_at=args.stop_at
     ).validate(config)
     cache = None if args.no_cache else (args.cache_dir or default_cache_dir())
-    verdict = walking_certificate(config, cache, _progress)
-    if not verdict.holds:
-        raise CommandError(str(CertificateRefusedError(verdict)), EXIT_FAIL)
-    _progress("certificate holds at every transition of the step cycle and of a stop: walking")
+    try:
+        verdict = require_certificate(config, cache, _progress)
+    except CertificateRefusedError as refused:
+        raise CommandError(str(refused), EXIT_FAIL) from None
     recorder = None
     try:
         if args.out:
-            scene = SceneConfig(2 * SOLE_HALF_LENGTH, 2 * SOLE_HALF_WIDTH)
-            recorder = WalkRecorder(args.out, visual_meshes(load_mujoco_model()), scene)
-            recorder.set_certificate(f"certificate holds: {verdict.holds}\n\n```\n{verdict.summary}\n```")
+            recorder = talos_recorder(args.out, verdict.markdown())
         summary = walk(config, settings, True, None if recorder is None else recorder.add, _progress)
     except (RobotDataNotFoundError, FileNotFoundError) as error:
         raise ConfigError("model", str(error)) from None

@@ -28,7 +28,7 @@ def pose_from_xy_yaw(x: float, y: float, yaw: float, z: float = 0.0) -> pin.SE3:
     return pin.SE3(rot, np.array([x, y, z], dtype=float))
 
 
-def _quintic(tau: float) -> tuple[float, float]:
+def minimum_jerk(tau: float) -> tuple[float, float]:
     """Minimum-jerk blend s(tau) in [0, 1] and ds/dtau; zero 1st and 2nd derivatives at both ends."""
     s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
     ds = 30.0 * tau**2 * (1.0 - tau) ** 2
@@ -61,7 +61,7 @@ def swing_foot_trajectory(
     start = np.asarray(start_xy_yaw, dtype=float)
     end = np.asarray(end_xy_yaw, dtype=float)
     tau = min(max(t / duration, 0.0), 1.0)
-    s, ds = _quintic(tau)
+    s, ds = minimum_jerk(tau)
     b, db = _bell(tau)
     delta = end - start
     delta[2] = np.arctan2(np.sin(delta[2]), np.cos(delta[2]))  # shortest yaw turn

@@ -47,6 +47,10 @@ class WalkingCertificate:
     version: str
     cached: bool = False
 
+    def markdown(self) -> str:
+        """The verdict and the summary table, as the recording's certificate text."""
+        return f"certificate holds: {self.holds}\n\n```\n{self.summary}\n```"
+
     def to_json_dict(self) -> dict[str, object]:
         return {
             "robot": self.robot,
@@ -124,6 +128,20 @@ def walking_certificate(
     return verdict
 
 
+def require_certificate(
+    config: WalkingConfig,
+    cache_dir: Path | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> WalkingCertificate:
+    """:func:`walking_certificate`, raising :class:`CertificateRefusedError` unless it holds."""
+    verdict = walking_certificate(config, cache_dir, progress)
+    if not verdict.holds:
+        raise CertificateRefusedError(verdict)
+    if progress:
+        progress("certificate holds at every transition of the step cycle and of a stop: walking")
+    return verdict
+
+
 def certified_walk(
     config: WalkingConfig,
     settings: WalkSettings,
@@ -133,9 +151,5 @@ def certified_walk(
 ) -> tuple[WalkSummary, WalkingCertificate]:
     """Certify, then walk.  Raises :class:`CertificateRefusedError` (before any physics) when (6) fails."""
     settings.validate(config)
-    verdict = walking_certificate(config, cache_dir, progress)
-    if not verdict.holds:
-        raise CertificateRefusedError(verdict)
-    if progress:
-        progress("certificate holds at every transition of the step cycle and of a stop: walking")
+    verdict = require_certificate(config, cache_dir, progress)
     return walk(config, settings, certificate_holds=True, sink=sink, progress=progress), verdict

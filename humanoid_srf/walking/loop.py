@@ -39,7 +39,7 @@ from humanoid_srf.records import FrameRecord, PlanRecord
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.robot.mjcf import SOLE_CENTER_X, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, load_mujoco_model
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
-from humanoid_srf.robot.swing import pose_from_xy_yaw, swing_foot_trajectory
+from humanoid_srf.robot.swing import minimum_jerk, pose_from_xy_yaw, swing_foot_trajectory
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.geometry import outside_distance, support_polygon
 from humanoid_srf.walking.sensing import ContactState, Sensors, trunk_tilt
@@ -241,7 +241,6 @@ class _Tracking:
     """Sole centres in the IK's world, where the stance feet are held."""
     ik_offset: np.ndarray
     """IK support sole minus measured support sole (maps the MPC's world into the IK's)."""
-    ik_swing_start: np.ndarray
     velocity_integral: np.ndarray = field(default_factory=lambda: np.zeros(2))
     """Integral of (command - measured CoM velocity) [m]."""
     settle_from: tuple[float, np.ndarray, np.ndarray, np.ndarray] | None = None
@@ -280,7 +279,7 @@ def walk(
     physics_steps = max(1, round(ik_dt / r.mj_model.opt.timestep))
     record_every = max(1, round(settings.ik_rate / settings.record_rate))
     h, omega = config.robot.com_height, config.robot.omega
-    A0, B0 = two_axis(axis_dynamics(T)[0]), two_axis(axis_dynamics(T)[1])
+    A0, B0 = (two_axis(M) for M in axis_dynamics(T))
     mpc = WalkingMPC(config)
     projector = FeasibleStateProjector(config)
 
@@ -291,7 +290,6 @@ def walk(
         gait=GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right0.copy(), left0.copy()),
         ik_feet={Side.LEFT: left0.copy(), Side.RIGHT: right0.copy()},
         ik_offset=np.zeros(2),
-        ik_swing_start=left0.copy(),
     )
     start_wall = time.perf_counter()
 
@@ -322,8 +320,7 @@ def walk(
     n_shift = round(settings.weight_shift * settings.ik_rate)
     reason = ""
     for i in range(n_shift):
-        s = min(1.0, (i + 1) / (0.8 * n_shift))
-        blend = s**3 * (10 - 15 * s + 6 * s**2)
+        blend, _ = minimum_jerk(min(1.0, (i + 1) / (0.8 * n_shift)))
         step_physics(
             IKTargets(com_start + blend * (com_goal - com_start), _sole_pose(left0), _sole_pose(right0))
         )
@@ -343,7 +340,6 @@ def walk(
         ik_right = _ik_sole_centre(r.robot, q, Side.RIGHT)
         track.ik_feet = {Side.LEFT: ik_left, Side.RIGHT: ik_right}
         track.ik_offset = track.ik_feet[side] - measured
-        track.ik_swing_start = track.ik_feet[side.other]
         track.gait = GaitState(gait.phase, measured, gait.swing_start, gait.walking)
         track.steps += 1
 
@@ -411,7 +407,7 @@ def walk(
         com_ref = np.array([x_ref[0], x_ref[3], h])
         # The MPC plans from the measured CoM; the IK moves its own model by the planned increments (it
         # starts each sample where it is, not where the lagging robot is), hence the lag is subtracted.
-        offset = np.r_[track.ik_offset - settings.lag_compensation * track.lag, 0.0]
+        lag_weight = settings.lag_compensation
         support, swing = gait.phase.support, gait.phase.support.other
         contact = {support: True, swing: True}
         poses = {side: _sole_pose(track.ik_feet[side]) for side in (Side.LEFT, Side.RIGHT)}
@@ -421,8 +417,7 @@ def walk(
             com_ref[:2], velocity_2d = settle_path(c0, v0, goal, t + ik_dt - start, settings.settle)
             x_ref[[1, 4]] = velocity_2d
             # The settle path is feed-forward: the lag it started with fades out as the CoM comes to rest.
-            fade = max(0.0, 1.0 - (t + ik_dt - start) / settings.settle)
-            offset = np.r_[track.ik_offset - fade * settings.lag_compensation * track.lag, 0.0]
+            lag_weight *= max(0.0, 1.0 - (t + ik_dt - start) / settings.settle)
         elif len(plan.footsteps):
             t_step = gait.phase.sample * T + tau
             t_s, ds = config.mpc.step_duration, settings.double_support
@@ -430,7 +425,7 @@ def walk(
             if ds < t_step < t_s - ds:
                 contact[swing] = False
                 sample = swing_foot_trajectory(
-                    (*track.ik_swing_start, 0.0),
+                    (*track.ik_feet[swing], 0.0),  # where the swing foot lifted off
                     (*target, 0.0),
                     t_step - ds,
                     t_s - 2 * ds,
@@ -441,6 +436,7 @@ def walk(
                 velocity[swing] = sample.velocity
             elif t_step >= t_s - ds:
                 poses[swing] = _sole_pose(target)
+        offset = np.r_[track.ik_offset - lag_weight * track.lag, 0.0]
         targets = IKTargets(
             com=com_ref + offset,
             left_foot=poses[Side.LEFT],
@@ -454,9 +450,15 @@ def walk(
         cop_ref = np.array([x_ref[0] - x_ref[2] / omega**2, x_ref[3] - x_ref[5] / omega**2])
         return targets, com_ref, cop_ref
 
-    def emit_frame(t: float, contacts: ContactState, polygon: np.ndarray, com_ref: np.ndarray) -> None:
-        com, vcom = r.sensors.com(r.mj_data)
-        left, right = r.sensors.sole_centres(r.mj_data)
+    def emit_frame(
+        t: float,
+        measured: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+        contacts: ContactState,
+        polygon: np.ndarray,
+        com_ref: np.ndarray,
+    ) -> None:
+        """One frame from the measurements of this tick: (CoM, CoM velocity, left sole, right sole)."""
+        com, vcom, left, right = measured
         assert sink is not None
         sink(
             FrameRecord(
@@ -504,11 +506,11 @@ def walk(
             track.max_cop = max(track.max_cop, outside_distance(contacts.cop, polygon))
             if len(soles) == 1 and track.settle_from is None:  # single support: the LIPM's CoP is real
                 track.cop_errors.append(float(np.linalg.norm(contacts.cop - cop_ref)))
-        com_now, _ = r.sensors.com(r.mj_data)
+        com_now, vcom_now = r.sensors.com(r.mj_data)
         track.max_com_error = max(track.max_com_error, float(np.linalg.norm(com_now[:2] - com_ref[:2])))
         reason = fall_reason(contacts)
         if sink and (tick % record_every == 0 or reason):
-            emit_frame(sim_time, contacts, polygon, com_ref)
+            emit_frame(sim_time, (com_now, vcom_now, left, right), contacts, polygon, com_ref)
         if reason:
             break
         if progress and tick and tick % round(2.0 * settings.ik_rate) == 0:
