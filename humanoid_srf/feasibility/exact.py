@@ -25,8 +25,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
+from humanoid_srf.feasibility.lp import LinearProgram
 from humanoid_srf.feasibility.polytope import (
+    AffineHull,
     Block,
+    BoundingBox,
     SetStatus,
     affine_hull,
     bounding_box,
@@ -77,6 +80,7 @@ class VertexSet:
 
     @property
     def complete(self) -> bool:
+        """True when the vertex set is complete (status bounded)."""
         return self.status == SetStatus.BOUNDED
 
 
@@ -117,102 +121,207 @@ def enumerate_vertices(
     result = VertexSet(status=box.status, reason=box.reason, lps=box.lps)
     if box.status != SetStatus.BOUNDED:
         return result
+    search = _start_search(block, lp, box, tol, result)
+    if search.frame.dim == 0:
+        result.vertices, result.witnesses = np.array(search.points[:1]), np.array(search.witnesses[:1])
+        _finish_points(search)
+        return result
+    _drop_duplicates(search)
+    try:
+        facets = _beneath_beyond(search, max_vertices, max_facets)
+    except _EnumerationStopError as stop:
+        _finish_points(search)
+        result.status, result.reason = stop.status, stop.reason
+        return result
+    # Every facet of conv(points) is confirmed: conv(points) = W_kappa (within tol).
+    _store_facet_certificate(search, facets)
+    is_vertex = _vertex_mask(search.Y, facets, search.frame.dim)
+    result.vertices = np.array(search.points)[is_vertex]
+    result.witnesses = np.array(search.witnesses)[is_vertex]
+    _finish_points(search)
+    return result
+
+
+class _EnumerationStopError(Exception):
+    """The enumeration stops without a complete vertex set: ``status`` ("refused"/"error") and why."""
+
+    def __init__(self, status: str, reason: str) -> None:
+        super().__init__(reason)
+        self.status, self.reason = status, reason
+
+
+@dataclass
+class _Frame:
+    """The k orthonormal coordinates of step 3: ``y = ((v - lower) / scale - origin) @ basis``.
+
+    ``(v - lower) / scale`` maps the bounding box (step 1) to the unit box; ``origin`` and ``basis``
+    span the affine hull (step 2) in those coordinates.
+    """
+
+    lower: np.ndarray
+    scale: np.ndarray
+    hull: AffineHull
+
+    @property
+    def dim(self) -> int:
+        """Dimension k of the affine hull of W_kappa."""
+        return self.hull.dim
+
+    def coords(self, v: np.ndarray) -> np.ndarray:
+        """Hull coordinates y of a point v (original units)."""
+        return ((v - self.lower) / self.scale - self.hull.origin) @ self.hull.basis
+
+    def direction(self, a: np.ndarray) -> np.ndarray:
+        """The ``direction`` with ``a^T y = direction^T v + constant``."""
+        return (self.hull.basis @ a) / self.scale
+
+
+@dataclass
+class _Search:
+    """State of the incremental hull (step 3): the points of W_kappa found so far, with their witnesses
+    and hull coordinates ``Y``, the facets confirmed by the LP (7) (key -> LP maximum) and the result
+    being filled (its ``lps`` counts every LP)."""
+
+    block: Block
+    lp: LinearProgram
+    frame: _Frame
+    tol: float
+    result: VertexSet
+    points: list[np.ndarray]
+    witnesses: list[np.ndarray]
+    Y: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    confirmed: dict[tuple, float] = field(default_factory=dict)
+
+
+def _normalising_scale(box: BoundingBox) -> np.ndarray:
+    """Width of the bounding box per coordinate, floored at 1e-9 of the largest width (or of 1)."""
+    width = box.upper - box.lower
+    return np.maximum(width, 1e-9 * max(1.0, float(np.max(np.abs(width)))))
+
+
+def _start_search(
+    block: Block, lp: LinearProgram, box: BoundingBox, tol: float, result: VertexSet
+) -> _Search:
+    """Steps 1-2: seed the points with the bounding box's optima, then compute the affine hull (its
+    LPs may add points) and record its dimension and equations in ``result``."""
     points, witnesses = list(box.points), list(box.witnesses)
-    scale = np.maximum(box.upper - box.lower, 1e-9 * max(1.0, float(np.max(np.abs(box.upper - box.lower)))))
+    scale = _normalising_scale(box)
     hull = affine_hull(block, lp, box, scale, tol, points, witnesses)
     result.lps += hull.lps
     result.dim = hull.dim
     result.hull_Q, result.hull_r = hull.Q, hull.r
-    lower = box.lower
+    return _Search(block, lp, _Frame(box.lower, scale, hull), tol, result, points, witnesses)
 
-    def coords(v: np.ndarray) -> np.ndarray:
-        return ((v - lower) / scale - hull.origin) @ hull.basis
 
-    def finish_points() -> None:
-        result.points = np.array(points)
-        result.point_witnesses = np.array(witnesses)
+def _finish_points(search: _Search) -> None:
+    """Store every point found (vertex or not) and its witness in the result."""
+    search.result.points = np.array(search.points)
+    search.result.point_witnesses = np.array(search.witnesses)
 
-    k = hull.dim
-    if k == 0:
-        result.vertices, result.witnesses = np.array(points[:1]), np.array(witnesses[:1])
-        finish_points()
-        return result
-    Y = np.array([coords(p) for p in points])
-    # Drop duplicates (same point from several LPs) before qhull.
-    keep = _dedupe_indices(Y, tol)
-    points = [points[i] for i in keep]
-    witnesses = [witnesses[i] for i in keep]
-    Y = Y[keep]
-    confirmed: dict[tuple, float] = {}
 
-    def key_of(eq: np.ndarray) -> tuple:
-        return tuple(np.round(eq / (100 * tol)).astype(np.int64))
+def _drop_duplicates(search: _Search) -> None:
+    """Hull coordinates of the points, without duplicates (same point from several LPs) before qhull."""
+    Y = np.array([search.frame.coords(p) for p in search.points])
+    keep = _dedupe_indices(Y, search.tol)
+    search.points = [search.points[i] for i in keep]
+    search.witnesses = [search.witnesses[i] for i in keep]
+    search.Y = Y[keep]
 
+
+def _facet_key(eq: np.ndarray, tol: float) -> tuple:
+    """Identifies a facet equation across hull recomputations (rounded to ``100 * tol``)."""
+    return tuple(np.round(eq / (100 * tol)).astype(np.int64))
+
+
+def _beneath_beyond(search: _Search, max_vertices: int, max_facets: int) -> np.ndarray:
+    """Steps 3-4: recompute the hull and test its unconfirmed facets until no LP finds a point beyond
+    one; returns the facets (rows ``(a, off)``, ``a^T y + off <= 0``), all confirmed.  Raises
+    :class:`_EnumerationStopError` when a budget is exceeded, qhull fails or an LP fails."""
     while True:
-        if len(points) > max_vertices:
-            finish_points()
-            result.status = "refused"
-            result.reason = f"more than {max_vertices} points found (budget max_vertices)"
-            return result
-        equations, message = _hull_equations(Y, k)
-        if equations is None:
-            finish_points()
-            result.status = "refused"
-            result.reason = (
-                f"exact enumeration refused in dimension {k}: qhull failed on the {len(points)} points "
-                f"found ({message[:160]})"
-            )
-            return result
-        if len(equations) > max_facets:
-            finish_points()
-            result.status = "refused"
-            result.reason = f"the hull of the found points has > {max_facets} facets (budget max_facets)"
-            return result
-        facets = _facet_groups(equations, Y, INCIDENCE_EPS)
-        new_found = False
-        for eq in facets:
-            key = key_of(eq)
-            if key in confirmed:
-                continue
-            a, off = eq[:-1], eq[-1]  # a^T y + off <= 0, |a| = 1
-            direction = (hull.basis @ a) / scale  # a^T y = direction^T v + constant
-            res = lp.solve(block.cost_on_v(-direction))
-            result.lps += 1
-            if not res.optimal:
-                finish_points()
-                result.status, result.reason = "error", f"facet LP failed: {res.status.value}"
-                return result
-            v = res.z[block.projection]
-            y = coords(v)
-            value = float(a @ y + off)
-            if value > tol:
-                if np.min(np.max(np.abs(Y - y[None, :]), axis=1)) <= tol:
-                    continue  # found already in this round by another facet's LP
-                points.append(v)
-                witnesses.append(res.z)
-                Y = np.vstack([Y, y])
-                new_found = True
-            else:
-                confirmed[key] = value
-        if not new_found:
-            break
-    # Every facet of conv(points) is confirmed: conv(points) = W_kappa (within tol).
+        facets = _hull_facets(search, max_vertices, max_facets)
+        if not _test_facets(search, facets):
+            return facets
+
+
+def _hull_facets(search: _Search, max_vertices: int, max_facets: int) -> np.ndarray:
+    """Facets of the hull of the points found (qhull, step 3), within the budgets."""
+    if len(search.points) > max_vertices:
+        raise _EnumerationStopError("refused", f"more than {max_vertices} points found (budget max_vertices)")
+    k = search.frame.dim
+    equations, message = _hull_equations(search.Y, k)
+    if equations is None:
+        raise _EnumerationStopError(
+            "refused",
+            f"exact enumeration refused in dimension {k}: qhull failed on the {len(search.points)} points "
+            f"found ({message[:160]})",
+        )
+    if len(equations) > max_facets:
+        raise _EnumerationStopError(
+            "refused", f"the hull of the found points has > {max_facets} facets (budget max_facets)"
+        )
+    return _facet_groups(equations, search.Y, INCIDENCE_EPS)
+
+
+def _test_facets(search: _Search, facets: np.ndarray) -> bool:
+    """One round of step 3: the LP (7) ``max a^T y`` over W at every facet not yet confirmed.
+
+    A maximiser beyond the facet (by more than ``tol``) is a new point of W_kappa outside the hull and
+    is added; otherwise the facet is confirmed with its LP maximum.  Returns whether a point was added.
+    """
+    new_found = False
+    for eq in facets:
+        key = _facet_key(eq, search.tol)
+        if key in search.confirmed:
+            continue
+        v, z, y, value = _facet_lp(search, eq)
+        if value > search.tol:
+            if np.min(np.max(np.abs(search.Y - y[None, :]), axis=1)) <= search.tol:
+                continue  # found already in this round by another facet's LP
+            search.points.append(v)
+            search.witnesses.append(z)
+            search.Y = np.vstack([search.Y, y])
+            new_found = True
+        else:
+            search.confirmed[key] = value
+    return new_found
+
+
+def _facet_lp(search: _Search, eq: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """The LP (7) maximising ``a^T y`` over W for the facet ``a^T y + off <= 0`` (unit a).
+
+    Returns the maximiser ``v``, its witness ``z``, its hull coordinates ``y`` and ``a^T y + off``
+    (> 0: beyond the facet).  Raises :class:`_EnumerationStopError` ("error") when the LP fails.
+    """
+    a, off = eq[:-1], eq[-1]  # a^T y + off <= 0, |a| = 1
+    res = search.lp.solve(search.block.cost_on_v(-search.frame.direction(a)))
+    search.result.lps += 1
+    if not res.optimal:
+        raise _EnumerationStopError("error", f"facet LP failed: {res.status.value}")
+    v = res.z[search.block.projection]
+    y = search.frame.coords(v)
+    return v, res.z, y, float(a @ y + off)
+
+
+def _store_facet_certificate(search: _Search, facets: np.ndarray) -> None:
+    """Step 4: the confirmed facets in original coordinates with their LP maxima (the certificate)."""
+    frame, result = search.frame, search.result
     A_y, off_y = facets[:, :-1], facets[:, -1]
     # Facets in original coordinates: a^T y + off <= 0  <=>  normal @ v <= offset.
-    normals = (A_y @ hull.basis.T) / scale[None, :]
-    offsets = -off_y + normals @ lower + A_y @ (hull.basis.T @ hull.origin)
+    normals = (A_y @ frame.hull.basis.T) / frame.scale[None, :]
+    offsets = -off_y + normals @ frame.lower + A_y @ (frame.hull.basis.T @ frame.hull.origin)
     result.facet_normals, result.facet_offsets = normals, offsets
-    result.facet_lp_max = np.array([confirmed[key_of(eq)] for eq in facets]) + offsets
-    # Vertex test by facet incidence: a vertex lies on facets whose normals span all k directions.
+    result.facet_lp_max = np.array([search.confirmed[_facet_key(eq, search.tol)] for eq in facets]) + offsets
+
+
+def _vertex_mask(Y: np.ndarray, facets: np.ndarray, k: int) -> np.ndarray:
+    """Vertex test by facet incidence: a vertex lies on facets whose normals span all k directions."""
+    A_y, off_y = facets[:, :-1], facets[:, -1]
     incident = np.abs(Y @ A_y.T + off_y[None, :]) <= INCIDENCE_EPS
-    is_vertex = np.array([np.linalg.matrix_rank(A_y[incident[i]], tol=RANK_TOL) == k for i in range(len(Y))])
-    result.vertices = np.array(points)[is_vertex]
-    result.witnesses = np.array(witnesses)[is_vertex]
-    finish_points()
-    return result
+    return np.array([np.linalg.matrix_rank(A_y[incident[i]], tol=RANK_TOL) == k for i in range(len(Y))])
 
 
 def _dedupe_indices(Y: np.ndarray, tol: float) -> list[int]:
+    """Indices of the first occurrence of each row of Y (rows equal within ``tol``, max norm)."""
     keep: list[int] = []
     for i, y in enumerate(Y):
         if all(np.max(np.abs(y - Y[j])) > tol for j in keep):

@@ -23,6 +23,7 @@ from __future__ import annotations
 import itertools
 import time
 from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -52,6 +53,7 @@ Progress = Callable[[str], None]
 
 
 def _status_verdict(status: str) -> str:
+    """The verdict of a transition whose block set is not bounded (``status`` of the block)."""
     return {
         SetStatus.EMPTY: Verdict.EMPTY,
         SetStatus.UNBOUNDED: Verdict.UNBOUNDED,
@@ -93,6 +95,7 @@ def _counterexample(
 
 
 def _full_margin(transition: Transition) -> MarginLP:
+    """The margin LP on *all* rows of t+1 (used to re-check a counterexample)."""
     En, Fn, dn = transition.following.as_inequalities()
     return MarginLP(En, Fn, dn, transition.M, transition.c)
 
@@ -134,64 +137,15 @@ def certify_transition(
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     start = time.perf_counter()
     transition = build_transition(config, phase, walking)
-    # The random method solves the paper's full LP (7) unless asked to decouple.
-    use_blocks = decouple if method == "exact" else random_per_axis
-    blocks = decompose(transition) if use_blocks else [full_block(transition)]
+    blocks = _split_blocks(transition, method, decouple, random_per_axis)
     full_margin = _full_margin(transition)
-    results: list[BlockResult] = []
-    lp_count = 0
-    verdict, reason = Verdict.HOLDS, ""
-    curve: list[tuple[int, int]] = []
     rng = rng if rng is not None else np.random.default_rng(seed)
-    for block in blocks:
-        margin_lp = MarginLP(block.E_next, block.F_next, block.d_next, block.M, block.c)
-        if method == "exact":
-            vs = enumerate_vertices(block, tol=hull_tol, max_vertices=max_vertices, max_facets=max_facets)
-            status, why, dim = vs.status, vs.reason, vs.dim
-            V, Z = (vs.vertices, vs.witnesses) if vs.complete else (vs.points, vs.point_witnesses)
-            facets = (vs.facet_normals, vs.facet_offsets, vs.facet_lp_max, vs.hull_Q, vs.hull_r)
-            block_lps = vs.lps
-        else:
-            rs = sample_vertices(block, lps, rng, progress=progress)
-            status, why, dim = rs.status, rs.reason, -1
-            V, Z = rs.vertices, rs.witnesses
-            none = np.zeros((0, block.dim_v))
-            facets = (none, np.zeros(0), np.zeros(0), none, np.zeros(0))
-            block_lps = rs.lps + rs.box_lps
-            curve = curve or rs.curve
-        V = V.reshape(-1, block.dim_v) if V.size else np.zeros((0, block.dim_v))
-        Z = Z.reshape(-1, block.n_z) if Z.size else np.zeros((0, block.n_z))
-        margins = margin_lp.margins(V) if len(V) else np.zeros(0)
-        block_lps += len(V)
-        lp_count += block_lps
-        results.append(
-            BlockResult(block.name, status, dim, V, Z, margins, *facets, block.v_positions, block_lps, why)
-        )
-        if progress is not None:
-            progress(f"{phase.label()} block {block.name}: {status}, {len(V)} vertices")
-        if status != SetStatus.BOUNDED and verdict == Verdict.HOLDS:
-            verdict, reason = _status_verdict(status), f"block {block.name}: {why}"
-    # Assemble the vertex set of W_kappa (product of the blocks) and the margins (max over blocks).
-    counterexample = None
-    if all(len(r.vertices) for r in results):
-        worst_idx = [int(np.argmax(r.margins)) for r in results]
-        worst = max(float(r.margins[i]) for r, i in zip(results, worst_idx, strict=True))
-        if worst > tol:
-            pairs = [(r.vertices[i], r.witnesses[i]) for r, i in zip(results, worst_idx, strict=True)]
-            v, U = _assemble(transition, blocks, pairs)
-            counterexample = _counterexample(transition, v, U, full_margin)
-            lp_count += 1
-            # A violation at a point of W_kappa refutes (6) whatever the completeness of the enumeration.
-            if verdict in (Verdict.HOLDS, Verdict.REFUSED):
-                verdict = Verdict.FAILS
-                groups = ", ".join(g for g, val in counterexample.group_violations.items() if val > tol)
-                reason = (
-                    f"the successor of a vertex of W_kappa misses X_(t+1) by {counterexample.margin:.3e} m "
-                    f"(rows relaxed at the optimum: {groups})"
-                )
+    results, curve = _certify_blocks(
+        blocks, phase, method, lps, rng, progress, hull_tol, max_vertices, max_facets
+    )
+    verdict, reason, counterexample = _verdict(transition, blocks, results, full_margin, tol)
     vertices, margins = _product(transition, results)
     complete = method == "exact" and all(r.status == SetStatus.BOUNDED for r in results)
-    dims = [r.dim for r in results]
     return TransitionCertificate(
         phase=phase,
         kind=transition.kind.value,
@@ -199,11 +153,12 @@ def certify_transition(
         method=method,
         verdict=verdict,
         reason=reason,
-        dim=sum(dims) if method == "exact" and complete else None,
+        dim=sum(r.dim for r in results) if complete else None,
         vertices=vertices,
         margins=margins,
         facets=_product_facets(results) if complete else None,
-        lps=lp_count,
+        # Each block's LPs, and one margin LP on the full rows of t+1 for a counterexample.
+        lps=sum(r.lps for r in results) + (0 if counterexample is None else 1),
         seconds=time.perf_counter() - start,
         complete=complete,
         tol=tol,
@@ -215,7 +170,162 @@ def certify_transition(
     )
 
 
+def _split_blocks(transition: Transition, method: str, decouple: bool, random_per_axis: bool) -> list[Block]:
+    """The blocks of W_kappa (4) to work on: per axis (:func:`decompose`) or the full dimension.
+
+    The exact method decouples unless ``decouple=False``; the random method solves the paper's full
+    LP (7) unless asked to decouple (``random_per_axis``).
+    """
+    use_blocks = decouple if method == "exact" else random_per_axis
+    return decompose(transition) if use_blocks else [full_block(transition)]
+
+
+@dataclass
+class _BlockVertices:
+    """Vertices (or points) of one block's W_kappa with their witnesses, before the margin LPs.
+
+    ``facets`` is ``(facet_normals, facet_offsets, facet_lp_max, hull_Q, hull_r)`` (empty for the
+    random method); ``lps`` counts the LPs spent finding the vertices; ``curve`` is the random
+    method's "unique vertices vs LPs".
+    """
+
+    status: str
+    reason: str
+    dim: int
+    V: np.ndarray
+    Z: np.ndarray
+    facets: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    lps: int
+    curve: list[tuple[int, int]] = field(default_factory=list)
+
+
+def _exact_vertices(block: Block, hull_tol: float, max_vertices: int, max_facets: int) -> _BlockVertices:
+    """Exact method: the complete vertex set with its facet certificate
+    (:func:`~humanoid_srf.feasibility.exact.enumerate_vertices`), or every point found when incomplete."""
+    vs = enumerate_vertices(block, tol=hull_tol, max_vertices=max_vertices, max_facets=max_facets)
+    V, Z = (vs.vertices, vs.witnesses) if vs.complete else (vs.points, vs.point_witnesses)
+    facets = (vs.facet_normals, vs.facet_offsets, vs.facet_lp_max, vs.hull_Q, vs.hull_r)
+    return _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps)
+
+
+def _random_vertices(
+    block: Block, lps: int, rng: np.random.Generator, progress: Progress | None
+) -> _BlockVertices:
+    """Random method: the vertices found by ``lps`` random LPs (7)
+    (:func:`~humanoid_srf.feasibility.random_vertices.sample_vertices`); no facets, dimension -1."""
+    rs = sample_vertices(block, lps, rng, progress=progress)
+    none = np.zeros((0, block.dim_v))
+    facets = (none, np.zeros(0), np.zeros(0), none, np.zeros(0))
+    return _BlockVertices(
+        rs.status, rs.reason, -1, rs.vertices, rs.witnesses, facets, rs.lps + rs.box_lps, rs.curve
+    )
+
+
+def _block_result(block: Block, found: _BlockVertices, margin_lp: MarginLP) -> BlockResult:
+    """The margin LP at every vertex of one block (its rows of t+1 only); its LPs are counted."""
+    V = found.V.reshape(-1, block.dim_v) if found.V.size else np.zeros((0, block.dim_v))
+    Z = found.Z.reshape(-1, block.n_z) if found.Z.size else np.zeros((0, block.n_z))
+    margins = margin_lp.margins(V) if len(V) else np.zeros(0)
+    block_lps = found.lps + len(V)
+    return BlockResult(
+        block.name,
+        found.status,
+        found.dim,
+        V,
+        Z,
+        margins,
+        *found.facets,
+        block.v_positions,
+        block_lps,
+        found.reason,
+    )
+
+
+def _certify_blocks(
+    blocks: list[Block],
+    phase: Phase,
+    method: str,
+    lps: int,
+    rng: np.random.Generator,
+    progress: Progress | None,
+    hull_tol: float,
+    max_vertices: int,
+    max_facets: int,
+) -> tuple[list[BlockResult], list[tuple[int, int]]]:
+    """Vertices and margins of every block; also the first non-empty random-method curve."""
+    results: list[BlockResult] = []
+    curve: list[tuple[int, int]] = []
+    for block in blocks:
+        margin_lp = MarginLP(block.E_next, block.F_next, block.d_next, block.M, block.c)
+        if method == "exact":
+            found = _exact_vertices(block, hull_tol, max_vertices, max_facets)
+        else:
+            found = _random_vertices(block, lps, rng, progress)
+            curve = curve or found.curve
+        result = _block_result(block, found, margin_lp)
+        results.append(result)
+        if progress is not None:
+            progress(f"{phase.label()} block {block.name}: {result.status}, {len(result.vertices)} vertices")
+    return results, curve
+
+
+def _verdict(
+    transition: Transition,
+    blocks: list[Block],
+    results: list[BlockResult],
+    full_margin: MarginLP,
+    tol: float,
+) -> tuple[str, str, Counterexample | None]:
+    """Verdict, reason and counterexample of the transition.
+
+    The first block whose set is not bounded sets the verdict; a violation of (6) at a vertex refutes
+    it unless that verdict is already ``empty``/``unbounded``/``error``.
+    """
+    verdict, reason = Verdict.HOLDS, ""
+    for r in results:
+        if r.status != SetStatus.BOUNDED:
+            verdict, reason = _status_verdict(r.status), f"block {r.name}: {r.reason}"
+            break
+    counterexample = _worst_vertex_counterexample(transition, blocks, results, full_margin, tol)
+    # A violation at a point of W_kappa refutes (6) whatever the completeness of the enumeration.
+    if counterexample is not None and verdict in (Verdict.HOLDS, Verdict.REFUSED):
+        verdict, reason = Verdict.FAILS, _failure_reason(counterexample, tol)
+    return verdict, reason, counterexample
+
+
+def _worst_vertex_counterexample(
+    transition: Transition,
+    blocks: list[Block],
+    results: list[BlockResult],
+    full_margin: MarginLP,
+    tol: float,
+) -> Counterexample | None:
+    """The vertex of W_kappa (product of the blocks) with the largest margin, as a counterexample when
+    that margin exceeds ``tol``.  The margin of a vertex is the max over its blocks, so the worst vertex
+    pairs each block's worst vertex; ``None`` when (6) holds there or a block has no vertex."""
+    if not all(len(r.vertices) for r in results):
+        return None
+    worst_idx = [int(np.argmax(r.margins)) for r in results]
+    worst = max(float(r.margins[i]) for r, i in zip(results, worst_idx, strict=True))
+    if worst > tol:
+        pairs = [(r.vertices[i], r.witnesses[i]) for r, i in zip(results, worst_idx, strict=True)]
+        v, U = _assemble(transition, blocks, pairs)
+        return _counterexample(transition, v, U, full_margin)
+    return None
+
+
+def _failure_reason(counterexample: Counterexample, tol: float) -> str:
+    """Why (6) fails: the margin of the counterexample and the constraint groups relaxed at the optimum."""
+    groups = ", ".join(g for g, val in counterexample.group_violations.items() if val > tol)
+    return (
+        f"the successor of a vertex of W_kappa misses X_(t+1) by {counterexample.margin:.3e} m "
+        f"(rows relaxed at the optimum: {groups})"
+    )
+
+
 def _product(transition: Transition, results: list[BlockResult]) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices of W_kappa as the product of the block vertices, margin = max over blocks (empty when
+    a block has no vertex or the product exceeds :data:`MAX_PRODUCT_VERTICES`)."""
     n = STATE_DIM + len(transition.kappa_idx)
     sizes = [len(r.vertices) for r in results]
     total = int(np.prod(sizes)) if sizes else 0
