@@ -32,6 +32,28 @@ def capture_point_row(omega: float) -> np.ndarray:
     return np.array([[1.0, 1.0 / omega, 0.0]])
 
 
+def cop(position: np.ndarray, acceleration: np.ndarray, omega: float) -> np.ndarray:
+    """The CoP (9) of the LIPM, ``p = c - c'' / omega^2``, for positions and accelerations of any shape."""
+    return np.asarray(position) - np.asarray(acceleration) / omega**2
+
+
+def capture_point(position: np.ndarray, velocity: np.ndarray, omega: float) -> np.ndarray:
+    """The capture point (14), ``xi = c + c' / omega`` (the DCM), for arrays of any shape."""
+    return np.asarray(position) + np.asarray(velocity) / omega
+
+
+def state_cop(x: np.ndarray, omega: float) -> np.ndarray:
+    """CoP (9) ``(p_x, p_y)`` of two-axis states ``(..., 6)`` ordered as in (16): shape ``(..., 2)``."""
+    x = np.asarray(x)
+    return cop(x[..., [0, 3]], x[..., [2, 5]], omega)
+
+
+def state_capture_point(x: np.ndarray, omega: float) -> np.ndarray:
+    """Capture point (14) ``(xi_x, xi_y)`` of two-axis states ``(..., 6)``: shape ``(..., 2)``."""
+    x = np.asarray(x)
+    return capture_point(x[..., [0, 3]], x[..., [1, 4]], omega)
+
+
 def two_axis(M: np.ndarray) -> np.ndarray:
     """Block-diagonal copy of an axis matrix for both axes (``diag(M, M)``, as in (24)-(26))."""
     return np.kron(np.eye(2), M)
@@ -56,13 +78,21 @@ def state_prediction(T: float, N: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def condensed_state_matrices(T: float, N: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(A_c, B_c)`` of (22) for one axis: the stacked states of samples 1..N, shapes (3N, 3), (3N, N)."""
+    """``(A_c, B_c)`` of (22) for one axis: the stacked states of samples 1..N, shapes (3N, 3), (3N, N).
+
+    The library itself uses :func:`state_prediction`; this literal form of (22) is kept as the reference
+    the tests check the predictions against (``tests/test_lipm.py``).
+    """
     Phi, Gamma = state_prediction(T, N)
     return Phi[1:].reshape(3 * N, 3), Gamma[1:].reshape(3 * N, N)
 
 
 def condensed_cop_matrices(T: float, N: int, omega: float) -> tuple[np.ndarray, np.ndarray]:
-    """``(A_p, B_p)`` of (23) for one axis: the CoPs of samples 1..N, shapes (N, 3), (N, N)."""
+    """``(A_p, B_p)`` of (23) for one axis: the CoPs of samples 1..N, shapes (N, 3), (N, N).
+
+    Not used by the library (the constraint builder and the MPC apply :func:`cop_row` to
+    :func:`state_prediction`); kept as the literal form of (23) that ``tests/test_lipm.py`` checks.
+    """
     Phi, Gamma = state_prediction(T, N)
     C0 = cop_row(omega)
     return (C0 @ Phi[1:]).reshape(N, 3), (C0 @ Gamma[1:]).reshape(N, N)

@@ -25,7 +25,8 @@ import proxsuite
 from scipy.optimize import linprog
 
 from humanoid_srf.constraints import GROUPS, ConstraintSet, build_constraints
-from humanoid_srf.lipm import STATE_DIM, state_prediction
+from humanoid_srf.errors import HumanoidSRFError
+from humanoid_srf.lipm import STATE_DIM, cop_row, state_cop, state_prediction
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase, foot_indices, foot_sides
 
@@ -54,7 +55,7 @@ def world_frame_state(x_support: np.ndarray, support_foot: np.ndarray) -> np.nda
     return x
 
 
-class InfeasibleMPCError(RuntimeError):
+class InfeasibleMPCError(HumanoidSRFError, RuntimeError):
     """The MPC QP has no solution: carries the state, the phase and the constraint groups that fail.
 
     ``groups`` lists the groups (keys of :data:`humanoid_srf.constraints.GROUPS`) that cannot be met
@@ -118,10 +119,6 @@ class MPCPlan:
     foot_of_sample: np.ndarray
     solve_seconds: float
     iterations: int
-
-    @property
-    def capture_point_end(self) -> np.ndarray:
-        return self.states[-1, [0, 3]]
 
 
 def _new_solver(n: int, n_eq: int, n_in: int, eps_abs: float = 1e-8) -> proxsuite.proxqp.dense.QP:
@@ -281,7 +278,7 @@ class WalkingMPC:
         w = cfg.mpc.weights
         feet = foot_indices(phase, cfg.mpc)
         Phi, Gamma = self._Phi, self._Gamma
-        omega2 = cfg.robot.omega**2
+        cop = cop_row(cfg.robot.omega)[0]  # the CoP (9) as a row on the axis state
 
         # Residual blocks r = Q U + R x + Rv v + r0, stacked with their weights.
         Q, R, Rv, r0, weight = [], [], [], [], []
@@ -298,7 +295,7 @@ class WalkingMPC:
             for k in range(1, N + 1):
                 for row, wt, vel in (
                     (np.array([0.0, 1.0, 0.0]), w.velocity, 1.0),
-                    (np.array([1.0, 0.0, -1.0 / omega2]), w.cop, 0.0),
+                    (cop, w.cop, 0.0),
                 ):
                     q, r, rv = np.zeros(nU), np.zeros(6), np.zeros(2)
                     q[cols] = row @ Gamma[k]
@@ -375,6 +372,7 @@ class WalkingMPC:
             fallback = _new_solver(data.H.shape[0], len(b_eq), len(upper), eps_abs=FEASIBILITY_TOL / 10)
             fallback.init(data.H, g, cs.F_eq, b_eq, cs.F, lower, upper)
             U, solved, iterations = self._solve(fallback, None, cs, upper, b_eq)
+            solver = fallback  # the warm start below takes the duals of the solver that produced U
         if not solved:
             self._previous = None
             raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x))
@@ -431,8 +429,7 @@ class WalkingMPC:
             states[:, 3 * axis : 3 * axis + 3] = (
                 self._Phi @ x[3 * axis : 3 * axis + 3] + self._Gamma @ U[layout.jerk(axis)]
             )
-        omega2 = self.config.robot.omega**2
-        cop = states[:, [0, 3]] - states[:, [2, 5]] / omega2
+        cop = state_cop(states, self.config.robot.omega)
         return MPCPlan(
             phase=phase,
             support_foot=support_foot,

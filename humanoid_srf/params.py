@@ -25,6 +25,8 @@ from typing import Any
 
 import numpy as np
 
+from humanoid_srf.errors import HumanoidSRFError
+
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
@@ -34,8 +36,20 @@ GRAVITY = 9.81
 #: Tolerance used when comparing a multiple of the sampling time (t_s = P T).
 _TIME_TOL = 1e-9
 
+# The Talos numbers, typed once here (this bottom layer must not import :mod:`humanoid_srf.robot`, whose
+# package imports Pinocchio); :mod:`humanoid_srf.robot.constants` derives the MJCF sole box from them.
+TALOS_SOLE_LENGTH = 0.2208
+"""Length [m] of the Talos sole along x: the collision box under ``*_sole_link`` of the generated MJCF,
+which spans the footprint of ``ankle_X_collision.stl`` (see the comments of
+:mod:`humanoid_srf.robot.constants`)."""
+TALOS_SOLE_WIDTH = 0.1344
+"""Width [m] of the Talos sole along y (the same collision box, ``y in [-0.0672, 0.0672]``)."""
+TALOS_COM_HEIGHT = 0.85
+"""Constant LIPM CoM height [m] Talos walks at: the IK keeps the stance knee near 1.04 rad and half
+its torque limit in single support (measurements in ``models/README.md``)."""
 
-class ConfigError(ValueError):
+
+class ConfigError(HumanoidSRFError, ValueError):
     """An impossible or malformed parameter; ``field`` names it, the message says why."""
 
     def __init__(self, field: str, reason: str) -> None:
@@ -78,10 +92,6 @@ class Polygon:
 
     def contains(self, p: np.ndarray, tol: float = 1e-9) -> bool:
         return bool(np.all(self.A_array @ np.asarray(p, dtype=float) <= self.b_array + tol))
-
-    def is_axis_aligned(self) -> bool:
-        """True when every row constrains a single coordinate (the axes then decouple)."""
-        return all(a0 == 0.0 or a1 == 0.0 for a0, a1 in self.A)
 
     def vertices(self) -> np.ndarray:
         """Vertices in counter-clockwise order (raises ``ValueError`` when empty or unbounded)."""
@@ -338,14 +348,15 @@ def hrp2() -> WalkingConfig:
 def talos() -> WalkingConfig:
     """Talos of example-robot-data (``talos_reduced.urdf``) at the CoM height the demo walks at.
 
-    Sole 0.2208 x 0.1344 m (the collision box under ``*_sole_link``); CoM height 0.85 m, where the IK
-    keeps the stance knee at about 1.04 rad and half its torque limit in single support.  Regions follow
-    the HRP-2 construction with a longer forward reach so that 0.3 m/s is walked with 0.8 s steps.
+    Sole :data:`TALOS_SOLE_LENGTH` x :data:`TALOS_SOLE_WIDTH` (0.2208 x 0.1344 m, the collision box
+    under ``*_sole_link``); CoM height :data:`TALOS_COM_HEIGHT` (0.85 m), where the IK keeps the stance
+    knee at about 1.04 rad and half its torque limit in single support.  Regions follow the HRP-2
+    construction with a longer forward reach so that 0.3 m/s is walked with 0.8 s steps.
     """
-    length, width, delta = 0.2208, 0.1344, 0.2
+    length, width, delta = TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH, 0.2
     robot = RobotGeometry(
         name="talos",
-        com_height=0.85,
+        com_height=TALOS_COM_HEIGHT,
         sole=Polygon.centred_rectangle(length, width),
         com_region=Polygon.centred_rectangle(0.36, 0.24),
         step_region=Polygon.rectangle(-0.2, 0.35, width + 0.02, 2 * delta - width - 0.02),

@@ -69,10 +69,6 @@ class Phase:
         return f"{self.support.value}:{self.sample}/{self.steps}"
 
 
-def walking_phase(mpc: MPCParameters, sample: int = 0, support: Side = Side.RIGHT) -> Phase:
-    return Phase(sample=sample, support=support, steps=mpc.steps)
-
-
 def foot_indices(phase: Phase, mpc: MPCParameters) -> np.ndarray:
     """Index of the foot carrying each sample ``k = 0..N``: 0 is the current foot, j >= 1 step j."""
     P, N = mpc.samples_per_step, mpc.horizon

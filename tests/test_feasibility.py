@@ -69,6 +69,24 @@ def _check_counterexample_independently(cert) -> None:
     assert margin == pytest.approx(ce.margin, rel=1e-5, abs=1e-10)
 
 
+def _check_points_independently(cert) -> None:
+    """Every point the exact enumeration found (complete or not) is in W_kappa(t) with its witness, and
+    its successor is in X_(t+1) by an independent scipy LP: no violation hides among them."""
+    tr = cert.transition
+    E, F, d = tr.current.as_inequalities()
+    assert [b.name for b in cert.blocks] == ["full"]  # points are (x, kappa), witnesses (x, U)
+    block = cert.blocks[0]
+    assert len(block.vertices) > 0
+    for v, z, margin in zip(block.vertices, block.witnesses, block.margins, strict=True):
+        x, U = z[:6], z[6:]
+        np.testing.assert_allclose(x, v[:6], atol=1e-12)
+        np.testing.assert_allclose(U[tr.kappa_idx], v[6:], atol=1e-12)
+        assert np.max(E @ x + F @ U - d) <= 1e-9
+        independent = _linprog_margin(tr, tr.successor(v[:6], v[6:]))
+        assert independent <= cert.tol
+        assert independent == pytest.approx(margin, abs=1e-9)
+
+
 # ----------------------------------------------------------------------------------------- Table I
 
 
@@ -239,10 +257,16 @@ def test_coupled_case_is_never_answered_wrongly():
     assert [b.name for b in decompose(build_transition(config, phase))] == ["full"]
     cert = certify_transition(config, phase, max_vertices=2000, max_facets=20_000)
     assert cert.verdict in (Verdict.HOLDS, Verdict.FAILS, Verdict.REFUSED)
-    if cert.verdict == Verdict.HOLDS:
-        assert cert.complete
-    if cert.verdict == Verdict.REFUSED:
-        assert not cert.holds and cert.reason
+    if cert.verdict == Verdict.FAILS:
+        assert not cert.holds
+        _check_counterexample_independently(cert)
+    else:
+        # HOLDS must be a complete proof, REFUSED must say why; either way no point found may violate (6).
+        assert cert.complete == (cert.verdict == Verdict.HOLDS)
+        assert cert.holds == (cert.verdict == Verdict.HOLDS)
+        assert cert.counterexample is None
+        assert cert.verdict == Verdict.HOLDS or "refused" in cert.reason
+        _check_points_independently(cert)
 
 
 # ----------------------------------------------------------------------------------- output formats

@@ -12,6 +12,7 @@ from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.robot.mjcf import FLOOR_GEOM, load_mujoco_model
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
 from humanoid_srf.robot.swing import pose_from_xy_yaw, swing_foot_trajectory
+from humanoid_srf.robot.tasks import ComTask, FramePoseTask, Kinematics, OrientationTask, PostureTask
 
 IK_DT = 0.01
 
@@ -150,3 +151,106 @@ def test_mujoco_shift_and_lift(robot: RobotModel) -> None:
     assert abs(com_mj[2] - WALKING_COM_HEIGHT) < 0.01
     assert np.abs(data.qvel[:3]).max() < 0.05
     assert peak_ratio.max() < 0.8  # torque margin on every joint
+
+
+# ------------------------------------------------------------------------ task Jacobians (finite differences)
+#
+# Each task's rows ``(J, e)`` ask for ``J v = e`` with ``e = gain * error / dt``: the velocity that reduces
+# the error.  So along ``q (+) delta`` (``pin.integrate``, the free flyer moving in its local frame) the
+# error must change by ``-J delta``.  Central differences with step 1e-6 are accurate to ~1e-9 here.
+
+
+def _near_reference(robot: RobotModel, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return pin.integrate(robot.model, robot.q_ref, 0.1 * rng.normal(size=robot.nv))
+
+
+def _error_derivative(robot: RobotModel, error, q: np.ndarray, eps: float = 1e-6) -> np.ndarray:
+    """d error(q (+) delta) / d delta at delta = 0, by central differences, shape (m, nv)."""
+    columns = []
+    for i in range(robot.nv):
+        step = np.zeros(robot.nv)
+        step[i] = eps
+        forward = error(pin.integrate(robot.model, q, step))
+        backward = error(pin.integrate(robot.model, q, -step))
+        columns.append((forward - backward) / (2 * eps))
+    return np.array(columns).T
+
+
+def _pose(robot: RobotModel, q: np.ndarray, frame_id: int) -> pin.SE3:
+    return robot.frame_pose(q, frame_id)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_com_task_jacobian_is_minus_the_derivative_of_its_error(robot: RobotModel, seed: int) -> None:
+    q = _near_reference(robot, seed)
+    kin = Kinematics(robot.model, robot.model.createData(), q, IK_DT)
+    np.testing.assert_allclose(kin.com, robot.com(q), atol=1e-12)
+    target = robot.com(q) + np.array([0.004, -0.008, 0.002])
+    J, e = ComTask(target, gain=0.5).rows(kin)
+    derivative = _error_derivative(robot, lambda qq: target - robot.com(qq), q)
+    np.testing.assert_allclose(J, -derivative, atol=1e-7)
+    np.testing.assert_allclose(e, 0.5 * (target - robot.com(q)) / IK_DT, atol=1e-12)
+    # A far target: the error-correction speed is capped at 1 m/s, in the error's direction.
+    _, e_far = ComTask(robot.com(q) + np.array([0.0, 0.3, -0.4]), gain=0.5).rows(kin)
+    np.testing.assert_allclose(e_far, [0.0, 0.6, -0.8], atol=1e-12)
+    masked, _ = ComTask(target, mask=np.array([True, True, False])).rows(kin)
+    np.testing.assert_array_equal(masked, J[:2])
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_posture_task_jacobian_is_minus_the_derivative_of_its_error(robot: RobotModel, seed: int) -> None:
+    q = _near_reference(robot, seed)
+    kin = Kinematics(robot.model, robot.model.createData(), q, IK_DT)
+    J, _ = PostureTask(robot.q_ref).rows(kin)
+    derivative = _error_derivative(robot, lambda qq: robot.q_ref[7:] - qq[7:], q)
+    np.testing.assert_allclose(J, -derivative, atol=1e-7)
+
+
+@pytest.mark.parametrize("frame", ["left_sole_id", "right_sole_id", "torso_id"])
+def test_frame_pose_task_jacobian_at_its_target(robot: RobotModel, frame: str) -> None:
+    """At zero error (the stance feet) ``J = Jlog6(T^-1 T*) J_local`` is exactly minus the derivative
+    of the error ``log6(T^-1 T*)``."""
+    q = _near_reference(robot, 2)
+    fid = getattr(robot, frame)
+    kin = Kinematics(robot.model, robot.model.createData(), q, IK_DT)
+    target = _pose(robot, q, fid)
+    J, e = FramePoseTask(fid, target).rows(kin)
+    np.testing.assert_allclose(e, 0.0, atol=1e-12)
+    derivative = _error_derivative(robot, lambda qq: pin.log6(_pose(robot, qq, fid).actInv(target)).vector, q)
+    np.testing.assert_allclose(J, -derivative, atol=1e-7)
+
+
+@pytest.mark.parametrize("offset", [0.01, 0.05])
+def test_frame_pose_task_jacobian_near_its_target_is_first_order(robot: RobotModel, offset: float) -> None:
+    """Away from the target the task's Jacobian ``Jlog6(M) J_local`` (M = T^-1 T*) is a first-order
+    approximation: the exact derivative of ``-log6(M)`` is ``Jlog6(M^-1) J_local`` (the relation pink
+    uses).  The finite differences match the exact form to 1e-7 and the task's within |error|."""
+    q = _near_reference(robot, 3)
+    fid = robot.right_sole_id
+    kin = Kinematics(robot.model, robot.model.createData(), q, IK_DT)
+    twist = offset * np.array([1.0, -0.5, 0.8, 0.6, -0.4, 1.0])
+    target = _pose(robot, q, fid) * pin.exp6(twist)
+    J, _ = FramePoseTask(fid, target).rows(kin)
+    derivative = _error_derivative(robot, lambda qq: pin.log6(_pose(robot, qq, fid).actInv(target)).vector, q)
+    M = kin.pose(fid).actInv(target)
+    np.testing.assert_allclose(pin.Jlog6(M.inverse()) @ kin.frame_jacobian(fid), -derivative, atol=1e-7)
+    error = np.linalg.norm(pin.log6(M).vector)
+    assert np.abs(J + derivative).max() <= error * np.abs(J).max()
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.05])
+def test_orientation_task_jacobian(robot: RobotModel, offset: float) -> None:
+    """``J = Jlog3(R^T R*) J_angular,local``: exact at the target, first order within |error| near it
+    (the exact derivative of ``-log3(R^T R*)`` is ``Jlog3(R*^T R) J_angular,local``)."""
+    q = _near_reference(robot, 4)
+    fid = robot.pelvis_id
+    kin = Kinematics(robot.model, robot.model.createData(), q, IK_DT)
+    rotation = kin.pose(fid).rotation
+    target = rotation @ pin.exp3(offset * np.array([0.3, -1.0, 0.5]))
+    J, _ = OrientationTask(fid, target).rows(kin)
+    derivative = _error_derivative(robot, lambda qq: pin.log3(_pose(robot, qq, fid).rotation.T @ target), q)
+    exact = pin.Jlog3(target.T @ rotation) @ kin.frame_jacobian(fid)[3:6]
+    np.testing.assert_allclose(exact, -derivative, atol=1e-7)
+    error = np.linalg.norm(pin.log3(rotation.T @ target))
+    assert np.abs(J + derivative).max() <= max(error * np.abs(J).max(), 1e-7)

@@ -5,10 +5,13 @@ import pytest
 
 from humanoid_srf.lipm import (
     axis_dynamics,
+    capture_point_row,
     condensed_cop_matrices,
     condensed_state_matrices,
     cop_row,
     simulate,
+    state_capture_point,
+    state_cop,
     state_prediction,
     two_axis,
 )
@@ -52,3 +55,17 @@ def test_two_axis_simulation_is_two_independent_axes():
     both = simulate(x0, u, T)
     assert np.allclose(both[:, :3], simulate(x0[:3], u[:, 0], T))
     assert np.allclose(both[:, 3:], simulate(x0[3:], u[:, 1], T))
+
+
+def test_two_axis_cop_and_capture_point_equal_the_axis_rows():
+    """``state_cop`` / ``state_capture_point`` on (..., 6) states are the rows C_0 of (26) and (14)
+    applied to each axis (x = columns 0..2, y = columns 3..5); the MPC's plans use the former."""
+    rng = np.random.default_rng(3)
+    states = rng.normal(size=(4, 5, 6))
+    per_axis = states.reshape(4, 5, 2, 3)
+    np.testing.assert_allclose(state_cop(states, OMEGA), (per_axis @ cop_row(OMEGA)[0]), atol=1e-15)
+    np.testing.assert_allclose(
+        state_capture_point(states, OMEGA), per_axis @ capture_point_row(OMEGA)[0], atol=1e-15
+    )
+    x = np.array([0.1, 0.0, 2.0, -0.2, 0.0, -1.0])
+    np.testing.assert_allclose(state_cop(x, OMEGA), [0.1 - 2.0 / OMEGA**2, -0.2 + 1.0 / OMEGA**2], atol=1e-15)

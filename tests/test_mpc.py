@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from humanoid_srf.constraints import build_constraints, com_region, sole_region, step_region
-from humanoid_srf.lipm import capture_point_row, cop_row
+from humanoid_srf.lipm import capture_point_row, cop_row, simulate
 from humanoid_srf.mpc import InfeasibleMPCError, WalkingMPC
-from humanoid_srf.params import talos
-from humanoid_srf.schedule import Phase, Side
+from humanoid_srf.params import hrp2, talos
+from humanoid_srf.schedule import Phase, Side, foot_indices
 from humanoid_srf.simulation import VelocityCommand, simulate_lipm
 
 CONFIG = talos()
@@ -118,3 +118,89 @@ def test_cop_outside_the_foot_names_the_cop_group():
     with pytest.raises(InfeasibleMPCError) as error:
         mpc.plan(x, np.zeros(2), Phase(0, Side.RIGHT, CONFIG.mpc.steps), np.zeros(2))
     assert "cop" in error.value.groups
+
+
+# ------------------------------------------------------------------------------ fallback warm start
+
+
+def test_fallback_solve_warm_starts_the_next_plan_with_its_own_duals():
+    """When the warm solve is not accepted, the plan comes from a fresh solver; the warm start of the
+    next plan (``_previous``) must hold that solver's U and duals, not those of the solver that failed."""
+    seen = []
+
+    class FailingFirstSolve(WalkingMPC):
+        @staticmethod
+        def _solve(solver, guess, cs, upper, b_eq):
+            seen.append(solver)
+            if len(seen) == 1:  # the warm solver "fails" without solving: its duals stay at zero
+                return np.zeros(cs.F.shape[1]), False, 0
+            return WalkingMPC._solve(solver, guess, cs, upper, b_eq)
+
+    mpc = FailingFirstSolve(CONFIG)
+    phase = Phase(0, Side.RIGHT, CONFIG.mpc.steps)
+    plan = mpc.plan(np.zeros(6), np.zeros(2), phase, np.array([0.3, 0.0]))
+    assert mpc.fallbacks == 1 and len(seen) == 2
+    primary, fallback = seen
+    assert fallback is not primary
+    stored_phase, U, y, z = mpc._previous
+    assert stored_phase == phase
+    np.testing.assert_array_equal(U, plan.U)
+    np.testing.assert_array_equal(U, np.array(fallback.results.x))
+    np.testing.assert_array_equal(y, np.array(fallback.results.y))
+    np.testing.assert_array_equal(z, np.array(fallback.results.z))
+    assert np.abs(z).max() > 1e-6  # active rows: the fallback's duals are not the primary's zeros
+    assert not np.array_equal(z, np.array(primary.results.z))
+
+
+# ---------------------------------------------------------------------------------- cost of the QP
+
+
+def _documented_cost(config, phase, x, v_ref, U) -> float:
+    """The cost of the mpc module docstring, evaluated on the LIPM predictions of (x, U) directly."""
+    N, m = config.mpc.horizon, config.mpc.steps
+    w = config.mpc.weights
+    omega2 = config.robot.gravity / config.robot.com_height
+    jerks = np.stack([U[:N], U[N : 2 * N]], axis=1)
+    steps = np.stack([U[2 * N : 2 * N + m], U[2 * N + m :]], axis=1)
+    states = simulate(x, jerks, config.mpc.sampling_time)  # samples 0..N, support frame
+    feet = np.vstack([np.zeros(2), steps])  # s_0 = 0: the current support foot
+    foot_of = foot_indices(phase, config.mpc)
+    cost = 0.0
+    for k in range(1, N + 1):
+        velocity = states[k, [1, 4]]
+        cop = states[k, [0, 3]] - states[k, [2, 5]] / omega2  # (9)
+        cost += w.velocity / 2 * np.sum((velocity - v_ref) ** 2)
+        cost += w.cop / 2 * np.sum((cop - feet[foot_of[k]]) ** 2)
+    cost += w.jerk / 2 * np.sum(jerks**2)
+    t_s, delta = config.mpc.step_duration, config.robot.feet_separation
+    for j in range(1, m + 1):
+        side = phase.support if j % 2 == 0 else phase.support.other
+        nominal = np.array([v_ref[0] * t_s, side.sign * delta + v_ref[1] * t_s])  # n_j
+        cost += w.footstep / 2 * np.sum((feet[j] - feet[j - 1] - nominal) ** 2)
+    return float(cost)
+
+
+@pytest.mark.parametrize("preset", ["hrp2", "talos"])
+@pytest.mark.parametrize("phase", [Phase(3, Side.RIGHT, 2), Phase(7, Side.LEFT, 2), Phase(0, Side.LEFT, 2)])
+def test_qp_matrices_are_the_documented_cost(preset, phase):
+    """``1/2 U'HU + g'U`` with ``g = G_x x + G_v v + g_0`` equals the docstring's cost up to a constant."""
+    config = {"hrp2": hrp2, "talos": talos}[preset]()
+    qp = WalkingMPC(config)._phase_qp(phase)
+    np.testing.assert_allclose(qp.H, qp.H.T, atol=1e-12)
+    rng = np.random.default_rng(7)
+    n = qp.H.shape[0]
+    for _ in range(3):
+        x = rng.normal(scale=[0.05, 0.3, 1.0, 0.05, 0.3, 1.0])
+        v_ref = rng.normal(scale=0.3, size=2)
+        g = qp.G_x @ x + qp.G_v @ v_ref + qp.g_0
+        U1, U2 = rng.normal(size=n), rng.normal(size=n)
+        quadratic = [0.5 * U @ qp.H @ U + g @ U for U in (U1, U2)]
+        direct = [_documented_cost(config, phase, x, v_ref, U) for U in (U1, U2)]
+        assert quadratic[0] - quadratic[1] == pytest.approx(direct[0] - direct[1], rel=1e-9, abs=1e-12)
+        # The gradient too, H U + g: central differences are exact on a quadratic (up to rounding).
+        eps = 1e-2
+        for i in rng.choice(n, size=6, replace=False):
+            e = np.zeros(n)
+            e[i] = eps
+            up, down = (_documented_cost(config, phase, x, v_ref, U1 + s * e) for s in (1.0, -1.0))
+            assert (up - down) / (2 * eps) == pytest.approx((qp.H @ U1 + g)[i], rel=1e-7, abs=1e-9)

@@ -2,9 +2,13 @@
 
 import dataclasses
 
+import numpy as np
 import pytest
 
 from humanoid_srf.params import (
+    TALOS_COM_HEIGHT,
+    TALOS_SOLE_LENGTH,
+    TALOS_SOLE_WIDTH,
     ConfigError,
     MPCParameters,
     Polygon,
@@ -120,3 +124,38 @@ def test_polygon_helpers():
     assert square.mirrored().contains([0.0, 0.04])
     assert isinstance(MPCParameters(0.1, 16, 2, 0.8).samples_per_step, int)
     assert "[mpc.weights]" in to_toml(hrp2())
+
+
+@pytest.mark.parametrize(
+    "polygon",
+    [
+        Polygon.rectangle(-0.1, 0.3, 0.05, 0.2),  # off-centre: y -> -y moves it to the other side
+        Polygon(A=((1.0, 0.0), (-1.0, 2.0), (-1.0, -3.0)), b=(0.3, 0.4, 0.2)),  # triangle
+        Polygon(  # pentagon with slanted edges
+            A=((1.0, 0.0), (0.5, 1.0), (-1.0, 1.0), (-1.0, -0.5), (0.2, -1.0)),
+            b=(0.2, 0.25, 0.3, 0.15, 0.1),
+        ),
+    ],
+)
+def test_mirror_maps_y_to_minus_y(polygon):
+    mirrored = polygon.mirrored()
+    vertices = polygon.vertices()
+    flipped = vertices * np.array([1.0, -1.0])
+    # Vertices map one to one (as sets: the order of a counter-clockwise list reverses under a flip).
+    assert sorted(map(tuple, np.round(mirrored.vertices(), 12))) == sorted(map(tuple, np.round(flipped, 12)))
+    rng = np.random.default_rng(0)
+    lo, hi = polygon.bounds()
+    points = rng.uniform(lo - 0.1, hi + 0.1, size=(400, 2))
+    inside = np.array([polygon.contains(p) for p in points])
+    assert 0 < inside.sum() < len(points)  # both cases are exercised
+    for p, p_in in zip(points, inside, strict=True):
+        assert mirrored.contains([p[0], -p[1]]) == p_in
+    # The polygon is not symmetric about the x axis, so the identity would not pass for a mirror.
+    assert any(polygon.contains([p[0], -p[1]]) != p_in for p, p_in in zip(points, inside, strict=True))
+
+
+def test_talos_preset_uses_the_talos_constants():
+    robot = talos().robot
+    assert robot.sole == Polygon.centred_rectangle(0.2208, 0.1344)
+    assert robot.sole == Polygon.centred_rectangle(TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH)
+    assert robot.com_height == TALOS_COM_HEIGHT == 0.85

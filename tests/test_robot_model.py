@@ -9,6 +9,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from humanoid_srf.params import Polygon, talos
+from humanoid_srf.robot.constants import SOLE_LENGTH, SOLE_WIDTH, WALKING_COM_HEIGHT
 from humanoid_srf.robot.mjcf import (
     DEFAULT_MJCF_PATH,
     FLOOR_GEOM,
@@ -160,3 +162,15 @@ def test_stands_for_two_seconds(mj_model: mujoco.MjModel) -> None:
     assert np.abs(heights - z0).max() < 5e-3
     assert np.abs(heights[-250:] - heights[-1]).max() < 1e-4  # settled
     assert data.ncon >= 8  # both soles flat on the floor (4 corners each)
+
+
+def test_mpc_sole_is_the_simulated_sole_box(mj_model: mujoco.MjModel) -> None:
+    """One source of truth: the talos preset's support polygon P and CoM height are the MJCF's sole box
+    (both feet, as loaded in MuJoCo) and the robot layer's walking height."""
+    config = talos()
+    for name in SOLE_BOX_GEOMS:
+        half_length, half_width, _ = mj_model.geom_size[mj_model.geom(name).id]
+        assert config.robot.sole == Polygon.centred_rectangle(2 * half_length, 2 * half_width)
+    assert (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH) == (0.1104, 0.0672)
+    assert (SOLE_LENGTH, SOLE_WIDTH) == (2 * SOLE_HALF_LENGTH, 2 * SOLE_HALF_WIDTH) == (0.2208, 0.1344)
+    assert config.robot.com_height == WALKING_COM_HEIGHT == 0.85

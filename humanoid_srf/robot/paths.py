@@ -14,13 +14,15 @@ import sys
 import sysconfig
 from pathlib import Path
 
+from humanoid_srf.errors import HumanoidSRFError
+
 ROBOTS_SUBDIR = Path("cmeel.prefix") / "share" / "example-robot-data" / "robots"
 ROBOTS_ENV_VAR = "EXAMPLE_ROBOT_DATA_ROBOTS"
 TALOS_URDF_REL = Path("talos_data") / "robots" / "talos_reduced.urdf"
 TALOS_SRDF_REL = Path("talos_data") / "srdf" / "talos.srdf"
 
 
-class RobotDataNotFoundError(FileNotFoundError):
+class RobotDataNotFoundError(HumanoidSRFError, FileNotFoundError):
     """The example-robot-data robots folder (or a file inside it) could not be found."""
 
     def __init__(self, what: str, searched: list[Path]) -> None:
