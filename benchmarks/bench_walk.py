@@ -24,7 +24,7 @@ def one_run(settings: WalkSettings, out: Path | None) -> tuple[float, float, int
     """(real-time factor, wall seconds, file bytes) of one walk."""
     recorder = None if out is None else talos_recorder(out)
     start = time.perf_counter()
-    summary = walk(talos(), settings, True, None if recorder is None else recorder.add)
+    summary = walk(talos(), settings, sink=None if recorder is None else recorder.add)
     if recorder is not None:
         recorder.close()
     wall = time.perf_counter() - start

@@ -22,14 +22,11 @@ class GaitState:
     Attributes:
         phase: the schedule phase (sample in step, support side, steps in use).
         support_foot: position (2,) of the current support foot.
-        swing_start: position (2,) of the other foot when the current step began (where the swing
-            foot lifts off; it stays there while the robot stands).
         walking: False once a stop has been commanded: no new step enters the horizon.
     """
 
     phase: Phase
     support_foot: np.ndarray
-    swing_start: np.ndarray
     walking: bool = True
 
     @property
@@ -44,11 +41,7 @@ def initial_gait(
     origin = np.zeros(2) if origin is None else np.asarray(origin, dtype=float)
     half = config.robot.feet_separation / 2
     support_foot = origin + np.array([0.0, support.sign * half])
-    return GaitState(
-        phase=Phase(0, support, config.mpc.steps),
-        support_foot=support_foot,
-        swing_start=origin - np.array([0.0, support.sign * half]),
-    )
+    return GaitState(phase=Phase(0, support, config.mpc.steps), support_foot=support_foot)
 
 
 def advance_gait(gait: GaitState, plan: MPCPlan, config: WalkingConfig, walking: bool) -> GaitState:
@@ -57,9 +50,4 @@ def advance_gait(gait: GaitState, plan: MPCPlan, config: WalkingConfig, walking:
     following = next_phase(gait.phase, config.mpc, walking)
     if not is_switch(gait.phase, following):
         return replace(gait, phase=following, walking=walking)
-    return GaitState(
-        phase=following,
-        support_foot=np.array(plan.footsteps[0]),
-        swing_start=np.array(gait.support_foot),
-        walking=walking,
-    )
+    return GaitState(phase=following, support_foot=np.array(plan.footsteps[0]), walking=walking)

@@ -7,6 +7,7 @@ note (20 s forward, lateral, start-walk-stop) are marked ``slow``.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import json
 from pathlib import Path
 
@@ -15,7 +16,8 @@ import pytest
 
 from humanoid_srf.cli import main
 from humanoid_srf.params import ConfigError, Polygon, WalkingConfig, save_config, talos
-from humanoid_srf.recording import FrameRecord, PlanRecord, read_recording, verify_recording
+from humanoid_srf.recording import FrameRecord, PlanRecord
+from humanoid_srf.recording.readback import read_recording, verify_recording
 from humanoid_srf.walking.gate import CertificateRefusedError, certified_walk, walking_certificate
 from humanoid_srf.walking.loop import Push, WalkSettings, walk
 
@@ -52,6 +54,50 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
     for plan in plans:
         dx, dy = plan.footsteps[0] - plan.support_foot
         assert x_lo - 1e-6 <= dx <= x_hi + 1e-6 and y_lo - 1e-6 <= abs(dy) <= y_hi + 1e-6
+
+
+#: The 4 s walk at 0.3 m/s as recorded before the walking loop was split into components (issue 8),
+#: with the tolerances it must keep: distance to 1 mm, CoP tracking to 0.1 mm.  Runs of the same code
+#: differ by ~5e-7 m (floating-point non-determinism in the solvers), far inside these.
+GOLDEN_4S = {
+    "distance_m": (0.7405358, 1e-3),
+    "lateral_m": (0.0031000, 1e-3),
+    "cop_tracking_median_m": (0.0431569, 1e-4),
+    "cop_tracking_p95_m": (0.1084534, 1e-4),
+    "max_com_error_m": (0.0068018, 1e-4),
+    "final_com_speed_mps": (0.3908108, 1e-3),
+}
+
+
+def test_short_walk_reproduces_the_golden_figures(short_walk) -> None:
+    summary, _, _ = short_walk
+    assert summary.steps == 4 and summary.projected_states == 1
+    for key, (value, tolerance) in GOLDEN_4S.items():
+        assert abs(getattr(summary, key) - value) <= tolerance, (key, getattr(summary, key), value)
+
+
+def test_open_loop_plans_from_its_own_prediction() -> None:
+    """``feedback=False``: every plan starts where the previous one predicted, one sample later, moved
+    only by the projection onto the (tightened) feasible set; the closed loop starts from the measured
+    CoM, millimetres away."""
+
+    def first_state_gaps(settings: WalkSettings) -> tuple[list[float], float]:
+        records: list[FrameRecord | PlanRecord] = []
+        summary = walk(talos(), settings, sink=records.append)
+        assert not summary.fell
+        plans = [r for r in records if isinstance(r, PlanRecord)]
+        assert len(plans) == round(settings.duration / 0.1)
+        gaps = [
+            float(np.max(np.abs(b.predicted_com[0] - a.predicted_com[1])))
+            for a, b in itertools.pairwise(plans)
+        ]
+        return gaps, summary.max_projection_m
+
+    open_gaps, open_projection = first_state_gaps(WalkSettings(duration=1.6, feedback=False))
+    assert open_projection < 5e-4
+    assert max(open_gaps) <= open_projection + 1e-9
+    closed_gaps, _ = first_state_gaps(WalkSettings(duration=1.6))
+    assert max(closed_gaps) > 1e-3
 
 
 def test_walk_records_a_readable_rrd(tmp_path: Path) -> None:
@@ -118,8 +164,9 @@ def test_certificate_cache_is_keyed_by_parameters(tmp_path: Path) -> None:
 def test_fall_is_detected() -> None:
     """A 0.2 s, 600 N sideways shove of the pelvis in single support: Talos falls, and the run says so."""
     settings = WalkSettings(duration=5.0, push=Push(time=1.2, force=(0.0, 600.0), duration=0.2))
-    summary = walk(talos(), settings, certificate_holds=True)
+    summary = walk(talos(), settings)
     assert summary.fell
+    assert not summary.certificate_holds  # an ungated walk is not certified
     assert (
         "tilt" in summary.fall_reason or "height" in summary.fall_reason or "contact" in summary.fall_reason
     )

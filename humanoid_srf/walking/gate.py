@@ -18,14 +18,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-import humanoid_srf
 from humanoid_srf import constraints, lipm, params, schedule
+from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.feasibility import certify, summary_table
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.walking.loop import Sink, WalkSettings, WalkSummary, walk
 
 
-class CertificateRefusedError(RuntimeError):
+class CertificateRefusedError(HumanoidSRFError, RuntimeError):
     """The MPC of this configuration is not certified: the robot must not walk with it."""
 
     def __init__(self, verdict: WalkingCertificate) -> None:
@@ -65,7 +65,7 @@ def code_fingerprint() -> str:
     """SHA-256 of the sources of the parameters, LIPM, schedule, constraint builder and verifier:
     a cached verdict is stale as soon as any of them changes."""
     digest = hashlib.sha256()
-    feasibility = Path(humanoid_srf.__file__).parent / "feasibility"
+    feasibility = Path(__file__).resolve().parent.parent / "feasibility"
     files = [Path(m.__file__) for m in (params, lipm, schedule, constraints)]
     for path in [*files, *sorted(feasibility.glob("*.py"))]:
         digest.update(path.name.encode())
@@ -152,4 +152,4 @@ def certified_walk(
     """Certify, then walk.  Raises :class:`CertificateRefusedError` (before any physics) when (6) fails."""
     settings.validate(config)
     verdict = require_certificate(config, cache_dir, progress)
-    return walk(config, settings, certificate_holds=True, sink=sink, progress=progress), verdict
+    return walk(config, settings, sink=sink, progress=progress, certificate=verdict), verdict

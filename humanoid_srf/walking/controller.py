@@ -1,0 +1,152 @@
+"""The walking controller: wires the estimator, the planner step, the tracker, the supervisor and the
+metrics at every control tick (the IK rate, 100 Hz by default).
+
+Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
+
+    Supervisor.command(t) ─────────────────────────────┐ command (2,)
+    every T:  PlannerStep.advance ── foot switch? ─► Tracker.reanchor, PlannerStep.land (measured sole)
+              Supervisor.update(t, gait) ── STANDING? ─► Tracker.start_settling
+              Measurement ─► lipm_state ─► PlannerStep.solve(state, Tracker.velocity_reference) ─► plan
+    Tracker.reference(t, sub, plan, gait) ─► IK targets ─► WholeBodyIK ─► TalosPlant.actuate (physics)
+    StateEstimator.measure ─► Measurement ─► WalkMetrics, fall_reason, frame record
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from humanoid_srf.gait import GaitState
+from humanoid_srf.params import WalkingConfig
+from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
+from humanoid_srf.schedule import Phase, Side
+from humanoid_srf.walking.estimator import StateEstimator, lipm_state
+from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary
+from humanoid_srf.walking.planner_step import PlannerStep
+from humanoid_srf.walking.plant import TalosPlant
+from humanoid_srf.walking.settings import WalkSettings
+from humanoid_srf.walking.supervisor import Supervisor, WalkMode, fall_reason
+from humanoid_srf.walking.telemetry import Sink, frame_record, plan_record
+from humanoid_srf.walking.tracker import Tracker, ik_sole_centre
+
+
+class WalkingController:
+    """One walk of ``plant`` under the MPC of ``config``: :meth:`shift_weight`, then :meth:`tick` for
+    every control period; :meth:`summary` at the end.  Records go to ``sink`` when given."""
+
+    def __init__(
+        self, config: WalkingConfig, settings: WalkSettings, plant: TalosPlant, sink: Sink | None = None
+    ) -> None:
+        self.config, self.settings, self.plant, self.sink = config, settings, plant, sink
+        self.ik_dt = 1.0 / settings.ik_rate
+        self.ticks_per_sample = round(settings.ik_rate * config.mpc.sampling_time)
+        self.record_every = max(1, round(settings.ik_rate / settings.record_rate))
+        self.ik = WholeBodyIK(plant.robot, self.ik_dt)
+        self.estimator = StateEstimator(plant.sensors)
+        self.measurement = self.estimator.measure(plant.mj_data)
+        self.q = plant.robot.q_ref.copy()
+        self.base_start = plant.base_position()[:2]
+        left, right = self.measurement.left_sole, self.measurement.right_sole
+        self.planner = PlannerStep(config, GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy()))
+        self.tracker = Tracker(config, settings, left, right)
+        self.supervisor = Supervisor(settings, self.ik_dt)
+        self.metrics = WalkMetrics()
+        self.time = 0.0
+        """Walking time reached [s] (after the weight shift)."""
+        self.simulated = 0.0
+        """Simulated time [s], weight shift included."""
+        self.fall = ""
+
+    def shift_weight(self) -> str:
+        """The initial weight shift over the first support foot (double support); returns the fall
+        reason ("" when the robot stands)."""
+        com_start = self.plant.robot.com(self.q)
+        for tick in range(round(self.settings.weight_shift * self.settings.ik_rate)):
+            self._actuate(self.tracker.weight_shift_targets(tick, com_start))
+            self.fall = fall_reason(self.measurement)
+            if self.fall:
+                break
+        self.supervisor.mode = WalkMode.WALKING
+        return self.fall
+
+    def tick(self, index: int) -> str:
+        """Control tick ``index`` of the walk (time ``index / ik_rate``); returns the fall reason."""
+        t = index * self.ik_dt
+        sub = index % self.ticks_per_sample
+        command = self.supervisor.command(t)
+        if sub == 0:
+            self._sample(t, command)
+        if self.settings.push is not None:
+            self.plant.apply_wrench(self.settings.push.wrench(t))
+        planner = self.planner
+        assert planner.plan is not None
+        reference = self.tracker.reference(t, sub, planner.plan, planner.x_plan, planner.gait)
+        self._actuate(reference.targets)
+        self.time = t + self.ik_dt
+        measurement = self.measurement
+        polygon = measurement.support_polygon()
+        tracking = self.supervisor.mode is not WalkMode.STANDING
+        self.metrics.record_tick(measurement, polygon, reference.com, reference.cop, tracking)
+        self.fall = fall_reason(measurement)
+        if self.sink and (index % self.record_every == 0 or self.fall):
+            timings = (self.metrics.mpc_ms[-1] if self.metrics.mpc_ms else 0.0, self.metrics.ik_ms[-1])
+            omega = self.config.robot.omega
+            self.sink(
+                frame_record(
+                    self.time, self.plant, measurement, polygon, reference.com, command, timings, omega
+                )
+            )
+        return self.fall
+
+    def _sample(self, t: float, command: np.ndarray) -> None:
+        """The MPC sample at walking time ``t``: gait advance, foot switch, mode, plan."""
+        measurement, planner, tracker = self.measurement, self.planner, self.tracker
+        stopping = self.supervisor.stop_commanded(t)
+        if planner.advance(walking=not stopping):
+            self._switch_support()
+        was_standing = self.supervisor.mode is WalkMode.STANDING
+        mode = self.supervisor.update(t, planner.gait.standing)
+        if mode is WalkMode.STANDING and not was_standing:
+            tracker.start_settling(t, measurement)
+        if self.settings.feedback and mode is not WalkMode.STANDING:
+            tracker.update_lag(measurement.com, self.plant.robot.com(self.q))
+        if self.settings.feedback or planner.plan is None:
+            state = lipm_state(measurement, planner.predicted_acceleration())
+        else:  # open loop: plan from the MPC's own prediction (a diagnostic of the tracking alone)
+            state = planner.predicted_state()
+        output = planner.solve(state, tracker.velocity_reference(command, measurement.com_velocity, stopping))
+        self.metrics.record_plan(output.projection, output.milliseconds)
+        if self.sink:
+            self.sink(plan_record(t, output.plan, self.config.robot.com_height))
+
+    def _switch_support(self) -> None:
+        """After a foot switch: the new support foot is where the sole really is; the IK keeps its feet
+        where its model has them."""
+        support = self.planner.gait.phase.support
+        measured = self.measurement.sole(support)
+        robot, q = self.plant.robot, self.q
+        self.tracker.reanchor(
+            ik_sole_centre(robot, q, Side.LEFT), ik_sole_centre(robot, q, Side.RIGHT), support, measured
+        )
+        self.planner.land(measured)
+        self.metrics.steps += 1
+
+    def _actuate(self, targets: IKTargets) -> None:
+        """IK step to ``targets``, one control period of physics, then measure."""
+        q_previous = self.q
+        self.q, _, info = self.ik.solve(self.q, targets)
+        self.metrics.ik_ms.append(info.solve_time * 1e3)
+        self.plant.actuate(q_previous, self.q)
+        self.simulated += self.ik_dt
+        self.measurement = self.estimator.measure(self.plant.mj_data)
+
+    def summary(self, wall: float, certificate_holds: bool) -> WalkSummary:
+        """The summary of the walk so far (``wall``: its compute time [s])."""
+        return self.metrics.summary(
+            fall_reason=self.fall,
+            duration=self.time,
+            displacement=self.plant.base_position()[:2] - self.base_start,
+            final=self.measurement,
+            simulated=self.simulated,
+            wall=wall,
+            certificate_holds=certificate_holds,
+        )

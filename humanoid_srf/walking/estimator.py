@@ -1,0 +1,82 @@
+"""The estimator: what the controller knows of the robot, read once per control tick from the simulator.
+
+:class:`StateEstimator` turns the MuJoCo state into a :class:`Measurement` (CoM position and velocity,
+sole positions, contacts and their CoP, base height, trunk tilt).  :func:`lipm_state` writes a
+measurement in the state layout (16) of the MPC.  Everything downstream of the estimator reads
+measurements, never the simulator.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
+from humanoid_srf.schedule import Side
+from humanoid_srf.walking.geometry import support_polygon
+from humanoid_srf.walking.sensing import ContactState, Sensors, trunk_tilt
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """The measured robot at one instant (world frame).
+
+    Attributes:
+        com, com_velocity: CoM position and velocity (3,) [m, m/s].
+        left_sole, right_sole: (x, y) of the sole box centres [m].
+        contacts: floor contacts of the soles and their CoP.
+        base_height: height of the floating base [m].
+        trunk_tilt: angle between the base's z axis and the vertical [rad].
+    """
+
+    com: np.ndarray
+    com_velocity: np.ndarray
+    left_sole: np.ndarray
+    right_sole: np.ndarray
+    contacts: ContactState
+    base_height: float
+    trunk_tilt: float
+
+    def sole(self, side: Side) -> np.ndarray:
+        """(x, y) of the sole box centre of ``side``."""
+        return self.left_sole if side is Side.LEFT else self.right_sole
+
+    def soles_in_contact(self) -> list[np.ndarray]:
+        """Centres of the soles that touch the floor."""
+        pairs = ((self.left_sole, self.contacts.left), (self.right_sole, self.contacts.right))
+        return [centre for centre, touching in pairs if touching]
+
+    def support_polygon(self) -> np.ndarray:
+        """Convex hull of the soles in contact (of both soles when none touches), counter-clockwise."""
+        soles = self.soles_in_contact()
+        return support_polygon(soles or [self.left_sole, self.right_sole], SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
+
+
+class StateEstimator:
+    """Reads the simulated robot into :class:`Measurement` objects (through :class:`Sensors`)."""
+
+    def __init__(self, sensors: Sensors) -> None:
+        self.sensors = sensors
+
+    def measure(self, mj_data: mujoco.MjData) -> Measurement:
+        com, com_velocity = self.sensors.com(mj_data)
+        left, right = self.sensors.sole_centres(mj_data)
+        return Measurement(
+            com=com,
+            com_velocity=com_velocity,
+            left_sole=left,
+            right_sole=right,
+            contacts=self.sensors.contacts(mj_data),
+            base_height=float(mj_data.qpos[2]),
+            trunk_tilt=trunk_tilt(mj_data),
+        )
+
+
+def lipm_state(measurement: Measurement, acceleration: np.ndarray) -> np.ndarray:
+    """The MPC state (16) ``(c_x, c'_x, c''_x, c_y, c'_y, c''_y)`` from the measured horizontal CoM
+    position and velocity and an acceleration (2,), which nothing measures: the loop passes the one the
+    last plan predicted."""
+    c, v = measurement.com, measurement.com_velocity
+    return np.array([c[0], v[0], acceleration[0], c[1], v[1], acceleration[1]], dtype=float)

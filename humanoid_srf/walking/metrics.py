@@ -1,0 +1,138 @@
+"""Metrics of a walk: what is accumulated tick by tick, and the summary (:class:`WalkSummary`) it gives."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from humanoid_srf.mpc import StateProjection
+from humanoid_srf.walking.estimator import Measurement
+from humanoid_srf.walking.geometry import outside_distance
+
+#: A projection that moves the CoM by more than this [m] (or its velocity by 10x this [m/s]) counts as a
+#: correction of the measured state in the summary.
+PROJECTION_REPORT = 1e-3
+
+
+@dataclass
+class WalkSummary:
+    """Outcome of a walk (the JSON of ``humanoid-srf walk --summary``).
+
+    ``max_cop_margin_violation_m``: worst distance of the measured CoP (contact forces) outside the
+    support polygon of the soles in contact; ``max_com_error_m``: worst horizontal distance between
+    the measured CoM and the planned one; ``cop_tracking_*``: distance between the measured CoP and
+    the plan's CoP (9) in single support; ``projected_states``: MPC samples whose measured state was
+    moved into X by more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move;
+    ``certificate_holds``: the walk was gated by a certificate that holds
+    (:func:`~humanoid_srf.walking.gate.certified_walk`), False for an ungated :func:`walk`.
+    """
+
+    fell: bool
+    fall_reason: str
+    duration_s: float
+    distance_m: float
+    lateral_m: float
+    steps: int
+    mean_speed_mps: float
+    max_cop_margin_violation_m: float
+    max_com_error_m: float
+    cop_tracking_median_m: float
+    cop_tracking_p95_m: float
+    realtime_factor: float
+    certificate_holds: bool
+    mpc_ms_median: float
+    ik_ms_median: float
+    projected_states: int
+    max_projection_m: float
+    final_com_speed_mps: float
+    simulated_s: float
+
+    def to_dict(self) -> dict[str, object]:
+        return asdict(self)
+
+
+def _median(values: list[float]) -> float:
+    return float(np.median(values)) if values else 0.0
+
+
+def _p95(values: list[float]) -> float:
+    return float(np.percentile(values, 95)) if values else 0.0
+
+
+@dataclass
+class WalkMetrics:
+    """Statistics accumulated during a walk."""
+
+    steps: int = 0
+    projected: int = 0
+    max_projection: float = 0.0
+    max_cop: float = 0.0
+    max_com_error: float = 0.0
+    mpc_ms: list[float] = field(default_factory=list)
+    ik_ms: list[float] = field(default_factory=list)
+    cop_errors: list[float] = field(default_factory=list)
+
+    def record_plan(self, projection: StateProjection, milliseconds: float) -> None:
+        """One MPC sample: its projection of the measured state onto X and its compute time."""
+        self.mpc_ms.append(milliseconds)
+        if (
+            projection.position_shift > PROJECTION_REPORT
+            or projection.velocity_shift > 10 * PROJECTION_REPORT
+        ):
+            self.projected += 1
+        self.max_projection = max(self.max_projection, projection.position_shift)
+
+    def record_tick(
+        self,
+        measurement: Measurement,
+        polygon: np.ndarray,
+        com_reference: np.ndarray,
+        cop_reference: np.ndarray,
+        track_cop: bool,
+    ) -> None:
+        """One control tick: CoP excursion outside ``polygon``, CoM error, and (``track_cop``, in single
+        support) the CoP tracking error against the plan's CoP."""
+        cop = measurement.contacts.cop
+        if cop is not None:
+            self.max_cop = max(self.max_cop, outside_distance(cop, polygon))
+            if track_cop and len(measurement.soles_in_contact()) == 1:  # the LIPM's CoP is real
+                self.cop_errors.append(float(np.linalg.norm(cop - cop_reference)))
+        com_error = float(np.linalg.norm(measurement.com[:2] - com_reference[:2]))
+        self.max_com_error = max(self.max_com_error, com_error)
+
+    def summary(
+        self,
+        *,
+        fall_reason: str,
+        duration: float,
+        displacement: np.ndarray,
+        final: Measurement,
+        simulated: float,
+        wall: float,
+        certificate_holds: bool,
+    ) -> WalkSummary:
+        """The summary of a walk of ``duration`` [s] (``simulated`` with the weight shift, ``wall`` of
+        compute) that moved the base by ``displacement`` (x, y) [m]."""
+        distance, lateral = (float(v) for v in displacement)
+        return WalkSummary(
+            fell=bool(fall_reason),
+            fall_reason=fall_reason,
+            duration_s=duration,
+            distance_m=distance,
+            lateral_m=lateral,
+            steps=self.steps,
+            mean_speed_mps=distance / duration if duration > 0 else 0.0,
+            max_cop_margin_violation_m=self.max_cop,
+            max_com_error_m=self.max_com_error,
+            cop_tracking_median_m=_median(self.cop_errors),
+            cop_tracking_p95_m=_p95(self.cop_errors),
+            realtime_factor=simulated / wall if wall > 0 else 0.0,
+            certificate_holds=certificate_holds,
+            mpc_ms_median=_median(self.mpc_ms),
+            ik_ms_median=_median(self.ik_ms),
+            projected_states=self.projected,
+            max_projection_m=self.max_projection,
+            final_com_speed_mps=float(np.linalg.norm(final.com_velocity[:2])),
+            simulated_s=simulated,
+        )

@@ -1,0 +1,92 @@
+"""The planner step: what the walking loop does at every MPC sample (every T).
+
+1. advance the gait by one sample (:func:`~humanoid_srf.gait.advance_gait`); at a foot switch the new
+   support foot is where the sole *really* landed (:meth:`PlannerStep.land`), so the MPC keeps planning
+   from reality;
+2. project the measured state onto X (5) (:class:`~humanoid_srf.mpc.FeasibleStateProjector`): the full
+   robot is not a LIPM and its measured state may lie just outside X; planning from its closest point
+   of X keeps every plan inside the certified set;
+3. solve the MPC (:class:`~humanoid_srf.mpc.WalkingMPC`) from that state.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from humanoid_srf.gait import GaitState, advance_gait
+from humanoid_srf.lipm import axis_dynamics, two_axis
+from humanoid_srf.mpc import FeasibleStateProjector, MPCPlan, StateProjection, WalkingMPC
+from humanoid_srf.params import WalkingConfig
+
+
+@dataclass(frozen=True)
+class PlannerOutput:
+    """One MPC sample: the plan, the projection of the measured state it was made from, and the wall
+    time of projection and solve [ms]."""
+
+    plan: MPCPlan
+    projection: StateProjection
+    milliseconds: float
+
+
+class PlannerStep:
+    """The gait, the current plan, and the MPC that makes the next one (see the module docstring).
+
+    Attributes:
+        gait: where the feet are and where the gait is.
+        plan: the last plan (None before the first sample).
+        x_plan: the state (world) the last plan was made from.
+    """
+
+    def __init__(self, config: WalkingConfig, gait: GaitState) -> None:
+        self.config = config
+        self.mpc = WalkingMPC(config)
+        self.projector = FeasibleStateProjector(config)
+        self.gait = gait
+        self.plan: MPCPlan | None = None
+        self.x_plan = np.zeros(6)
+        A0, B0 = axis_dynamics(config.mpc.sampling_time)
+        self._A, self._B = two_axis(A0), two_axis(B0)
+
+    def advance(self, walking: bool) -> bool:
+        """Advance the gait one sample after the last plan (no-op before the first); ``walking=False``
+        once a stop is commanded.  Returns True at a foot switch."""
+        if self.plan is None:
+            return False
+        previous = self.gait.phase.support
+        self.gait = advance_gait(self.gait, self.plan, self.config, walking=walking)
+        return self.gait.phase.support != previous
+
+    def land(self, measured_sole: np.ndarray) -> None:
+        """After a foot switch: the support foot is the measured sole (2,), not the planned footstep."""
+        self.gait = replace(self.gait, support_foot=np.array(measured_sole, dtype=float))
+
+    def predicted_acceleration(self) -> np.ndarray:
+        """The CoM acceleration (2,) the last plan predicts now (zero before the first plan): the part
+        of the state nothing measures."""
+        if self.plan is None:
+            return np.zeros(2)
+        return self.predicted_state()[[2, 5]]
+
+    def predicted_state(self) -> np.ndarray:
+        """The state (world, 6,) the last plan predicts one sample after it was made, by (15)."""
+        if self.plan is None:
+            return self.x_plan.copy()
+        return self._A @ self.x_plan + self._B @ self.plan.jerk
+
+    def solve(self, state: np.ndarray, velocity_reference: np.ndarray) -> PlannerOutput:
+        """Project ``state`` (world, 6,) onto X at the current phase and plan from it.
+
+        Raises:
+            InfeasibleMPCError: when X is empty at this phase or the MPC has no solution.
+        """
+        start = time.perf_counter()
+        projection = self.projector.project(state, self.gait.support_foot, self.gait.phase)
+        self.plan = self.mpc.plan(
+            projection.state, self.gait.support_foot, self.gait.phase, velocity_reference
+        )
+        self.x_plan = projection.state
+        return PlannerOutput(self.plan, projection, (time.perf_counter() - start) * 1e3)

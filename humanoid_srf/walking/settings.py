@@ -1,0 +1,110 @@
+"""How to walk: the settings of one walk (:class:`WalkSettings`) and the pushes applied during it."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from humanoid_srf.params import ConfigError, WalkingConfig
+
+
+@dataclass(frozen=True)
+class Push:
+    """A horizontal force on the pelvis (``base_link``) during the walk (a robustness test).
+
+    Attributes:
+        time: start [s, from the start of walking].
+        force: (fx, fy) world frame [N].
+        duration: how long it acts [s].
+    """
+
+    time: float
+    force: tuple[float, float]
+    duration: float = 0.1
+
+    def wrench(self, t: float) -> np.ndarray:
+        """The 6-D ``xfrc_applied`` row at time ``t`` (zero outside the push)."""
+        active = self.time <= t < self.time + self.duration
+        return np.r_[self.force, 0.0, 0.0, 0.0, 0.0] if active else np.zeros(6)
+
+
+@dataclass(frozen=True)
+class WalkSettings:
+    """How to walk.
+
+    Attributes:
+        duration: walking time after the initial weight shift [s].
+        speed, lateral: CoM velocity command [m/s].
+        stop_at: time [s, from the start of walking] of a stop command (None: never).
+        ik_rate: IK (and actuator target) rate [Hz]; a multiple of 1/T.
+        swing_height: apex height of the swing foot [m].
+        double_support: time at both ends of a step during which the swing foot stays on the ground [s].
+        weight_shift: duration of the initial CoM shift over the first support foot [s].
+        record_rate: rate of the emitted frames [Hz]; at most ``ik_rate``.
+        ramp: time over which the velocity command rises from 0 to (speed, lateral) [s].
+        com_lead: how far ahead on the planned CoM trajectory the IK is sent [s] (compensates the lag of
+            the position servos).
+        lag_compensation: fraction of the measured CoM lag (measured minus IK model CoM at the last MPC
+            sample) that the IK target anticipates (0: none, 1: all).
+        settle: after a stop, once the MPC's schedule stands on its last support foot, time [s] in
+            which the CoM is brought to rest between both feet (double support, see :func:`settle_path`).
+        velocity_integral_gain: gain [1/s] of the integral of the velocity error added to the MPC's
+            velocity reference (0 disables it).
+        max_velocity_correction: bound [m/s] on that correction.
+        push: an optional horizontal push on the pelvis.
+        feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
+            prediction (False: open loop, a diagnostic of the tracking alone).
+    """
+
+    duration: float = 20.0
+    speed: float = 0.3
+    lateral: float = 0.0
+    stop_at: float | None = None
+    ik_rate: float = 100.0
+    swing_height: float = 0.05
+    double_support: float = 0.1
+    weight_shift: float = 1.5
+    record_rate: float = 50.0
+    ramp: float = 1.0
+    com_lead: float = 0.0
+    feedback: bool = True
+    push: Push | None = None
+    lag_compensation: float = 0.5
+    settle: float = 1.5
+    velocity_integral_gain: float = 0.5
+    max_velocity_correction: float = 0.1
+
+    def validate(self, config: WalkingConfig) -> WalkSettings:
+        """Raise :class:`~humanoid_srf.params.ConfigError` naming the first bad field."""
+        for name in ("duration", "ik_rate", "weight_shift", "record_rate", "swing_height"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise ConfigError(f"walk.{name}", f"must be a finite number > 0, got {value}")
+        for name in ("ramp", "com_lead", "settle", "velocity_integral_gain", "max_velocity_correction"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
+        for name in ("speed", "lateral"):
+            if not math.isfinite(getattr(self, name)):
+                raise ConfigError(f"walk.{name}", f"must be finite, got {getattr(self, name)}")
+        if self.push is not None and not (
+            math.isfinite(self.push.time)
+            and self.push.duration > 0
+            and all(map(math.isfinite, self.push.force))
+        ):
+            raise ConfigError("walk.push", f"needs a finite time, force and a duration > 0, got {self.push}")
+        if self.stop_at is not None and not (math.isfinite(self.stop_at) and self.stop_at >= 0.0):
+            raise ConfigError("walk.stop_at", f"must be a time >= 0 s, got {self.stop_at}")
+        T = config.mpc.sampling_time
+        ticks = self.ik_rate * T
+        if round(ticks) < 1 or abs(ticks - round(ticks)) > 1e-9:
+            raise ConfigError("walk.ik_rate", f"{self.ik_rate} Hz is not a multiple of 1/T = {1 / T:g} Hz")
+        if self.record_rate > self.ik_rate:
+            raise ConfigError("walk.record_rate", f"must be at most ik_rate = {self.ik_rate} Hz")
+        if not 0.0 <= self.double_support < config.mpc.step_duration / 2:
+            raise ConfigError(
+                "walk.double_support", f"must be in [0, t_s / 2 = {config.mpc.step_duration / 2} s)"
+            )
+        return self

@@ -1,0 +1,89 @@
+"""The supervisor: the phases of a walk, the velocity command in force, and fall detection.
+
+A walk goes through :class:`WalkMode` in order: ``WEIGHT_SHIFT`` (the CoM moves over the first support
+foot, double support), ``WALKING``, ``STOPPING`` (a stop was commanded: the planned steps are taken, no
+new one enters the horizon), ``STANDING`` (the schedule stands on its last support foot; the CoM
+settles between both feet).  :func:`fall_reason` ends any of them.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+
+from humanoid_srf.walking.estimator import Measurement
+from humanoid_srf.walking.settings import WalkSettings
+
+#: Tolerance [s] on the time of a stop command (ticks are multiples of the IK period).
+_STOP_TIME_TOL = 1e-9
+
+
+class WalkMode(enum.Enum):
+    """The phases of a walk (see the module docstring)."""
+
+    WEIGHT_SHIFT = "weight_shift"
+    WALKING = "walking"
+    STOPPING = "stopping"
+    STANDING = "standing"
+
+
+@dataclass(frozen=True)
+class FallLimits:
+    """When the robot has fallen.
+
+    Attributes:
+        min_base_height: the floating base below this height [m] (0.6 m: Talos's pelvis stands at
+            about 1.0 m and at 0.9 m with the knees bent for walking; 0.6 m is a collapse).
+        max_trunk_tilt: the base's z axis further than this from the vertical [rad] (0.5 rad = 29°;
+            the walking trunk stays within a few degrees).
+    """
+
+    min_base_height: float = 0.6
+    max_trunk_tilt: float = 0.5
+
+
+def fall_reason(measurement: Measurement, limits: FallLimits = FallLimits()) -> str:
+    """Why the robot is considered fallen ("" when it is not): base too low, trunk too tilted, or any
+    geom other than a sole touching the floor."""
+    if measurement.base_height < limits.min_base_height:
+        return f"base height {measurement.base_height:.2f} m"
+    if measurement.trunk_tilt > limits.max_trunk_tilt:
+        return f"trunk tilt {measurement.trunk_tilt:.2f} rad"
+    if measurement.contacts.other_geoms:
+        return f"non-foot contact with the floor: {', '.join(measurement.contacts.other_geoms)}"
+    return ""
+
+
+class Supervisor:
+    """Decides the command and the mode of the walk from the time and the gait."""
+
+    def __init__(self, settings: WalkSettings, control_period: float) -> None:
+        self.settings = settings
+        self.control_period = control_period
+        self.mode = WalkMode.WEIGHT_SHIFT
+
+    def stop_commanded(self, t: float) -> bool:
+        """Whether a stop is in force at walking time ``t`` [s]."""
+        stop_at = self.settings.stop_at
+        return stop_at is not None and t >= stop_at - _STOP_TIME_TOL
+
+    def command(self, t: float) -> np.ndarray:
+        """The CoM velocity command (2,) [m/s] for the control period starting at ``t``: it rises
+        linearly over ``settings.ramp`` and is zero once a stop is commanded."""
+        if self.stop_commanded(t):
+            return np.zeros(2)
+        ramp = self.settings.ramp
+        rise = 1.0 if ramp == 0.0 else min(1.0, (t + self.control_period) / ramp)
+        return rise * np.array([self.settings.speed, self.settings.lateral])
+
+    def update(self, t: float, gait_standing: bool) -> WalkMode:
+        """The mode at walking time ``t`` (call at every MPC sample, with the gait after its advance)."""
+        if gait_standing:
+            self.mode = WalkMode.STANDING
+        elif self.stop_commanded(t):
+            self.mode = WalkMode.STOPPING
+        else:
+            self.mode = WalkMode.WALKING
+        return self.mode

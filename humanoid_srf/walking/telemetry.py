@@ -1,0 +1,58 @@
+"""The plain records the walking loop emits (:mod:`humanoid_srf.records`), built from its measurements
+and references; the loop hands them to a sink and knows nothing of how they are stored."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from humanoid_srf.lipm import capture_point
+from humanoid_srf.mpc import MPCPlan
+from humanoid_srf.records import FrameRecord, PlanRecord
+from humanoid_srf.walking.estimator import Measurement
+from humanoid_srf.walking.plant import TalosPlant
+
+Sink = Callable[[FrameRecord | PlanRecord], None]
+
+
+def plan_record(t: float, plan: MPCPlan, com_height: float) -> PlanRecord:
+    """The plan made at walking time ``t``."""
+    return PlanRecord(
+        t, plan.footsteps, plan.states[:, [0, 3]], plan.cop, plan.support_foot, com_height=com_height
+    )
+
+
+def frame_record(
+    t: float,
+    plant: TalosPlant,
+    measurement: Measurement,
+    polygon: np.ndarray,
+    com_reference: np.ndarray,
+    command: np.ndarray,
+    timings_ms: tuple[float, float],
+    omega: float,
+) -> FrameRecord:
+    """One frame at time ``t``: the bodies of ``plant``, the measurement of this tick and its support
+    ``polygon`` (k, 2), the CoM reference, the command, and the (MPC, IK) wall times [ms]."""
+    com, vcom = measurement.com, measurement.com_velocity
+    cop = measurement.contacts.cop
+    data = plant.mj_data
+    return FrameRecord(
+        time=t,
+        body_names=plant.body_names,
+        body_positions=data.xpos[plant.body_ids],
+        body_quats_wxyz=data.xquat[plant.body_ids],
+        com=com,
+        com_reference=com_reference,
+        cop_measured=None if cop is None else np.r_[cop, 0.0],
+        capture_point=np.r_[capture_point(com[:2], vcom[:2], omega), 0.0],
+        support_polygon=np.c_[polygon, np.zeros(len(polygon))],
+        left_foot=np.r_[measurement.left_sole, 0.0],
+        right_foot=np.r_[measurement.right_sole, 0.0],
+        com_velocity=vcom[:2],
+        velocity_command=command,
+        cop_bounds=np.c_[polygon.min(axis=0), polygon.max(axis=0)],
+        mpc_ms=timings_ms[0],
+        ik_ms=timings_ms[1],
+    )

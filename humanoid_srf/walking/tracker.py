@@ -1,0 +1,238 @@
+"""The tracker: IK targets from the plan, at every control tick.
+
+* **CoM reference**: the plan's CoM, ``tau`` after its sample, by the LIPM dynamics (15) under the
+  plan's first jerk.
+* **Swing foot**: lifts off after ``double_support``, follows :func:`~humanoid_srf.robot.swing.
+  swing_foot_trajectory` to the plan's first footstep and lands ``double_support`` before the switch.
+* **Two worlds**: the IK integrates its own model (open-loop kinematics, stiff servos), which drifts from
+  MuJoCo's by small foot slips.  References are passed relative to the support foot, shifted by
+  ``ik_offset = IK support sole - measured support sole``, and re-anchored at every foot switch.
+* **Lag compensation**: the position servos lag the IK; a fraction of the measured lag (measured CoM
+  minus IK model CoM, in the MPC's world) is anticipated in the CoM target.
+* **Velocity integral**: the full robot's CoP differs from the LIPM's by slowly varying offsets, which a
+  velocity-tracking MPC alone leaves as a steady-state velocity error; an integral of it is added to the
+  MPC's velocity *reference* (never to its certified constraints).
+* **Settling**: standing after a stop, both feet stay down and the CoM follows :func:`settle_path` to
+  the middle of the feet (a double support the MPC's LIPM does not model).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from humanoid_srf.gait import GaitState
+from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
+from humanoid_srf.mpc import MPCPlan
+from humanoid_srf.params import WalkingConfig
+from humanoid_srf.robot.constants import SOLE_CENTER_X
+from humanoid_srf.robot.ik import IKTargets
+from humanoid_srf.robot.model import RobotModel
+from humanoid_srf.robot.swing import minimum_jerk, pose_from_xy_yaw, swing_foot_trajectory
+from humanoid_srf.schedule import Side
+from humanoid_srf.walking.estimator import Measurement
+from humanoid_srf.walking.settings import WalkSettings
+
+#: The weight shift reaches the CoM goal at this fraction of its duration, then holds it.
+WEIGHT_SHIFT_MOTION = 0.8
+#: Where the CoM rests after the weight shift: this fraction of the way from the first support sole
+#: to the other one (0: above the support sole centre).
+WEIGHT_SHIFT_FRACTION = 0.25
+
+
+def sole_pose(centre: np.ndarray, z: float = 0.0) -> pin.SE3:
+    """Flat pose of the sole frame whose box centre is at ``centre`` (x, y)."""
+    return pose_from_xy_yaw(centre[0] - SOLE_CENTER_X, centre[1], 0.0, z)
+
+
+def ik_sole_centre(robot: RobotModel, q: np.ndarray, side: Side) -> np.ndarray:
+    """(x, y) of the sole box centre in the IK's model at ``q``."""
+    pose = robot.frame_pose(q, robot.sole_id(side.value))
+    return (pose.translation + pose.rotation @ np.array([SOLE_CENTER_X, 0.0, 0.0]))[:2]
+
+
+def settle_path(
+    start: np.ndarray, velocity: np.ndarray, goal: np.ndarray, t: float, duration: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Quintic from ``start`` moving at ``velocity`` (zero acceleration) to rest at ``goal`` in
+    ``duration``: position and velocity at time ``t`` (clamped to the end; ``duration = 0`` is at the
+    goal at once)."""
+    s = min(max(t / duration, 0.0), 1.0) if duration > 0.0 else 1.0
+    d, vT = np.asarray(goal) - start, np.asarray(velocity) * duration
+    a3, a4, a5 = 10 * d - 6 * vT, -15 * d + 8 * vT, 6 * d - 3 * vT
+    position = start + vT * s + a3 * s**3 + a4 * s**4 + a5 * s**5
+    rate = vT + 3 * a3 * s**2 + 4 * a4 * s**3 + 5 * a5 * s**4
+    return position, (rate / duration if s < 1.0 else np.zeros(2))
+
+
+@dataclass
+class VelocityIntegral:
+    """Integral of the CoM velocity error (2,) [m], and the correction it adds to the velocity reference.
+
+    Attributes:
+        gain: [1/s], correction = gain * integral.
+        limit: bound on each component of the correction [m/s].
+    """
+
+    gain: float
+    limit: float
+    integral: np.ndarray
+
+    def update(self, error: np.ndarray, dt: float) -> None:
+        """Integrate ``error`` [m/s] over ``dt`` [s]."""
+        self.integral += dt * error
+
+    def correction(self) -> np.ndarray:
+        """The velocity correction [m/s]."""
+        return np.clip(self.gain * self.integral, -self.limit, self.limit)
+
+
+@dataclass(frozen=True)
+class SettleStart:
+    """Where the robot began standing after a stop: time [s], CoM (2,), CoM velocity (2,), goal (2,)."""
+
+    time: float
+    com: np.ndarray
+    com_velocity: np.ndarray
+    goal: np.ndarray
+
+
+@dataclass(frozen=True)
+class TrackingReference:
+    """What the tracker sends to the IK this tick, and the references it came from (MPC world).
+
+    Attributes:
+        targets: the IK targets (IK world).
+        com: CoM reference (3,).
+        cop: CoP (9) of the reference state (2,).
+    """
+
+    targets: IKTargets
+    com: np.ndarray
+    cop: np.ndarray
+
+
+class Tracker:
+    """Turns the current plan into IK targets at every control tick (see the module docstring)."""
+
+    def __init__(self, config: WalkingConfig, settings: WalkSettings, left: np.ndarray, right: np.ndarray):
+        self.config = config
+        self.settings = settings
+        self.ik_dt = 1.0 / settings.ik_rate
+        #: Sole centres in the IK's world, where the stance feet are held.
+        self.ik_feet = {Side.LEFT: np.array(left, dtype=float), Side.RIGHT: np.array(right, dtype=float)}
+        #: IK support sole minus measured support sole (maps the MPC's world into the IK's).
+        self.ik_offset = np.zeros(2)
+        #: Measured CoM minus the IK model's CoM at the last MPC sample (servo lag and compliance).
+        self.lag = np.zeros(2)
+        self.velocity_integral = VelocityIntegral(
+            settings.velocity_integral_gain, settings.max_velocity_correction, np.zeros(2)
+        )
+        self.settle: SettleStart | None = None
+
+    # ------------------------------------------------------------------------- at an MPC sample
+    def weight_shift_targets(self, tick: int, com_start: np.ndarray) -> IKTargets:
+        """IK targets of tick ``tick`` of the initial weight shift: the CoM goes from ``com_start`` to
+        rest over the right (first support) sole, at the LIPM height, along a minimum-jerk path."""
+        left, right = self.ik_feet[Side.LEFT], self.ik_feet[Side.RIGHT]
+        goal = np.r_[right + WEIGHT_SHIFT_FRACTION * (left - right), self.config.robot.com_height]
+        n_ticks = round(self.settings.weight_shift * self.settings.ik_rate)
+        blend, _ = minimum_jerk(min(1.0, (tick + 1) / (WEIGHT_SHIFT_MOTION * n_ticks)))
+        return IKTargets(com_start + blend * (goal - com_start), sole_pose(left), sole_pose(right))
+
+    def reanchor(
+        self, ik_left: np.ndarray, ik_right: np.ndarray, support: Side, measured: np.ndarray
+    ) -> None:
+        """After a foot switch: the IK holds its feet where its model has them, and the offset between
+        the worlds is re-measured at the new support sole (``measured``, MPC world)."""
+        self.ik_feet = {Side.LEFT: ik_left, Side.RIGHT: ik_right}
+        self.ik_offset = self.ik_feet[support] - measured
+
+    def start_settling(self, t: float, measurement: Measurement) -> None:
+        """The robot stands on its last support foot from ``t`` on: settle between both feet."""
+        goal = (measurement.left_sole + measurement.right_sole) / 2
+        self.settle = SettleStart(t, measurement.com[:2].copy(), measurement.com_velocity[:2].copy(), goal)
+
+    def update_lag(self, measured_com: np.ndarray, ik_com: np.ndarray) -> None:
+        """Re-measure the servo lag from the measured CoM and the IK model's CoM (3,)."""
+        self.lag = measured_com[:2] - (ik_com[:2] - self.ik_offset)
+
+    def velocity_reference(
+        self, command: np.ndarray, measured_velocity: np.ndarray, stopping: bool
+    ) -> np.ndarray:
+        """The MPC's velocity reference (2,): the command plus the integral correction (the command
+        alone once a stop is commanded, when the integral is frozen)."""
+        if self.settings.feedback and not stopping:
+            self.velocity_integral.update(command - measured_velocity[:2], self.config.mpc.sampling_time)
+        correction = self.velocity_integral.correction()
+        return command if stopping else command + correction
+
+    # ---------------------------------------------------------------------------- at every tick
+    def reference(
+        self, t: float, sub: int, plan: MPCPlan, x_plan: np.ndarray, gait: GaitState
+    ) -> TrackingReference:
+        """IK targets ``sub + 1`` IK steps after the last MPC sample (made at ``t - sub * ik_dt`` from
+        ``x_plan``), and the CoM and CoP references."""
+        tau = (sub + 1) * self.ik_dt
+        A_tau, B_tau = axis_dynamics(tau + self.settings.com_lead)
+        x_ref = two_axis(A_tau) @ x_plan + two_axis(B_tau) @ plan.jerk
+        com_ref = np.array([x_ref[0], x_ref[3], self.config.robot.com_height])
+        # The MPC plans from the measured CoM; the IK moves its own model by the planned increments (it
+        # starts each sample where it is, not where the lagging robot is), hence the lag is subtracted.
+        lag_weight = self.settings.lag_compensation
+        poses = {side: sole_pose(self.ik_feet[side]) for side in (Side.LEFT, Side.RIGHT)}
+        contact = {Side.LEFT: True, Side.RIGHT: True}
+        velocity: dict[Side, np.ndarray | None] = {Side.LEFT: None, Side.RIGHT: None}
+        if gait.standing and self.settle is not None:
+            elapsed = t + self.ik_dt - self.settle.time
+            com_ref[:2], x_ref[[1, 4]] = settle_path(
+                self.settle.com, self.settle.com_velocity, self.settle.goal, elapsed, self.settings.settle
+            )
+            # The settle path is feed-forward: the lag it started with fades out as the CoM comes to rest.
+            lag_weight *= max(0.0, 1.0 - elapsed / self.settings.settle) if self.settings.settle > 0 else 0.0
+        elif len(plan.footsteps):
+            self._swing(
+                gait, gait.phase.sample * self.config.mpc.sampling_time + tau, plan, poses, contact, velocity
+            )
+        offset = np.r_[self.ik_offset - lag_weight * self.lag, 0.0]
+        targets = IKTargets(
+            com=com_ref + offset,
+            left_foot=poses[Side.LEFT],
+            right_foot=poses[Side.RIGHT],
+            left_contact=contact[Side.LEFT],
+            right_contact=contact[Side.RIGHT],
+            com_velocity=np.array([x_ref[1], x_ref[4], 0.0]),
+            left_foot_velocity=velocity[Side.LEFT],
+            right_foot_velocity=velocity[Side.RIGHT],
+        )
+        return TrackingReference(targets, com_ref, state_cop(x_ref, self.config.robot.omega))
+
+    def _swing(
+        self,
+        gait: GaitState,
+        t_step: float,
+        plan: MPCPlan,
+        poses: dict[Side, pin.SE3],
+        contact: dict[Side, bool],
+        velocity: dict[Side, np.ndarray | None],
+    ) -> None:
+        """Swing-foot pose, velocity and contact at ``t_step`` into the step (IK world), in place."""
+        swing = gait.phase.support.other
+        t_s, ds = self.config.mpc.step_duration, self.settings.double_support
+        target = plan.footsteps[0] + self.ik_offset
+        if ds < t_step < t_s - ds:
+            contact[swing] = False
+            sample = swing_foot_trajectory(
+                (*self.ik_feet[swing], 0.0),  # where the swing foot lifted off
+                (*target, 0.0),
+                t_step - ds,
+                t_s - 2 * ds,
+                self.settings.swing_height,
+            )
+            poses[swing] = sample.pose
+            poses[swing].translation[0] -= SOLE_CENTER_X
+            velocity[swing] = sample.velocity
+        elif t_step >= t_s - ds:
+            poses[swing] = sole_pose(target)

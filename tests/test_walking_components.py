@@ -1,0 +1,253 @@
+"""The walking loop's components, one by one, without MuJoCo: supervisor, estimator layout, tracker,
+planner step, metrics, settle path."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from humanoid_srf.gait import GaitState
+from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
+from humanoid_srf.mpc import StateProjection
+from humanoid_srf.params import talos
+from humanoid_srf.schedule import Phase, Side
+from humanoid_srf.walking.estimator import Measurement, lipm_state
+from humanoid_srf.walking.metrics import WalkMetrics
+from humanoid_srf.walking.planner_step import PlannerStep
+from humanoid_srf.walking.sensing import ContactState
+from humanoid_srf.walking.settings import WalkSettings
+from humanoid_srf.walking.supervisor import FallLimits, Supervisor, WalkMode, fall_reason
+from humanoid_srf.walking.tracker import Tracker, VelocityIntegral, settle_path
+
+LEFT, RIGHT = np.array([0.0, 0.1]), np.array([0.0, -0.1])
+
+
+def _measurement(
+    com=(0.0, 0.0, 0.85),
+    velocity=(0.0, 0.0, 0.0),
+    cop=(0.0, 0.0),
+    left=True,
+    right=True,
+    others=(),
+    base_height=0.95,
+    tilt=0.0,
+) -> Measurement:
+    contacts = ContactState(None if cop is None else np.array(cop), 900.0, left, right, tuple(others))
+    return Measurement(
+        np.array(com), np.array(velocity), LEFT.copy(), RIGHT.copy(), contacts, base_height, tilt
+    )
+
+
+# ------------------------------------------------------------------------------------ settle path
+
+
+def test_settle_path_boundary_conditions() -> None:
+    start, velocity, goal, duration = np.array([0.1, -0.05]), np.array([0.3, 0.1]), np.array([0.4, 0.0]), 1.5
+    p0, v0 = settle_path(start, velocity, goal, 0.0, duration)
+    np.testing.assert_allclose(p0, start, atol=1e-15)
+    np.testing.assert_allclose(v0, velocity, atol=1e-12)
+    p1, v1 = settle_path(start, velocity, goal, duration, duration)
+    np.testing.assert_allclose(p1, goal, atol=1e-12)
+    np.testing.assert_array_equal(v1, np.zeros(2))
+    # Clamped after the end, and the velocity is the derivative of the position.
+    np.testing.assert_allclose(settle_path(start, velocity, goal, 3.0, duration)[0], goal, atol=1e-12)
+    t, h = 0.6, 1e-6
+    dp = (
+        settle_path(start, velocity, goal, t + h, duration)[0]
+        - settle_path(start, velocity, goal, t - h, duration)[0]
+    ) / (2 * h)
+    np.testing.assert_allclose(dp, settle_path(start, velocity, goal, t, duration)[1], atol=1e-7)
+    # Zero acceleration at both ends (finite differences of the velocity).
+    for end in (0.0, duration - h):
+        a = (
+            settle_path(start, velocity, goal, end + h, duration)[1]
+            - settle_path(start, velocity, goal, end, duration)[1]
+        ) / h
+        assert np.all(np.abs(a) < 1e-4), a
+
+
+def test_settle_path_of_zero_duration_is_at_the_goal() -> None:
+    position, velocity = settle_path(np.zeros(2), np.ones(2), np.array([1.0, 2.0]), 0.0, 0.0)
+    np.testing.assert_array_equal(position, [1.0, 2.0])
+    np.testing.assert_array_equal(velocity, np.zeros(2))
+
+
+# ------------------------------------------------------------------------------------ supervisor
+
+
+def test_command_ramps_then_stops() -> None:
+    supervisor = Supervisor(WalkSettings(speed=0.3, lateral=-0.1, ramp=1.0, stop_at=5.0), 0.01)
+    np.testing.assert_allclose(supervisor.command(0.0), [0.003, -0.001])
+    np.testing.assert_allclose(supervisor.command(0.49), [0.15, -0.05])
+    np.testing.assert_allclose(supervisor.command(2.0), [0.3, -0.1])
+    np.testing.assert_array_equal(supervisor.command(5.0), [0.0, 0.0])
+    assert not supervisor.stop_commanded(4.99) and supervisor.stop_commanded(5.0)
+    no_ramp = Supervisor(WalkSettings(speed=0.2, ramp=0.0), 0.01)
+    np.testing.assert_array_equal(no_ramp.command(0.0), [0.2, 0.0])
+
+
+def test_supervisor_modes_follow_the_stop_and_the_gait() -> None:
+    supervisor = Supervisor(WalkSettings(stop_at=2.0), 0.01)
+    assert supervisor.mode is WalkMode.WEIGHT_SHIFT
+    assert supervisor.update(1.0, gait_standing=False) is WalkMode.WALKING
+    assert supervisor.update(2.5, gait_standing=False) is WalkMode.STOPPING
+    assert supervisor.update(3.0, gait_standing=True) is WalkMode.STANDING
+
+
+@pytest.mark.parametrize(
+    ("changes", "fragment"),
+    [
+        ({}, ""),
+        ({"base_height": 0.55}, "base height 0.55"),
+        ({"tilt": 0.6}, "trunk tilt 0.60"),
+        ({"others": ("arm_left_7_link_collision",)}, "non-foot contact"),
+    ],
+)
+def test_fall_reason(changes: dict, fragment: str) -> None:
+    reason = fall_reason(_measurement(**changes))
+    assert (fragment in reason) if fragment else reason == ""
+
+
+def test_fall_limits_are_parameters() -> None:
+    assert fall_reason(_measurement(base_height=0.7), FallLimits(min_base_height=0.8)).startswith(
+        "base height"
+    )
+
+
+# ------------------------------------------------------------------------------------ estimator
+
+
+def test_lipm_state_layout_is_that_of_equation_16() -> None:
+    m = _measurement(com=(1.0, 2.0, 0.85), velocity=(3.0, 4.0, 0.5))
+    np.testing.assert_array_equal(lipm_state(m, np.array([5.0, 6.0])), [1.0, 3.0, 5.0, 2.0, 4.0, 6.0])
+
+
+def test_support_polygon_is_the_sole_in_contact() -> None:
+    from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
+
+    polygon = _measurement(left=False).support_polygon()
+    np.testing.assert_allclose(polygon.min(axis=0), RIGHT - np.array([SOLE_HALF_LENGTH, SOLE_HALF_WIDTH]))
+    np.testing.assert_allclose(polygon.max(axis=0), RIGHT + np.array([SOLE_HALF_LENGTH, SOLE_HALF_WIDTH]))
+    both = _measurement().support_polygon()
+    np.testing.assert_allclose(both.max(axis=0)[1], LEFT[1] + SOLE_HALF_WIDTH)
+
+
+# ------------------------------------------------------------------------------------ metrics
+
+
+def test_metrics_track_the_cop_only_in_single_support() -> None:
+    metrics = WalkMetrics()
+    single = _measurement(cop=(0.03, -0.1), left=False)
+    polygon = single.support_polygon()
+    metrics.record_tick(single, polygon, np.array([0.0, 0.0, 0.85]), np.array([0.0, -0.1]), track_cop=True)
+    metrics.record_tick(_measurement(cop=(0.0, 0.0)), polygon, np.zeros(3), np.zeros(2), track_cop=True)
+    metrics.record_tick(single, polygon, np.zeros(3), np.zeros(2), track_cop=False)
+    assert metrics.cop_errors == [pytest.approx(0.03)]
+    # The double-support CoP (0, 0) lies 0.1 - 0.0672 m outside the right sole alone.
+    assert metrics.max_cop == pytest.approx(0.1 - 0.0672)
+
+
+def test_metrics_count_projections_above_the_report_threshold() -> None:
+    metrics = WalkMetrics()
+    for position, velocity in ((0.0, 0.0), (5e-4, 5e-3), (2e-3, 0.0), (0.0, 0.02)):
+        metrics.record_plan(StateProjection(np.zeros(6), 0.0, position, velocity), 1.0)
+    assert metrics.projected == 2
+    assert metrics.max_projection == pytest.approx(2e-3)
+    summary = metrics.summary(
+        fall_reason="",
+        duration=2.0,
+        displacement=np.array([0.5, 0.1]),
+        final=_measurement(velocity=(0.3, 0.4, 0.0)),
+        simulated=3.0,
+        wall=1.5,
+        certificate_holds=False,
+    )
+    assert summary.mean_speed_mps == pytest.approx(0.25)
+    assert summary.realtime_factor == pytest.approx(2.0)
+    assert summary.final_com_speed_mps == pytest.approx(0.5)
+    assert not summary.fell and not summary.certificate_holds
+
+
+# ------------------------------------------------------------------------------------ tracker
+
+
+def test_velocity_integral_integrates_and_clips() -> None:
+    integral = VelocityIntegral(gain=0.5, limit=0.1, integral=np.zeros(2))
+    integral.update(np.array([0.2, -0.1]), 0.1)
+    np.testing.assert_allclose(integral.correction(), [0.01, -0.005])
+    for _ in range(100):
+        integral.update(np.array([0.2, -0.1]), 0.1)
+    np.testing.assert_allclose(integral.correction(), [0.1, -0.1])
+
+
+def _planner_and_tracker(settings: WalkSettings) -> tuple[PlannerStep, Tracker]:
+    config = talos()
+    planner = PlannerStep(config, GaitState(Phase(0, Side.RIGHT, config.mpc.steps), RIGHT.copy()))
+    tracker = Tracker(config, settings, LEFT, RIGHT)
+    x0 = np.zeros(6)
+    x0[[0, 3]] = RIGHT + 0.25 * (LEFT - RIGHT)
+    planner.solve(x0, np.array([0.2, 0.0]))
+    return planner, tracker
+
+
+def test_planner_step_predicts_by_equation_15_and_lands_on_the_measured_sole() -> None:
+    planner, _ = _planner_and_tracker(WalkSettings())
+    A0, B0 = axis_dynamics(talos().mpc.sampling_time)
+    expected = two_axis(A0) @ planner.x_plan + two_axis(B0) @ planner.plan.jerk
+    np.testing.assert_allclose(planner.predicted_state(), expected)
+    np.testing.assert_allclose(planner.predicted_state(), planner.plan.states[1], atol=1e-12)
+    switched = []
+    for _ in range(8):  # one step of P = 8 samples, re-planning at each sample from the prediction
+        switched.append(planner.advance(walking=True))
+        planner.solve(planner.predicted_state(), np.array([0.2, 0.0]))
+    assert switched == [False] * 7 + [True]
+    assert planner.gait.phase == Phase(0, Side.LEFT, planner.gait.phase.steps)
+    planner.land(np.array([0.31, 0.12]))
+    np.testing.assert_array_equal(planner.gait.support_foot, [0.31, 0.12])
+
+
+def test_tracker_reference_is_the_plan_at_the_next_sample() -> None:
+    settings = WalkSettings()
+    planner, tracker = _planner_and_tracker(settings)
+    last = round(settings.ik_rate * talos().mpc.sampling_time) - 1  # tau = T
+    reference = tracker.reference(0.0, last, planner.plan, planner.x_plan, planner.gait)
+    x1 = planner.plan.states[1]
+    np.testing.assert_allclose(reference.com[:2], x1[[0, 3]], atol=1e-12)
+    np.testing.assert_allclose(reference.cop, state_cop(x1, talos().robot.omega), atol=1e-12)
+    # Sample 0 of the step is double support: both feet are held where the IK has them.
+    assert reference.targets.left_contact and reference.targets.right_contact
+    np.testing.assert_allclose(reference.targets.com[:2], reference.com[:2])  # no offset, no lag yet
+
+
+def test_tracker_lifts_the_swing_foot_mid_step() -> None:
+    settings = WalkSettings()
+    planner, tracker = _planner_and_tracker(settings)
+    gait = GaitState(Phase(4, Side.RIGHT, planner.gait.phase.steps), RIGHT.copy())  # mid-step
+    reference = tracker.reference(0.4, 0, planner.plan, planner.x_plan, gait)
+    assert reference.targets.right_contact and not reference.targets.left_contact
+    assert reference.targets.left_foot.translation[2] > 0.5 * settings.swing_height
+    assert reference.targets.left_foot_velocity is not None
+
+
+def test_tracker_settles_after_a_stop_and_fades_the_lag() -> None:
+    settings = WalkSettings(settle=1.0, lag_compensation=0.5)
+    planner, tracker = _planner_and_tracker(settings)
+    tracker.lag = np.array([0.02, 0.0])
+    tracker.start_settling(1.0, _measurement(com=(0.05, -0.05, 0.85), velocity=(0.1, 0.0, 0.0)))
+    standing = GaitState(Phase(0, Side.RIGHT, 0), RIGHT.copy(), walking=False)
+    end = tracker.reference(5.0, 0, planner.plan, planner.x_plan, standing)
+    np.testing.assert_allclose(end.com[:2], (LEFT + RIGHT) / 2, atol=1e-12)
+    np.testing.assert_allclose(end.targets.com[:2], end.com[:2], atol=1e-12)  # lag faded out
+    np.testing.assert_array_equal(end.targets.com_velocity, np.zeros(3))
+    start = tracker.reference(1.0 - 0.01, 0, planner.plan, planner.x_plan, standing)
+    np.testing.assert_allclose(start.com[:2], [0.05, -0.05], atol=1e-12)
+    np.testing.assert_allclose(start.targets.com[0], 0.05 - 0.5 * 0.02, atol=1e-12)
+
+
+def test_velocity_reference_is_the_command_alone_when_stopping() -> None:
+    _, tracker = _planner_and_tracker(WalkSettings(velocity_integral_gain=1.0))
+    command = np.array([0.3, 0.0])
+    first = tracker.velocity_reference(command, np.array([0.1, 0.0, 0.0]), stopping=False)
+    np.testing.assert_allclose(first, [0.3 + 0.02, 0.0])  # 1/s * 0.1 s * 0.2 m/s
+    np.testing.assert_array_equal(tracker.velocity_reference(np.zeros(2), np.zeros(3), stopping=True), [0, 0])
+    np.testing.assert_allclose(tracker.velocity_integral.integral, [0.02, 0.0])  # frozen while stopping
