@@ -1,7 +1,11 @@
-"""The command line: TOML round trip through `config`, exit codes on bad input."""
+"""The command line: TOML round trip through `config`, exit codes on bad input, the package layout."""
 
-from humanoid_srf.cli import main
-from humanoid_srf.params import load_config, preset
+import subprocess
+import sys
+
+from humanoid_srf.cli import CommandError, config_cmd, main
+from humanoid_srf.errors import HumanoidSRFError
+from humanoid_srf.params import load_config, preset, to_toml
 
 
 def test_config_prints_a_file_that_config_accepts(tmp_path, capsys):
@@ -52,3 +56,61 @@ def test_verify_exit_codes_follow_the_terminal_set(capsys):
     assert "DOES NOT HOLD" in capsys.readouterr().out
     assert main(["verify", "--preset", "hrp2", "--terminal", "rest"]) == 0
     assert "HOLDS" in capsys.readouterr().out
+
+
+# ------------------------------------------------------------------ the package: imports, entry points
+
+
+def test_package_imports_stay_light_and_have_no_cycle():
+    """A fresh interpreter imports each command module alone (no import cycle); neither
+    ``import humanoid_srf`` nor ``humanoid-srf verify`` loads MuJoCo or Pinocchio; the lazy API resolves."""
+    script = """
+import importlib, sys
+for name in ("common", "config_cmd", "simulate_cmd", "verify_cmd", "sweep_cmd", "walk_cmd"):
+    importlib.import_module("humanoid_srf.cli." + name)
+import humanoid_srf
+from humanoid_srf.cli import main
+try:
+    main(["verify", "--help"])
+except SystemExit:
+    pass
+heavy = sorted(m for m in ("mujoco", "pinocchio") if m in sys.modules)
+assert not heavy, heavy
+from humanoid_srf.walking.loop import walk
+assert humanoid_srf.walk is walk
+assert all(hasattr(humanoid_srf, name) for name in humanoid_srf.__all__)
+"""
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stderr
+
+
+def test_python_m_runs_the_same_command():
+    result = subprocess.run(
+        [sys.executable, "-m", "humanoid_srf.cli", "config", "--preset", "hrp2"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stdout == to_toml(preset("hrp2"))
+
+
+def test_errors_map_to_exit_codes(monkeypatch, capsys):
+    """CommandError: its code; any other HumanoidSRFError: 1; Ctrl-C: 130; one line, no traceback."""
+    assert issubclass(CommandError, HumanoidSRFError)
+
+    def raising(error: BaseException):
+        def command(args) -> int:
+            raise error
+
+        return command
+
+    cases = [
+        (CommandError("refused", 7), 7, "humanoid-srf: refused"),
+        (HumanoidSRFError("something failed"), 1, "humanoid-srf: something failed"),
+        (KeyboardInterrupt(), 130, "humanoid-srf: interrupted"),
+    ]
+    for error, code, message in cases:
+        monkeypatch.setattr(config_cmd, "cmd_config", raising(error))
+        assert main(["config"]) == code
+        assert capsys.readouterr().err.strip() == message

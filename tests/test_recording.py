@@ -13,10 +13,9 @@ from humanoid_srf.recording import (
     PlanRecord,
     SceneConfig,
     WalkRecorder,
-    read_recording,
     record_walk,
-    verify_recording,
 )
+from humanoid_srf.recording.readback import read_recording, verify_recording
 from humanoid_srf.recording.rerun_log import footprint, quat_wxyz_to_xyzw, rotation_matrix
 
 BODIES = ("base_link", "torso", "left_sole", "right_sole")

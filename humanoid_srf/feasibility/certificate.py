@@ -19,6 +19,7 @@ import numpy as np
 from humanoid_srf.constraints import Transition
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase
+from humanoid_srf.version import __version__
 
 
 class Verdict:
@@ -237,12 +238,7 @@ def package_versions() -> dict[str, str]:
         try:
             out[name] = importlib.metadata.version(name)
         except importlib.metadata.PackageNotFoundError:
-            if name == "humanoid_srf":
-                import humanoid_srf
-
-                out[name] = humanoid_srf.__version__
-            else:
-                out[name] = "unknown"
+            out[name] = __version__ if name == "humanoid_srf" else "unknown"
     return out
 
 
