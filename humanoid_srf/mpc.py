@@ -226,16 +226,15 @@ class FeasibleStateProjector:
         support_foot = np.asarray(support_foot, dtype=float)
         x_meas = support_frame_state(x_world, support_foot)
         cs, solver = self._qp(phase)
-        n_x = STATE_DIM
-        solver.update(g=np.r_[-self._w * x_meas, np.zeros(cs.layout.size)], update_preconditioner=False)
-        solver.solve()
-        # Later solves of this phase start from this one (set only after a first solve: proxsuite 0.8
-        # crashes when it warm starts from no result).
-        solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-        z = np.array(solver.results.x)
-        x, U = z[:n_x], z[n_x:]
-        if max(cs.violation(x, U).values()) > FEASIBILITY_TOL:
+        z = self._solve(cs, solver, x_meas)
+        if not _meets(cs, z):
+            # A failed solve must not seed the next ones (they warm start from it): start afresh, cold.
+            del self._qps[phase]
+            cs, solver = self._qp(phase)
+            z = self._solve(cs, solver, x_meas)
+        if not _meets(cs, z):
             raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x_meas))
+        x = z[:STATE_DIM]
         delta = x - x_meas
         return StateProjection(
             state=world_frame_state(x, support_foot),
@@ -243,6 +242,22 @@ class FeasibleStateProjector:
             position_shift=float(np.hypot(delta[0], delta[3])),
             velocity_shift=float(np.hypot(delta[1], delta[4])),
         )
+
+    def _solve(self, cs: ConstraintSet, solver: proxsuite.proxqp.dense.QP, x_meas: np.ndarray) -> np.ndarray:
+        """One solve of the projection QP towards ``x_meas`` (support frame): ``z = (x, U)``."""
+        solver.update(g=np.r_[-self._w * x_meas, np.zeros(cs.layout.size)], update_preconditioner=False)
+        solver.solve()
+        # Later solves of this phase start from this one (set only after a first solve: proxsuite 0.8
+        # crashes when it warm starts from no result).
+        solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        return np.array(solver.results.x)
+
+
+def _meets(cs: ConstraintSet, z: np.ndarray) -> bool:
+    """Whether ``z = (x, U)`` is finite and meets the constraints to :data:`FEASIBILITY_TOL`."""
+    if not np.all(np.isfinite(z)):
+        return False
+    return max(cs.violation(z[:STATE_DIM], z[STATE_DIM:]).values()) <= FEASIBILITY_TOL
 
 
 class WalkingMPC:
@@ -349,6 +364,8 @@ class WalkingMPC:
             InfeasibleMPCError: when no U satisfies (10)-(13) from this state.
         """
         start = time.perf_counter()
+        if not (np.all(np.isfinite(x_world)) and np.all(np.isfinite(velocity))):
+            raise ValueError(f"the MPC needs a finite state and command, got {x_world} and {velocity}")
         support_foot = np.asarray(support_foot, dtype=float)
         x = support_frame_state(x_world, support_foot)
         data = self._phase_qp(phase)

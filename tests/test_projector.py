@@ -135,3 +135,27 @@ def test_bad_projector_settings_are_refused():
         FeasibleStateProjector(talos(), weights=(1.0, 0.0, 1.0))
     with pytest.raises(ValueError, match="margin"):
         FeasibleStateProjector(talos(), margin=-1e-3)
+
+
+def test_a_failed_solve_is_retried_cold_and_never_returned() -> None:
+    """A solve that returns NaN (seen once in a long walk) is not passed on, nor used as a warm start."""
+    config = talos()
+    phase, foot, x = PHASES[0], np.array([0.1, -0.1]), np.array([0.1, 0.2, 0.0, -0.1, 0.0, 0.0])
+    reference = FeasibleStateProjector(config).project(x, foot, phase)
+    projector = FeasibleStateProjector(config)
+    solve, calls = projector._solve, []
+
+    def failing_once(cs, solver, x_meas):
+        calls.append(1)
+        z = solve(cs, solver, x_meas)
+        return np.full_like(z, np.nan) if len(calls) == 1 else z
+
+    projector._solve = failing_once
+    projection = projector.project(x, foot, phase)
+    assert len(calls) == 2
+    np.testing.assert_allclose(projection.state, reference.state, atol=1e-7)
+
+
+def test_the_mpc_refuses_a_non_finite_state() -> None:
+    with pytest.raises(ValueError, match="finite"):
+        WalkingMPC(talos()).plan(np.full(6, np.nan), np.zeros(2), PHASES[0], np.zeros(2))

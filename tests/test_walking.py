@@ -56,16 +56,19 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
         assert x_lo - 1e-6 <= dx <= x_hi + 1e-6 and y_lo - 1e-6 <= abs(dy) <= y_hi + 1e-6
 
 
-#: The 4 s walk at 0.3 m/s as recorded before the walking loop was split into components (issue 8),
-#: with the tolerances it must keep: distance to 1 mm, CoP tracking to 0.1 mm.  Runs of the same code
-#: differ by ~5e-7 m (floating-point non-determinism in the solvers), far inside these.
+#: The 4 s walk at 0.3 m/s, recorded when the walking loop was split into components (issue 8) and its
+#: velocity integral given anti-windup, with the tolerances it must keep: distance to 1 mm, CoP
+#: tracking to 0.1 mm.  Runs of the same code differ by ~5e-7 m (floating-point non-determinism in the
+#: solvers), far inside these.  (Before the anti-windup: distance 0.74054 m, lateral 0.00310 m, CoP
+#: median 43.16 mm, p95 108.45 mm.)  A change of the controller that moves these is a behaviour change:
+#: re-record them in the same commit and say so.
 GOLDEN_4S = {
-    "distance_m": (0.7405358, 1e-3),
-    "lateral_m": (0.0031000, 1e-3),
-    "cop_tracking_median_m": (0.0431569, 1e-4),
-    "cop_tracking_p95_m": (0.1084534, 1e-4),
-    "max_com_error_m": (0.0068018, 1e-4),
-    "final_com_speed_mps": (0.3908108, 1e-3),
+    "distance_m": (0.7355017, 1e-3),
+    "lateral_m": (0.0000790, 1e-3),
+    "cop_tracking_median_m": (0.0432948, 1e-4),
+    "cop_tracking_p95_m": (0.1082911, 1e-4),
+    "max_com_error_m": (0.0067917, 1e-4),
+    "final_com_speed_mps": (0.3895467, 1e-3),
 }
 
 

@@ -172,12 +172,30 @@ def test_metrics_count_projections_above_the_report_threshold() -> None:
 
 
 def test_velocity_integral_integrates_and_clips() -> None:
-    integral = VelocityIntegral(gain=0.5, limit=0.1, integral=np.zeros(2))
+    integral = VelocityIntegral(gain=0.5, limit=0.1)
     integral.update(np.array([0.2, -0.1]), 0.1)
     np.testing.assert_allclose(integral.correction(), [0.01, -0.005])
     for _ in range(100):
         integral.update(np.array([0.2, -0.1]), 0.1)
     np.testing.assert_allclose(integral.correction(), [0.1, -0.1])
+
+
+def test_velocity_integral_does_not_wind_up() -> None:
+    """After 100 s of an unreachable command, the correction leaves its bound at the first sample of
+    opposite error (a clip of the output alone would hold it there for ~100 s)."""
+    integral = VelocityIntegral(gain=0.5, limit=0.1)
+    for _ in range(1000):
+        integral.update(np.array([0.2, 0.0]), 0.1)
+    np.testing.assert_allclose(integral.integral, [0.2, 0.0])  # saturated state: limit / gain
+    integral.update(np.array([-0.2, 0.0]), 0.1)
+    assert integral.correction()[0] == pytest.approx(0.1 - 0.5 * 0.02)
+
+
+def test_velocity_integral_leaks_with_its_time_constant() -> None:
+    integral = VelocityIntegral(gain=0.5, limit=0.1, leak=30.0, integral=np.array([0.1, -0.1]))
+    for _ in range(300):  # 30 s without error
+        integral.update(np.zeros(2), 0.1)
+    np.testing.assert_allclose(integral.integral, np.array([0.1, -0.1]) * np.exp(-1.0), rtol=1e-12)
 
 
 def _planner_and_tracker(settings: WalkSettings) -> tuple[PlannerStep, Tracker]:

@@ -52,7 +52,13 @@ class WalkSettings:
             which the CoM is brought to rest between both feet (double support, see :func:`settle_path`).
         velocity_integral_gain: gain [1/s] of the integral of the velocity error added to the MPC's
             velocity reference (0 disables it).
-        max_velocity_correction: bound [m/s] on that correction.
+        max_velocity_correction: bound [m/s] on that correction; the integral's *state* is saturated at
+            the same bound (anti-windup: a command the robot cannot reach does not wind it up).
+        velocity_integral_leak: time constant [s] with which the integral forgets (leaks); ``inf``
+            disables the leak.  60 s: long against a step (0.8 s) and the ramp (1 s), so that the
+            steady-state correction stays (the residual velocity error is 1 / (gain x leak) = 1/30 of
+            the correction), while a stale correction fades after a command change.  Sensitivity, 20 s
+            at 0.3 m/s: inf 5.41 m, 60 s 5.35 m, 30 s 5.31 m, 10 s 5.19 m walked.
         push: an optional horizontal push on the pelvis.
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
             prediction (False: open loop, a diagnostic of the tracking alone).
@@ -75,6 +81,7 @@ class WalkSettings:
     settle: float = 1.5
     velocity_integral_gain: float = 0.5
     max_velocity_correction: float = 0.1
+    velocity_integral_leak: float = 60.0
 
     def validate(self, config: WalkingConfig) -> WalkSettings:
         """Raise :class:`~humanoid_srf.params.ConfigError` naming the first bad field."""
@@ -86,6 +93,11 @@ class WalkSettings:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
+        if not self.velocity_integral_leak > 0.0:  # inf is allowed (no leak); nan is not
+            raise ConfigError(
+                "walk.velocity_integral_leak",
+                f"must be a time > 0 s (inf: no leak), got {self.velocity_integral_leak}",
+            )
         for name in ("speed", "lateral"):
             if not math.isfinite(getattr(self, name)):
                 raise ConfigError(f"walk.{name}", f"must be finite, got {getattr(self, name)}")

@@ -18,7 +18,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
@@ -69,20 +70,31 @@ def settle_path(
 
 @dataclass
 class VelocityIntegral:
-    """Integral of the CoM velocity error (2,) [m], and the correction it adds to the velocity reference.
+    """Leaky, saturated integral of the CoM velocity error (2,) [m], and the correction it adds to the
+    MPC's velocity reference.
+
+    ``integral <- clip(exp(-dt / leak) integral + dt error, +-limit / gain)``; ``correction = gain *
+    integral``.  Saturating the state, not only the output, is the anti-windup: when a command cannot be
+    reached, the integral stops at the bound and the correction leaves it as soon as the error changes
+    sign.  The leak forgets a stale correction after a command change.
 
     Attributes:
-        gain: [1/s], correction = gain * integral.
+        gain: [1/s] (0 disables the correction).
         limit: bound on each component of the correction [m/s].
+        leak: time constant of the leak [s] (``inf``: none).
+        integral: the state [m].
     """
 
     gain: float
     limit: float
-    integral: np.ndarray
+    leak: float = math.inf
+    integral: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
     def update(self, error: np.ndarray, dt: float) -> None:
         """Integrate ``error`` [m/s] over ``dt`` [s]."""
-        self.integral += dt * error
+        bound = self.limit / self.gain if self.gain > 0.0 else math.inf
+        decay = math.exp(-dt / self.leak)
+        self.integral = np.clip(decay * self.integral + dt * np.asarray(error), -bound, bound)
 
     def correction(self) -> np.ndarray:
         """The velocity correction [m/s]."""
@@ -128,7 +140,7 @@ class Tracker:
         #: Measured CoM minus the IK model's CoM at the last MPC sample (servo lag and compliance).
         self.lag = np.zeros(2)
         self.velocity_integral = VelocityIntegral(
-            settings.velocity_integral_gain, settings.max_velocity_correction, np.zeros(2)
+            settings.velocity_integral_gain, settings.max_velocity_correction, settings.velocity_integral_leak
         )
         self.settle: SettleStart | None = None
 
