@@ -221,3 +221,19 @@ def test_start_walk_stop_ends_standing_still() -> None:
     assert summary.distance_m > 1.2
     assert summary.final_com_speed_mps < 0.01
     assert np.isfinite(summary.realtime_factor)
+
+
+def test_an_interrupted_walk_returns_its_summary() -> None:
+    """A KeyboardInterrupt (SIGINT, or SIGTERM as the CLI maps it) ends the walk with a summary."""
+    frames = []
+
+    def sink(record: FrameRecord | PlanRecord) -> None:
+        if isinstance(record, FrameRecord):
+            frames.append(record)
+            if len(frames) == 25:  # 0.5 s of walking at 50 Hz
+                raise KeyboardInterrupt
+
+    summary = walk(talos(), WalkSettings(duration=5.0), sink=sink)
+    assert summary.interrupted and not summary.fell
+    assert summary.duration_s == pytest.approx(0.49, abs=0.011)
+    assert summary.simulated_s == pytest.approx(1.5 + summary.duration_s, abs=1e-9)

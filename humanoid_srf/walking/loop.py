@@ -55,20 +55,32 @@ def walk(
     settings.validate(config)
     controller = WalkingController(config, settings, TalosPlant.load(1.0 / settings.ik_rate), sink)
     start = time.perf_counter()
-    reason = controller.shift_weight()
-    if progress and not reason:
+    interrupted = False
+    try:
+        _run(controller, progress)
+    except KeyboardInterrupt:  # SIGINT, or SIGTERM turned into one by the caller: stop, keep the summary
+        interrupted = True
+    holds = certificate is not None and certificate.holds
+    summary = controller.summary(time.perf_counter() - start, certificate_holds=holds)
+    summary.interrupted = interrupted
+    return summary
+
+
+def _run(controller: WalkingController, progress: Callable[[str], None] | None) -> None:
+    """The weight shift, then the ticks of the walk until its end or a fall."""
+    settings = controller.settings
+    if controller.shift_weight():
+        return
+    if progress:
         progress(f"weight shifted over the right foot in {settings.weight_shift:.1f} s")
-    n_ticks = 0 if reason else round(settings.duration * settings.ik_rate)
     report_every = round(PROGRESS_PERIOD * settings.ik_rate)
-    for tick in range(n_ticks):
+    for tick in range(round(settings.duration * settings.ik_rate)):
         if controller.tick(tick):
-            break
+            return
         if progress and tick and tick % report_every == 0:
             base_x = controller.plant.base_position()[0] - controller.base_start[0]
             t = tick * controller.ik_dt
             progress(f"t = {t:5.1f} s, base x = {base_x:6.2f} m, steps {controller.metrics.steps}")
-    holds = certificate is not None and certificate.holds
-    return controller.summary(time.perf_counter() - start, certificate_holds=holds)
 
 
 __all__ = ["PROJECTION_REPORT", "Push", "Sink", "Verdict", "WalkSettings", "WalkSummary", "walk"]

@@ -25,7 +25,8 @@ class WalkSummary:
     the plan's CoP (9) in single support; ``projected_states``: MPC samples whose measured state was
     moved into X by more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move;
     ``certificate_holds``: the walk was gated by a certificate that holds
-    (:func:`~humanoid_srf.walking.gate.certified_walk`), False for an ungated :func:`walk`.
+    (:func:`~humanoid_srf.walking.gate.certified_walk`), False for an ungated :func:`walk`;
+    ``interrupted``: the walk was stopped by an interrupt (SIGINT/SIGTERM) at ``duration_s``.
     """
 
     fell: bool
@@ -47,6 +48,7 @@ class WalkSummary:
     max_projection_m: float
     final_com_speed_mps: float
     simulated_s: float
+    interrupted: bool = False
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
