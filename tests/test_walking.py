@@ -166,7 +166,7 @@ def test_certificate_cache_is_keyed_by_parameters(tmp_path: Path) -> None:
 
 def test_fall_is_detected() -> None:
     """A 0.2 s, 600 N sideways shove of the pelvis in single support: Talos falls, and the run says so."""
-    settings = WalkSettings(duration=5.0, push=Push(time=1.2, force=(0.0, 600.0), duration=0.2))
+    settings = WalkSettings(duration=5.0, pushes=(Push(time=1.2, force=(0.0, 600.0), duration=0.2),))
     summary = walk(talos(), settings)
     assert summary.fell
     assert not summary.certificate_holds  # an ungated walk is not certified

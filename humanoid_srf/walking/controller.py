@@ -23,7 +23,7 @@ from humanoid_srf.walking.estimator import StateEstimator, lipm_state
 from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.plant import TalosPlant
-from humanoid_srf.walking.settings import WalkSettings
+from humanoid_srf.walking.settings import WalkSettings, pushes_wrench
 from humanoid_srf.walking.supervisor import Supervisor, WalkMode, fall_reason
 from humanoid_srf.walking.telemetry import Sink, frame_record, plan_record
 from humanoid_srf.walking.tracker import Tracker, ik_sole_centre
@@ -75,8 +75,8 @@ class WalkingController:
         command = self.supervisor.command(t)
         if sub == 0:
             self._sample(t, command)
-        if self.settings.push is not None:
-            self.plant.apply_wrench(self.settings.push.wrench(t))
+        if self.settings.pushes:
+            self.plant.apply_wrench(pushes_wrench(self.settings.pushes, t))
         planner = self.planner
         assert planner.plan is not None
         reference = self.tracker.reference(t, sub, planner.plan, planner.x_plan, planner.gait)

@@ -24,10 +24,26 @@ class Push:
     force: tuple[float, float]
     duration: float = 0.1
 
+    def active(self, t: float) -> bool:
+        """Whether the push acts at time ``t``."""
+        return self.time <= t < self.time + self.duration
+
     def wrench(self, t: float) -> np.ndarray:
         """The 6-D ``xfrc_applied`` row at time ``t`` (zero outside the push)."""
-        active = self.time <= t < self.time + self.duration
-        return np.r_[self.force, 0.0, 0.0, 0.0, 0.0] if active else np.zeros(6)
+        return np.r_[self.force, 0.0, 0.0, 0.0, 0.0] if self.active(t) else np.zeros(6)
+
+    @property
+    def impulse(self) -> float:
+        """Magnitude of the impulse [N s]."""
+        return float(np.hypot(*self.force) * self.duration)
+
+
+def pushes_wrench(pushes: tuple[Push, ...], t: float) -> np.ndarray:
+    """Sum of the wrenches (6,) of the pushes acting at time ``t``."""
+    total = np.zeros(6)
+    for push in pushes:
+        total += push.wrench(t)
+    return total
 
 
 @dataclass(frozen=True)
@@ -59,7 +75,7 @@ class WalkSettings:
             steady-state correction stays (the residual velocity error is 1 / (gain x leak) = 1/30 of
             the correction), while a stale correction fades after a command change.  Sensitivity, 20 s
             at 0.3 m/s: inf 5.41 m, 60 s 5.35 m, 30 s 5.31 m, 10 s 5.19 m walked.
-        push: an optional horizontal push on the pelvis.
+        pushes: horizontal pushes on the pelvis (they may overlap: their forces add).
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
             prediction (False: open loop, a diagnostic of the tracking alone).
     """
@@ -76,7 +92,7 @@ class WalkSettings:
     ramp: float = 1.0
     com_lead: float = 0.0
     feedback: bool = True
-    push: Push | None = None
+    pushes: tuple[Push, ...] = ()
     lag_compensation: float = 0.5
     settle: float = 1.5
     velocity_integral_gain: float = 0.5
@@ -101,12 +117,17 @@ class WalkSettings:
         for name in ("speed", "lateral"):
             if not math.isfinite(getattr(self, name)):
                 raise ConfigError(f"walk.{name}", f"must be finite, got {getattr(self, name)}")
-        if self.push is not None and not (
-            math.isfinite(self.push.time)
-            and self.push.duration > 0
-            and all(map(math.isfinite, self.push.force))
-        ):
-            raise ConfigError("walk.push", f"needs a finite time, force and a duration > 0, got {self.push}")
+        for i, push in enumerate(self.pushes):
+            if not (
+                math.isfinite(push.time)
+                and math.isfinite(push.duration)
+                and push.duration > 0
+                and len(push.force) == 2
+                and all(map(math.isfinite, push.force))
+            ):
+                raise ConfigError(
+                    f"walk.pushes[{i}]", f"needs a finite time, force (fx, fy) and a duration > 0, got {push}"
+                )
         if self.stop_at is not None and not (math.isfinite(self.stop_at) and self.stop_at >= 0.0):
             raise ConfigError("walk.stop_at", f"must be a time >= 0 s, got {self.stop_at}")
         T = config.mpc.sampling_time
