@@ -20,6 +20,7 @@ from humanoid_srf.recording import FrameRecord, PlanRecord
 from humanoid_srf.recording.readback import read_recording, verify_recording
 from humanoid_srf.walking.gate import CertificateRefusedError, certified_walk, walking_certificate
 from humanoid_srf.walking.loop import Push, WalkSettings, walk
+from humanoid_srf.walking.stabilizer import StabilizerGains
 
 
 def _uncertified_config() -> WalkingConfig:
@@ -56,27 +57,37 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
         assert x_lo - 1e-6 <= dx <= x_hi + 1e-6 and y_lo - 1e-6 <= abs(dy) <= y_hi + 1e-6
 
 
-#: The 4 s walk at 0.3 m/s, recorded when the walking loop was split into components (issue 8) and its
-#: velocity integral given anti-windup, with the tolerances it must keep: distance to 1 mm, CoP
-#: tracking to 0.1 mm.  Runs of the same code differ by ~5e-7 m (floating-point non-determinism in the
-#: solvers), far inside these.  (Before the anti-windup: distance 0.74054 m, lateral 0.00310 m, CoP
-#: median 43.16 mm, p95 108.45 mm.)  A change of the controller that moves these is a behaviour change:
-#: re-record them in the same commit and say so.
+#: The 4 s walk at 0.3 m/s with the ZMP stabilizer, recorded when it was introduced (issue 9), with the
+#: tolerances it must keep: distance to 1 mm, CoP tracking to 0.1 mm.  Runs of the same code differ by
+#: ~5e-7 m (floating-point non-determinism in the solvers), far inside these.  History: issue 8 split
+#: the loop (0.74054 m, CoP median 43.16 mm), then gave the velocity integral anti-windup (0.73550 m,
+#: 43.29 mm).  A change of the controller that moves these is a behaviour change: re-record them in the
+#: same commit and say so.
 GOLDEN_4S = {
-    "distance_m": (0.7355017, 1e-3),
-    "lateral_m": (0.0000790, 1e-3),
-    "cop_tracking_median_m": (0.0432948, 1e-4),
-    "cop_tracking_p95_m": (0.1082911, 1e-4),
-    "max_com_error_m": (0.0067917, 1e-4),
-    "final_com_speed_mps": (0.3895467, 1e-3),
+    "distance_m": (0.9054741, 1e-3),
+    "lateral_m": (-0.0186649, 1e-3),
+    "cop_tracking_median_m": (0.0367103, 1e-4),
+    "cop_tracking_p95_m": (0.0754925, 1e-4),
+    "max_com_error_m": (0.0046857, 1e-4),
+    "final_com_speed_mps": (0.4062358, 1e-3),
 }
 
 
 def test_short_walk_reproduces_the_golden_figures(short_walk) -> None:
     summary, _, _ = short_walk
-    assert summary.steps == 4 and summary.projected_states == 1
+    assert summary.steps == 4 and summary.projected_states == 0
     for key, (value, tolerance) in GOLDEN_4S.items():
         assert abs(getattr(summary, key) - value) <= tolerance, (key, getattr(summary, key), value)
+
+
+def test_the_stabilizer_reduces_the_cop_tracking_error(short_walk) -> None:
+    """Same 4 s walk with the stabilizer switched off: the measured CoP misses the plan's by more."""
+    stabilized, _, _ = short_walk
+    off = walk(talos(), WalkSettings(duration=4.0, stabilizer=StabilizerGains(enabled=False)))
+    assert not off.fell
+    assert stabilized.cop_tracking_median_m < 0.9 * off.cop_tracking_median_m
+    assert stabilized.cop_tracking_p95_m < 0.8 * off.cop_tracking_p95_m
+    assert stabilized.dcm_tracking_median_m < off.dcm_tracking_median_m
 
 
 def test_open_loop_plans_from_its_own_prediction() -> None:

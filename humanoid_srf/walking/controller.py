@@ -13,9 +13,12 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from humanoid_srf.gait import GaitState
+from humanoid_srf.lipm import capture_point, state_capture_point
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
@@ -24,9 +27,13 @@ from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.plant import TalosPlant
 from humanoid_srf.walking.settings import WalkSettings, pushes_wrench
+from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerOutput
 from humanoid_srf.walking.supervisor import Supervisor, WalkMode, fall_reason
 from humanoid_srf.walking.telemetry import Sink, frame_record, plan_record
 from humanoid_srf.walking.tracker import Tracker, ik_sole_centre
+
+#: The modes in which the stabilizer acts (standing after a stop follows a double-support settle path).
+_STABILIZED = (WalkMode.WALKING, WalkMode.STOPPING)
 
 
 class WalkingController:
@@ -50,6 +57,8 @@ class WalkingController:
         self.tracker = Tracker(config, settings, left, right)
         self.supervisor = Supervisor(settings, self.ik_dt)
         self.metrics = WalkMetrics()
+        self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt)
+        self.last_stabilizer: StabilizerOutput | None = None
         self.time = 0.0
         """Walking time reached [s] (after the weight shift)."""
         self.simulated = 0.0
@@ -75,17 +84,31 @@ class WalkingController:
         command = self.supervisor.command(t)
         if sub == 0:
             self._sample(t, command)
+            self.stabilizer.new_sample()
         if self.settings.pushes:
             self.plant.apply_wrench(pushes_wrench(self.settings.pushes, t))
         planner = self.planner
         assert planner.plan is not None
         reference = self.tracker.reference(t, sub, planner.plan, planner.x_plan, planner.gait)
-        self._actuate(reference.targets)
+        stabilized = self.stabilizer.update(
+            reference.state,
+            self.measurement,
+            self.measurement.support_polygon(),
+            active=self.supervisor.mode in _STABILIZED,
+        )
+        self.last_stabilizer = stabilized
+        targets = dataclasses.replace(
+            reference.targets, com=reference.targets.com + np.r_[stabilized.com_offset, 0.0]
+        )
+        self._actuate(targets)
         self.time = t + self.ik_dt
         measurement = self.measurement
         polygon = measurement.support_polygon()
         tracking = self.supervisor.mode is not WalkMode.STANDING
-        self.metrics.record_tick(measurement, polygon, reference.com, reference.cop, tracking)
+        omega = self.config.robot.omega
+        dcm = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
+        dcm_error = float(np.linalg.norm(dcm - state_capture_point(reference.state, omega)))
+        self.metrics.record_tick(measurement, polygon, reference.com, reference.cop, tracking, dcm_error)
         self.fall = fall_reason(measurement)
         if self.sink and (index % self.record_every == 0 or self.fall):
             timings = (self.metrics.mpc_ms[-1] if self.metrics.mpc_ms else 0.0, self.metrics.ik_ms[-1])

@@ -26,7 +26,11 @@ class WalkSummary:
     moved into X by more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move;
     ``certificate_holds``: the walk was gated by a certificate that holds
     (:func:`~humanoid_srf.walking.gate.certified_walk`), False for an ungated :func:`walk`;
-    ``interrupted``: the walk was stopped by an interrupt (SIGINT/SIGTERM) at ``duration_s``.
+    ``dcm_tracking_*``: distance between the measured capture point (14) and the reference one while
+    walking; ``command_clipped``: the command was outside the command envelope and was saturated to it,
+    ``applied_command`` the (vx, vy) [m/s] actually commanded (the last entry of a timeline);
+    ``pushes``: the pushes applied (time, fx, fy, duration, impulse); ``interrupted``: the walk was
+    stopped by an interrupt (SIGINT/SIGTERM) at ``duration_s``.
     """
 
     fell: bool
@@ -48,6 +52,11 @@ class WalkSummary:
     max_projection_m: float
     final_com_speed_mps: float
     simulated_s: float
+    dcm_tracking_median_m: float = 0.0
+    dcm_tracking_p95_m: float = 0.0
+    command_clipped: bool = False
+    applied_command: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    pushes: list[dict[str, float]] = field(default_factory=list)
     interrupted: bool = False
 
     def to_dict(self) -> dict[str, object]:
@@ -74,6 +83,7 @@ class WalkMetrics:
     mpc_ms: list[float] = field(default_factory=list)
     ik_ms: list[float] = field(default_factory=list)
     cop_errors: list[float] = field(default_factory=list)
+    dcm_errors: list[float] = field(default_factory=list)
 
     def record_plan(self, projection: StateProjection, milliseconds: float) -> None:
         """One MPC sample: its projection of the measured state onto X and its compute time."""
@@ -92,6 +102,7 @@ class WalkMetrics:
         com_reference: np.ndarray,
         cop_reference: np.ndarray,
         track_cop: bool,
+        dcm_error: float | None = None,
     ) -> None:
         """One control tick: CoP excursion outside ``polygon``, CoM error, and (``track_cop``, in single
         support) the CoP tracking error against the plan's CoP."""
@@ -101,6 +112,8 @@ class WalkMetrics:
             if track_cop and len(measurement.soles_in_contact()) == 1:  # the LIPM's CoP is real
                 self.cop_errors.append(float(np.linalg.norm(cop - cop_reference)))
         com_error = float(np.linalg.norm(measurement.com[:2] - com_reference[:2]))
+        if track_cop and dcm_error is not None:
+            self.dcm_errors.append(dcm_error)
         self.max_com_error = max(self.max_com_error, com_error)
 
     def summary(
@@ -137,4 +150,6 @@ class WalkMetrics:
             max_projection_m=self.max_projection,
             final_com_speed_mps=float(np.linalg.norm(final.com_velocity[:2])),
             simulated_s=simulated,
+            dcm_tracking_median_m=_median(self.dcm_errors),
+            dcm_tracking_p95_m=_p95(self.dcm_errors),
         )

@@ -13,14 +13,37 @@ from humanoid_srf.robot.model import JointMap, RobotModel
 
 
 @dataclass(frozen=True)
+class FootContact:
+    """The measured contact of one sole with the floor (world frame).
+
+    Attributes:
+        force: resultant contact force (3,) [N].
+        cop: centre of pressure (2,) of this foot's contact forces [m], None without contact.
+    """
+
+    force: np.ndarray
+    cop: np.ndarray | None
+
+    @property
+    def normal_force(self) -> float:
+        return float(self.force[2])
+
+
+NO_CONTACT = FootContact(np.zeros(3), None)
+
+
+@dataclass(frozen=True)
 class ContactState:
-    """Ground contact of the soles: measured CoP (None without contact) and which soles touch."""
+    """Ground contact of the soles: the net measured CoP (None without contact), which soles touch, and
+    the contact of each foot (the wrench-sensor view: force and CoP per sole)."""
 
     cop: np.ndarray | None
     normal_force: float
     left: bool
     right: bool
     other_geoms: tuple[str, ...]
+    left_foot: FootContact = NO_CONTACT
+    right_foot: FootContact = NO_CONTACT
 
 
 @dataclass
@@ -54,8 +77,10 @@ class Sensors:
         return self._data.com[0].copy(), self._data.vcom[0].copy()
 
     def contacts(self, mj_data: mujoco.MjData) -> ContactState:
-        """CoP of the floor contact forces (``sum f_z p / sum f_z``) and which geoms touch the floor."""
-        total, moment = 0.0, np.zeros(2)
+        """CoP of the floor contact forces (``sum f_z p / sum f_z``), per foot and for both, the force of
+        each foot, and which geoms touch the floor."""
+        forces = [np.zeros(3), np.zeros(3)]
+        moments = [np.zeros(2), np.zeros(2)]
         touching = [False, False]
         others = []
         for i in range(mj_data.ncon):
@@ -67,14 +92,19 @@ class Sensors:
             if geom not in self._soles:
                 others.append(mujoco.mj_id2name(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, geom) or str(geom))
                 continue
-            touching[self._soles.index(geom)] = True
+            foot = self._soles.index(geom)
+            touching[foot] = True
             mujoco.mj_contactForce(self.mj_model, mj_data, i, self._force)
             world = np.asarray(contact.frame).reshape(3, 3).T @ self._force[:3]
-            fz = abs(world[2])
-            total += fz
-            moment += fz * np.asarray(contact.pos[:2])
-        cop = moment / total if total > 1e-6 else None
-        return ContactState(cop, total, touching[0], touching[1], tuple(others))
+            world[2] = abs(world[2])
+            forces[foot] += world
+            moments[foot] += world[2] * np.asarray(contact.pos[:2])
+        feet = [
+            FootContact(f, m / f[2] if f[2] > 1e-6 else None) for f, m in zip(forces, moments, strict=True)
+        ]
+        total = forces[0][2] + forces[1][2]
+        cop = (moments[0] + moments[1]) / total if total > 1e-6 else None
+        return ContactState(cop, total, touching[0], touching[1], tuple(others), feet[0], feet[1])
 
 
 def trunk_tilt(mj_data: mujoco.MjData) -> float:

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from humanoid_srf.params import ConfigError, WalkingConfig
+from humanoid_srf.walking.stabilizer import StabilizerGains
 
 
 @dataclass(frozen=True)
@@ -76,6 +77,7 @@ class WalkSettings:
             the correction), while a stale correction fades after a command change.  Sensitivity, 20 s
             at 0.3 m/s: inf 5.41 m, 60 s 5.35 m, 30 s 5.31 m, 10 s 5.19 m walked.
         pushes: horizontal pushes on the pelvis (they may overlap: their forces add).
+        stabilizer: gains of the ZMP stabilizer between plan and IK (:mod:`~humanoid_srf.walking.stabilizer`).
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
             prediction (False: open loop, a diagnostic of the tracking alone).
     """
@@ -98,6 +100,7 @@ class WalkSettings:
     velocity_integral_gain: float = 0.5
     max_velocity_correction: float = 0.1
     velocity_integral_leak: float = 60.0
+    stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
 
     def validate(self, config: WalkingConfig) -> WalkSettings:
         """Raise :class:`~humanoid_srf.params.ConfigError` naming the first bad field."""

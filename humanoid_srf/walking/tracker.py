@@ -119,11 +119,13 @@ class TrackingReference:
         targets: the IK targets (IK world).
         com: CoM reference (3,).
         cop: CoP (9) of the reference state (2,).
+        state: the reference state (6,), layout (16), at the end of this tick.
     """
 
     targets: IKTargets
     com: np.ndarray
     cop: np.ndarray
+    state: np.ndarray
 
 
 class Tracker:
@@ -219,7 +221,7 @@ class Tracker:
             left_foot_velocity=velocity[Side.LEFT],
             right_foot_velocity=velocity[Side.RIGHT],
         )
-        return TrackingReference(targets, com_ref, state_cop(x_ref, self.config.robot.omega))
+        return TrackingReference(targets, com_ref, state_cop(x_ref, self.config.robot.omega), x_ref)
 
     def _swing(
         self,

@@ -1,0 +1,106 @@
+"""The ZMP stabilizer (humanoid_srf.walking.stabilizer) on hand-made measurements, without MuJoCo."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from humanoid_srf.lipm import state_capture_point, state_cop
+from humanoid_srf.walking.estimator import Measurement
+from humanoid_srf.walking.geometry import outside_distance, sole_rectangle
+from humanoid_srf.walking.sensing import ContactState
+from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerGains, clamp_to_polygon
+
+OMEGA = np.sqrt(9.81 / 0.85)
+SOLE = sole_rectangle(np.zeros(2), 0.11, 0.067)
+
+
+def _measurement(com=(0.0, 0.0), velocity=(0.0, 0.0), cop=(0.0, 0.0)) -> Measurement:
+    contacts = ContactState(np.array(cop, dtype=float), 900.0, True, False, ())
+    return Measurement(
+        np.r_[com, 0.85], np.r_[velocity, 0.0], np.zeros(2), np.array([0.0, -0.2]), contacts, 0.95, 0.0
+    )
+
+
+def _reference(c=(0.0, 0.0), v=(0.0, 0.0), a=(0.0, 0.0)) -> np.ndarray:
+    return np.array([c[0], v[0], a[0], c[1], v[1], a[1]])
+
+
+def test_clamp_to_polygon() -> None:
+    np.testing.assert_array_equal(clamp_to_polygon(np.array([0.02, 0.01]), SOLE, 0.01), [0.02, 0.01])
+    np.testing.assert_allclose(clamp_to_polygon(np.array([0.3, 0.0]), SOLE, 0.01), [0.10, 0.0])
+    corner = clamp_to_polygon(np.array([0.3, 0.3]), SOLE, 0.01)
+    np.testing.assert_allclose(corner, [0.10, 0.057])
+    assert outside_distance(corner, SOLE) == 0.0
+    # A margin larger than the polygon leaves its centroid.
+    np.testing.assert_allclose(clamp_to_polygon(np.array([0.3, 0.3]), SOLE, 0.2), [0.0, 0.0], atol=1e-12)
+
+
+def test_disabled_stabilizer_passes_the_plan_through() -> None:
+    stabilizer = Stabilizer(StabilizerGains(enabled=False), OMEGA, 0.01)
+    x_ref = _reference(c=(0.01, 0.0), v=(0.3, 0.0), a=(0.5, 0.0))
+    out = stabilizer.update(x_ref, _measurement(cop=(0.05, 0.0)), SOLE)
+    np.testing.assert_array_equal(out.com_offset, np.zeros(2))
+    np.testing.assert_allclose(out.zmp_desired, state_cop(x_ref, OMEGA))
+    np.testing.assert_allclose(out.dcm_reference, state_capture_point(x_ref, OMEGA))
+
+
+def test_dcm_feedback_moves_the_desired_zmp_with_the_dcm_error() -> None:
+    gains = StabilizerGains(enabled=True, dcm_gain=2.0, zmp_admittance=0.0, polygon_margin=0.0)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    ahead = _measurement(com=(0.01, 0.0), velocity=(0.0, 0.0))  # DCM 1 cm ahead of the reference
+    out = stabilizer.update(_reference(), ahead, SOLE)
+    np.testing.assert_allclose(out.dcm_measured - out.dcm_reference, [0.01, 0.0])
+    np.testing.assert_allclose(out.zmp_desired, [0.02, 0.0])  # k_dcm = 2: the ZMP moves ahead twice as far
+    far = stabilizer.update(_reference(), _measurement(com=(0.2, 0.0)), SOLE)
+    assert outside_distance(far.zmp_desired, SOLE) == 0.0  # clamped into the sole
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_a_zmp_ahead_of_the_desired_one_accelerates_the_com_target_forward(sign: float) -> None:
+    """``dc'' = k omega^2 (z_measured - z_desired)``: a forward CoM acceleration moves the real ZMP back."""
+    gains = StabilizerGains(enabled=True, zmp_admittance=1.0, return_frequency=0.0, zmp_filter=0.0)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    offsets = [
+        stabilizer.update(_reference(), _measurement(cop=(sign * 0.03, 0.0)), SOLE).com_offset
+        for _ in range(3)
+    ]
+    # Semi-implicit Euler of dc'' = omega^2 * 0.03: offsets dt^2 a (1, 3, 6).
+    a = OMEGA**2 * 0.03 * sign
+    np.testing.assert_allclose([o[0] for o in offsets], np.array([1, 3, 6]) * 1e-4 * a, rtol=1e-12)
+    assert all(o[1] == 0.0 for o in offsets)
+
+
+def test_reset_at_sample_restarts_the_offset_and_the_bound_holds() -> None:
+    gains = StabilizerGains(
+        enabled=True,
+        zmp_admittance=1.0,
+        return_frequency=0.0,
+        zmp_filter=0.0,
+        max_offset=0.002,
+        reset_at_sample=False,
+    )
+    gains_reset = StabilizerGains(**{**gains.__dict__, "reset_at_sample": True})
+    for g, reset in ((gains, False), (gains_reset, True)):
+        stabilizer = Stabilizer(g, OMEGA, 0.01)
+        for _ in range(50):
+            out = stabilizer.update(_reference(), _measurement(cop=(0.05, 0.0)), SOLE)
+        assert out.com_offset[0] == pytest.approx(0.002)  # saturated
+        stabilizer.new_sample()
+        assert (np.all(stabilizer.offset == 0.0) and np.all(stabilizer.rate == 0.0)) == reset
+
+
+def test_inactive_stabilizer_only_returns_to_zero() -> None:
+    gains = StabilizerGains(enabled=True, zmp_admittance=1.0, return_frequency=4.0, zmp_filter=0.0)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01, offset=np.array([0.01, -0.01]))
+    for _ in range(300):
+        out = stabilizer.update(_reference(), _measurement(cop=(0.05, 0.0)), SOLE, active=False)
+    np.testing.assert_allclose(out.com_offset, np.zeros(2), atol=1e-5)
+
+
+def test_the_measured_zmp_is_low_passed() -> None:
+    gains = StabilizerGains(enabled=True, zmp_filter=0.02)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    stabilizer.update(_reference(), _measurement(cop=(0.0, 0.0)), SOLE)
+    stabilizer.update(_reference(), _measurement(cop=(0.03, 0.0)), SOLE)
+    np.testing.assert_allclose(stabilizer.zmp_filtered, [0.01, 0.0])  # dt / (tau + dt) = 1/3
