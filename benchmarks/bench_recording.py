@@ -3,7 +3,9 @@
 Usage: python benchmarks/bench_recording.py [--duration 10] [--rate 50] [--bodies 52] [--vertices 800]
 
 Synthetic walk with ``--bodies`` moving bodies, one mesh of about ``--vertices`` vertices each, all the
-balance points / polygons / plots and an MPC plan every 0.1 s.  Prints, per frame (median over frames):
+balance points / polygons / plots (DCM and ZMP references, the stabilizer's desired ZMP, a 0.1 s push
+every 2 s; ``--no-optional`` leaves those optional fields out, as before they existed), the top view
+and an MPC plan every 0.1 s.  Prints, per frame (median over frames):
 building the ``FrameRecord`` (what the loop pays to copy its arrays), ``WalkRecorder.add_frame``, and the
 ``close`` time (all ``send_columns`` calls plus the file footer) divided by the number of frames; then
 the set-up time (static meshes) and the file size.  A second run logs each frame directly with
@@ -41,11 +43,21 @@ def sphere_mesh(name: str, body: str, n_vertices: int, radius: float = 0.05) -> 
     return MeshGeometry(name=name, body=body, vertices=vertices, faces=faces)
 
 
-def frame_arrays(k: int, rate: float, n_bodies: int, rng: np.random.Generator) -> dict[str, object]:
+def frame_arrays(
+    k: int, rate: float, n_bodies: int, rng: np.random.Generator, optional: bool = True
+) -> dict[str, object]:
     """The raw arrays a walking loop would have at frame ``k`` (not yet copied into a record)."""
     t = k / rate
     x = 0.2 * t
-    return {
+    pushed = optional and (t % 2.0) < 0.1
+    extras = {
+        "dcm_reference": np.array([x + 0.05, 0.0]) if optional else None,
+        "zmp_reference": np.array([x, 0.01]) if optional else None,
+        "zmp_desired": np.array([x + 0.005, 0.015]) if optional else None,
+        "push_force": np.array([0.0, 150.0, 0.0]) if pushed else None,
+        "push_point": np.array([x, 0.0, 1.0]) if pushed else None,
+    }
+    return extras | {
         "time": t,
         "body_positions": rng.normal(size=(n_bodies, 3)) * 0.3 + [x, 0.0, 0.6],
         "body_quats_wxyz": np.tile([1.0, 0.0, 0.0, 0.0], (n_bodies, 1)),
@@ -88,7 +100,7 @@ def run_buffered(path: Path, args: argparse.Namespace) -> dict[str, float]:
     setup = time.perf_counter() - t0
     build, add = np.empty(n), np.empty(n)
     for k in range(n):
-        raw = frame_arrays(k, args.rate, args.bodies, rng)
+        raw = frame_arrays(k, args.rate, args.bodies, rng, args.optional)
         t1 = time.perf_counter()
         frame = FrameRecord(body_names=names, **raw)
         t2 = time.perf_counter()
@@ -139,11 +151,16 @@ def main() -> None:
     parser.add_argument("--rate", type=float, default=50.0, help="recorded frames per second")
     parser.add_argument("--bodies", type=int, default=52)
     parser.add_argument("--vertices", type=int, default=800, help="vertices per body mesh")
+    parser.add_argument(
+        "--no-optional", dest="optional", action="store_false", help="frames without the optional fields"
+    )
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         b = run_buffered(Path(tmp) / "buffered.rrd", args)
         d = run_direct(Path(tmp) / "direct.rrd", args)
+    fields = "with" if args.optional else "without"
     print(f"{b['frames']} frames, {args.bodies} bodies, ~{args.vertices} vertices per mesh")
+    print(f"  ({fields} the optional fields: DCM / ZMP references, desired ZMP, pushes)")
     print("WalkRecorder (buffered, send_columns at close):")
     print(f"  FrameRecord construction  {b['build_us']:8.1f} µs/frame (median)")
     print(f"  add_frame (+ add_plan)    {b['add_us']:8.1f} µs/frame (median)")

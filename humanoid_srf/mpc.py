@@ -31,6 +31,9 @@ from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase, foot_indices, foot_sides
 
 _INF = 1e20
+#: How far inside the step region S the trailing nominal step of sideways walking stays [m]
+#: (:meth:`WalkingMPC.nominal_separation`): 1 cm, so that the pull of the cost never rests on S's border.
+NOMINAL_STEP_MARGIN = 0.01
 #: Largest constraint violation [m] accepted in a returned plan.
 FEASIBILITY_TOL = 1e-6
 _POSITION_ROWS = (0, 3)
@@ -53,6 +56,21 @@ def world_frame_state(x_support: np.ndarray, support_foot: np.ndarray) -> np.nda
     x = np.array(x_support, dtype=float)
     x[..., list(_POSITION_ROWS)] += np.asarray(support_foot, dtype=float)
     return x
+
+
+def nominal_separation(config: WalkingConfig, lateral_velocity: float) -> float:
+    """Lateral separation [m] of the nominal footsteps ``n_j`` for a lateral velocity command [m/s].
+
+    Walking sideways at ``v``, the nominal steps alternate ``s + v t_s`` (leading foot) and
+    ``s - v t_s`` (trailing foot).  With ``s = delta`` the trailing step is shorter than the step
+    region S allows as soon as ``|v| t_s > delta - y_min(S)``: the MPC then takes the shortest step S
+    allows and the longest the cost pulls it to, and walks slower than commanded.  So ``s`` is widened
+    to keep the trailing nominal step ``NOMINAL_STEP_MARGIN`` inside S: ``s = max(delta, y_min +
+    margin + |v| t_s)``.  Only the cost changes (the pull towards ``n_j``), never the constraints.
+    """
+    (_, y_min), _ = config.robot.step_region.bounds()
+    reach = abs(float(lateral_velocity)) * config.mpc.step_duration
+    return max(config.robot.feet_separation, float(y_min) + NOMINAL_STEP_MARGIN + reach)
 
 
 class InfeasibleMPCError(HumanoidSRFError, RuntimeError):
@@ -137,13 +155,16 @@ def _new_solver(n: int, n_eq: int, n_in: int, eps_abs: float = 1e-8) -> proxsuit
 
 @dataclass
 class _PhaseQP:
-    """QP data of one phase: ``min 1/2 U'HU + g'U`` with ``g = G_x x + G_v v + g_0``."""
+    """QP data of one phase: ``min 1/2 U'HU + g'U`` with ``g = G_x x + G_v v + g_0``, where ``g_0`` is
+    ``G_s delta`` for the configured feet separation ``delta`` (another nominal separation ``s`` gives
+    ``G_s s``)."""
 
     constraints: ConstraintSet
     H: np.ndarray
     G_x: np.ndarray
     G_v: np.ndarray
     g_0: np.ndarray
+    G_s: np.ndarray
     solver: proxsuite.proxqp.dense.QP
     initialised: bool = False
 
@@ -346,6 +367,7 @@ class WalkingMPC:
             G_x=Qm.T @ (W[:, None] * Rm),
             G_v=Qm.T @ (W[:, None] * Rvm),
             g_0=Qm.T @ (W * np.array(r0)),
+            G_s=Qm.T @ (W * np.array(r0)) / delta,
             solver=solver,
         )
 
@@ -354,11 +376,22 @@ class WalkingMPC:
         """Forget the previous plan (next solve is a cold start)."""
         self._previous = None
 
+    def nominal_separation(self, lateral_velocity: float) -> float:
+        """:func:`nominal_separation` of this MPC's configuration."""
+        return nominal_separation(self.config, lateral_velocity)
+
     def plan(
-        self, x_world: np.ndarray, support_foot: np.ndarray, phase: Phase, velocity: np.ndarray
+        self,
+        x_world: np.ndarray,
+        support_foot: np.ndarray,
+        phase: Phase,
+        velocity: np.ndarray,
+        separation: float | None = None,
     ) -> MPCPlan:
         """Solve the MPC at ``phase`` from the CoM state ``x_world`` (6,) with the support foot at
-        ``support_foot`` (2,), tracking the CoM velocity command ``velocity`` (2,).
+        ``support_foot`` (2,), tracking the CoM velocity command ``velocity`` (2,), the nominal steps
+        ``separation`` [m] apart laterally (None: ``robot.feet_separation``; see
+        :meth:`nominal_separation`).
 
         Raises:
             InfeasibleMPCError: when no U satisfies (10)-(13) from this state.
@@ -370,7 +403,8 @@ class WalkingMPC:
         x = support_frame_state(x_world, support_foot)
         data = self._phase_qp(phase)
         cs = data.constraints
-        g = data.G_x @ x + data.G_v @ np.asarray(velocity, dtype=float) + data.g_0
+        offset = data.g_0 if separation is None else data.G_s * separation
+        g = data.G_x @ x + data.G_v @ np.asarray(velocity, dtype=float) + offset
         upper = cs.d - cs.E @ x
         b_eq = cs.d_eq - cs.E_eq @ x
         solver = data.solver

@@ -19,12 +19,14 @@ import hashlib
 import json
 import math
 import sys
+import unicodedata
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 
 if sys.version_info >= (3, 11):
@@ -35,6 +37,18 @@ else:  # pragma: no cover
 GRAVITY = 9.81
 #: Tolerance used when comparing a multiple of the sampling time (t_s = P T).
 _TIME_TOL = 1e-9
+#: Largest horizon N accepted: the constraint matrices grow as N^2 (N = 800: 6400 x 1600 per matrix)
+#: and the verifier's time faster; N = 200 certifies in about 13 s (talos, cycle only).
+MAX_HORIZON = 500
+#: Largest number of samples per step P = t_s / T: the step cycle the verifier certifies has 2 P
+#: transitions.
+MAX_SAMPLES_PER_STEP = 500
+#: Most edges of a region polygon (its vertices are found among all pairs of edges).
+MAX_POLYGON_EDGES = 64
+#: Longest robot name (it is printed in every report).
+MAX_NAME_LENGTH = 100
+#: Largest configuration file read (a configuration is about 1 kB).
+MAX_CONFIG_BYTES = 1 << 20
 
 # The Talos numbers, typed once here (this bottom layer must not import :mod:`humanoid_srf.robot`, whose
 # package imports Pinocchio); :mod:`humanoid_srf.robot.constants` derives the MJCF sole box from them.
@@ -121,14 +135,19 @@ class Polygon:
         A, b = self.A_array, self.b_array
         if A.ndim != 2 or A.shape[1] != 2 or A.shape[0] != b.shape[0] or A.shape[0] < 3:
             raise ConfigError(name, "needs A with shape (n, 2), n >= 3, and b with n entries")
+        if A.shape[0] > MAX_POLYGON_EDGES:
+            raise ConfigError(name, f"has {A.shape[0]} edges, more than {MAX_POLYGON_EDGES}")
         if not (np.all(np.isfinite(A)) and np.all(np.isfinite(b))):
             raise ConfigError(name, "A and b must be finite numbers")
         if np.any(np.linalg.norm(A, axis=1) == 0.0):
             raise ConfigError(name, "a row of A is zero")
         try:
-            v = self.vertices()
-        except ValueError:
+            with np.errstate(all="ignore"):  # huge entries overflow: the polygon is then refused
+                v = self.vertices()
+        except (ValueError, np.linalg.LinAlgError):
             raise ConfigError(name, "the polygon A p <= b is empty, degenerate or unbounded") from None
+        if not np.all(np.isfinite(v)):
+            raise ConfigError(name, "the polygon's vertices are not finite numbers")
         # Unbounded polygons can still have >= 3 vertices: check that every direction is blocked.
         normals = A / np.linalg.norm(A, axis=1, keepdims=True)
         angles = np.sort(np.arctan2(normals[:, 1], normals[:, 0]))
@@ -171,6 +190,7 @@ class RobotGeometry:
         return math.sqrt(self.gravity / self.com_height)
 
     def validate(self) -> None:
+        _check_name(self.name)
         _positive("robot.com_height", self.com_height)
         _positive("robot.gravity", self.gravity)
         _positive("robot.feet_separation", self.feet_separation)
@@ -271,21 +291,33 @@ class MPCParameters:
         _positive("mpc.step_duration", self.step_duration)
         if not isinstance(self.horizon, int) or isinstance(self.horizon, bool) or self.horizon < 2:
             raise ConfigError("mpc.horizon", f"must be an integer >= 2, got {self.horizon!r}")
+        if self.horizon > MAX_HORIZON:
+            raise ConfigError(
+                "mpc.horizon",
+                f"N = {self.horizon} samples is more than the {MAX_HORIZON} the MPC and its verifier "
+                "handle (their matrices grow as N^2)",
+            )
         if not isinstance(self.steps, int) or isinstance(self.steps, bool) or self.steps < 1:
             raise ConfigError("mpc.steps", f"must be an integer >= 1, got {self.steps!r}")
         ratio = self.step_duration / self.sampling_time
+        if not math.isfinite(ratio) or round(ratio) > MAX_SAMPLES_PER_STEP:
+            raise ConfigError(
+                "mpc.step_duration",
+                f"t_s / T = {ratio:.6g} samples per step is more than {MAX_SAMPLES_PER_STEP} (the step "
+                "cycle the verifier certifies has 2 t_s / T transitions)",
+            )
         if abs(ratio - round(ratio)) > _TIME_TOL * max(1.0, ratio) or round(ratio) < 1:
             raise ConfigError(
                 "mpc.step_duration",
                 f"t_s = {self.step_duration} s is not a positive integer multiple of the sampling "
                 f"time T = {self.sampling_time} s",
             )
-        if self.constraint_samples not in CONSTRAINT_SAMPLES:
+        if not isinstance(self.constraint_samples, str) or self.constraint_samples not in CONSTRAINT_SAMPLES:
             raise ConfigError(
                 "mpc.constraint_samples",
                 f"must be one of {CONSTRAINT_SAMPLES}, got {self.constraint_samples!r}",
             )
-        if self.terminal not in TERMINAL_CONSTRAINTS:
+        if not isinstance(self.terminal, str) or self.terminal not in TERMINAL_CONSTRAINTS:
             raise ConfigError("mpc.terminal", f"must be one of {TERMINAL_CONSTRAINTS}, got {self.terminal!r}")
         if self.steps > self.max_steps_in_horizon:
             raise ConfigError(
@@ -351,7 +383,8 @@ def talos() -> WalkingConfig:
     Sole :data:`TALOS_SOLE_LENGTH` x :data:`TALOS_SOLE_WIDTH` (0.2208 x 0.1344 m, the collision box
     under ``*_sole_link``); CoM height :data:`TALOS_COM_HEIGHT` (0.85 m), where the IK keeps the stance
     knee at about 1.04 rad and half its torque limit in single support.  Regions follow the HRP-2
-    construction with a longer forward reach so that 0.3 m/s is walked with 0.8 s steps.
+    construction with a longer forward reach so that 0.3 m/s is walked with 0.8 s steps.  Wider regions
+    certify (README "Regions that fit Talos") but the robot does not yet track the plans they allow.
     """
     length, width, delta = TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH, 0.2
     robot = RobotGeometry(
@@ -364,7 +397,8 @@ def talos() -> WalkingConfig:
     )
     # CoP weight 10 (not 1e-2) keeps the planned CoP near the sole centre (the full robot's CoP
     # departs from the LIPM's by a few cm, which a plan riding the sole edges cannot absorb); footstep
-    # weight 10 makes the steps follow the nominal step of the command (lateral walking).
+    # weight 10 makes the steps follow the nominal step of the command (lateral walking); 30 or 100
+    # follow it better sideways but take step adjustment away from balance (falls after a stop).
     mpc = MPCParameters(
         sampling_time=0.1,
         horizon=16,
@@ -416,11 +450,20 @@ def _toml_value(value: Any) -> str:
     raise TypeError(f"cannot write {value!r} to TOML")
 
 
-def to_toml(config: WalkingConfig) -> str:
-    """The configuration as a TOML document that :func:`load_config` reads back unchanged."""
+def to_toml(config: WalkingConfig, base: str | None = None) -> str:
+    """The configuration as a TOML document that :func:`load_config` reads back unchanged.
+
+    Every field is written; ``base`` (a preset name) is written too, as ``base = "..."``, so that the
+    file says which preset it started from (and a field deleted from it is filled from that preset).
+    """
     lines = [
         "# humanoid_srf walking configuration (regions in H-form A p <= b, for support on the right foot)"
     ]
+    if base is not None:
+        if base not in PRESETS:
+            raise ConfigError("base", f"unknown preset {base!r}; known: {', '.join(sorted(PRESETS))}")
+        lines.append("# a key missing from this file is taken from the preset named by base")
+        lines.append(f"base = {_toml_value(base)}")
 
     def emit(table: str, data: dict[str, Any]) -> None:
         scalars = {k: v for k, v in data.items() if not isinstance(v, dict)}
@@ -436,112 +479,246 @@ def to_toml(config: WalkingConfig) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _take(data: dict[str, Any], path: str, kinds: dict[str, str]) -> dict[str, Any]:
-    """Check that ``data`` (the table at ``path``) has exactly the ``kinds`` keys (``required`` or
-    ``optional``); unknown keys are an error."""
+def _check_name(name: Any) -> None:
+    """``robot.name``: printable text (it is printed in every report), 1 to :data:`MAX_NAME_LENGTH`
+    characters."""
+    if not isinstance(name, str):
+        raise ConfigError("robot.name", f"must be a string, got {name!r}")
+    if not name.strip():
+        raise ConfigError("robot.name", "must not be empty")
+    if len(name) > MAX_NAME_LENGTH:
+        raise ConfigError("robot.name", f"has {len(name)} characters, more than {MAX_NAME_LENGTH}")
+    for char in name:
+        if unicodedata.category(char) in ("Cc", "Cf", "Cs", "Zl", "Zp"):
+            raise ConfigError(
+                "robot.name", f"must be printable text, got the control character U+{ord(char):04X}"
+            )
+
+
+#: The keys of a configuration file, table by table (``None``: a leaf value), as :func:`to_toml`
+#: writes them.  Without ``base``, every one must be given.
+_POLYGON_KEYS: dict[str, Any] = {"A": None, "b": None}
+_SCHEMA: dict[str, Any] = {
+    "robot": {
+        "name": None,
+        "com_height": None,
+        "sole": _POLYGON_KEYS,
+        "com_region": _POLYGON_KEYS,
+        "step_region": _POLYGON_KEYS,
+        "feet_separation": None,
+        "gravity": None,
+    },
+    "mpc": {
+        "sampling_time": None,
+        "horizon": None,
+        "steps": None,
+        "step_duration": None,
+        "constraint_samples": None,
+        "terminal": None,
+        "weights": {f.name: None for f in dataclasses.fields(CostWeights)},
+    },
+}
+
+
+def _check_table(data: Any, path: str, schema: dict[str, Any], base: str | None) -> dict[str, Any]:
+    """``data`` (the table at ``path``) has exactly the keys of ``schema``, recursively: an unknown key
+    or a missing one is a :class:`ConfigError` naming it."""
     if not isinstance(data, dict):
-        raise ConfigError(path, f"must be a table, got {type(data).__name__}")
-    unknown = sorted(set(data) - set(kinds))
+        raise ConfigError(path, f"must be a table, got {type(data).__name__} {data!r:.60}")
+    unknown = sorted(set(data) - set(schema))
     if unknown:
-        raise ConfigError(f"{path}.{unknown[0]}", f"unknown key (known keys: {', '.join(sorted(kinds))})")
-    missing = [k for k, kind in kinds.items() if kind == "required" and k not in data]
-    if missing:
-        raise ConfigError(f"{path}.{missing[0]}", "missing")
+        raise ConfigError(_join(path, unknown[0]), f"unknown key (known keys: {', '.join(sorted(schema))})")
+    for key, sub in schema.items():
+        if key not in data:
+            hint = (
+                '; name a base preset (base = "talos" or "hrp2") to take the missing keys from it'
+                if base is None
+                else ""
+            )
+            what = "missing table" if isinstance(sub, dict) else "missing"
+            raise ConfigError(_join(path, key), f"{what} (a configuration gives every field{hint})")
+        if isinstance(sub, dict):
+            _check_table(data[key], _join(path, key), sub, base)
     return data
 
 
-def _polygon(data: Any, path: str) -> Polygon:
-    data = _take(data, path, {"A": "required", "b": "required"})
+def _join(path: str, key: str) -> str:
+    return f"{path}.{key}" if path else key
+
+
+def _fill(data: dict[str, Any], base: dict[str, Any], path: str, filled: list[str]) -> dict[str, Any]:
+    """``data`` with every key it lacks taken from ``base`` (recursively into tables given in both);
+    the dotted paths of the values taken are appended to ``filled``."""
+    out = dict(data)
+    for key, value in base.items():
+        where = _join(path, key)
+        if key not in data:
+            out[key] = value
+            filled.extend(_leaves(value, where))
+        elif isinstance(value, dict) and isinstance(data[key], dict):
+            out[key] = _fill(data[key], value, where, filled)
+    return out
+
+
+def _leaves(value: Any, path: str) -> list[str]:
+    if isinstance(value, dict):
+        return [leaf for k, v in value.items() for leaf in _leaves(v, _join(path, k))]
+    return [path]
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _float(value: Any, field: str, what: str = "a number") -> float:
+    """``value`` as a float; booleans, strings and integers too large for a float are refused."""
+    if not _is_number(value):
+        raise ConfigError(field, f"must be {what}, got {value!r:.60}")
     try:
-        A = tuple((float(r[0]), float(r[1])) for r in data["A"] if len(r) == 2)
-        if len(A) != len(data["A"]):
-            raise TypeError
-    except (TypeError, ValueError):
-        raise ConfigError(f"{path}.A", "must be a list of [a_x, a_y] number pairs") from None
-    try:
-        b = tuple(float(v) for v in data["b"])
-    except (TypeError, ValueError):
-        raise ConfigError(f"{path}.b", "must be a list of numbers") from None
-    polygon = Polygon(A=A, b=b)
+        return float(value)
+    except OverflowError:
+        raise ConfigError(field, f"must be {what}, got an integer too large for a float") from None
+
+
+def _polygon(data: dict[str, Any], path: str) -> Polygon:
+    rows, b = data["A"], data["b"]
+    if not isinstance(rows, list) or not all(
+        isinstance(r, list) and len(r) == 2 and all(map(_is_number, r)) for r in rows
+    ):
+        raise ConfigError(f"{path}.A", "must be a list of [a_x, a_y] number pairs")
+    if not isinstance(b, list) or not all(map(_is_number, b)):
+        raise ConfigError(f"{path}.b", "must be a list of numbers")
+    A = tuple((_float(r[0], f"{path}.A"), _float(r[1], f"{path}.A")) for r in rows)
+    polygon = Polygon(A=A, b=tuple(_float(v, f"{path}.b") for v in b))
     polygon.validate(path)
     return polygon
 
 
 def _number(data: dict[str, Any], key: str, path: str, integer: bool = False) -> Any:
     value = data[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{path}.{key}", f"must be a number, got {value!r}")
     if integer:
+        if not _is_number(value):
+            raise ConfigError(f"{path}.{key}", f"must be a number, got {value!r:.60}")
         if not isinstance(value, int):
             raise ConfigError(f"{path}.{key}", f"must be an integer, got {value!r}")
         return value
-    return float(value)
+    return _float(value, f"{path}.{key}")
 
 
-def config_from_dict(data: dict[str, Any]) -> WalkingConfig:
-    """Build and validate a configuration from the plain dictionary form (as written by :func:`to_toml`)."""
-    _take(data, "config", {"robot": "required", "mpc": "required"})
-    r = _take(
-        data["robot"],
-        "robot",
-        {
-            "name": "optional",
-            "com_height": "required",
-            "sole": "required",
-            "com_region": "required",
-            "step_region": "required",
-            "feet_separation": "required",
-            "gravity": "optional",
-        },
-    )
+def _string(data: dict[str, Any], key: str, path: str) -> str:
+    value = data[key]
+    if not isinstance(value, str):
+        raise ConfigError(f"{path}.{key}", f"must be a string, got {value!r:.60}")
+    return value
+
+
+@dataclass(frozen=True)
+class LoadedConfig:
+    """A configuration read from a file (or its dictionary), with where its values came from.
+
+    Attributes:
+        config: the validated configuration.
+        base: the preset the file names with ``base = "..."`` (``None`` when it gives every field).
+        from_base: dotted paths (``mpc.weights.cop``, ``robot.sole.A``) of the values taken from ``base``.
+    """
+
+    config: WalkingConfig
+    base: str | None = None
+    from_base: tuple[str, ...] = ()
+
+
+def read_config_dict(data: dict[str, Any]) -> LoadedConfig:
+    """Build and validate a configuration from its dictionary form (as written by :func:`to_toml`).
+
+    A dictionary naming a base preset (``base = "talos"``) takes every key it lacks from that preset;
+    without ``base`` every key of :func:`to_toml` must be given (a missing one is a
+    :class:`ConfigError` naming it: no library default is ever chosen for the user).
+    """
+    if not isinstance(data, dict):
+        raise ConfigError("config", f"must be a table, got {type(data).__name__}")
+    base = data.get("base")
+    filled: list[str] = []
+    if base is not None:
+        if not isinstance(base, str) or base not in PRESETS:
+            raise ConfigError("base", f"must name a preset ({', '.join(sorted(PRESETS))}), got {base!r:.60}")
+        body = {k: v for k, v in data.items() if k != "base"}
+        data = _fill(body, preset(base).to_dict(), "", filled)
+    else:
+        data = {k: v for k, v in data.items() if k != "base"} if "base" in data else data
+    _check_table(data, "", _SCHEMA, base)
+    r, m = data["robot"], data["mpc"]
     robot = RobotGeometry(
-        name=str(r.get("name", "custom")),
+        name=_string(r, "name", "robot"),
         com_height=_number(r, "com_height", "robot"),
         sole=_polygon(r["sole"], "robot.sole"),
         com_region=_polygon(r["com_region"], "robot.com_region"),
         step_region=_polygon(r["step_region"], "robot.step_region"),
         feet_separation=_number(r, "feet_separation", "robot"),
-        gravity=_number(r, "gravity", "robot") if "gravity" in r else GRAVITY,
+        gravity=_number(r, "gravity", "robot"),
     )
-    m = _take(
-        data["mpc"],
-        "mpc",
-        {
-            "sampling_time": "required",
-            "horizon": "required",
-            "steps": "required",
-            "step_duration": "required",
-            "constraint_samples": "optional",
-            "terminal": "optional",
-            "weights": "optional",
-        },
-    )
-    weight_fields = {f.name: "optional" for f in dataclasses.fields(CostWeights)}
-    w = _take(m.get("weights", {}), "mpc.weights", weight_fields)
+    w = m["weights"]
     weights = CostWeights(**{k: _number(w, k, "mpc.weights") for k in w})
     mpc = MPCParameters(
         sampling_time=_number(m, "sampling_time", "mpc"),
         horizon=_number(m, "horizon", "mpc", integer=True),
         steps=_number(m, "steps", "mpc", integer=True),
         step_duration=_number(m, "step_duration", "mpc"),
-        constraint_samples=str(m.get("constraint_samples", "0..N")),
-        terminal=str(m.get("terminal", "capture_point")),
+        constraint_samples=_string(m, "constraint_samples", "mpc"),
+        terminal=_string(m, "terminal", "mpc"),
         weights=weights,
     )
-    return WalkingConfig(robot, mpc).validate()
+    return LoadedConfig(WalkingConfig(robot, mpc).validate(), base, tuple(filled))
+
+
+def config_from_dict(data: dict[str, Any]) -> WalkingConfig:
+    """The configuration of :func:`read_config_dict` (without where its values came from)."""
+    return read_config_dict(data).config
+
+
+def _read_text(path: Path) -> str:
+    """The text of the configuration file ``path``; every way it cannot be read is a one-line
+    :class:`ConfigError` naming the file (missing, a directory, a device, unreadable, not UTF-8)."""
+    shown = str(path)
+    if not path.exists():
+        raise ConfigError("config", f"file {shown!r} does not exist")
+    if path.is_dir():
+        raise ConfigError("config", f"{shown!r} is a directory, not a configuration file")
+    try:
+        with open(path, "rb") as fh:  # a pipe (--config <(...)) or a device is read like a file
+            raw = fh.read(MAX_CONFIG_BYTES + 1)
+    except OSError as error:
+        raise ConfigError("config", f"cannot read {shown!r}: {error.strerror or error}") from None
+    if len(raw) > MAX_CONFIG_BYTES:
+        raise ConfigError("config", f"{shown!r} is larger than {MAX_CONFIG_BYTES} bytes: not a configuration")
+    if not raw.strip():
+        kind = "file" if path.is_file() else "special file"
+        raise ConfigError("config", f"{shown!r} is an empty {kind}, not a configuration")
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(
+            "config", f"{shown!r} is not UTF-8 text (byte 0x{raw[error.start]:02x} at offset {error.start})"
+        ) from None
+
+
+def read_config(path: str | Path) -> LoadedConfig:
+    """Read a TOML configuration file, with where its values came from (see :func:`read_config_dict`)."""
+    path = Path(path)
+    text = _read_text(path)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError("config", f"{path} is not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ConfigError("config", f"{path} is not valid TOML: nested too deeply") from None
+    return read_config_dict(data)
 
 
 def load_config(path: str | Path) -> WalkingConfig:
     """Read a TOML configuration file (see ``humanoid-srf config --preset NAME`` for the format)."""
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError("config", f"file {str(path)!r} does not exist")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("config", f"{path} is not valid TOML: {exc}") from None
-    return config_from_dict(data)
+    return read_config(path).config
 
 
-def save_config(config: WalkingConfig, path: str | Path) -> None:
-    Path(path).write_text(to_toml(config))
+def save_config(config: WalkingConfig, path: str | Path, base: str | None = None) -> None:
+    """Write :func:`to_toml` to ``path`` (atomically: a temporary file renamed over it)."""
+    atomic_write_text(path, to_toml(config, base))

@@ -91,6 +91,16 @@ class MeshGeometry:
             raise ValueError(f"MeshGeometry {self.name!r}: face index out of range")
 
 
+#: Optional fields of :class:`FrameRecord` and their lengths.
+_OPTIONAL_FRAME_FIELDS = {
+    "dcm_reference": 2,
+    "zmp_reference": 2,
+    "zmp_desired": 2,
+    "push_force": 3,
+    "push_point": 3,
+}
+
+
 @dataclass(frozen=True)
 class FrameRecord:
     """The robot and the balance quantities at one instant of the simulation.
@@ -116,6 +126,17 @@ class FrameRecord:
             allowed by the current support polygon [m].
         mpc_ms: wall time of the last MPC solve [ms] (0 when the MPC did not run in this frame).
         ik_ms: wall time of the whole-body IK step [ms].
+        dcm_reference: ``(2,)`` capture point (14) of the reference state ``(x, y)`` [m], or ``None``; the
+            measured DCM is ``capture_point``.
+        zmp_reference: ``(2,)`` the plan's CoP (9) at this instant [m], or ``None``.
+        zmp_desired: ``(2,)`` the ZMP the stabilizer asks for [m], or ``None`` (no stabilizer); the
+            measured ZMP is ``cop_measured``.
+        push_force: ``(3,)`` world-frame force on the pelvis while a push acts [N], else ``None``.
+        push_point: ``(3,)`` where ``push_force`` acts (the pelvis position) [m]; given with
+            ``push_force`` and only with it.
+
+    The last five fields are optional (default ``None``): the recorder logs nothing for a field that is
+    ``None`` in every frame, and only the frames that have it otherwise.
     """
 
     time: float
@@ -134,6 +155,11 @@ class FrameRecord:
     cop_bounds: np.ndarray
     mpc_ms: float
     ik_ms: float
+    dcm_reference: np.ndarray | None = None
+    zmp_reference: np.ndarray | None = None
+    zmp_desired: np.ndarray | None = None
+    push_force: np.ndarray | None = None
+    push_point: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         nb = len(self.body_names)
@@ -150,6 +176,12 @@ class FrameRecord:
         _set(self, "cop_bounds", _array(self.cop_bounds, (2, 2), "FrameRecord.cop_bounds"))
         _set(self, "mpc_ms", float(self.mpc_ms))
         _set(self, "ik_ms", float(self.ik_ms))
+        for name, size in _OPTIONAL_FRAME_FIELDS.items():
+            value = getattr(self, name)
+            if value is not None:
+                _set(self, name, _array(value, (size,), f"FrameRecord.{name}"))
+        if (self.push_force is None) != (self.push_point is None):
+            raise ValueError("FrameRecord.push_force and push_point: give both or neither")
 
 
 @dataclass(frozen=True)

@@ -74,7 +74,7 @@ def simulate_lipm(
         t = i * T
         command = command_at(commands, t)
         velocity = np.zeros(2) if command.stop else np.array([command.vx, command.vy])
-        plan = mpc.plan(x, gait.support_foot, gait.phase, velocity)
+        plan = mpc.plan(x, gait.support_foot, gait.phase, velocity, mpc.nominal_separation(velocity[1]))
         samples.append(LIPMSample(t, x, gait, plan))
         x = A @ x + B @ plan.jerk
         gait = advance_gait(gait, plan, config, walking=not command.stop)

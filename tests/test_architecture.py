@@ -13,14 +13,21 @@ PACKAGE = Path(__file__).resolve().parent.parent / "humanoid_srf"
 #: Layers, bottom first (README "Library"): a module may import its own layer's modules (without a
 #: cycle) and those of the layers below.  Leaf modules with no intra-package import sit at the bottom.
 LAYERS: list[tuple[str, ...]] = [
-    ("humanoid_srf.errors", "humanoid_srf.version", "humanoid_srf.records"),
+    (
+        "humanoid_srf.errors",
+        "humanoid_srf.version",
+        "humanoid_srf.records",
+        "humanoid_srf.executor",
+        "humanoid_srf.atomic_io",
+    ),
     ("humanoid_srf.params",),
     ("humanoid_srf.lipm", "humanoid_srf.schedule"),
     ("humanoid_srf.constraints",),
-    ("humanoid_srf.mpc", "humanoid_srf.feasibility"),
+    ("humanoid_srf.mpc", "humanoid_srf.feasibility", "humanoid_srf.envelope"),
     ("humanoid_srf.gait", "humanoid_srf.simulation"),
     ("humanoid_srf.robot",),
     ("humanoid_srf.walking",),
+    ("humanoid_srf.campaigns",),
     ("humanoid_srf.recording",),
     ("humanoid_srf.cli",),
 ]

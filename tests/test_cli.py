@@ -92,7 +92,7 @@ def test_python_m_runs_the_same_command():
         check=False,
     )
     assert result.returncode == 0, result.stderr
-    assert result.stdout == to_toml(preset("hrp2"))
+    assert result.stdout == to_toml(preset("hrp2"), base="hrp2")
 
 
 def test_errors_map_to_exit_codes(monkeypatch, capsys):
@@ -114,3 +114,22 @@ def test_errors_map_to_exit_codes(monkeypatch, capsys):
         monkeypatch.setattr(config_cmd, "cmd_config", raising(error))
         assert main(["config"]) == code
         assert capsys.readouterr().err.strip() == message
+
+
+def test_config_explain_lists_where_each_value_comes_from(tmp_path, capsys):
+    """``config --explain``: the file's values, the base preset's, the options'; the listing loads back."""
+    path = tmp_path / "partial.toml"
+    path.write_text('base = "talos"\n[mpc]\nhorizon = 12\n[robot.sole]\nb = [0.1, 0.1, 0.06, 0.06]\n')
+    assert main(["config", "--config", str(path), "--explain", "--steps", "1"]) == 0
+    out = capsys.readouterr().out
+    lines = {line.split(" = ")[0]: line.split("# ")[-1] for line in out.splitlines() if " = " in line}
+    assert lines["mpc.horizon"] == str(path)
+    assert lines["robot.sole.b"] == str(path)
+    assert lines["mpc.steps"] == "--steps"
+    assert lines["mpc.weights.cop"] == "base talos"
+    assert lines["robot.sole.A"] == "base talos"
+    explained = tmp_path / "explained.toml"
+    explained.write_text(out)
+    assert load_config(explained) == load_config(path).replace_mpc(steps=1)
+    assert main(["config", "--preset", "hrp2", "--explain"]) == 0
+    assert all(line.endswith("# preset hrp2") for line in capsys.readouterr().out.splitlines()[3:])

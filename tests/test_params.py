@@ -1,6 +1,7 @@
 """Parameters: presets, TOML round trip, and one clear error per impossible value."""
 
 import dataclasses
+import re
 
 import numpy as np
 import pytest
@@ -16,6 +17,8 @@ from humanoid_srf.params import (
     hrp2,
     load_config,
     preset,
+    read_config,
+    read_config_dict,
     save_config,
     talos,
     to_toml,
@@ -159,3 +162,156 @@ def test_talos_preset_uses_the_talos_constants():
     assert robot.sole == Polygon.centred_rectangle(0.2208, 0.1344)
     assert robot.sole == Polygon.centred_rectangle(TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH)
     assert robot.com_height == TALOS_COM_HEIGHT == 0.85
+
+
+# ------------------------------------------------------------------ base presets, strict keys, names
+
+
+def test_without_base_every_field_is_required():
+    """No library default is chosen for the user: a missing table or key is named (issue 13)."""
+    for path in (("mpc", "weights"), ("mpc", "terminal"), ("robot", "gravity"), ("robot", "name")):
+        data = talos().to_dict()
+        del data[path[0]][path[1]]
+        with pytest.raises(ConfigError, match=rf"{path[0]}\.{path[1]}: missing.*base") as error:
+            config_from_dict(data)
+        assert error.value.field == ".".join(path)
+    with pytest.raises(ConfigError, match=r"^mpc: missing table"):
+        config_from_dict({"robot": talos().to_dict()["robot"]})
+
+
+def test_a_base_preset_fills_the_missing_keys_and_says_which():
+    data = talos().to_dict()
+    del data["mpc"]["weights"]
+    del data["mpc"]["terminal"]
+    data["robot"]["sole"] = {"b": [0.1, 0.1, 0.06, 0.06]}
+    data["mpc"]["horizon"] = 12
+    loaded = read_config_dict({"base": "talos", **data})
+    assert loaded.base == "talos"
+    assert loaded.config.mpc.weights == talos().mpc.weights  # the preset's, not CostWeights()
+    assert loaded.config.mpc.terminal == "rest"  # not the library default "capture_point"
+    assert loaded.config.mpc.horizon == 12
+    assert loaded.config.robot.sole.A == talos().robot.sole.A
+    assert loaded.config.robot.sole.b == (0.1, 0.1, 0.06, 0.06)
+    assert set(loaded.from_base) == {
+        "robot.sole.A",
+        "mpc.terminal",
+        *(f"mpc.weights.{k}" for k in ("velocity", "cop", "jerk", "footstep")),
+    }
+    # An almost empty file is the base preset itself.
+    assert read_config_dict({"base": "hrp2"}).config == hrp2()
+    assert len(read_config_dict({"base": "hrp2"}).from_base) == 20
+
+
+@pytest.mark.parametrize("base", ["hrp2", "talos"])
+def test_to_toml_names_its_base_and_loads_back(tmp_path, base):
+    text = to_toml(preset(base), base=base)
+    assert f'base = "{base}"' in text
+    path = tmp_path / "c.toml"
+    path.write_text(text)
+    loaded = read_config(path)
+    assert loaded.config == preset(base) and loaded.base == base and loaded.from_base == ()
+
+
+@pytest.mark.parametrize(
+    ("base", "message"), [("asimo", "must name a preset"), (42, "must name a preset"), ("", "must name")]
+)
+def test_an_unknown_base_is_refused(base, message):
+    with pytest.raises(ConfigError, match=message):
+        config_from_dict({"base": base})
+
+
+@pytest.mark.parametrize(
+    ("name", "message"),
+    [
+        (42, "must be a string"),
+        ("", "must not be empty"),
+        ("\x1b[31mred", "control character U+001B"),
+        ("two\nlines", "control character U+000A"),
+        ("\u202eevil", "control character U+202E"),
+        ("x" * 101, "more than 100"),
+    ],
+)
+def test_robot_names_are_printable_strings(name, message):
+    data = talos().to_dict()
+    data["robot"]["name"] = name
+    with pytest.raises(ConfigError) as error:
+        config_from_dict(data)
+    assert error.value.field == "robot.name"
+    assert message in str(error.value)
+
+
+def test_unicode_names_are_accepted():
+    data = talos().to_dict()
+    data["robot"]["name"] = "タロス 🤖"
+    assert config_from_dict(data).robot.name == "タロス 🤖"
+
+
+@pytest.mark.parametrize(
+    ("section", "key", "value", "field", "reason"),
+    [
+        ("robot", "com_height", 10**400, "robot.com_height", "too large for a float"),
+        ("robot", "com_height", "0.85", "robot.com_height", "must be a number"),
+        ("robot", "com_height", True, "robot.com_height", "must be a number"),
+        (
+            "robot",
+            "sole",
+            {"A": [["1", 0], [-1, 0], [0, 1], [0, -1]], "b": [1, 1, 1, 1]},
+            "robot.sole.A",
+            "pairs",
+        ),
+        ("robot", "sole", {"A": [[1, 0]] * 65, "b": [1] * 65}, "robot.sole", "more than 64"),
+        ("robot", "sole", [1, 2], "robot.sole", "must be a table"),
+        ("mpc", "horizon", 10**30, "mpc.horizon", "more than the 500"),
+        ("mpc", "horizon", float("inf"), "mpc.horizon", "integer"),
+        ("mpc", "step_duration", 1e300, "mpc.step_duration", "more than 500"),
+        ("mpc", "sampling_time", float("nan"), "mpc.sampling_time", "finite"),
+        ("mpc", "terminal", 1, "mpc.terminal", "must be a string"),
+        ("mpc", "weights", {"velocity": 1.0}, "mpc.weights.cop", "missing"),
+    ],
+)
+def test_wrong_types_and_sizes_are_named(section, key, value, field, reason):
+    with pytest.raises(ConfigError) as error:
+        config_from_dict(_with(section, key, value))
+    assert error.value.field == field
+    assert reason in str(error.value)
+
+
+def test_reading_a_config_names_every_way_it_can_fail(tmp_path, monkeypatch):
+    cases = {
+        "binary.toml": (b"\xff\xfe\x00junk", "not UTF-8 text (byte 0xff at offset 0)"),
+        "empty.toml": (b"", "is an empty file"),
+        "blank.toml": (b"  \n\n", "is an empty file"),
+        "big.toml": (b"#" * (2 << 20), "larger than"),
+        "deep.toml": (b"x = " + b"[" * 100_000 + b"]" * 100_000, "nested too deeply"),
+    }
+    for name, (raw, message) in cases.items():
+        (tmp_path / name).write_bytes(raw)
+        with pytest.raises(ConfigError, match=re.escape(message)):
+            load_config(tmp_path / name)
+    with pytest.raises(ConfigError, match="is a directory"):
+        load_config(tmp_path)
+    with pytest.raises(ConfigError, match="empty special file"):
+        load_config("/dev/null")
+
+    def unreadable(*args, **kwargs):
+        raise PermissionError(13, "Permission denied")
+
+    (tmp_path / "locked.toml").write_text(to_toml(talos()))
+    monkeypatch.setattr("humanoid_srf.params.open", unreadable, raising=False)
+    with pytest.raises(ConfigError, match=r"cannot read .*locked\.toml.*Permission denied"):
+        load_config(tmp_path / "locked.toml")
+
+
+def test_save_config_is_atomic(tmp_path, monkeypatch):
+    path = tmp_path / "c.toml"
+    save_config(hrp2(), path)
+    before = path.read_text()
+
+    def broken(config, base=None):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr("humanoid_srf.params.to_toml", broken)
+    with pytest.raises(RuntimeError):
+        save_config(talos(), path)
+    assert path.read_text() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.toml"]

@@ -7,9 +7,9 @@ import pytest
 
 from humanoid_srf.lipm import state_capture_point, state_cop
 from humanoid_srf.walking.estimator import Measurement
-from humanoid_srf.walking.geometry import outside_distance, sole_rectangle
+from humanoid_srf.walking.geometry import clamp_to_polygon, outside_distance, sole_rectangle
 from humanoid_srf.walking.sensing import ContactState
-from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerGains, clamp_to_polygon
+from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerGains
 
 OMEGA = np.sqrt(9.81 / 0.85)
 SOLE = sole_rectangle(np.zeros(2), 0.11, 0.067)

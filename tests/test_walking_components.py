@@ -17,7 +17,7 @@ from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.sensing import ContactState
 from humanoid_srf.walking.settings import WalkSettings
 from humanoid_srf.walking.supervisor import FallLimits, Supervisor, WalkMode, fall_reason
-from humanoid_srf.walking.tracker import Tracker, VelocityIntegral, settle_path
+from humanoid_srf.walking.tracker import Tracker, TrackingReference, VelocityIntegral, settle_path
 
 LEFT, RIGHT = np.array([0.0, 0.1]), np.array([0.0, -0.1])
 
@@ -76,18 +76,21 @@ def test_settle_path_of_zero_duration_is_at_the_goal() -> None:
 
 
 def test_command_ramps_then_stops() -> None:
-    supervisor = Supervisor(WalkSettings(speed=0.3, lateral=-0.1, ramp=1.0, stop_at=5.0), 0.01)
+    settings = WalkSettings(speed=0.3, lateral=-0.1, ramp=1.0, stop_at=5.0)
+    supervisor = Supervisor(settings, 0.01, settings.timeline())
     np.testing.assert_allclose(supervisor.command(0.0), [0.003, -0.001])
     np.testing.assert_allclose(supervisor.command(0.49), [0.15, -0.05])
     np.testing.assert_allclose(supervisor.command(2.0), [0.3, -0.1])
     np.testing.assert_array_equal(supervisor.command(5.0), [0.0, 0.0])
     assert not supervisor.stop_commanded(4.99) and supervisor.stop_commanded(5.0)
-    no_ramp = Supervisor(WalkSettings(speed=0.2, ramp=0.0), 0.01)
+    no_ramp = Supervisor(
+        WalkSettings(speed=0.2, ramp=0.0), 0.01, WalkSettings(speed=0.2, ramp=0.0).timeline()
+    )
     np.testing.assert_array_equal(no_ramp.command(0.0), [0.2, 0.0])
 
 
 def test_supervisor_modes_follow_the_stop_and_the_gait() -> None:
-    supervisor = Supervisor(WalkSettings(stop_at=2.0), 0.01)
+    supervisor = Supervisor(WalkSettings(stop_at=2.0), 0.01, WalkSettings().timeline())
     assert supervisor.mode is WalkMode.WEIGHT_SHIFT
     assert supervisor.update(1.0, gait_standing=False) is WalkMode.WALKING
     assert supervisor.update(2.5, gait_standing=False) is WalkMode.STOPPING
@@ -135,16 +138,31 @@ def test_support_polygon_is_the_sole_in_contact() -> None:
 # ------------------------------------------------------------------------------------ metrics
 
 
+def _reference(com: tuple[float, float], cop: tuple[float, float]) -> TrackingReference:
+    """A tracking reference at rest at ``com`` whose CoP is ``cop`` (targets are not read by metrics)."""
+    state = np.array([com[0], 0.0, 0.0, com[1], 0.0, 0.0])
+    return TrackingReference(None, np.r_[com, 0.85], np.array(cop), state)  # type: ignore[arg-type]
+
+
 def test_metrics_track_the_cop_only_in_single_support() -> None:
-    metrics = WalkMetrics()
+    metrics, omega = WalkMetrics(), 3.4
     single = _measurement(cop=(0.03, -0.1), left=False)
     polygon = single.support_polygon()
-    metrics.record_tick(single, polygon, np.array([0.0, 0.0, 0.85]), np.array([0.0, -0.1]), track_cop=True)
-    metrics.record_tick(_measurement(cop=(0.0, 0.0)), polygon, np.zeros(3), np.zeros(2), track_cop=True)
-    metrics.record_tick(single, polygon, np.zeros(3), np.zeros(2), track_cop=False)
+    metrics.record_tick(single, polygon, _reference((0.0, 0.0), (0.0, -0.1)), True, omega)
+    metrics.record_tick(
+        _measurement(cop=(0.0, 0.0)), polygon, _reference((0.0, 0.0), (0.0, 0.0)), True, omega
+    )
+    metrics.record_tick(single, polygon, _reference((0.0, 0.0), (0.0, 0.0)), False, omega)
     assert metrics.cop_errors == [pytest.approx(0.03)]
     # The double-support CoP (0, 0) lies 0.1 - 0.0672 m outside the right sole alone.
     assert metrics.max_cop == pytest.approx(0.1 - 0.0672)
+
+
+def test_metrics_dcm_error_is_the_capture_point_distance() -> None:
+    metrics, omega = WalkMetrics(), 4.0
+    moving = _measurement(com=(0.01, 0.0, 0.85), velocity=(0.2, 0.0, 0.0), left=False)
+    metrics.record_tick(moving, moving.support_polygon(), _reference((0.0, 0.0), (0.0, 0.0)), True, omega)
+    assert metrics.dcm_errors == [pytest.approx(0.01 + 0.2 / 4.0)]
 
 
 def test_metrics_count_projections_above_the_report_threshold() -> None:

@@ -4,23 +4,49 @@
 :mod:`.config_cmd`, :mod:`.simulate_cmd`, :mod:`.verify_cmd`, :mod:`.sweep_cmd` and :mod:`.walk_cmd`
 (each with a ``register(subparsers)``).  Run it as ``humanoid-srf`` or ``python -m humanoid_srf.cli``.
 
-Exit codes: 0 success (certificate holds), 1 failure (certificate fails, MPC infeasible, robot fell),
-2 bad input (malformed configuration, impossible parameter, missing file), 130 interrupted.
+Exit codes: 0 success (certificate holds), 1 failure (certificate fails or cannot be decided, MPC
+infeasible, robot fell, an output could not be written after the work), 2 bad input (malformed or
+unreadable configuration, impossible parameter, missing file, an output path that cannot be written),
+130 interrupted (SIGINT), 143 terminated (SIGTERM), 141 standard output closed early.  No error
+prints a traceback: an unexpected one prints one line ``internal error`` (exit 1); set
+``HUMANOID_SRF_TRACEBACK=1`` to see its traceback.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
 from collections.abc import Sequence
 
-from humanoid_srf.cli import config_cmd, simulate_cmd, sweep_cmd, verify_cmd, walk_cmd
-from humanoid_srf.cli.common import EXIT_BAD_INPUT, EXIT_FAIL, EXIT_INTERRUPTED, EXIT_OK, CommandError
+from humanoid_srf.cli import (
+    config_cmd,
+    envelope_cmd,
+    pushes_cmd,
+    simulate_cmd,
+    sweep_cmd,
+    verify_cmd,
+    walk_cmd,
+)
+from humanoid_srf.cli.common import (
+    EXIT_BAD_INPUT,
+    EXIT_BROKEN_PIPE,
+    EXIT_FAIL,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_TERMINATED,
+    CommandError,
+    signals,
+)
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.params import ConfigError
 
+#: What the last line says when a signal stopped the command.
+_SIGNAL_WORD = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
+
 #: The commands, in the order ``humanoid-srf --help`` lists them.
-_COMMANDS = (config_cmd, simulate_cmd, verify_cmd, sweep_cmd, walk_cmd)
+_COMMANDS = (config_cmd, simulate_cmd, verify_cmd, sweep_cmd, envelope_cmd, walk_cmd, pushes_cmd)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -40,14 +66,27 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     Errors raised on purpose become one line on stderr: a :class:`~humanoid_srf.params.ConfigError`
     exits 2, a :class:`CommandError` its own code, any other
-    :class:`~humanoid_srf.errors.HumanoidSRFError` (an infeasible MPC, ...) 1; Ctrl-C exits 130.
+    :class:`~humanoid_srf.errors.HumanoidSRFError` (an infeasible MPC, ...) 1; Ctrl-C (SIGINT) exits
+    130, SIGTERM 143 (both raised as a ``KeyboardInterrupt`` while the command runs, so that its
+    temporary files are removed); an ``OSError`` (a disk full while writing) 1; anything else is an
+    internal error, one line, exit 1.
     """
     parser = build_parser()
     args = parser.parse_args(argv)
+    with signals.installed():
+        code = _run(args)
+    return code
+
+
+def _run(args: argparse.Namespace) -> int:
+    """The command of ``args`` with its errors mapped to one line on stderr and an exit code."""
     try:
-        return int(args.func(args))
+        code = int(args.func(args))
+        if signals.received is not None:  # the command stopped on it, its outputs completed (walk)
+            print(f"humanoid-srf: {_SIGNAL_WORD.get(signals.received, 'interrupted')}", file=sys.stderr)
+        return signals.exit_code(code)
     except ConfigError as error:
-        print(f"humanoid-srf: error: {error}", file=sys.stderr)
+        print(f"humanoid-srf: error: {_printable(error)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except CommandError as error:
         print(f"humanoid-srf: {error}", file=sys.stderr)
@@ -55,16 +94,43 @@ def main(argv: Sequence[str] | None = None) -> int:
     except HumanoidSRFError as error:
         print(f"humanoid-srf: {error}", file=sys.stderr)
         return EXIT_FAIL
-    except KeyboardInterrupt:
-        print("humanoid-srf: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+    except KeyboardInterrupt as error:
+        signum = getattr(error, "signum", signal.SIGINT)
+        print(f"humanoid-srf: {_SIGNAL_WORD.get(signum, 'interrupted')}", file=sys.stderr)
+        return EXIT_TERMINATED if signum == signal.SIGTERM else EXIT_INTERRUPTED
+    except BrokenPipeError:
+        # The reader of stdout went away (``| head``): stop quietly; Python would complain at exit
+        # when flushing stdout, so point it at /dev/null.
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
+    except OSError as error:
+        print(f"humanoid-srf: {error}", file=sys.stderr)
+        return EXIT_FAIL
+    except Exception as error:
+        if os.environ.get("HUMANOID_SRF_TRACEBACK"):
+            raise
+        print(
+            f"humanoid-srf: internal error: {type(error).__name__}: {_printable(error)} "
+            "(please report it; HUMANOID_SRF_TRACEBACK=1 shows the traceback)",
+            file=sys.stderr,
+        )
+        return EXIT_FAIL
+
+
+def _printable(error: BaseException) -> str:
+    """The message of ``error`` on one line, control characters escaped (it may quote user input)."""
+    text = str(error)
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 __all__ = [
     "EXIT_BAD_INPUT",
+    "EXIT_BROKEN_PIPE",
     "EXIT_FAIL",
     "EXIT_INTERRUPTED",
     "EXIT_OK",
+    "EXIT_TERMINATED",
     "CommandError",
     "build_parser",
     "main",

@@ -1,4 +1,5 @@
-"""What every ``humanoid-srf`` command shares: exit codes, errors, the configuration arguments and
+"""What every ``humanoid-srf`` command shares: exit codes, errors, the configuration arguments,
+output paths (checked before the work, written atomically, ``-`` for standard output), interrupts and
 progress messages.
 
 Imported by each command module; imports nothing of :mod:`humanoid_srf.cli` itself (no cycle).
@@ -7,12 +8,32 @@ Imported by each command module; imports nothing of :mod:`humanoid_srf.cli` itse
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
+import signal
 import sys
+import threading
+from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
+from humanoid_srf.atomic_io import (
+    OutputPathError,
+    PendingFile,
+    atomic_write_text,
+    check_output_directory,
+    check_output_file,
+)
 from humanoid_srf.errors import HumanoidSRFError
-from humanoid_srf.params import PRESETS, TERMINAL_CONSTRAINTS, ConfigError, WalkingConfig, load_config, preset
+from humanoid_srf.params import (
+    PRESETS,
+    TERMINAL_CONSTRAINTS,
+    ConfigError,
+    LoadedConfig,
+    WalkingConfig,
+    preset,
+    read_config,
+)
 
 if TYPE_CHECKING:
     #: The object ``ArgumentParser.add_subparsers`` returns, which each command's ``register`` fills.
@@ -21,6 +42,12 @@ if TYPE_CHECKING:
 EXIT_OK, EXIT_FAIL, EXIT_BAD_INPUT = 0, 1, 2
 #: Exit code on Ctrl-C (128 + SIGINT, as a shell reports it).
 EXIT_INTERRUPTED = 130
+#: Exit code on SIGTERM (128 + SIGTERM).
+EXIT_TERMINATED = 143
+#: Exit code when standard output is closed early (``humanoid-srf config | head -1``): 128 + SIGPIPE.
+EXIT_BROKEN_PIPE = 141
+#: The output path meaning standard output.
+STDOUT = "-"
 
 #: ``--horizon`` etc. of :func:`add_config_arguments`: (argparse destination, ``mpc`` field).
 _MPC_OVERRIDES = (
@@ -62,37 +89,221 @@ def add_config_arguments(parser: argparse.ArgumentParser, overrides: bool = True
         )
 
 
+def loaded_from_arguments(args: argparse.Namespace, default_preset: str = "talos") -> LoadedConfig:
+    """The configuration named by ``--config`` or ``--preset`` (else ``default_preset``), before the
+    overrides, with where its values came from (a preset: ``base`` is its name, every value from it)."""
+    if getattr(args, "config", None):
+        return read_config(args.config)
+    name = getattr(args, "preset", None) or default_preset
+    config = preset(name)
+    return LoadedConfig(config, name, tuple(_leaf_paths(config.to_dict())))
+
+
+def _leaf_paths(data: dict[str, Any], prefix: str = "") -> list[str]:
+    paths = []
+    for key, value in data.items():
+        path = f"{prefix}.{key}" if prefix else key
+        paths.extend(_leaf_paths(value, path) if isinstance(value, dict) else [path])
+    return paths
+
+
+def overrides_from_arguments(args: argparse.Namespace) -> dict[str, Any]:
+    """The ``mpc`` fields set by ``--horizon`` etc. (:func:`add_config_arguments`)."""
+    return {
+        field: getattr(args, name) for name, field in _MPC_OVERRIDES if getattr(args, name, None) is not None
+    }
+
+
 def config_from_arguments(args: argparse.Namespace, default_preset: str = "talos") -> WalkingConfig:
     """The configuration named by ``--config`` or ``--preset`` (else ``default_preset``), with the
     MPC overrides of :func:`add_config_arguments` applied (and validated) on top of it."""
-    config = (
-        load_config(args.config) if getattr(args, "config", None) else preset(args.preset or default_preset)
-    )
-    changes = {
-        field: getattr(args, name) for name, field in _MPC_OVERRIDES if getattr(args, name, None) is not None
-    }
+    config = loaded_from_arguments(args, default_preset).config
+    changes = overrides_from_arguments(args)
     return config.replace_mpc(**changes) if changes else config
 
 
-def check_output(path: Path | None, suffix: str, name: str) -> None:
-    """Refuse (``ConfigError`` naming the option ``name``) an output ``path`` that does not end in
-    ``suffix`` or whose directory does not exist; ``None`` (no output asked) passes."""
+# ------------------------------------------------------------------------------------------- outputs
+
+
+def is_stdout(path: Path | str | None) -> bool:
+    """``-``: the output goes to standard output."""
+    return path is not None and str(path) == STDOUT
+
+
+def check_output(path: Path | None, suffix: str | None, name: str, *, stdout: bool = False) -> None:
+    """Refuse (``ConfigError`` naming the option ``name``, exit 2) an output file ``path`` that does not
+    end in ``suffix`` (when given), is a directory, lies in a missing directory or where no file can be
+    created; ``-`` is standard output when ``stdout`` (else refused); ``None`` (no output) passes.
+    Called before any work, so that a bad path never costs a certification or a walk."""
     if path is None:
         return
-    if path.suffix != suffix:
+    if is_stdout(path):
+        if stdout:
+            return
+        raise ConfigError(name, "cannot write to standard output ('-'): name a file")
+    if not str(path):
+        raise ConfigError(name, "empty path")
+    if suffix is not None and path.suffix != suffix:
         raise ConfigError(name, f"must name a {suffix} file, got {str(path)!r}")
-    if path.parent != Path() and not path.parent.is_dir():
-        raise ConfigError(name, f"directory {str(path.parent)!r} does not exist")
+    try:
+        check_output_file(path)
+    except OutputPathError as error:
+        raise ConfigError(name, error.reason) from None
+
+
+def check_output_dir(path: Path | None, name: str) -> None:
+    """Refuse (``ConfigError`` naming ``name``, exit 2) an output directory ``path`` that is a file, or
+    that cannot be created or written in; ``-`` is refused (a directory of files is not a stream)."""
+    if path is None:
+        return
+    if is_stdout(path) or not str(path):
+        raise ConfigError(name, f"needs a directory (it receives several files), got {str(path)!r}")
+    try:
+        check_output_directory(path)
+    except OutputPathError as error:
+        raise ConfigError(name, error.reason) from None
+
+
+def write_output(path: Path | None, text: str) -> None:
+    """``text`` to standard output (``-``) or atomically to the file ``path`` (then ``wrote PATH`` on
+    stderr); ``None`` writes nothing."""
+    if path is None:
+        return
+    if is_stdout(path):
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
+    atomic_write_text(path, text)
+    print(f"wrote {path}", file=sys.stderr)
+
+
+def report_stream(*outputs: Path | None) -> contextlib.AbstractContextManager[Any]:
+    """Where the command's human report goes: stdout, or stderr when one of ``outputs`` is ``-``
+    (standard output then carries that output alone, e.g. ``verify --json - | jq``)."""
+    if any(is_stdout(p) for p in outputs):
+        return contextlib.redirect_stdout(sys.stderr)
+    return contextlib.nullcontext()
+
+
+def pending_output(path: Path | None) -> PendingFile | None:
+    """A temporary file next to ``path`` for a writer that needs a path (a recording), renamed over
+    ``path`` by :func:`finish_recording`; ``None`` when no output is asked."""
+    return None if path is None else PendingFile(path)
+
+
+def finish_recording(recorder: Any, pending: PendingFile | None) -> None:
+    """Close ``recorder`` (its footer written) and rename its temporary file into place.  Called once
+    the walk has ended: interrupts are deferred from here on (the outputs are being completed).
+    Without a recorder (it was never created) the temporary file is removed."""
+    signals.defer()
+    if pending is None:
+        return
+    try:
+        if recorder is not None:
+            recorder.close()
+            pending.commit()
+            print(f"wrote {pending.target}", file=sys.stderr)
+    finally:
+        pending.discard()
+
+
+# ---------------------------------------------------------------------------------------- interrupts
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM received (``signum``), raised as a ``KeyboardInterrupt`` so that every
+    ``finally`` runs (temporary files removed, the walk stopped with its summary)."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+    @property
+    def exit_code(self) -> int:
+        """128 + the signal number (130 for SIGINT, 143 for SIGTERM), as a shell reports it."""
+        return 128 + self.signum
+
+
+class InterruptSignals:
+    """While :meth:`installed`, SIGINT and SIGTERM raise :class:`Interrupted` in the main thread and
+    the first one is remembered (:attr:`received`); after :meth:`defer` they are only remembered (the
+    outputs are being completed).  A signal whose handler is not the default one (ignored, or set by
+    the caller) is left alone; a forked worker process (``sweep``) keeps the default behaviour."""
+
+    def __init__(self) -> None:
+        self.received: int | None = None
+        self._deferred = False
+        self._saved: dict[int, Any] = {}
+        self._pid = os.getpid()
+
+    @contextlib.contextmanager
+    def installed(self) -> Iterator[InterruptSignals]:
+        self.received, self._deferred, self._pid = None, False, os.getpid()
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGINT, signal.SIGTERM):
+                previous = signal.getsignal(signum)
+                if previous in (signal.default_int_handler, signal.SIG_DFL):
+                    self._saved[signum] = previous
+                    signal.signal(signum, self._handle)
+        try:
+            yield self
+        finally:
+            for signum, previous in self._saved.items():
+                signal.signal(signum, previous)
+            self._saved.clear()
+            self._deferred = False
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        if os.getpid() != self._pid:  # a forked worker: behave as without this handler
+            previous = self._saved.get(signum, signal.SIG_DFL)
+            if callable(previous):
+                previous(signum, frame)
+                return
+            signal.signal(signum, signal.SIG_DFL)
+            os.kill(os.getpid(), signum)
+            return
+        if self.received is None:
+            self.received = signum
+        if self._deferred:
+            os.write(2, b"humanoid-srf: completing the outputs before stopping\n")
+            return
+        raise Interrupted(signum)
+
+    def defer(self) -> None:
+        """From now on, a signal is remembered but does not interrupt (the outputs are being written)."""
+        self._deferred = True
+
+    def exit_code(self, code: int) -> int:
+        """``code``, or 128 + the signal number when a signal was received."""
+        return code if self.received is None else 128 + self.received
+
+
+#: The interrupt handling of the running command (installed by :func:`humanoid_srf.cli.main`).
+signals = InterruptSignals()
 
 
 __all__ = [
     "EXIT_BAD_INPUT",
+    "EXIT_BROKEN_PIPE",
     "EXIT_FAIL",
     "EXIT_INTERRUPTED",
     "EXIT_OK",
+    "EXIT_TERMINATED",
+    "STDOUT",
     "CommandError",
+    "InterruptSignals",
+    "Interrupted",
     "add_config_arguments",
     "check_output",
+    "check_output_dir",
     "config_from_arguments",
+    "finish_recording",
+    "is_stdout",
+    "loaded_from_arguments",
+    "overrides_from_arguments",
+    "pending_output",
     "progress",
+    "report_stream",
+    "signals",
+    "write_output",
 ]

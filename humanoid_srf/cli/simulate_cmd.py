@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import math
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from humanoid_srf.cli.common import EXIT_OK, CommandError, add_config_arguments, config_from_arguments
+from humanoid_srf.params import ConfigError
 
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
@@ -20,6 +22,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from humanoid_srf.simulation import VelocityCommand, simulate_lipm
 
     config = config_from_arguments(args)
+    check_arguments(args, config.mpc.sampling_time)
     commands = [
         VelocityCommand(0.0, vx=args.speed, vy=args.lateral),
         VelocityCommand(args.stop_at, stop=True),
@@ -38,6 +41,18 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     print(f"  final CoM speed {np.hypot(x[-1, 1], x[-1, 4]):.4f} m/s, standing: {walk[-1].gait.standing}")
     print(f"  MPC solve: median {np.median(solve_ms):.3f} ms, p95 {np.percentile(solve_ms, 95):.3f} ms")
     return EXIT_OK
+
+
+def check_arguments(args: argparse.Namespace, sampling_time: float) -> None:
+    """Refuse (exit 2) a duration shorter than one sampling period, non-finite commands, a stop time
+    that is not a time >= 0."""
+    if not (math.isfinite(args.duration) and args.duration >= sampling_time):
+        raise ConfigError("--duration", f"must be a time >= T = {sampling_time} s, got {args.duration}")
+    for name in ("speed", "lateral"):
+        if not math.isfinite(getattr(args, name)):
+            raise ConfigError(f"--{name}", f"must be a finite velocity, got {getattr(args, name)}")
+    if not (math.isfinite(args.stop_at) and args.stop_at >= 0.0):
+        raise ConfigError("--stop-at", f"must be a time >= 0 s, got {args.stop_at}")
 
 
 def register(subparsers: Subparsers) -> None:

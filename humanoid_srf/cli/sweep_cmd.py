@@ -10,7 +10,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, TypeVar
 
-from humanoid_srf.cli.common import EXIT_OK
+from humanoid_srf.atomic_io import atomic_directory
+from humanoid_srf.cli.common import EXIT_OK, check_output_dir
 from humanoid_srf.params import TERMINAL_CONSTRAINTS, ConfigError, load_config, preset
 
 if TYPE_CHECKING:
@@ -31,6 +32,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     """Certify every valid combination of the grid and print which hold and by how much the others fail."""
     from humanoid_srf.feasibility.sweep import sweep, sweep_table, write_csv, write_json
 
+    check_output_dir(args.out, "--out")
+    if args.workers < 1:
+        raise ConfigError("--workers", f"must be >= 1, got {args.workers}")
     base = load_config(args.config) if args.config else preset(args.preset)
     if args.terminal:
         base = base.replace_mpc(terminal=args.terminal)
@@ -49,9 +53,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     rows = sweep(base, horizons, steps, durations, samplings, workers=args.workers, progress=count)
     print(sweep_table(rows))
     if args.out:
-        args.out.mkdir(parents=True, exist_ok=True)
-        write_csv(rows, args.out / "sweep.csv")
-        write_json(rows, args.out / "sweep.json")
+        with atomic_directory(args.out) as directory:  # a new directory appears complete
+            write_csv(rows, directory / "sweep.csv")
+            write_json(rows, directory / "sweep.json")
         print(f"wrote {args.out / 'sweep.csv'} and {args.out / 'sweep.json'}", file=sys.stderr)
     return EXIT_OK
 

@@ -9,25 +9,49 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from humanoid_srf.cli.common import (
     EXIT_FAIL,
+    EXIT_INTERRUPTED,
     EXIT_OK,
     CommandError,
     add_config_arguments,
     check_output,
     config_from_arguments,
+    finish_recording,
+    pending_output,
     progress,
+    report_stream,
+    write_output,
 )
 from humanoid_srf.params import ConfigError
+from humanoid_srf.walking.commands import CommandTimeline
+from humanoid_srf.walking.settings import Push
 
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
     from humanoid_srf.params import WalkingConfig
     from humanoid_srf.walking.loop import WalkSummary
+
+
+#: Forward speed [m/s] commanded when neither --speed nor --lateral is given.
+DEFAULT_SPEED = 0.3
+
+
+def parse_push(text: str) -> Push:
+    """``T,FX,FY[,DURATION]`` as a :class:`~humanoid_srf.walking.settings.Push` (argparse type)."""
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) not in (3, 4) or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected T,FX,FY[,DURATION] (finite numbers), got {text!r}")
+    if len(values) == 4 and values[3] <= 0.0:
+        raise argparse.ArgumentTypeError(f"the duration must be > 0 s, got {values[3]}")
+    return Push(values[0], (values[1], values[2]), *values[3:])
 
 
 def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
@@ -37,11 +61,14 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
         f"{summary.distance_m:.2f} m forward ({summary.mean_speed_mps:.3f} m/s), "
         f"{summary.lateral_m:.2f} m sideways; fell: {summary.fell}"
         + (f" ({summary.fall_reason})" if summary.fell else "")
+        + (f"; interrupted at {summary.duration_s:.1f} s" if summary.interrupted else "")
     )
     print(
         f"  worst CoP excursion {summary.max_cop_margin_violation_m * 1000:.1f} mm, worst CoM error "
         f"{summary.max_com_error_m * 1000:.1f} mm, CoP tracking median "
         f"{summary.cop_tracking_median_m * 1000:.1f} mm (p95 {summary.cop_tracking_p95_m * 1000:.1f} mm), "
+        f"DCM tracking median {summary.dcm_tracking_median_m * 1000:.1f} mm "
+        f"(p95 {summary.dcm_tracking_p95_m * 1000:.1f} mm), "
         f"{summary.projected_states} projected states, "
         f"final CoM speed {summary.final_com_speed_mps:.3f} m/s, "
         f"real-time factor {summary.realtime_factor:.1f}"
@@ -57,31 +84,43 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
     config = config_from_arguments(args)
     check_output(args.out, ".rrd", "--out")
-    check_output(args.summary, ".json", "--summary")
+    check_output(args.summary, ".json", "--summary", stdout=True)
+    speed = args.speed if args.speed is not None else (0.0 if args.lateral else DEFAULT_SPEED)
+    commands = None
+    if args.commands is not None:
+        if args.speed is not None or args.lateral:
+            raise ConfigError(
+                "--commands", "a timeline replaces --speed and --lateral: give one or the other"
+            )
+        commands = CommandTimeline.load(args.commands)
     settings = WalkSettings(
-        duration=args.duration, speed=args.speed, lateral=args.lateral, stop_at=args.stop_at
+        duration=args.duration,
+        speed=speed,
+        lateral=args.lateral,
+        commands=commands,
+        stop_at=args.stop_at,
+        pushes=tuple(args.push),
     ).validate(config)
     cache = None if args.no_cache else (args.cache_dir or default_cache_dir())
     try:
         verdict = require_certificate(config, cache, progress)
     except CertificateRefusedError as refused:
         raise CommandError(str(refused), EXIT_FAIL) from None
-    recorder = None
+    recorder, recording = None, pending_output(args.out)  # a temporary .rrd, renamed when closed
     try:
-        if args.out:
-            recorder = talos_recorder(args.out, verdict.markdown())
+        if recording is not None:
+            recorder = talos_recorder(recording.path, verdict.markdown())
         sink = None if recorder is None else recorder.add
         summary = walk(config, settings, sink=sink, progress=progress, certificate=verdict)
     except (RobotDataNotFoundError, FileNotFoundError) as error:
         raise ConfigError("model", str(error)) from None
     finally:
-        if recorder is not None:
-            recorder.close()
-            print(f"wrote {args.out}", file=sys.stderr)
-    print_summary(config, summary)
-    if args.summary:
-        args.summary.write_text(json.dumps(summary.to_dict(), indent=2))
-        print(f"wrote {args.summary}", file=sys.stderr)
+        finish_recording(recorder, recording)  # footer written; interrupts deferred from here on
+    with report_stream(args.summary):  # --summary -: the JSON alone on stdout
+        print_summary(config, summary)
+    write_output(args.summary, json.dumps(summary.to_dict(), indent=2) + "\n")
+    if summary.interrupted:  # SIGINT: 130; main turns it into 143 when SIGTERM stopped the walk
+        return EXIT_INTERRUPTED
     return EXIT_FAIL if summary.fell else EXIT_OK
 
 
@@ -90,11 +129,31 @@ def register(subparsers: Subparsers) -> None:
     p = subparsers.add_parser("walk", help="certify the MPC, then walk Talos in MuJoCo (headless)")
     add_config_arguments(p)
     p.add_argument("--duration", type=float, default=20.0, help="walking time [s] (default 20)")
-    p.add_argument("--speed", type=float, default=0.3, help="forward velocity command [m/s] (default 0.3)")
+    p.add_argument(
+        "--speed",
+        type=float,
+        help=f"forward velocity command [m/s] (default {DEFAULT_SPEED}, or 0 when --lateral is given)",
+    )
     p.add_argument("--lateral", type=float, default=0.0, help="lateral velocity command [m/s] (default 0)")
+    p.add_argument(
+        "--commands",
+        type=Path,
+        metavar="FILE",
+        help="command timeline (.toml: [[command]] time, vx, vy; or .csv: time,vx,vy), piecewise constant "
+        "with a 1 s ramp between entries; instead of --speed/--lateral",
+    )
     p.add_argument("--stop-at", type=float, help="time of a stop command [s] (default: never)")
+    p.add_argument(
+        "--push",
+        type=parse_push,
+        action="append",
+        default=[],
+        metavar="T,FX,FY[,DURATION]",
+        help="push the pelvis at walking time T [s] with the world force (FX, FY) [N] for DURATION [s] "
+        "(default 0.1); repeatable",
+    )
     p.add_argument("--out", type=Path, help="write a Rerun recording (.rrd)")
-    p.add_argument("--summary", type=Path, help="write the walk summary (.json)")
+    p.add_argument("--summary", type=Path, help="write the walk summary (.json; '-': stdout)")
     p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
     p.add_argument("--no-cache", action="store_true", help="always re-certify")
     p.set_defaults(func=cmd_walk)

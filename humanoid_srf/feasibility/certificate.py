@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from humanoid_srf.atomic_io import atomic_directory, atomic_open
 from humanoid_srf.constraints import Transition
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase
@@ -259,28 +260,30 @@ def export_npz(certificate: Certificate, directory: str | Path) -> list[Path]:
     ``M, c``: successor map; ``vertices``: rows ``concat(x, kappa)``; ``margins``: per vertex.
     """
     directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
     paths = []
-    for i, cert in enumerate(certificate.transitions):
-        tr = cert.transition
-        E, F, d = tr.current.as_inequalities()
-        En, Fn, dn = tr.following.as_inequalities()
-        path = directory / npz_name(cert, i)
-        np.savez(
-            path,
-            E_t=E,
-            F_t=F,
-            d_t=d,
-            kappa_idx=np.asarray(tr.kappa_idx, dtype=np.int64),
-            M=tr.M,
-            c=tr.c,
-            E_next=En,
-            F_next=Fn,
-            d_next=dn,
-            vertices=cert.vertices,
-            margins=cert.margins,
-        )
-        paths.append(path)
+    # Atomic: a new directory appears complete, and each file is renamed into place once written.
+    with atomic_directory(directory) as staging:
+        for i, cert in enumerate(certificate.transitions):
+            tr = cert.transition
+            E, F, d = tr.current.as_inequalities()
+            En, Fn, dn = tr.following.as_inequalities()
+            name = npz_name(cert, i)
+            with atomic_open(staging / name, "wb") as fh:
+                np.savez(
+                    fh,
+                    E_t=E,
+                    F_t=F,
+                    d_t=d,
+                    kappa_idx=np.asarray(tr.kappa_idx, dtype=np.int64),
+                    M=tr.M,
+                    c=tr.c,
+                    E_next=En,
+                    F_next=Fn,
+                    d_next=dn,
+                    vertices=cert.vertices,
+                    margins=cert.margins,
+                )
+            paths.append(directory / name)
     return paths
 
 

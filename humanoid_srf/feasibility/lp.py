@@ -20,12 +20,20 @@ from dataclasses import dataclass
 import highspy
 import numpy as np
 
+from humanoid_srf.errors import HumanoidSRFError
+
 #: Primal/dual feasibility tolerance given to HiGHS (its default is 1e-7).
 SOLVER_TOLERANCE = 1e-9
 
 
 #: HiGHS ``simplex_strategy`` values.
 _STRATEGY = {"dual": 1, "primal": 4}
+
+
+class LPFailedError(HumanoidSRFError, RuntimeError):
+    """An LP of the verifier that should have an optimum did not get one (HiGHS gave up: a problem
+    too large or ill-conditioned).  :func:`~humanoid_srf.feasibility.verify.certify_transition` turns
+    it into the verdict ``error`` of that transition; it never escapes :func:`certify`."""
 
 
 class LPStatus(enum.Enum):

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from humanoid_srf.feasibility.lp import LinearProgram, LPStatus
+from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPStatus
 
 
 class MarginLP:
@@ -45,15 +45,16 @@ class MarginLP:
         return self.M @ v + self.c
 
     def solve(self, v: np.ndarray) -> tuple[float, np.ndarray]:
-        """``(margin, U')`` at ``v``; ``U'`` attains the margin.  Raises if the LP fails (it is always
-        feasible, and bounded below when t+1 has equality rows or bounded constraints)."""
+        """``(margin, U')`` at ``v``; ``U'`` attains the margin.  Raises :class:`LPFailedError` if the LP
+        fails (it is always feasible, and bounded below when t+1 has equality rows or bounded
+        constraints)."""
         x_next = self.successor(v)
         self._lp.set_row_upper(self.d_next - self.E_next @ x_next)
         res = self._lp.solve()
         if res.status is LPStatus.UNBOUNDED:
             return float("-inf"), np.zeros(self.n_u)
         if not res.optimal:
-            raise RuntimeError(f"margin LP failed ({res.status.value})")
+            raise LPFailedError(f"margin LP failed ({res.status.value})")
         return res.value, res.z[:-1]
 
     def margins(self, V: np.ndarray) -> np.ndarray:

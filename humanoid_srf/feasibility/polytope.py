@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from humanoid_srf.constraints import Transition
-from humanoid_srf.feasibility.lp import LinearProgram, LPStatus
+from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPStatus
 from humanoid_srf.lipm import STATE_DIM
 
 #: Names of the coordinates of x (16).
@@ -332,7 +332,7 @@ def affine_hull(
                 res = lp.solve(block.cost_on_v(sign * q / scale))
                 lps += 1
                 if not res.optimal:
-                    raise RuntimeError(f"affine hull LP failed: {res.status.value}")
+                    raise LPFailedError(f"affine hull LP failed: {res.status.value}")
                 v = res.z[block.projection]
                 w = (v - lower) / scale
                 values.append(float(q @ w))

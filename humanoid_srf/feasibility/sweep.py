@@ -1,7 +1,8 @@
 """Parameter sweeps of the certificate: which (N, m, t_s, T) satisfy property (6) at every transition.
 
-:func:`sweep` certifies every combination in a process pool (one process per combination, each with
-its own HiGHS instances); a combination that :meth:`~humanoid_srf.params.WalkingConfig.replace_mpc`
+:func:`sweep` certifies every combination through :func:`humanoid_srf.executor.run_cases` (one
+:class:`SweepCase` each, in a process pool with ``workers > 1``, each process with its own HiGHS
+instances); a combination that :meth:`~humanoid_srf.params.WalkingConfig.replace_mpc`
 rejects is reported as ``"invalid"`` with the :class:`~humanoid_srf.params.ConfigError` reason.
 """
 
@@ -14,11 +15,12 @@ import json
 import math
 import os
 from collections.abc import Callable, Iterable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from humanoid_srf.atomic_io import atomic_open, atomic_write_text
+from humanoid_srf.executor import CaseFailure, run_cases
 from humanoid_srf.feasibility.certificate import Verdict
 from humanoid_srf.feasibility.verify import TOL, certify
 from humanoid_srf.params import ConfigError, WalkingConfig
@@ -51,20 +53,40 @@ class SweepRow:
     parameter_hash: str = ""
 
 
-def _one(args: tuple[WalkingConfig, dict[str, Any], str, int, int, float]) -> SweepRow:
-    base, changes, method, lps, seed, tol = args
-    key = dict(
-        horizon=changes["horizon"],
-        steps=changes["steps"],
-        step_duration=changes["step_duration"],
-        sampling_time=changes["sampling_time"],
-    )
+@dataclass(frozen=True)
+class SweepCase:
+    """One combination to certify, as the executor runs it: ``case_id`` is its position in the grid
+    and its parameters (``"003:N=12,m=2,t_s=0.8,T=0.1"``), unique even when a value is repeated."""
+
+    case_id: str
+    base: WalkingConfig
+    horizon: int
+    steps: int
+    step_duration: float
+    sampling_time: float
+    method: str
+    lps: int
+    seed: int
+    tol: float
+
+    def key(self) -> dict[str, Any]:
+        """The MPC fields this combination sets (and the first fields of its :class:`SweepRow`)."""
+        return dict(
+            horizon=self.horizon,
+            steps=self.steps,
+            step_duration=self.step_duration,
+            sampling_time=self.sampling_time,
+        )
+
+
+def _one(case: SweepCase) -> SweepRow:
+    key = case.key()
     try:
-        config = base.replace_mpc(**changes)
+        config = case.base.replace_mpc(**key)
     except ConfigError as exc:
         return SweepRow(**key, status="invalid", reason=str(exc))
     try:
-        cert = certify(config, method=method, lps=lps, seed=seed, tol=tol)
+        cert = certify(config, method=case.method, lps=case.lps, seed=case.seed, tol=case.tol)
     except Exception as exc:  # pragma: no cover - reported, not raised, so that a sweep finishes
         return SweepRow(**key, status=Verdict.ERROR, reason=f"{type(exc).__name__}: {exc}")
     bad = [t for t in cert.transitions if not t.holds]
@@ -101,34 +123,40 @@ def sweep(
 ) -> list[SweepRow]:
     """Certify every combination of the MPC parameters (robot geometry from ``base_config``).
 
-    Rows come back in the order of ``itertools.product(horizons, steps, step_durations, samplings)``.
-    ``workers=1`` runs in-process (no pool).
+    Rows come back in the order of ``itertools.product(horizons, steps, step_durations, samplings)``;
+    ``progress`` sees each row as it finishes.  ``workers=1`` runs in-process (no pool); ``None``
+    means one worker per core.
     """
-    combos = [
-        dict(horizon=int(n), steps=int(m), step_duration=float(ts), sampling_time=float(t))
-        for n, m, ts, t in itertools.product(horizons, steps, step_durations, samplings)
+    cases = [
+        SweepCase(
+            f"{i:03d}:N={n},m={m},t_s={ts:g},T={t:g}",
+            base_config,
+            int(n),
+            int(m),
+            float(ts),
+            float(t),
+            method,
+            lps,
+            seed,
+            tol,
+        )
+        for i, (n, m, ts, t) in enumerate(itertools.product(horizons, steps, step_durations, samplings))
     ]
-    jobs = [(base_config, c, method, lps, seed, tol) for c in combos]
-    rows: list[SweepRow] = []
-    if workers is None or workers > 1:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for row in pool.map(_one, jobs):
-                rows.append(row)
-                if progress is not None:
-                    progress(row)
-    else:
-        for job in jobs:
-            rows.append(_one(job))
-            if progress is not None:
-                progress(rows[-1])
-    return rows
+    rows: dict[str, SweepRow] = {}
+    for case, row in run_cases(_one, cases, workers=workers or os.cpu_count() or 1):
+        if isinstance(row, CaseFailure):  # a worker that died: reported, so that the sweep finishes
+            row = SweepRow(**case.key(), status=Verdict.ERROR, reason=row.error)
+        rows[case.case_id] = row
+        if progress is not None:
+            progress(row)
+    return [rows[case.case_id] for case in cases]
 
 
 FIELDS = tuple(f.name for f in dataclasses.fields(SweepRow))
 
 
 def write_csv(rows: list[SweepRow], path: str | Path) -> None:
-    with open(path, "w", newline="") as fh:
+    with atomic_open(path, "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=FIELDS)
         writer.writeheader()
         for row in rows:
@@ -147,7 +175,7 @@ def rows_to_json(rows: list[SweepRow]) -> list[dict[str, Any]]:
 
 
 def write_json(rows: list[SweepRow], path: str | Path) -> None:
-    Path(path).write_text(json.dumps(rows_to_json(rows), indent=2))
+    atomic_write_text(path, json.dumps(rows_to_json(rows), indent=2))
 
 
 def sweep_table(rows: list[SweepRow]) -> str:

@@ -36,6 +36,7 @@ from humanoid_srf.feasibility.certificate import (
     Verdict,
 )
 from humanoid_srf.feasibility.exact import HULL_TOL, MAX_FACETS, MAX_VERTICES, enumerate_vertices
+from humanoid_srf.feasibility.lp import LPFailedError
 from humanoid_srf.feasibility.margin import MarginLP
 from humanoid_srf.feasibility.polytope import Block, SetStatus, decompose, full_block
 from humanoid_srf.feasibility.random_vertices import sample_vertices
@@ -140,12 +141,18 @@ def certify_transition(
     blocks = _split_blocks(transition, method, decouple, random_per_axis)
     full_margin = _full_margin(transition)
     rng = rng if rng is not None else np.random.default_rng(seed)
-    results, curve = _certify_blocks(
-        blocks, phase, method, lps, rng, progress, hull_tol, max_vertices, max_facets
-    )
-    verdict, reason, counterexample = _verdict(transition, blocks, results, full_margin, tol)
+    try:
+        results, curve = _certify_blocks(
+            blocks, phase, method, lps, rng, progress, hull_tol, max_vertices, max_facets
+        )
+        verdict, reason, counterexample = _verdict(transition, blocks, results, full_margin, tol)
+    except LPFailedError as failure:  # the verifier cannot decide this transition: say so, never crash
+        results, curve, counterexample = [], [], None
+        label = phase.label() if walking else f"stop:{phase.label()}"
+        verdict = Verdict.ERROR
+        reason = f"refused: {failure} at transition {label} (too large or ill-conditioned for the LP solver)"
     vertices, margins = _product(transition, results)
-    complete = method == "exact" and all(r.status == SetStatus.BOUNDED for r in results)
+    complete = method == "exact" and bool(results) and all(r.status == SetStatus.BOUNDED for r in results)
     return TransitionCertificate(
         phase=phase,
         kind=transition.kind.value,

@@ -1,6 +1,8 @@
 """Read a Rerun ``.rrd`` file back into a small summary, for tests and sanity checks.
 
-Uses ``rerun.chunk.RrdReader`` (Rerun 0.41); :func:`verify_recording` runs ``rerun rrd verify``.
+Uses ``rerun.chunk.RrdReader`` (Rerun 0.41): :func:`read_recording` summarises the recording store,
+:func:`read_blueprint` the views of the blueprint store; :func:`verify_recording` runs
+``rerun rrd verify``.
 """
 
 from __future__ import annotations
@@ -115,6 +117,70 @@ def read_recording(path: str | Path) -> RecordingContents:
         num_blueprints=len(reader.blueprints()),
         entities=entities,
     )
+
+
+@dataclass(frozen=True)
+class BlueprintView:
+    """One view of a blueprint.
+
+    Attributes:
+        kind: the view class (``"3D"``, ``"2D"``, ``"TimeSeries"``, ``"TextDocument"``, ...).
+        name: its display name.
+        origin: its space origin (entity path, no leading ``/``).
+        contents: its entity-path queries (e.g. ``("$origin/**",)``).
+        properties: ``archetype -> component -> value`` of its view properties (e.g.
+            ``properties["EyeControls3D"]["EyeControls3D:tracking_entity"] == "world/follow_target"``);
+            a one-element value is unwrapped.
+    """
+
+    kind: str
+    name: str
+    origin: str
+    contents: tuple[str, ...]
+    properties: dict[str, dict[str, object]]
+
+
+def _last_values(batch: pa.RecordBatch, timelines: list[str]) -> dict[str, object]:
+    """Component -> its value in the last row of ``batch`` (one-element lists unwrapped)."""
+    values: dict[str, object] = {}
+    for name in batch.schema.names:
+        if name.startswith(_CONTROL_PREFIX) or name in timelines:
+            continue
+        value = batch.column(name).to_pylist()[-1]
+        values[name] = value[0] if isinstance(value, list) and len(value) == 1 else value
+    return values
+
+
+def read_blueprint(path: str | Path) -> list[BlueprintView]:
+    """The views of the (first) blueprint stored at ``path``, in no particular order."""
+    reader = RrdReader(Path(path))
+    blueprints = reader.blueprints()
+    if not blueprints:
+        return []
+    views: dict[str, dict[str, object]] = defaultdict(dict)
+    properties: dict[str, dict[str, dict[str, object]]] = defaultdict(dict)
+    for chunk in reader.stream(store=blueprints[0]).to_chunks():
+        parts = str(chunk.entity_path).strip("/").split("/")
+        if parts[0] != "view" or len(parts) < 2:
+            continue
+        values = _last_values(chunk.to_record_batch(), list(chunk.timeline_names))
+        if len(parts) == 2:
+            views[parts[1]].update(values)
+        else:
+            properties[parts[1]].setdefault(parts[2], {}).update(values)
+    result = []
+    for view_id, fields in views.items():
+        contents = properties[view_id].pop("ViewContents", {}).get("ViewContents:query", ())
+        result.append(
+            BlueprintView(
+                kind=str(fields.get("ViewBlueprint:class_identifier", "")),
+                name=str(fields.get("ViewBlueprint:display_name", "")),
+                origin=str(fields.get("ViewBlueprint:space_origin", "")).lstrip("/"),
+                contents=(contents,) if isinstance(contents, str) else tuple(contents),
+                properties=properties[view_id],
+            )
+        )
+    return result
 
 
 def rerun_executable() -> str:

@@ -17,12 +17,12 @@ import dataclasses
 
 import numpy as np
 
+from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
-from humanoid_srf.lipm import capture_point, state_capture_point
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
-from humanoid_srf.walking.estimator import StateEstimator, lipm_state
+from humanoid_srf.walking.estimator import StateEstimator, cop_acceleration, lipm_state
 from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.plant import TalosPlant
@@ -30,7 +30,7 @@ from humanoid_srf.walking.settings import WalkSettings, pushes_wrench
 from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerOutput
 from humanoid_srf.walking.supervisor import Supervisor, WalkMode, fall_reason
 from humanoid_srf.walking.telemetry import Sink, frame_record, plan_record
-from humanoid_srf.walking.tracker import Tracker, ik_sole_centre
+from humanoid_srf.walking.tracker import Tracker, TrackingReference, ik_sole_centre
 
 #: The modes in which the stabilizer acts (standing after a stop follows a double-support settle path).
 _STABILIZED = (WalkMode.WALKING, WalkMode.STOPPING)
@@ -41,7 +41,12 @@ class WalkingController:
     every control period; :meth:`summary` at the end.  Records go to ``sink`` when given."""
 
     def __init__(
-        self, config: WalkingConfig, settings: WalkSettings, plant: TalosPlant, sink: Sink | None = None
+        self,
+        config: WalkingConfig,
+        settings: WalkSettings,
+        plant: TalosPlant,
+        sink: Sink | None = None,
+        envelope: CommandEnvelope | None = None,
     ) -> None:
         self.config, self.settings, self.plant, self.sink = config, settings, plant, sink
         self.ik_dt = 1.0 / settings.ik_rate
@@ -54,8 +59,13 @@ class WalkingController:
         self.base_start = plant.base_position()[:2]
         left, right = self.measurement.left_sole, self.measurement.right_sole
         self.planner = PlannerStep(config, GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy()))
-        self.tracker = Tracker(config, settings, left, right)
-        self.supervisor = Supervisor(settings, self.ik_dt)
+        self.tracker = Tracker(config, settings, left, right, envelope)
+        timeline = settings.timeline()
+        self.command_clipped = False
+        if envelope is not None:
+            timeline, self.command_clipped = timeline.saturated(envelope)
+        self.timeline = timeline
+        self.supervisor = Supervisor(settings, self.ik_dt, timeline)
         self.metrics = WalkMetrics()
         self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt)
         self.last_stabilizer: StabilizerOutput | None = None
@@ -102,23 +112,35 @@ class WalkingController:
         )
         self._actuate(targets)
         self.time = t + self.ik_dt
+        self._observe(index, reference, command)
+        return self.fall
+
+    def _observe(self, index: int, reference: TrackingReference, command: np.ndarray) -> None:
+        """After the physics of tick ``index``: metrics, fall detection, and the frame record."""
         measurement = self.measurement
         polygon = measurement.support_polygon()
         tracking = self.supervisor.mode is not WalkMode.STANDING
-        omega = self.config.robot.omega
-        dcm = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
-        dcm_error = float(np.linalg.norm(dcm - state_capture_point(reference.state, omega)))
-        self.metrics.record_tick(measurement, polygon, reference.com, reference.cop, tracking, dcm_error)
+        self.metrics.record_tick(measurement, polygon, reference, tracking, self.config.robot.omega)
         self.fall = fall_reason(measurement)
         if self.sink and (index % self.record_every == 0 or self.fall):
             timings = (self.metrics.mpc_ms[-1] if self.metrics.mpc_ms else 0.0, self.metrics.ik_ms[-1])
             omega = self.config.robot.omega
-            self.sink(
-                frame_record(
-                    self.time, self.plant, measurement, polygon, reference.com, command, timings, omega
-                )
+            t = index * self.ik_dt
+            active = [p.force for p in self.settings.pushes if p.active(t)]
+            push = np.sum(active, axis=0) if active else None
+            frame = frame_record(
+                self.time,
+                self.plant,
+                measurement,
+                polygon,
+                reference.com,
+                command,
+                timings,
+                omega,
+                self.last_stabilizer,
+                push,
             )
-        return self.fall
+            self.sink(frame)
 
     def _sample(self, t: float, command: np.ndarray) -> None:
         """The MPC sample at walking time ``t``: gait advance, foot switch, mode, plan."""
@@ -133,13 +155,31 @@ class WalkingController:
         if self.settings.feedback and mode is not WalkMode.STANDING:
             tracker.update_lag(measurement.com, self.plant.robot.com(self.q))
         if self.settings.feedback or planner.plan is None:
-            state = lipm_state(measurement, planner.predicted_acceleration())
+            state = lipm_state(measurement, self._acceleration_estimate())
         else:  # open loop: plan from the MPC's own prediction (a diagnostic of the tracking alone)
             state = planner.predicted_state()
         output = planner.solve(state, tracker.velocity_reference(command, measurement.com_velocity, stopping))
         self.metrics.record_plan(output.projection, output.milliseconds)
         if self.sink:
             self.sink(plan_record(t, output.plan, self.config.robot.com_height))
+
+    def _acceleration_estimate(self) -> np.ndarray:
+        """The CoM acceleration (2,) the MPC starts from: the last plan's prediction, moved by
+        ``settings.measured_acceleration`` towards the one the measured CoP implies
+        (:func:`~humanoid_srf.walking.estimator.cop_acceleration`)."""
+        planner, cop = self.planner, self.stabilizer.zmp_filtered
+        predicted = planner.predicted_acceleration()
+        share = self.settings.measured_acceleration
+        if share == 0.0 or cop is None or planner.plan is None:
+            return predicted
+        measured = cop_acceleration(
+            self.measurement.com,
+            cop,
+            planner.gait.support_foot,
+            self.config.robot.omega,
+            self.settings.acceleration_cop_margin,
+        )
+        return predicted + share * (measured - predicted)
 
     def _switch_support(self) -> None:
         """After a foot switch: the new support foot is where the sole really is; the IK keeps its feet

@@ -15,7 +15,7 @@ import numpy as np
 
 from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
 from humanoid_srf.schedule import Side
-from humanoid_srf.walking.geometry import support_polygon
+from humanoid_srf.walking.geometry import clamp_to_polygon, sole_rectangle, support_polygon
 from humanoid_srf.walking.sensing import ContactState, Sensors, trunk_tilt
 
 
@@ -80,3 +80,13 @@ def lipm_state(measurement: Measurement, acceleration: np.ndarray) -> np.ndarray
     last plan predicted."""
     c, v = measurement.com, measurement.com_velocity
     return np.array([c[0], v[0], acceleration[0], c[1], v[1], acceleration[1]], dtype=float)
+
+
+def cop_acceleration(
+    com: np.ndarray, cop: np.ndarray, support_foot: np.ndarray, omega: float, margin: float
+) -> np.ndarray:
+    """The horizontal CoM acceleration (2,) that a CoP ``cop`` implies by (9), ``c'' = omega^2 (c - p)``,
+    with the CoP first clamped into the support sole centred at ``support_foot``, ``margin`` inside its
+    edges (where constraint (10) wants it at sample 0)."""
+    sole = sole_rectangle(support_foot, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
+    return omega**2 * (np.asarray(com)[:2] - clamp_to_polygon(cop, sole, margin))

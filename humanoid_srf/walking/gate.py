@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from humanoid_srf import constraints, lipm, params, schedule
+from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.feasibility import certify, summary_table
 from humanoid_srf.params import WalkingConfig
@@ -80,15 +81,21 @@ def default_cache_dir() -> Path:
 
 
 def _read_cache(path: Path, parameter_hash: str, version: str) -> WalkingCertificate | None:
+    """The cached verdict at ``path``, or ``None`` (a cache miss: certify again) when the entry cannot be
+    read, is not a JSON object with the fields of :meth:`WalkingCertificate.to_json_dict` and their
+    types, or was computed for other parameters or another code version."""
     try:
-        data = json.loads(path.read_text())
-    except (OSError, ValueError):
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError):  # unreadable, not UTF-8, not JSON, nested too deep
+        return None
+    if not isinstance(data, dict):
         return None
     if data.get("parameter_hash") != parameter_hash or data.get("version") != version:
         return None  # never reuse a verdict for other parameters or another constraint builder
-    if not isinstance(data.get("holds"), bool) or not isinstance(data.get("summary"), str):
+    robot, holds, summary = data.get("robot"), data.get("holds"), data.get("summary")
+    if not (isinstance(robot, str) and isinstance(holds, bool) and isinstance(summary, str)):
         return None
-    return WalkingCertificate(data["robot"], parameter_hash, data["holds"], data["summary"], version, True)
+    return WalkingCertificate(robot, parameter_hash, holds, summary, version, True)
 
 
 def walking_certificate(
@@ -121,7 +128,7 @@ def walking_certificate(
     if path is not None:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(json.dumps(verdict.to_json_dict(), indent=2))
+            atomic_write_text(path, json.dumps(verdict.to_json_dict(), indent=2))
         except OSError as error:  # an unwritable cache only costs a re-certification next time
             if progress:
                 progress(f"could not cache the certificate in {path}: {error}")

@@ -21,6 +21,7 @@ import time
 from collections.abc import Callable
 from typing import Protocol
 
+from humanoid_srf.envelope import command_envelope
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.walking.controller import WalkingController
 from humanoid_srf.walking.metrics import PROJECTION_REPORT, WalkSummary
@@ -53,7 +54,15 @@ def walk(
     ``certificate_holds`` is True only when a holding certificate was passed.
     """
     settings.validate(config)
-    controller = WalkingController(config, settings, TalosPlant.load(1.0 / settings.ik_rate), sink)
+    envelope = command_envelope(config)
+    plant = TalosPlant.load(1.0 / settings.ik_rate)
+    controller = WalkingController(config, settings, plant, sink, envelope)
+    if controller.command_clipped and progress:
+        walked = ", ".join(f"({e.vx:.3f}, {e.vy:.3f})" for e in controller.timeline.entries)
+        progress(
+            f"the command leaves the command envelope of {config.robot.name} "
+            f"(`humanoid-srf envelope`): saturated to {walked} m/s"
+        )
     start = time.perf_counter()
     interrupted = False
     try:
@@ -63,6 +72,18 @@ def walk(
     holds = certificate is not None and certificate.holds
     summary = controller.summary(time.perf_counter() - start, certificate_holds=holds)
     summary.interrupted = interrupted
+    summary.command_clipped = controller.command_clipped
+    summary.applied_command = [float(v) for v in controller.timeline.entries[-1].velocity]
+    summary.pushes = [
+        {
+            "time_s": p.time,
+            "fx_N": p.force[0],
+            "fy_N": p.force[1],
+            "duration_s": p.duration,
+            "impulse_Ns": p.impulse,
+        }
+        for p in settings.pushes
+    ]
     return summary
 
 

@@ -6,9 +6,11 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from humanoid_srf.lipm import capture_point, state_capture_point
 from humanoid_srf.mpc import StateProjection
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.geometry import outside_distance
+from humanoid_srf.walking.tracker import TrackingReference
 
 #: A projection that moves the CoM by more than this [m] (or its velocity by 10x this [m/s]) counts as a
 #: correction of the measured state in the summary.
@@ -99,22 +101,23 @@ class WalkMetrics:
         self,
         measurement: Measurement,
         polygon: np.ndarray,
-        com_reference: np.ndarray,
-        cop_reference: np.ndarray,
-        track_cop: bool,
-        dcm_error: float | None = None,
+        reference: TrackingReference,
+        track: bool,
+        omega: float,
     ) -> None:
-        """One control tick: CoP excursion outside ``polygon``, CoM error, and (``track_cop``, in single
-        support) the CoP tracking error against the plan's CoP."""
+        """One control tick: CoP excursion outside ``polygon``, CoM error against ``reference``, and
+        (``track``: walking, not settling) the DCM tracking error and, in single support, the CoP
+        tracking error against the plan's CoP."""
         cop = measurement.contacts.cop
         if cop is not None:
             self.max_cop = max(self.max_cop, outside_distance(cop, polygon))
-            if track_cop and len(measurement.soles_in_contact()) == 1:  # the LIPM's CoP is real
-                self.cop_errors.append(float(np.linalg.norm(cop - cop_reference)))
-        com_error = float(np.linalg.norm(measurement.com[:2] - com_reference[:2]))
-        if track_cop and dcm_error is not None:
-            self.dcm_errors.append(dcm_error)
+            if track and len(measurement.soles_in_contact()) == 1:  # the LIPM's CoP is real
+                self.cop_errors.append(float(np.linalg.norm(cop - reference.cop)))
+        com_error = float(np.linalg.norm(measurement.com[:2] - reference.com[:2]))
         self.max_com_error = max(self.max_com_error, com_error)
+        if track:
+            dcm = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
+            self.dcm_errors.append(float(np.linalg.norm(dcm - state_capture_point(reference.state, omega))))
 
     def summary(
         self,

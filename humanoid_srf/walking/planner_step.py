@@ -85,8 +85,9 @@ class PlannerStep:
         """
         start = time.perf_counter()
         projection = self.projector.project(state, self.gait.support_foot, self.gait.phase)
+        separation = self.mpc.nominal_separation(velocity_reference[1])
         self.plan = self.mpc.plan(
-            projection.state, self.gait.support_foot, self.gait.phase, velocity_reference
+            projection.state, self.gait.support_foot, self.gait.phase, velocity_reference, separation
         )
         self.x_plan = projection.state
         return PlannerOutput(self.plan, projection, (time.perf_counter() - start) * 1e3)

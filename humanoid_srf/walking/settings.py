@@ -8,7 +8,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from humanoid_srf.params import ConfigError, WalkingConfig
+from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.stabilizer import StabilizerGains
+
+#: Tolerance [s] on push times (ticks are multiples of the control period).
+_TIME_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -26,8 +30,9 @@ class Push:
     duration: float = 0.1
 
     def active(self, t: float) -> bool:
-        """Whether the push acts at time ``t``."""
-        return self.time <= t < self.time + self.duration
+        """Whether the push acts at time ``t`` (within 1e-9 s: the loop samples ``t`` on a tick grid, and
+        a push of 0.1 s from 1.6 s must act on exactly 10 ticks of 10 ms, not 11)."""
+        return self.time - _TIME_TOL <= t < self.time + self.duration - _TIME_TOL
 
     def wrench(self, t: float) -> np.ndarray:
         """The 6-D ``xfrc_applied`` row at time ``t`` (zero outside the push)."""
@@ -53,7 +58,9 @@ class WalkSettings:
 
     Attributes:
         duration: walking time after the initial weight shift [s].
-        speed, lateral: CoM velocity command [m/s].
+        speed, lateral: constant CoM velocity command [m/s], reached after ``ramp``.
+        commands: a command timeline instead (:class:`~humanoid_srf.walking.commands.CommandTimeline`,
+            its own ramp between entries); ``speed`` and ``lateral`` are then ignored.
         stop_at: time [s, from the start of walking] of a stop command (None: never).
         ik_rate: IK (and actuator target) rate [Hz]; a multiple of 1/T.
         swing_height: apex height of the swing foot [m].
@@ -86,6 +93,7 @@ class WalkSettings:
     speed: float = 0.3
     lateral: float = 0.0
     stop_at: float | None = None
+    commands: CommandTimeline | None = None
     ik_rate: float = 100.0
     swing_height: float = 0.05
     double_support: float = 0.1
@@ -101,6 +109,14 @@ class WalkSettings:
     max_velocity_correction: float = 0.1
     velocity_integral_leak: float = 60.0
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
+    measured_acceleration: float = 0.75
+    acceleration_cop_margin: float = 0.01
+
+    def timeline(self) -> CommandTimeline:
+        """The command timeline of this walk (the constant ``(speed, lateral)`` unless ``commands``)."""
+        if self.commands is not None:
+            return self.commands
+        return CommandTimeline.constant(self.speed, self.lateral, self.ramp)
 
     def validate(self, config: WalkingConfig) -> WalkSettings:
         """Raise :class:`~humanoid_srf.params.ConfigError` naming the first bad field."""

@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from humanoid_srf.lipm import capture_point, state_capture_point, state_cop
-from humanoid_srf.walking.geometry import outside_distance
+from humanoid_srf.walking.geometry import clamp_to_polygon
 
 if TYPE_CHECKING:  # the estimator imports MuJoCo; the settings (and the CLI) import these gains
     from humanoid_srf.walking.estimator import Measurement
@@ -75,28 +75,6 @@ class StabilizerOutput:
     zmp_desired: np.ndarray
     dcm_reference: np.ndarray
     dcm_measured: np.ndarray
-
-
-def clamp_to_polygon(point: np.ndarray, polygon: np.ndarray, margin: float) -> np.ndarray:
-    """``point`` moved into the convex polygon (counter-clockwise (k, 2)) shrunk by ``margin``: the
-    closest point of that region when outside (by alternating projections on the violated edges),
-    ``point`` itself when inside.  A polygon too small for the margin shrinks to its centroid."""
-    point = np.asarray(point, dtype=float).copy()
-    centre = polygon.mean(axis=0)
-    if outside_distance(point, polygon) == 0.0 and margin == 0.0:
-        return point
-    edges = np.roll(polygon, -1, axis=0) - polygon
-    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / np.linalg.norm(edges, axis=1, keepdims=True)
-    offsets = np.einsum("ij,ij->i", normals, polygon) - margin
-    if np.any(normals @ centre > offsets):
-        return centre
-    for _ in range(20):
-        excess = normals @ point - offsets
-        worst = int(np.argmax(excess))
-        if excess[worst] <= 1e-12:
-            break
-        point -= excess[worst] * normals[worst]
-    return point
 
 
 @dataclass

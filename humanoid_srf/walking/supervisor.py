@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.settings import WalkSettings
 
@@ -59,9 +60,10 @@ def fall_reason(measurement: Measurement, limits: FallLimits = FallLimits()) -> 
 class Supervisor:
     """Decides the command and the mode of the walk from the time and the gait."""
 
-    def __init__(self, settings: WalkSettings, control_period: float) -> None:
+    def __init__(self, settings: WalkSettings, control_period: float, timeline: CommandTimeline) -> None:
         self.settings = settings
         self.control_period = control_period
+        self.timeline = timeline
         self.mode = WalkMode.WEIGHT_SHIFT
 
     def stop_commanded(self, t: float) -> bool:
@@ -70,13 +72,11 @@ class Supervisor:
         return stop_at is not None and t >= stop_at - _STOP_TIME_TOL
 
     def command(self, t: float) -> np.ndarray:
-        """The CoM velocity command (2,) [m/s] for the control period starting at ``t``: it rises
-        linearly over ``settings.ramp`` and is zero once a stop is commanded."""
+        """The CoM velocity command (2,) [m/s] for the control period starting at ``t``: the timeline's
+        value at its end (it ramps from rest), zero once a stop is commanded."""
         if self.stop_commanded(t):
             return np.zeros(2)
-        ramp = self.settings.ramp
-        rise = 1.0 if ramp == 0.0 else min(1.0, (t + self.control_period) / ramp)
-        return rise * np.array([self.settings.speed, self.settings.lateral])
+        return self.timeline.at(t + self.control_period)
 
     def update(self, t: float, gait_standing: bool) -> WalkMode:
         """The mode at walking time ``t`` (call at every MPC sample, with the gait after its advance)."""

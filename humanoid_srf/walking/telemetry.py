@@ -12,6 +12,7 @@ from humanoid_srf.mpc import MPCPlan
 from humanoid_srf.records import FrameRecord, PlanRecord
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.plant import TalosPlant
+from humanoid_srf.walking.stabilizer import StabilizerOutput
 
 Sink = Callable[[FrameRecord | PlanRecord], None]
 
@@ -32,9 +33,12 @@ def frame_record(
     command: np.ndarray,
     timings_ms: tuple[float, float],
     omega: float,
+    stabilized: StabilizerOutput | None = None,
+    push_force: np.ndarray | None = None,
 ) -> FrameRecord:
     """One frame at time ``t``: the bodies of ``plant``, the measurement of this tick and its support
-    ``polygon`` (k, 2), the CoM reference, the command, and the (MPC, IK) wall times [ms]."""
+    ``polygon`` (k, 2), the CoM reference, the command, the (MPC, IK) wall times [ms], the DCM and ZMP
+    references of the stabilizer and the push force (world, (2,) or (3,)) acting now."""
     com, vcom = measurement.com, measurement.com_velocity
     cop = measurement.contacts.cop
     data = plant.mj_data
@@ -55,4 +59,9 @@ def frame_record(
         cop_bounds=np.c_[polygon.min(axis=0), polygon.max(axis=0)],
         mpc_ms=timings_ms[0],
         ik_ms=timings_ms[1],
+        dcm_reference=None if stabilized is None else stabilized.dcm_reference,
+        zmp_reference=None if stabilized is None else stabilized.zmp_reference,
+        zmp_desired=None if stabilized is None else stabilized.zmp_desired,
+        push_force=None if push_force is None else np.r_[push_force[:2], 0.0],
+        push_point=None if push_force is None else data.xpos[plant.pushed_body],
     )

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
+from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
 from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
 from humanoid_srf.mpc import MPCPlan
@@ -131,7 +132,14 @@ class TrackingReference:
 class Tracker:
     """Turns the current plan into IK targets at every control tick (see the module docstring)."""
 
-    def __init__(self, config: WalkingConfig, settings: WalkSettings, left: np.ndarray, right: np.ndarray):
+    def __init__(
+        self,
+        config: WalkingConfig,
+        settings: WalkSettings,
+        left: np.ndarray,
+        right: np.ndarray,
+        envelope: CommandEnvelope | None = None,
+    ):
         self.config = config
         self.settings = settings
         self.ik_dt = 1.0 / settings.ik_rate
@@ -145,6 +153,8 @@ class Tracker:
             settings.velocity_integral_gain, settings.max_velocity_correction, settings.velocity_integral_leak
         )
         self.settle: SettleStart | None = None
+        #: The velocity reference (command + integral) is kept inside its border.
+        self.envelope = envelope
 
     # ------------------------------------------------------------------------- at an MPC sample
     def weight_shift_targets(self, tick: int, com_start: np.ndarray) -> IKTargets:
@@ -180,8 +190,12 @@ class Tracker:
         alone once a stop is commanded, when the integral is frozen)."""
         if self.settings.feedback and not stopping:
             self.velocity_integral.update(command - measured_velocity[:2], self.config.mpc.sampling_time)
-        correction = self.velocity_integral.correction()
-        return command if stopping else command + correction
+        if stopping:
+            return command
+        reference = command + self.velocity_integral.correction()
+        if self.envelope is not None:
+            reference, _ = self.envelope.saturate(reference, fraction=1.0)
+        return reference
 
     # ---------------------------------------------------------------------------- at every tick
     def reference(

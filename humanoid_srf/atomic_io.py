@@ -1,0 +1,245 @@
+"""Output files written atomically, and checked before the work that produces them.
+
+Every output of the package (certificate JSON, ``.npz`` exports, sweep tables, walk summaries,
+recordings, the certificate cache) is written to a temporary file next to its target and renamed over
+the target once complete (:func:`atomic_open`, :func:`atomic_write_text`, :class:`PendingFile`), so a
+reader never sees a half-written file: a failure or an interrupt (``KeyboardInterrupt`` included)
+removes the temporary file and leaves the target as it was.  A new output *directory* is filled under
+a temporary name and renamed into place when complete (:func:`atomic_directory`).
+
+:func:`check_output_file` and :func:`check_output_directory` tell, before any work starts, whether an
+output can be written there (not a directory where a file is expected, the directory exists, a file
+can be created in it), raising :class:`OutputPathError` with a one-line reason otherwise.
+
+An existing special file (``/dev/stdout``, ``/dev/null``, a pipe) is written directly: it cannot be
+replaced, and a rename over it would replace the device node itself.  A symbolic link is followed:
+its target is replaced, not the link.
+
+Bottom layer: imports nothing of the package but the error root.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import stat
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO, Any
+
+from humanoid_srf.errors import HumanoidSRFError
+
+#: Suffix of the temporary files and directories (``.<name>.<random>.partial``).
+PARTIAL_SUFFIX = ".partial"
+
+
+class OutputPathError(HumanoidSRFError, ValueError):
+    """An output path that cannot be written; the message says why (and names the path)."""
+
+    def __init__(self, path: str | Path, reason: str) -> None:
+        super().__init__(reason)
+        self.path = Path(path)
+        self.reason = reason
+
+
+def _target(path: str | Path) -> Path:
+    """The file actually written for ``path``: the target of a symbolic link, else ``path``."""
+    path = Path(path)
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
+
+
+def _is_special(path: Path) -> bool:
+    """An existing file that is neither a regular file nor a directory (device, pipe, socket)."""
+    try:
+        mode = path.stat().st_mode
+    except OSError:
+        return False
+    return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
+
+
+def _directory_of(path: Path) -> Path:
+    return path.parent if str(path.parent) else Path(".")
+
+
+def _probe(directory: Path, shown: str | Path) -> None:
+    """Create and remove a temporary file in ``directory``: the test that an output can be written."""
+    try:
+        fd, name = tempfile.mkstemp(dir=directory, prefix=".write-test.", suffix=PARTIAL_SUFFIX)
+    except OSError as error:
+        reason = error.strerror or str(error)
+        raise OutputPathError(shown, f"cannot write in directory {str(directory)!r}: {reason}") from None
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(name)
+
+
+def check_output_file(path: str | Path) -> None:
+    """Raise :class:`OutputPathError` unless a file can be written at ``path`` (atomically, or directly
+    for an existing special file such as ``/dev/stdout``)."""
+    shown = str(path)
+    target = _target(path)
+    if target.is_dir():
+        raise OutputPathError(path, f"{shown!r} is a directory, not a file")
+    if _is_special(target):
+        if not os.access(target, os.W_OK):
+            raise OutputPathError(path, f"{shown!r} is a special file that cannot be written")
+        return
+    directory = _directory_of(target)
+    if not directory.exists():
+        raise OutputPathError(path, f"directory {str(directory)!r} does not exist")
+    if not directory.is_dir():
+        raise OutputPathError(path, f"{str(directory)!r} is not a directory")
+    if target.exists() and not os.access(target, os.W_OK):
+        raise OutputPathError(path, f"{shown!r} is read-only")
+    _probe(directory, path)
+
+
+def check_output_directory(path: str | Path) -> None:
+    """Raise :class:`OutputPathError` unless files can be written in the directory ``path`` (an
+    existing directory, or one that can be created: its nearest existing ancestor is writable)."""
+    shown = str(path)
+    directory = _target(path)
+    if directory.exists():
+        if not directory.is_dir():
+            raise OutputPathError(path, f"{shown!r} exists and is not a directory")
+        _probe(directory, path)
+        return
+    ancestor = directory.parent
+    while not ancestor.exists() and ancestor != ancestor.parent:
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise OutputPathError(path, f"cannot create {shown!r}: {str(ancestor)!r} is not a directory")
+    _probe(ancestor, path)
+
+
+def _umask() -> int:
+    """The process umask (read by setting it and putting it back)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
+def _new_file_mode(target: Path) -> int:
+    """Permissions for the renamed file: those of the file it replaces, else ``0o666`` minus the umask."""
+    with contextlib.suppress(OSError):
+        return stat.S_IMODE(target.stat().st_mode)
+    return 0o666 & ~_umask()
+
+
+class PendingFile:
+    """A temporary file next to ``target`` that a writer needing a *path* fills (a Rerun recording):
+    :meth:`commit` renames it over the target, :meth:`discard` removes it (a no-op once committed).
+
+    Used as a context manager it commits on a normal exit and discards on an exception.
+    """
+
+    def __init__(self, target: str | Path) -> None:
+        self.target = Path(target)
+        real = _target(self.target)
+        suffix = "".join(real.suffixes[-1:])
+        fd, name = tempfile.mkstemp(
+            dir=_directory_of(real), prefix=f".{real.name}.", suffix=f"{PARTIAL_SUFFIX}{suffix}"
+        )
+        os.close(fd)
+        self._real = real
+        self.path = Path(name)
+        self.committed = False
+
+    def commit(self) -> Path:
+        """Rename the temporary file over the target; returns the target."""
+        if not self.committed:
+            os.chmod(self.path, _new_file_mode(self._real))
+            os.replace(self.path, self._real)
+            self.committed = True
+        return self.target
+
+    def discard(self) -> None:
+        """Remove the temporary file unless it was committed."""
+        if not self.committed:
+            with contextlib.suppress(OSError):
+                os.unlink(self.path)
+
+    def __enter__(self) -> PendingFile:
+        return self
+
+    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
+        if exc_type is None:
+            self.commit()
+        else:
+            self.discard()
+
+
+@contextlib.contextmanager
+def atomic_open(path: str | Path, mode: str = "w", **kwargs: Any) -> Iterator[IO[Any]]:
+    """``open(path, mode)`` (``"w"`` or ``"wb"``) that writes a temporary file and renames it over
+    ``path`` when the block ends normally; on an exception the temporary file is removed and ``path``
+    is untouched.  An existing special file (``/dev/stdout``) is written directly."""
+    if mode not in ("w", "wb"):
+        raise ValueError(f"atomic_open writes with mode 'w' or 'wb', got {mode!r}")
+    if "b" not in mode:
+        kwargs.setdefault("encoding", "utf-8")
+    target = _target(path)
+    if _is_special(target):
+        with open(target, mode, **kwargs) as fh:
+            yield fh
+        return
+    pending = PendingFile(path)
+    try:
+        with open(pending.path, mode, **kwargs) as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        pending.commit()
+    finally:
+        pending.discard()
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` atomically (see :func:`atomic_open`)."""
+    with atomic_open(path, "w") as fh:
+        fh.write(text)
+
+
+def atomic_write_bytes(path: str | Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically (see :func:`atomic_open`)."""
+    with atomic_open(path, "wb") as fh:
+        fh.write(data)
+
+
+@contextlib.contextmanager
+def atomic_directory(path: str | Path) -> Iterator[Path]:
+    """The directory to write the files of ``path`` into.
+
+    A directory that does not exist yet is filled under a temporary name next to it and renamed into
+    place when the block ends normally (on an exception it is removed: no half-filled directory is
+    left).  An existing directory is written in place; write each file with :func:`atomic_open`.
+    """
+    directory = _target(path)
+    if directory.is_dir():
+        yield directory
+        return
+    directory.parent.mkdir(parents=True, exist_ok=True)
+    prefix = f".{directory.name}."
+    staging = Path(tempfile.mkdtemp(dir=directory.parent, prefix=prefix, suffix=PARTIAL_SUFFIX))
+    try:
+        yield staging
+        os.chmod(staging, 0o777 & ~_umask())
+        os.rename(staging, directory)
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging, ignore_errors=True)
+
+
+__all__ = [
+    "PARTIAL_SUFFIX",
+    "OutputPathError",
+    "PendingFile",
+    "atomic_directory",
+    "atomic_open",
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "check_output_directory",
+    "check_output_file",
+]
