@@ -204,3 +204,33 @@ def test_qp_matrices_are_the_documented_cost(preset, phase):
             e[i] = eps
             up, down = (_documented_cost(config, phase, x, v_ref, U1 + s * e) for s in (1.0, -1.0))
             assert (up - down) / (2 * eps) == pytest.approx((qp.H @ U1 + g)[i], rel=1e-7, abs=1e-9)
+
+
+def test_nominal_separation_keeps_the_trailing_nominal_step_in_s() -> None:
+    from humanoid_srf.mpc import NOMINAL_STEP_MARGIN, nominal_separation
+
+    config = talos()  # S laterally [0.1544, 0.2456] around delta = 0.2, t_s = 0.8 s
+    assert nominal_separation(config, 0.0) == config.robot.feet_separation
+    assert nominal_separation(config, 0.02) == config.robot.feet_separation  # 0.2 - 0.016 > 0.1644
+    s = nominal_separation(config, -0.05)
+    assert s == pytest.approx(0.1544 + NOMINAL_STEP_MARGIN + 0.04)
+    assert s - 0.05 * 0.8 == pytest.approx(0.1544 + NOMINAL_STEP_MARGIN)  # the trailing step
+
+
+def test_the_separation_enters_the_gradient_linearly() -> None:
+    """``g_0`` is the configured separation's term: ``G_s delta == g_0``, and a plan with
+    ``separation=delta`` is the default plan."""
+    config = talos()
+    mpc = WalkingMPC(config)
+    phase = Phase(3, Side.RIGHT, 2)
+    data = mpc._phase_qp(phase)
+    np.testing.assert_allclose(data.G_s * config.robot.feet_separation, data.g_0, atol=1e-12)
+    assert np.any(data.G_s != 0.0)
+    x = np.array([0.01, 0.1, 0.0, 0.05, 0.0, 0.0])
+    default = mpc.plan(x, np.zeros(2), phase, np.array([0.1, 0.0]))
+    mpc.reset()
+    same = mpc.plan(x, np.zeros(2), phase, np.array([0.1, 0.0]), separation=config.robot.feet_separation)
+    np.testing.assert_allclose(same.footsteps, default.footsteps, atol=1e-6)
+    mpc.reset()
+    wide = mpc.plan(x, np.zeros(2), phase, np.array([0.1, 0.0]), separation=0.24)
+    assert abs(wide.footsteps[0, 1]) > abs(default.footsteps[0, 1]) + 5e-3  # pulled further out

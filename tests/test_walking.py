@@ -195,6 +195,8 @@ def test_fall_is_detected() -> None:
         ({"duration": -1.0}, "walk.duration"),
         ({"double_support": 0.5}, "walk.double_support"),
         ({"speed": float("nan")}, "walk.speed"),
+        ({"stabilizer": StabilizerGains(dcm_gain=-1.0)}, "walk.stabilizer.dcm_gain"),
+        ({"measured_acceleration": 1.5}, "walk.measured_acceleration"),
     ],
 )
 def test_bad_walk_settings_name_the_field(changes: dict, field: str) -> None:
@@ -249,3 +251,31 @@ def test_an_interrupted_walk_returns_its_summary() -> None:
     assert summary.interrupted and not summary.fell
     assert summary.duration_s == pytest.approx(0.49, abs=0.011)
     assert summary.simulated_s == pytest.approx(1.5 + summary.duration_s, abs=1e-9)
+
+
+def test_a_command_outside_the_envelope_is_saturated_and_walked(tmp_path: Path, capsys) -> None:
+    """``--speed 2`` is far beyond the envelope (0.4375 m/s forward): walked at 0.9 x the border."""
+    summary_path = tmp_path / "walk.json"
+    code = main(["walk", "--speed", "2", "--duration", "2", "--summary", str(summary_path), "--no-cache"])
+    assert code == 0
+    assert "saturated to (0.394, 0.000)" in capsys.readouterr().err
+    summary = json.loads(summary_path.read_text())
+    assert summary["command_clipped"] is True
+    assert summary["applied_command"] == pytest.approx([0.9 * 0.4375, 0.0])
+    assert not summary["fell"]
+
+
+def test_a_timeline_and_a_push_from_the_command_line(tmp_path: Path) -> None:
+    """``--commands`` replaces --speed; ``--push`` acts on the pelvis and is reported."""
+    timeline = tmp_path / "commands.csv"
+    timeline.write_text("time,vx,vy\n0,0.2,0\n1.0,0,0.05\n")
+    summary_path = tmp_path / "walk.json"
+    args = ["walk", "--commands", str(timeline), "--push", "1.2,30,0,0.1", "--duration", "2.5"]
+    assert main([*args, "--summary", str(summary_path), "--no-cache"]) == 0
+    summary = json.loads(summary_path.read_text())
+    assert summary["applied_command"] == pytest.approx([0.0, 0.05])
+    assert not summary["command_clipped"]
+    assert summary["pushes"] == [
+        {"time_s": 1.2, "fx_N": 30.0, "fy_N": 0.0, "duration_s": 0.1, "impulse_Ns": pytest.approx(3.0)}
+    ]
+    assert main(["walk", "--commands", str(timeline), "--speed", "0.1"]) == 2  # one or the other

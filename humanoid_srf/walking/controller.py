@@ -22,11 +22,11 @@ from humanoid_srf.gait import GaitState
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
-from humanoid_srf.walking.estimator import StateEstimator, cop_acceleration, lipm_state
+from humanoid_srf.walking.estimator import StateEstimator
 from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.plant import TalosPlant
-from humanoid_srf.walking.settings import WalkSettings, pushes_wrench
+from humanoid_srf.walking.settings import WalkSettings, pushes_force, pushes_wrench
 from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerOutput
 from humanoid_srf.walking.supervisor import Supervisor, WalkMode, fall_reason
 from humanoid_srf.walking.telemetry import Sink, frame_record, plan_record
@@ -124,23 +124,13 @@ class WalkingController:
         self.fall = fall_reason(measurement)
         if self.sink and (index % self.record_every == 0 or self.fall):
             timings = (self.metrics.mpc_ms[-1] if self.metrics.mpc_ms else 0.0, self.metrics.ik_ms[-1])
-            omega = self.config.robot.omega
-            t = index * self.ik_dt
-            active = [p.force for p in self.settings.pushes if p.active(t)]
-            push = np.sum(active, axis=0) if active else None
-            frame = frame_record(
-                self.time,
-                self.plant,
-                measurement,
-                polygon,
-                reference.com,
-                command,
-                timings,
-                omega,
-                self.last_stabilizer,
-                push,
+            push = pushes_force(self.settings.pushes, index * self.ik_dt)
+            references = (reference.com, command, self.last_stabilizer, push)
+            self.sink(
+                frame_record(
+                    self.time, self.plant, measurement, polygon, references, timings, self.config.robot.omega
+                )
             )
-            self.sink(frame)
 
     def _sample(self, t: float, command: np.ndarray) -> None:
         """The MPC sample at walking time ``t``: gait advance, foot switch, mode, plan."""
@@ -154,32 +144,18 @@ class WalkingController:
             tracker.start_settling(t, measurement)
         if self.settings.feedback and mode is not WalkMode.STANDING:
             tracker.update_lag(measurement.com, self.plant.robot.com(self.q))
-        if self.settings.feedback or planner.plan is None:
-            state = lipm_state(measurement, self._acceleration_estimate())
-        else:  # open loop: plan from the MPC's own prediction (a diagnostic of the tracking alone)
-            state = planner.predicted_state()
+        settings = self.settings
+        state = planner.initial_state(
+            measurement,
+            self.stabilizer.zmp_filtered,
+            settings.feedback,
+            settings.measured_acceleration,
+            settings.acceleration_cop_margin,
+        )
         output = planner.solve(state, tracker.velocity_reference(command, measurement.com_velocity, stopping))
         self.metrics.record_plan(output.projection, output.milliseconds)
         if self.sink:
             self.sink(plan_record(t, output.plan, self.config.robot.com_height))
-
-    def _acceleration_estimate(self) -> np.ndarray:
-        """The CoM acceleration (2,) the MPC starts from: the last plan's prediction, moved by
-        ``settings.measured_acceleration`` towards the one the measured CoP implies
-        (:func:`~humanoid_srf.walking.estimator.cop_acceleration`)."""
-        planner, cop = self.planner, self.stabilizer.zmp_filtered
-        predicted = planner.predicted_acceleration()
-        share = self.settings.measured_acceleration
-        if share == 0.0 or cop is None or planner.plan is None:
-            return predicted
-        measured = cop_acceleration(
-            self.measurement.com,
-            cop,
-            planner.gait.support_foot,
-            self.config.robot.omega,
-            self.settings.acceleration_cop_margin,
-        )
-        return predicted + share * (measured - predicted)
 
     def _switch_support(self) -> None:
         """After a foot switch: the new support foot is where the sole really is; the IK keeps its feet

@@ -20,6 +20,7 @@ from humanoid_srf.gait import GaitState, advance_gait
 from humanoid_srf.lipm import axis_dynamics, two_axis
 from humanoid_srf.mpc import FeasibleStateProjector, MPCPlan, StateProjection, WalkingMPC
 from humanoid_srf.params import WalkingConfig
+from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state
 
 
 @dataclass(frozen=True)
@@ -70,6 +71,31 @@ class PlannerStep:
         if self.plan is None:
             return np.zeros(2)
         return self.predicted_state()[[2, 5]]
+
+    def initial_state(
+        self,
+        measurement: Measurement,
+        cop: np.ndarray | None,
+        feedback: bool = True,
+        measured_acceleration: float = 0.0,
+        cop_margin: float = 0.01,
+    ) -> np.ndarray:
+        """The state (world, 6,) the next plan starts from.
+
+        Closed loop (``feedback``, or before the first plan): the measured CoM position and velocity,
+        and an acceleration, which nothing measures directly: the last plan's prediction moved by
+        ``measured_acceleration`` (0: none, 1: all the way) towards the one the measured (filtered)
+        CoP ``cop`` implies (:func:`~humanoid_srf.walking.estimator.cop_acceleration`).  Open loop:
+        the last plan's prediction (a diagnostic of the tracking alone).
+        """
+        if not feedback and self.plan is not None:
+            return self.predicted_state()
+        acceleration = self.predicted_acceleration()
+        if measured_acceleration != 0.0 and cop is not None and self.plan is not None:
+            omega = self.config.robot.omega
+            measured = cop_acceleration(measurement.com, cop, self.gait.support_foot, omega, cop_margin)
+            acceleration = acceleration + measured_acceleration * (measured - acceleration)
+        return lipm_state(measurement, acceleration)
 
     def predicted_state(self) -> np.ndarray:
         """The state (world, 6,) the last plan predicts one sample after it was made, by (15)."""

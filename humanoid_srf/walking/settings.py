@@ -44,6 +44,12 @@ class Push:
         return float(np.hypot(*self.force) * self.duration)
 
 
+def pushes_force(pushes: tuple[Push, ...], t: float) -> np.ndarray | None:
+    """Sum of the forces (fx, fy) [N] of the pushes acting at time ``t``; None when none acts."""
+    active = [push.force for push in pushes if push.active(t)]
+    return np.sum(active, axis=0) if active else None
+
+
 def pushes_wrench(pushes: tuple[Push, ...], t: float) -> np.ndarray:
     """Sum of the wrenches (6,) of the pushes acting at time ``t``."""
     total = np.zeros(6)
@@ -85,6 +91,11 @@ class WalkSettings:
             at 0.3 m/s: inf 5.41 m, 60 s 5.35 m, 30 s 5.31 m, 10 s 5.19 m walked.
         pushes: horizontal pushes on the pelvis (they may overlap: their forces add).
         stabilizer: gains of the ZMP stabilizer between plan and IK (:mod:`~humanoid_srf.walking.stabilizer`).
+        measured_acceleration: share [0, 1] of the CoP-implied CoM acceleration in the MPC's initial
+            state (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.initial_state`); 0.75: 0 tracks
+            the CoP worse (34 vs 28 mm median at 0.3 m/s), 1 falls at 0.45 m/s (README sensitivity).
+        acceleration_cop_margin: the measured CoP is clamped this far inside the support sole before it
+            gives that acceleration [m] (1 cm: constraint (10) wants it in the sole at sample 0).
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
             prediction (False: open loop, a diagnostic of the tracking alone).
     """
@@ -128,6 +139,26 @@ class WalkSettings:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
+        for name in (
+            "dcm_gain",
+            "zmp_admittance",
+            "return_frequency",
+            "zmp_filter",
+            "max_offset",
+            "polygon_margin",
+        ):
+            value = getattr(self.stabilizer, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ConfigError(f"walk.stabilizer.{name}", f"must be a finite number >= 0, got {value}")
+        if not 0.0 <= self.measured_acceleration <= 1.0:
+            raise ConfigError(
+                "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"
+            )
+        if not (math.isfinite(self.acceleration_cop_margin) and self.acceleration_cop_margin >= 0.0):
+            raise ConfigError(
+                "walk.acceleration_cop_margin",
+                f"must be a finite number >= 0, got {self.acceleration_cop_margin}",
+            )
         if not self.velocity_integral_leak > 0.0:  # inf is allowed (no leak); nan is not
             raise ConfigError(
                 "walk.velocity_integral_leak",

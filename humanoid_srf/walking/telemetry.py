@@ -29,16 +29,15 @@ def frame_record(
     plant: TalosPlant,
     measurement: Measurement,
     polygon: np.ndarray,
-    com_reference: np.ndarray,
-    command: np.ndarray,
+    references: tuple[np.ndarray, np.ndarray, StabilizerOutput | None, np.ndarray | None],
     timings_ms: tuple[float, float],
     omega: float,
-    stabilized: StabilizerOutput | None = None,
-    push_force: np.ndarray | None = None,
 ) -> FrameRecord:
     """One frame at time ``t``: the bodies of ``plant``, the measurement of this tick and its support
-    ``polygon`` (k, 2), the CoM reference, the command, the (MPC, IK) wall times [ms], the DCM and ZMP
-    references of the stabilizer and the push force (world, (2,) or (3,)) acting now."""
+    ``polygon`` (k, 2); ``references`` = (CoM reference (3,), velocity command (2,), the stabilizer's
+    output (DCM and ZMP references) or None, the push force (fx, fy) acting now or None); the (MPC, IK)
+    wall times [ms]."""
+    com_reference, command, stabilized, push_force = references
     com, vcom = measurement.com, measurement.com_velocity
     cop = measurement.contacts.cop
     data = plant.mj_data
