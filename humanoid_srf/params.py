@@ -382,17 +382,21 @@ def talos() -> WalkingConfig:
 
     Sole :data:`TALOS_SOLE_LENGTH` x :data:`TALOS_SOLE_WIDTH` (0.2208 x 0.1344 m, the collision box
     under ``*_sole_link``); CoM height :data:`TALOS_COM_HEIGHT` (0.85 m), where the IK keeps the stance
-    knee at about 1.04 rad and half its torque limit in single support.  Regions follow the HRP-2
-    construction with a longer forward reach so that 0.3 m/s is walked with 0.8 s steps.  Wider regions
-    certify (README "Regions that fit Talos") but the robot does not yet track the plans they allow.
+    knee at about 1.04 rad and half its torque limit in single support.
+
+    Regions (README "Regions that fit Talos"): S reaches 0.35 m forward and 0.2 m back (the HRP-2
+    construction with a longer forward reach, so that 0.3 m/s is walked with 0.8 s steps), and laterally
+    from the no-crossing bound (sole width + 2 cm) to 0.30 m (0.09 m/s sideways; walking sideways the IK's
+    hip roll reaches 0.17 rad of its 0.52 rad limit); C is +-0.18 m forward, +-0.15 m sideways.  Wider regions
+    certify but the robot does not yet track the plans they allow (it falls at 0.45 m/s).
     """
     length, width, delta = TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH, 0.2
     robot = RobotGeometry(
         name="talos",
         com_height=TALOS_COM_HEIGHT,
         sole=Polygon.centred_rectangle(length, width),
-        com_region=Polygon.centred_rectangle(0.36, 0.24),
-        step_region=Polygon.rectangle(-0.2, 0.35, width + 0.02, 2 * delta - width - 0.02),
+        com_region=Polygon.centred_rectangle(0.36, 0.30),
+        step_region=Polygon.rectangle(-0.2, 0.35, width + 0.02, 0.30),
         feet_separation=delta,
     )
     # CoP weight 10 (not 1e-2) keeps the planned CoP near the sole centre (the full robot's CoP

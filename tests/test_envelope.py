@@ -110,43 +110,47 @@ def test_hrp2_nominal_step_bound_is_the_hand_computed_rectangle_sampled_in_64_di
 
 
 def test_talos_envelope_and_where_the_rough_com_bound_would_cap_it():
-    """talos: S = [-0.2, 0.35] x [0.1544, 0.2456] (y_lo = sole width 0.1344 + 0.02, y_hi = 2 delta -
-    0.1344 - 0.02 with delta = 0.2), C = [+-0.18] x [+-0.12], t_s = 0.8 s.
+    """talos: S = [-0.2, 0.35] x [0.1544, 0.30] (y_lo = sole width 0.1344 + 0.02), C = [+-0.18] x
+    [+-0.15], delta = 0.2, t_s = 0.8 s.
 
-    Step region (1): vx in [-0.2, 0.35] / 0.8 = [-0.25, 0.4375], |vy| <= (0.2456 - 0.1544) / 1.6 =
-    0.0912 / 1.6 = 0.057 m/s; diagonals 0.057 sqrt(2) = 0.08061 (0.057 < 0.25).
+    Step region (1): vx in [-0.2, 0.35] / 0.8 = [-0.25, 0.4375], |vy| <= (0.30 - 0.1544) / 1.6 =
+    0.1456 / 1.6 = 0.091 m/s; diagonals 0.091 sqrt(2) = 0.12869 (0.091 < 0.25).
 
-    The continuous C bound (2) would cap a step laterally at 2 cy = 0.24 < 0.2456: |vy| <= (0.24 -
-    0.1544) / 1.6 = 0.0535 m/s (forward 2 cx = 0.36 > 0.35 and backward -0.36 < -0.2 do not cap).  The
-    MPC constrains C at the samples only, and the sampled gait (3) reaches (1): the border is (1), and
-    the LIPM closed loop with the preset's weights under a large command (0.2 m/s sideways) walks it
-    (measured 0.0570 m/s), beyond (2).
+    The continuous C bound (2) caps a step laterally at 2 cy = 0.30, which is S's y_hi: |vy| <= (min(0.30,
+    0.30) - 0.1544) / 1.6 = 0.091 m/s, the same as (1) (forward 2 cx = 0.36 > 0.35 and backward -0.36 <
+    -0.2 do not cap either): (2) equals (1) and caps nothing.  It would cap with the former C (+-0.12
+    sideways): 2 cy = 0.24 < 0.30, |vy| <= (0.24 - 0.1544) / 1.6 = 0.0535 m/s.  The MPC constrains C at
+    the samples only; the sampled gait (3) reaches (1), and the LIPM closed loop with the preset's
+    weights under a large command (0.2 m/s sideways) walks it (measured 0.09100 m/s).
 
     Nominal steps (4), s = max(0.2, 0.1544 + 0.01 + |vy| t_s): s = delta up to |vy| = (0.2 - 0.1644) /
-    0.8 = 0.0445 (where delta + |vy| t_s = 0.2356 <= 0.2456 still holds); beyond, the leading step
-    0.1644 + 2 |vy| t_s <= 0.2456 gives |vy| <= 0.0812 / 1.6 = 0.05075 m/s, diagonals 0.05075 sqrt(2) =
-    0.07177; forward and backward as S.  The walk's lateral limit 0.9 x 0.057 = 0.0513 lies *outside*
-    it, by 0.00055 m/s (see the walk-fraction test: the MPC still walks it when steered).
+    0.8 = 0.0445 (where delta + |vy| t_s = 0.2356 <= 0.30 still holds); beyond, the leading step
+    0.1644 + 2 |vy| t_s <= 0.30 gives |vy| <= 0.1356 / 1.6 = 0.08475 m/s, diagonals 0.08475 sqrt(2) =
+    0.11985; forward and backward as S.  The walk's lateral limit 0.9 x 0.091 = 0.0819 lies *inside*
+    it, by 0.00285 m/s (with the former S it was 0.00055 m/s outside).
     """
     config = PRESETS["talos"]
+    assert np.allclose(config.robot.step_region.bounds(), [[-0.2, 0.1544], [0.35, 0.30]])
+    assert np.allclose(config.robot.com_region.bounds(), [[-0.18, -0.15], [0.18, 0.15]])
     envelope = command_envelope(config)
-    rectangle = [[-0.25, -0.057], [0.4375, -0.057], [0.4375, 0.057], [-0.25, 0.057]]
+    rectangle = [[-0.25, -0.091], [0.4375, -0.091], [0.4375, 0.091], [-0.25, 0.091]]
     assert _same_polygon(envelope.vertices, rectangle)
     assert _same_polygon(step_region_bound(config), rectangle)
+    assert _same_polygon(com_region_bound(config), rectangle)  # 2 cy = 0.30 = y_hi: no cap
+    former_c = _with(config, com_region=Polygon.centred_rectangle(0.36, 0.24))
     com_bound = [[-0.25, -0.0535], [0.4375, -0.0535], [0.4375, 0.0535], [-0.25, 0.0535]]
-    assert _same_polygon(com_region_bound(config), com_bound)
-    _check_limits(envelope.limits(), 0.4375, 0.25, 0.057, tol=1e-7)  # diagonals 0.057 sqrt(2) = 0.08061
+    assert _same_polygon(com_region_bound(former_c), com_bound)
+    _check_limits(envelope.limits(), 0.4375, 0.25, 0.091, tol=1e-7)  # diagonals 0.091 sqrt(2) = 0.12869
     nominal = CommandEnvelope(nominal_step_bound(config)).limits()
-    _check_limits(nominal, 0.4375, 0.25, 0.05075, tol=2e-6)
+    _check_limits(nominal, 0.4375, 0.25, 0.08475, tol=2e-6)
     walk = envelope.limits(envelope.walk_fraction)
-    assert walk["left"] == pytest.approx(0.0513, abs=1e-7)
+    assert walk["left"] == pytest.approx(0.0819, abs=1e-7)
     assert walk["forward"] == pytest.approx(0.39375, abs=1e-7)
     assert walk["backward"] == pytest.approx(0.225, abs=1e-7)
-    assert walk["left"] > nominal["left"] + 5e-4  # 0.0513 > 0.05075
+    assert walk["left"] < nominal["left"] - 2e-3  # 0.0819 < 0.08475
     assert walk["forward"] < nominal["forward"] and walk["backward"] < nominal["backward"]
     walked = _walked(config, np.array([0.0, 0.2]), duration=11.2)
-    assert walked is not None and 0.9 * 0.057 <= walked[1] <= 1.01 * 0.057, walked
-    assert walked[1] > 0.0535 + 0.002  # beyond the continuous C bound (2): (2) is no bound of the MPC
+    assert walked is not None and 0.9 * 0.091 <= walked[1] <= 1.01 * 0.091, walked
 
 
 def test_the_steady_gait_polygon_is_the_minkowski_bound_for_a_chamfered_asymmetric_step_region():
@@ -190,12 +194,12 @@ def test_saturation_scales_towards_the_origin_and_keeps_the_direction():
     inside = np.array([0.2, 0.02])
     same, clipped = envelope.saturate(inside)
     assert not clipped and np.array_equal(same, inside)
-    # talos: the border is vx in [-0.25, 0.4375], |vy| <= 0.057, the walk polygon vx in [-0.225,
-    # 0.39375], |vy| <= 0.0513 (0.9 x the border); [0.3, 0.055] is inside the border but outside the walk
-    # polygon, [0.394, 0.0514] too and just outside both walk limits.
-    for v in ([0.3, 0.055], [0.394, 0.0514]):
+    # talos: the border is vx in [-0.25, 0.4375], |vy| <= 0.091, the walk polygon vx in [-0.225,
+    # 0.39375], |vy| <= 0.0819 (0.9 x the border); [0.3, 0.085] is inside the border but outside the walk
+    # polygon, [0.394, 0.082] too and just outside both walk limits.
+    for v in ([0.3, 0.085], [0.394, 0.082]):
         assert envelope.contains(np.array(v)) and not envelope.contains(np.array(v), envelope.walk_fraction)
-    for v in ([2.0, 0.0], [0.0, -1.0], [0.3, 0.055], [-5.0, 3.0], [0.394, 0.0514]):
+    for v in ([2.0, 0.0], [0.0, -1.0], [0.3, 0.085], [-5.0, 3.0], [0.394, 0.082]):
         v = np.array(v)
         out, clipped = envelope.saturate(v)
         assert clipped
@@ -205,10 +209,10 @@ def test_saturation_scales_towards_the_origin_and_keeps_the_direction():
         assert envelope.contains(out, envelope.walk_fraction)
         assert np.linalg.norm(out) == pytest.approx(envelope.walk_fraction * envelope.radius(v), rel=1e-12)
     assert np.allclose(envelope.saturate(np.array([2.0, 0.0]))[0], [0.9 * 0.4375, 0.0])
-    assert np.allclose(envelope.saturate(np.array([0.0, -1.0]))[0], [0.0, -0.9 * 0.057])
+    assert np.allclose(envelope.saturate(np.array([0.0, -1.0]))[0], [0.0, -0.9 * 0.091])
     assert np.allclose(envelope.saturate(np.array([-1.0, 0.0]))[0], [-0.9 * 0.25, 0.0])
-    # a diagonal leaves the border through vy = 0.057 (< 0.4375): saturated to 0.9 x 0.057 on both axes
-    assert np.allclose(envelope.saturate(np.array([0.3, 0.3]))[0], [0.9 * 0.057, 0.9 * 0.057])
+    # a diagonal leaves the border through vy = 0.091 (< 0.4375): saturated to 0.9 x 0.091 on both axes
+    assert np.allclose(envelope.saturate(np.array([0.3, 0.3]))[0], [0.9 * 0.091, 0.9 * 0.091])
     zero, clipped = envelope.saturate(np.zeros(2))
     assert not clipped and np.array_equal(zero, np.zeros(2))
     on_border, clipped = envelope.saturate(np.array([2.0, 0.0]), fraction=1.0)
@@ -320,26 +324,27 @@ PRESET_WEIGHTS_TRACK = {"talos": ("forward", "backward"), "hrp2": ("forward", "b
 #: The other 6 directions (left, right and the 4 diagonals): the preset's weights walk the sagittal part
 #: of the command at >= 90 % but only part of its lateral part -- the cost's velocity term penalises the
 #: lateral sway and so prefers a narrow stance (a gain of the cost, not a bound of the envelope; the
-#: steered MPC walks them).  Measured lateral walked / commanded, the same in all 6: talos 0.03066 of
-#: 0.0513 m/s = 0.598 (diagonals: sagittal 0.04979 of 0.0513 = 0.971); hrp2 0.04290 of 0.0675 = 0.636
+#: steered MPC walks them).  Measured lateral walked / commanded, the same in all 6: talos 0.05788 of
+#: 0.0819 m/s = 0.707 (diagonals: sagittal 0.07948 of 0.0819 = 0.970); hrp2 0.04290 of 0.0675 = 0.636
 #: (diagonals: sagittal 0.06746 of 0.0675 = 0.9995).  Asserted: sagittal within 10 %, lateral in
 #: [0.5, 0.9) of the command (at 0.9 or more the direction belongs in PRESET_WEIGHTS_TRACK).
 LATERAL_RATIO_RANGE = (0.5, 0.9)
 
 #: Directions whose walk command lies in the nominal step bound (4).  hrp2: all 8 (0.9 x 0.075 = 0.0675
-#: < 0.06875).  talos: forward (0.39375 < 0.4375) and backward (0.225 < 0.25) only; laterally 0.9 x
-#: 0.057 = 0.0513 > 0.05075, so the 6 others are 0.00055 m/s per lateral component outside (4).
-INSIDE_NOMINAL_BOUND = {"talos": ("forward", "backward"), "hrp2": tuple(DIRECTIONS)}
+#: < 0.06875).  talos: all 8 too: forward 0.39375 < 0.4375, backward 0.225 < 0.25, laterally 0.9 x
+#: 0.091 = 0.0819 < 0.08475 (0.00285 m/s inside; with the former S, lateral reach 0.2456 m, 0.9 x 0.057
+#: = 0.0513 was 0.00055 m/s outside 0.05075 and only forward and backward were inside).
+INSIDE_NOMINAL_BOUND = {"talos": tuple(DIRECTIONS), "hrp2": tuple(DIRECTIONS)}
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
 def test_the_mpc_walks_the_walk_fraction_of_the_border_in_8_directions(name):
     """walk_fraction x the border, 8 directions: the command lies in bound (4) in
-    :data:`INSIDE_NOMINAL_BOUND` (and just outside it in the others); walked at >= 90 % in all 8 with a
-    footstep weight that makes the MPC realise its command (talos, measured 99.9 % in each, also where
-    the command is outside (4)); with the preset's own weights at >= 90 % in :data:`PRESET_WEIGHTS_TRACK`,
-    and in the others the sagittal part within 10 % and the lateral part at a ratio in
-    :data:`LATERAL_RATIO_RANGE`."""
+    :data:`INSIDE_NOMINAL_BOUND` (and outside it in the others, none today); walked at >= 90 % in all 8
+    with a footstep weight that makes the MPC realise its command (talos, measured within 0.2 % of the
+    command in each: forward 0.39396 of 0.39375, lateral 0.08206 of 0.0819); with the preset's own
+    weights at >= 90 % in :data:`PRESET_WEIGHTS_TRACK`, and in the others the sagittal part within 10 %
+    and the lateral part at a ratio in :data:`LATERAL_RATIO_RANGE`."""
     config = PRESETS[name]
     envelope = command_envelope(config)
     nominal = CommandEnvelope(nominal_step_bound(config))
@@ -387,7 +392,7 @@ def test_a_step_region_asymmetric_about_delta_is_walked_beyond_its_nominal_step_
 def _wide_talos():
     """talos with a wide CoM region C = [+-0.22] x [+-0.18] (0.44 x 0.36), a wide step region S =
     [-0.25, 0.45] x [0.1544, 0.5] and footstep weight 100, built explicitly (the preset is narrower:
-    C 0.36 x 0.24, S [-0.2, 0.35] x [0.1544, 0.2456], footstep weight 10)."""
+    C 0.36 x 0.30, S [-0.2, 0.35] x [0.1544, 0.30], footstep weight 10)."""
     config = PRESETS["talos"]
     robot = dataclasses.replace(
         config.robot,

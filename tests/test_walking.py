@@ -22,11 +22,18 @@ from humanoid_srf.walking.gate import CertificateRefusedError, certified_walk, w
 from humanoid_srf.walking.loop import Push, WalkSettings, walk
 from humanoid_srf.walking.stabilizer import StabilizerGains
 
+#: The lateral reach of ``talos``'s step region before issue 9 widened it (y in [0.1544, 0.2456] m):
+#: with it, a CoM region of +-0.15 m sideways fails (6) at the new step.
+NARROW_STEP_REGION = Polygon.rectangle(-0.2, 0.35, 0.1344 + 0.02, 0.4 - 0.1344 - 0.02)
+
 
 def _uncertified_config() -> WalkingConfig:
-    """Talos with a lateral CoM region of +-0.15 m: fails (6) at the new-step transition."""
+    """Talos with a lateral CoM region of +-0.15 m and the former, narrower step region: fails (6) at
+    the new-step transition."""
     base = talos()
-    robot = dataclasses.replace(base.robot, com_region=Polygon.centred_rectangle(0.36, 0.3))
+    robot = dataclasses.replace(
+        base.robot, com_region=Polygon.centred_rectangle(0.36, 0.3), step_region=NARROW_STEP_REGION
+    )
     return WalkingConfig(robot, base.mpc).validate()
 
 
