@@ -287,3 +287,25 @@ def test_velocity_reference_is_the_command_alone_when_stopping() -> None:
     np.testing.assert_allclose(first, [0.3 + 0.02, 0.0])  # 1/s * 0.1 s * 0.2 m/s
     np.testing.assert_array_equal(tracker.velocity_reference(np.zeros(2), np.zeros(3), stopping=True), [0, 0])
     np.testing.assert_allclose(tracker.velocity_integral.integral, [0.02, 0.0])  # frozen while stopping
+
+
+def test_one_step_error_is_measured_minus_nominal_successor_in_the_new_support_frame() -> None:
+    """``w = x(t+1) - (A x + B kappa)``: zero when the next state is the plan's prediction, and at a
+    switch the landing error (measured sole minus planned footstep) appears with the opposite sign."""
+    planner, _ = _planner_and_tracker(WalkSettings())
+    assert planner.one_step_error(np.zeros(6)) is None  # no successor before the first advance
+    for _ in range(7):
+        planner.advance(walking=True)
+        predicted = (
+            planner.nominal_successor
+            + np.r_[planner.gait.support_foot[0], 0, 0, planner.gait.support_foot[1], 0, 0]
+        )
+        np.testing.assert_allclose(planner.one_step_error(predicted), np.zeros(6), atol=1e-12)
+        planner.solve(predicted, np.array([0.2, 0.0]))
+    assert planner.advance(walking=True)  # the switch
+    planned = planner.gait.support_foot.copy()
+    planner.land(planned + np.array([0.02, -0.01]))
+    successor_world = planner.nominal_successor + np.r_[planned[0], 0, 0, planned[1], 0, 0]
+    w = planner.one_step_error(successor_world)
+    np.testing.assert_allclose(w[[0, 3]], [-0.02, 0.01], atol=1e-12)
+    np.testing.assert_allclose(w[[1, 2, 4, 5]], 0.0, atol=1e-12)

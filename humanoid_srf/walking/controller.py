@@ -152,6 +152,7 @@ class WalkingController:
             settings.measured_acceleration,
             settings.acceleration_cop_margin,
         )
+        self.metrics.record_one_step_error(planner.one_step_error(state), standing=mode is WalkMode.STANDING)
         output = planner.solve(state, tracker.velocity_reference(command, measurement.com_velocity, stopping))
         self.metrics.record_plan(output.projection, output.milliseconds)
         if self.sink:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -12,6 +13,10 @@ from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.geometry import outside_distance
 from humanoid_srf.walking.tracker import TrackingReference
 
+#: A projection counts in ``projections`` when it moves the state by more than this [m, m/s] (numerical
+#: zero: the projector's small regularisation of U moves states inside X by up to ~0.4 mm, see
+#: tests/test_projector.py).
+MOVED = 1e-9
 #: A projection that moves the CoM by more than this [m] (or its velocity by 10x this [m/s]) counts as a
 #: correction of the measured state in the summary.
 PROJECTION_REPORT = 1e-3
@@ -28,7 +33,12 @@ class WalkSummary:
     moved into X by more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move;
     ``certificate_holds``: the walk was gated by a certificate that holds
     (:func:`~humanoid_srf.walking.gate.certified_walk`), False for an ungated :func:`walk`;
-    ``dcm_tracking_*``: distance between the measured capture point (14) and the reference one while
+    ``samples``, ``disturbance_max``, ``disturbance_p99``: the one-step errors
+    ``w_t = x(t+1) - (A x(t) + B kappa(t))`` of the MPC samples while walking, per axis (``"x"``,
+    ``"y"``) and coordinate (c [m], c' [m/s], c'' [m/s^2]), in the support frame the MPC plans in
+    (``standing_*``: the stand-still after a stop, apart); ``projections``: every sample whose state the
+    projector moved (by more than 1e-9), ``max_projection_position_m`` / ``_velocity_mps`` its largest
+    shifts; ``dcm_tracking_*``: distance between the measured capture point (14) and the reference one while
     walking; ``command_clipped``: the command was outside the command envelope and was saturated to it,
     ``applied_command`` the (vx, vy) [m/s] actually commanded (the last entry of a timeline);
     ``pushes``: the pushes applied (time, fx, fy, duration, impulse); ``interrupted``: the walk was
@@ -56,6 +66,14 @@ class WalkSummary:
     simulated_s: float
     dcm_tracking_median_m: float = 0.0
     dcm_tracking_p95_m: float = 0.0
+    samples: int = 0
+    disturbance_max: dict[str, list[float]] = field(default_factory=dict)
+    disturbance_p99: dict[str, list[float]] = field(default_factory=dict)
+    standing_samples: int = 0
+    standing_disturbance_max: dict[str, list[float]] = field(default_factory=dict)
+    projections: int = 0
+    max_projection_position_m: float = 0.0
+    max_projection_velocity_mps: float = 0.0
     command_clipped: bool = False
     applied_command: list[float] = field(default_factory=lambda: [0.0, 0.0])
     pushes: list[dict[str, float]] = field(default_factory=list)
@@ -63,6 +81,14 @@ class WalkSummary:
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
+
+
+def _per_axis(errors: list[np.ndarray], statistic: Callable[..., np.ndarray]) -> dict[str, list[float]]:
+    """``{"x": [c, c', c''], "y": [...]}`` of ``statistic(|w|, axis=0)`` over the samples (empty: {})."""
+    if not errors:
+        return {}
+    values = statistic(np.array(errors), axis=0)
+    return {"x": [float(v) for v in values[:3]], "y": [float(v) for v in values[3:]]}
 
 
 def _median(values: list[float]) -> float:
@@ -86,6 +112,10 @@ class WalkMetrics:
     ik_ms: list[float] = field(default_factory=list)
     cop_errors: list[float] = field(default_factory=list)
     dcm_errors: list[float] = field(default_factory=list)
+    one_step_errors: list[np.ndarray] = field(default_factory=list)
+    standing_errors: list[np.ndarray] = field(default_factory=list)
+    projections: int = 0
+    max_projection_velocity: float = 0.0
 
     def record_plan(self, projection: StateProjection, milliseconds: float) -> None:
         """One MPC sample: its projection of the measured state onto X and its compute time."""
@@ -96,6 +126,15 @@ class WalkMetrics:
         ):
             self.projected += 1
         self.max_projection = max(self.max_projection, projection.position_shift)
+        self.max_projection_velocity = max(self.max_projection_velocity, projection.velocity_shift)
+        if max(projection.position_shift, projection.velocity_shift) > MOVED:
+            self.projections += 1
+
+    def record_one_step_error(self, error: np.ndarray | None, standing: bool) -> None:
+        """The one-step error ``w_t`` (6,) of an MPC sample (None before the second plan); the
+        stand-still after a stop (a double support the certificate does not cover) apart."""
+        if error is not None:
+            (self.standing_errors if standing else self.one_step_errors).append(np.abs(error))
 
     def record_tick(
         self,
@@ -155,4 +194,12 @@ class WalkMetrics:
             simulated_s=simulated,
             dcm_tracking_median_m=_median(self.dcm_errors),
             dcm_tracking_p95_m=_p95(self.dcm_errors),
+            samples=len(self.one_step_errors),
+            disturbance_max=_per_axis(self.one_step_errors, np.max),
+            disturbance_p99=_per_axis(self.one_step_errors, lambda a, axis: np.percentile(a, 99, axis=axis)),
+            standing_samples=len(self.standing_errors),
+            standing_disturbance_max=_per_axis(self.standing_errors, np.max),
+            projections=self.projections,
+            max_projection_position_m=self.max_projection,
+            max_projection_velocity_mps=self.max_projection_velocity,
         )

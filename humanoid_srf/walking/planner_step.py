@@ -18,7 +18,7 @@ import numpy as np
 
 from humanoid_srf.gait import GaitState, advance_gait
 from humanoid_srf.lipm import axis_dynamics, two_axis
-from humanoid_srf.mpc import FeasibleStateProjector, MPCPlan, StateProjection, WalkingMPC
+from humanoid_srf.mpc import FeasibleStateProjector, MPCPlan, StateProjection, WalkingMPC, support_frame_state
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state
 
@@ -49,6 +49,7 @@ class PlannerStep:
         self.gait = gait
         self.plan: MPCPlan | None = None
         self.x_plan = np.zeros(6)
+        self.nominal_successor: np.ndarray | None = None
         A0, B0 = axis_dynamics(config.mpc.sampling_time)
         self._A, self._B = two_axis(A0), two_axis(B0)
 
@@ -58,8 +59,20 @@ class PlannerStep:
         if self.plan is None:
             return False
         previous = self.gait.phase.support
+        predicted = self.predicted_state()
         self.gait = advance_gait(self.gait, self.plan, self.config, walking=walking)
+        # The nominal successor A x + B kappa (15) in the frame the MPC plans in at t+1: the support foot
+        # is the plan's footstep at a switch (before :meth:`land` replaces it by the measured sole).
+        self.nominal_successor = support_frame_state(predicted, self.gait.support_foot)
         return self.gait.phase.support != previous
+
+    def one_step_error(self, state: np.ndarray) -> np.ndarray | None:
+        """``w_t = x(t+1) - (A x(t) + B kappa(t))`` (6,), layout (16), in the support frame of t+1, for
+        the state ``state`` (world) the next plan starts from; None before the second plan.  At a foot
+        switch it includes the landing error (the measured sole against the planned footstep)."""
+        if self.nominal_successor is None:
+            return None
+        return support_frame_state(state, self.gait.support_foot) - self.nominal_successor
 
     def land(self, measured_sole: np.ndarray) -> None:
         """After a foot switch: the support foot is the measured sole (2,), not the planned footstep."""
