@@ -8,8 +8,8 @@ import pytest
 from humanoid_srf.lipm import state_capture_point, state_cop
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.geometry import clamp_to_polygon, outside_distance, sole_rectangle
-from humanoid_srf.walking.sensing import ContactState
-from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerGains
+from humanoid_srf.walking.sensing import ContactState, FootContact
+from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerGains, desired_force_difference
 
 OMEGA = np.sqrt(9.81 / 0.85)
 SOLE = sole_rectangle(np.zeros(2), 0.11, 0.067)
@@ -104,3 +104,36 @@ def test_the_measured_zmp_is_low_passed() -> None:
     stabilizer.update(_reference(), _measurement(cop=(0.0, 0.0)), SOLE)
     stabilizer.update(_reference(), _measurement(cop=(0.03, 0.0)), SOLE)
     np.testing.assert_allclose(stabilizer.zmp_filtered, [0.01, 0.0])  # dt / (tau + dt) = 1/3
+
+
+def test_desired_force_difference_puts_the_zmp_between_the_feet() -> None:
+    left, right = np.array([0.0, 0.1]), np.array([0.0, -0.1])
+    assert desired_force_difference(np.array([0.0, 0.1]), left, right, 900.0) == pytest.approx(900.0)
+    assert desired_force_difference(np.array([0.05, 0.0]), left, right, 900.0) == pytest.approx(0.0)
+    assert desired_force_difference(np.array([0.0, -0.05]), left, right, 900.0) == pytest.approx(-450.0)
+    assert desired_force_difference(np.array([0.0, -0.3]), left, right, 900.0) == pytest.approx(-900.0)
+
+
+def test_force_difference_control_lowers_the_foot_that_needs_more_load() -> None:
+    """Double support, desired ZMP on the left foot, measured load shared evenly: the left foot target
+    goes down (and the right one up) until the leak balances the error."""
+    gains = StabilizerGains(force_difference_admittance=1e-5, force_difference_leak=0.1, dcm_gain=0.0)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    feet = (np.array([0.0, 0.1]), np.array([0.0, -0.1]))
+    contacts = ContactState(
+        np.zeros(2),
+        900.0,
+        True,
+        True,
+        (),
+        FootContact(np.array([0.0, 0.0, 450.0]), np.array([0.0, 0.1])),
+        FootContact(np.array([0.0, 0.0, 450.0]), np.array([0.0, -0.1])),
+    )
+    m = Measurement(np.r_[0.0, 0.1, 0.85], np.zeros(3), *feet, contacts, 0.95, 0.0)
+    x_ref = _reference(c=(0.0, 0.1))  # the plan's ZMP on the left sole
+    polygon = np.array([[0.1, -0.17], [0.1, 0.17], [-0.1, 0.17], [-0.1, -0.17]])
+    for _ in range(200):
+        out = stabilizer.update(x_ref, m, polygon)
+    # dz' = -A (900 - 0) - dz / 0.1 -> dz = -A 900 0.1 = -9e-4 m at equilibrium.
+    assert out.foot_heights[0] == pytest.approx(-4.5e-4, rel=1e-3)
+    assert out.foot_heights[1] == pytest.approx(4.5e-4, rel=1e-3)

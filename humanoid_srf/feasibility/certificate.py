@@ -18,6 +18,7 @@ import numpy as np
 
 from humanoid_srf.atomic_io import atomic_directory, atomic_open
 from humanoid_srf.constraints import Transition
+from humanoid_srf.feasibility.robust import DisturbanceBox, RobustTransition
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase
 from humanoid_srf.version import __version__
@@ -68,6 +69,18 @@ class Counterexample:
             "group_violations": self.group_violations,
             "witness_violation": self.witness_violation,
         }
+
+
+@dataclass
+class RobustCounterexample(Counterexample):
+    """A vertex ``(x, kappa)`` of W_kappa and a corner ``w`` of the disturbance box D whose disturbed
+    successor ``x_next = M (x, kappa) + c + w`` is not in X_{t+1} (robust SRF fails, see
+    :mod:`~humanoid_srf.feasibility.robust`); ``margin`` is re-solved on the full rows of t+1."""
+
+    w: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def to_json_dict(self) -> dict[str, Any]:
+        return {**super().to_json_dict(), "w": self.w.tolist()}
 
 
 @dataclass
@@ -123,6 +136,8 @@ class TransitionCertificate:
     curve: list[tuple[int, int]] = field(default_factory=list)
     walking: bool = True
     """False for a transition of a stop (no new step enters the horizon)."""
+    robust: RobustTransition | None = None
+    """Robust SRF for a disturbance box (``certify(..., disturbance=D)``), else ``None``."""
 
     @property
     def holds(self) -> bool:
@@ -174,6 +189,9 @@ class TransitionCertificate:
                 for b in self.blocks
             ],
         }
+        out["disturbance_radius"] = None if self.robust is None else _json_float(self.robust.radius)
+        if self.robust is not None:
+            out["robust"] = self.robust.to_json_dict()
         if self.curve:
             out["curve"] = [list(p) for p in self.curve]
         if self.counterexample is not None:
@@ -191,11 +209,26 @@ class Certificate:
     seed: int | None
     transitions: list[TransitionCertificate]
     seconds: float
+    disturbance: DisturbanceBox | None = None
 
     @property
     def holds(self) -> bool:
         """True iff every transition holds (for the random method: no violation was found)."""
         return all(t.holds for t in self.transitions)
+
+    @property
+    def robust_holds(self) -> bool | None:
+        """True iff robust SRF holds at every transition for :attr:`disturbance` (``None`` without one)."""
+        if self.disturbance is None:
+            return None
+        return all(t.robust is not None and t.robust.holds for t in self.transitions)
+
+    @property
+    def disturbance_radius(self) -> float | None:
+        """Smallest certified disturbance radius over the transitions (``None`` without a box)."""
+        if self.disturbance is None:
+            return None
+        return min((t.robust.radius if t.robust is not None else 0.0) for t in self.transitions)
 
     @property
     def complete(self) -> bool:
@@ -220,6 +253,9 @@ class Certificate:
             "complete": self.complete,
             "lps": self.lps,
             "seconds": self.seconds,
+            "disturbance": None if self.disturbance is None else self.disturbance.to_json_dict(),
+            "robust_holds": self.robust_holds,
+            "disturbance_radius": None if self.disturbance_radius is None else _json_float(self.disturbance_radius),
             "transitions": [t.to_json_dict() for t in self.transitions],
         }
 

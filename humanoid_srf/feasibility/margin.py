@@ -48,7 +48,11 @@ class MarginLP:
         """``(margin, U')`` at ``v``; ``U'`` attains the margin.  Raises :class:`LPFailedError` if the LP
         fails (it is always feasible, and bounded below when t+1 has equality rows or bounded
         constraints)."""
-        x_next = self.successor(v)
+        return self.solve_state(self.successor(v))
+
+    def solve_state(self, x_next: np.ndarray) -> tuple[float, np.ndarray]:
+        """``(margin, U')`` at the state ``x_next`` of t+1 (e.g. a disturbed successor ``M v + c + w``);
+        see :meth:`solve`."""
         self._lp.set_row_upper(self.d_next - self.E_next @ x_next)
         res = self._lp.solve()
         if res.status is LPStatus.UNBOUNDED:

@@ -110,6 +110,9 @@ class WalkingController:
         targets = dataclasses.replace(
             reference.targets, com=reference.targets.com + np.r_[stabilized.com_offset, 0.0]
         )
+        if targets.left_contact and targets.right_contact:  # double support in the plan
+            targets.left_foot.translation[2] += stabilized.foot_heights[0]
+            targets.right_foot.translation[2] += stabilized.foot_heights[1]
         self._actuate(targets)
         self.time = t + self.ik_dt
         self._observe(index, reference, command)

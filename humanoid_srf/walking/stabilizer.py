@@ -47,6 +47,11 @@ class StabilizerGains:
         zmp_filter: time constant [s] of the low-pass on the measured ZMP.
         max_offset: bound [m] on each component of the CoM offset.
         polygon_margin: ``z_d`` is kept this far inside the support polygon [m].
+        reset_at_sample: restart the CoM offset at each MPC sample (the plan restarts from the measured
+            state, which holds what the offset did).
+        force_difference_admittance: foot force difference control in double support [m/(N s)]: the
+            feet's height difference moves at this rate per newton of error of ``f_L - f_R`` (0: off).
+        force_difference_leak: time constant [s] with which that height difference returns to zero.
     """
 
     enabled: bool = True
@@ -57,6 +62,18 @@ class StabilizerGains:
     max_offset: float = 0.05
     polygon_margin: float = 0.01
     reset_at_sample: bool = True
+    force_difference_admittance: float = 0.0
+    force_difference_leak: float = 0.1
+
+
+def desired_force_difference(
+    zmp: np.ndarray, left: np.ndarray, right: np.ndarray, total_force: float
+) -> float:
+    """``f_L - f_R`` [N] that puts the net ZMP of two point-like feet at ``zmp``'s projection on the
+    segment between the sole centres ``left`` and ``right`` (both feet loaded by ``total_force``)."""
+    axis = left - right
+    share = float(np.clip((zmp - right) @ axis / (axis @ axis), 0.0, 1.0))  # of the load on the left foot
+    return (2.0 * share - 1.0) * total_force
 
 
 @dataclass(frozen=True)
@@ -68,6 +85,8 @@ class StabilizerOutput:
         zmp_reference: the plan's CoP (9) now [m].
         zmp_desired: the ZMP the stabilizer asks for [m].
         dcm_reference, dcm_measured: capture points (14) of the reference and of the measured state [m].
+        foot_heights: height offsets (left, right) of the feet's IK targets [m] (foot force difference
+            control in double support).
     """
 
     com_offset: np.ndarray
@@ -75,6 +94,7 @@ class StabilizerOutput:
     zmp_desired: np.ndarray
     dcm_reference: np.ndarray
     dcm_measured: np.ndarray
+    foot_heights: tuple[float, float] = (0.0, 0.0)
 
 
 @dataclass
@@ -87,6 +107,7 @@ class Stabilizer:
     offset: np.ndarray = field(default_factory=lambda: np.zeros(2))
     rate: np.ndarray = field(default_factory=lambda: np.zeros(2))
     zmp_filtered: np.ndarray | None = None
+    height_difference: float = 0.0
 
     def update(
         self, reference_state: np.ndarray, measurement: Measurement, polygon: np.ndarray, active: bool = True
@@ -112,7 +133,27 @@ class Stabilizer:
         acceleration = acceleration - 2.0 * w_n * self.rate - w_n**2 * self.offset
         self.rate = self.rate + self.dt * acceleration
         self.offset = np.clip(self.offset + self.dt * self.rate, -g.max_offset, g.max_offset)
-        return StabilizerOutput(self.offset.copy(), zmp_reference, zmp_desired, dcm_reference, dcm_measured)
+        heights = self._force_difference(measurement, zmp_desired, active)
+        return StabilizerOutput(
+            self.offset.copy(), zmp_reference, zmp_desired, dcm_reference, dcm_measured, heights
+        )
+
+    def _force_difference(
+        self, measurement: Measurement, zmp_desired: np.ndarray, active: bool
+    ) -> tuple[float, float]:
+        """Foot force difference control (Kajita et al. 2010): in double support the difference of the
+        feet's heights ``dz = z_L - z_R`` obeys ``dz' = -A (dF_desired - dF_measured) - dz / leak``,
+        ``dF = f_L - f_R``: lowering a foot loads it.  Returns the (left, right) offsets ``(dz/2, -dz/2)``."""
+        g, contacts = self.gains, measurement.contacts
+        rate = -self.height_difference / g.force_difference_leak
+        if active and g.force_difference_admittance > 0.0 and contacts.left and contacts.right:
+            f_left, f_right = contacts.left_foot.normal_force, contacts.right_foot.normal_force
+            desired = desired_force_difference(
+                zmp_desired, measurement.left_sole, measurement.right_sole, f_left + f_right
+            )
+            rate -= g.force_difference_admittance * (desired - (f_left - f_right))
+        self.height_difference += self.dt * rate
+        return 0.5 * self.height_difference, -0.5 * self.height_difference
 
     def new_sample(self) -> None:
         """At an MPC sample: the plan restarts from the measured state, which already holds what the
