@@ -133,3 +133,33 @@ def test_config_explain_lists_where_each_value_comes_from(tmp_path, capsys):
     assert load_config(explained) == load_config(path).replace_mpc(steps=1)
     assert main(["config", "--preset", "hrp2", "--explain"]) == 0
     assert all(line.endswith("# preset hrp2") for line in capsys.readouterr().out.splitlines()[3:])
+
+
+def test_verify_random_method_is_evidence_not_proof(capsys):
+    """'No violation found' by the random LPs exits 3, never 0; a violation found still exits 1."""
+    assert (
+        main(["verify", "--preset", "hrp2", "--terminal", "rest", "--method", "random", "--lps", "50"]) == 3
+    )
+    assert "NO VIOLATION FOUND" in capsys.readouterr().out
+
+
+def test_verify_disturbance_spec_and_json(tmp_path, capsys):
+    """A bad --disturbance exits 2 with one line naming the flag; a good one adds the robust table and
+    the JSON fields, and the exit code follows robust SRF (hrp2 holds nominally, fails robustly)."""
+    import json
+
+    for bad in ("c=-1", "w=1", "c=1,,"):
+        assert main(["verify", "--preset", "hrp2", "--disturbance", bad]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "--disturbance" in err[0]
+    out = tmp_path / "cert.json"
+    args = ["verify", "--preset", "hrp2", "--terminal", "rest", "--json", str(out)]
+    assert main([*args, "--disturbance", "c=0.0005,v=0.005,a=0.05"]) == 1
+    assert "certified radius" in capsys.readouterr().out
+    data = json.loads(out.read_text())
+    assert data["holds"] is True and data["robust_holds"] is False
+    assert data["disturbance"]["y"] == {"c": 0.0005, "v": 0.005, "a": 0.05}
+    assert all(0 < t["disturbance_radius"] < 1 for t in data["transitions"])
+    assert main([*args, "--disturbance", "c=0"]) == 0  # D = 0 is the nominal certificate
+    data = json.loads(out.read_text())
+    assert data["robust_holds"] is True and data["transitions"][0]["disturbance_radius"] == "inf"

@@ -9,6 +9,7 @@ working directory (so that a file named ``-`` would show).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import signal
@@ -261,15 +262,71 @@ def test_a_long_horizon_with_stops_is_decided_or_refused(capsys) -> None:
     ],
 )
 def test_a_bad_cache_entry_is_a_cache_miss(entry: bytes, tmp_path: Path) -> None:
-    from humanoid_srf.walking.gate import _read_cache
+    from humanoid_srf.walking.gate import HOLDS_LINE, _read_cache, entry_mac
 
+    key = bytes(range(32))
     path = tmp_path / "H.json"
     path.write_bytes(entry)
-    assert _read_cache(path, "H", "V") is None
-    assert _read_cache(tmp_path, "H", "V") is None  # a directory
-    good = b'{"parameter_hash": "H", "version": "V", "holds": true, "summary": "s", "robot": "r"}'
-    path.write_bytes(good)
-    assert _read_cache(path, "H", "V").holds
+    assert _read_cache(path, "H", "V", key) is None
+    assert _read_cache(tmp_path, "H", "V", key) is None  # a directory
+    try:
+        fields = json.loads(entry)
+    except (ValueError, RecursionError):
+        fields = None
+    if isinstance(fields, dict):  # even correctly signed, a malformed entry is a miss
+        path.write_text(json.dumps({**fields, "hmac": entry_mac(key, fields)}))
+        assert _read_cache(path, "H", "V", key) is None
+    good = {"parameter_hash": "H", "version": "V", "holds": True, "summary": HOLDS_LINE, "robot": "r"}
+    path.write_text(json.dumps({**good, "hmac": entry_mac(key, good)}))
+    assert _read_cache(path, "H", "V", key).holds
+    assert _read_cache(path, "H", "V", bytes(32)) is None  # another key
+    assert _read_cache(path, "H", "V", None) is None
+    path.write_text(json.dumps(good))  # unsigned
+    assert _read_cache(path, "H", "V", key) is None
+    contradiction = {**good, "summary": "strong recursive feasibility (6): DOES NOT HOLD"}
+    path.write_text(json.dumps({**contradiction, "hmac": entry_mac(key, contradiction)}))
+    assert _read_cache(path, "H", "V", key) is None
+
+
+def _failing_talos():
+    """``talos`` with C = +-0.15 m sideways and the former step region: (6) fails at new_step
+    (``tests/test_feasibility.py::test_wide_lateral_com_region_fails_at_new_step``)."""
+    from humanoid_srf.params import Polygon, WalkingConfig
+
+    base = talos()
+    robot = dataclasses.replace(
+        base.robot,
+        com_region=Polygon.centred_rectangle(0.36, 0.3),
+        step_region=Polygon.rectangle(-0.2, 0.35, 0.1344 + 0.02, 0.4 - 0.1344 - 0.02),
+    )
+    return WalkingConfig(robot, base.mpc).validate()
+
+
+def test_a_forged_cache_entry_is_not_trusted(tmp_path: Path) -> None:
+    """Editing ``"holds": true`` into the cached verdict of a failing configuration does not make it
+    walk: the HMAC does not verify, the gate certifies again and refuses."""
+    from humanoid_srf.walking.gate import (
+        KEY_NAME,
+        CertificateRefusedError,
+        require_certificate,
+        walking_certificate,
+    )
+
+    config = _failing_talos()
+    first = walking_certificate(config, tmp_path)
+    assert not first.holds and not first.cached
+    assert (tmp_path / KEY_NAME).stat().st_mode & 0o777 == 0o600
+    entry = tmp_path / f"{config.parameter_hash()}.json"
+    data = json.loads(entry.read_text())
+    assert walking_certificate(config, tmp_path).cached  # the genuine entry is reused
+    forged = {**data, "holds": True, "summary": data["summary"].replace("DOES NOT HOLD", "HOLDS")}
+    entry.write_text(json.dumps(forged))
+    with pytest.raises(CertificateRefusedError):
+        require_certificate(config, tmp_path)
+    again = json.loads(entry.read_text())
+    assert again["holds"] is False  # re-certified and re-signed
+    (tmp_path / KEY_NAME).chmod(0o644)  # a key others can read is not trusted: no cache at all
+    assert not walking_certificate(config, tmp_path).cached
 
 
 @pytest.fixture(scope="module")

@@ -21,6 +21,7 @@ from humanoid_srf.feasibility import (
     sweep_table,
 )
 from humanoid_srf.feasibility.polytope import decompose
+from humanoid_srf.feasibility.robust import DisturbanceBox
 from humanoid_srf.params import Polygon, WalkingConfig, hrp2, talos
 from humanoid_srf.schedule import Side, cycle_phases
 
@@ -310,3 +311,149 @@ def test_sweep_reports_invalid_and_failures():
     assert rows[0].first_failure and rows[0].first_margin > 0
     text = sweep_table(rows)
     assert "invalid" in text and "fails" in text
+
+
+# ------------------------------------------------------------------------------- robust SRF (R)
+
+SMALL_BOX = DisturbanceBox.uniform(5e-4, 5e-3, 5e-2)
+
+
+def test_disturbance_box_spec():
+    """``--disturbance`` specs: both axes, per-axis overrides, 'unit'; malformed specs are refused."""
+    box = DisturbanceBox.parse("c=0.001, v=0.01,a=0.1,y.a=0.2")
+    assert box.x == (0.001, 0.01, 0.1) and box.y == (0.001, 0.01, 0.2)
+    assert DisturbanceBox.parse("unit") == DisturbanceBox.uniform(1e-3, 1e-2, 1e-1)
+    assert DisturbanceBox.parse("x.v=0.5").vector.tolist() == [0, 0.5, 0, 0, 0, 0]
+    for bad in ("", "c", "c=-1", "c=nan", "q=1", "z.c=1", "c=1,c=2", "c=1,,v=2", "c=abc"):
+        with pytest.raises(ValueError):
+            DisturbanceBox.parse(bad)
+    corners = DisturbanceBox((1.0, 0.0, 2.0), (0.0, 0.0, 0.0)).corners(np.arange(3))
+    assert corners.tolist() == [[-1, 0, -2], [-1, 0, 2], [1, 0, -2], [1, 0, 2]]
+    assert DisturbanceBox().corners(np.arange(3)).tolist() == [[0, 0, 0]]
+
+
+def test_zero_disturbance_is_the_nominal_certificate():
+    """D = 0: robust SRF is (6) itself (same verdicts, robust margins = nominal margins) and the radius
+    is unbounded."""
+    nominal = certify(hrp2().replace_mpc(terminal="rest"))
+    robust = certify(hrp2().replace_mpc(terminal="rest"), disturbance=DisturbanceBox())
+    assert robust.robust_holds is True and robust.disturbance_radius == np.inf
+    for a, b in zip(nominal.transitions, robust.transitions, strict=True):
+        assert a.verdict == b.verdict and a.lps == b.lps
+        assert b.robust.worst_margin == pytest.approx(a.worst_margin, abs=1e-12)
+    assert nominal.to_json_dict()["robust_holds"] is None
+    assert nominal.to_json_dict()["transitions"][0]["disturbance_radius"] is None
+
+
+def _check_robust_counterexample_independently(cert, box: DisturbanceBox) -> None:
+    """The robust counterexample: a point of W_kappa (witness re-checked), a corner of D, and an
+    independent scipy LP finds the disturbed successor outside X_(t+1)."""
+    tr, ce = cert.transition, cert.robust.counterexample
+    E, F, d = tr.current.as_inequalities()
+    assert np.max(E @ ce.x + F @ ce.U - d) <= 1e-9
+    np.testing.assert_allclose(ce.U[tr.kappa_idx], ce.kappa, atol=1e-12)
+    np.testing.assert_allclose(np.abs(ce.w), box.vector, atol=0)  # a corner: every |w_i| = h_i
+    x_next = tr.M @ np.concatenate([ce.x, ce.kappa]) + tr.c + ce.w
+    np.testing.assert_allclose(x_next, ce.x_next, atol=1e-12)
+    margin = _linprog_margin(tr, x_next)
+    assert margin > 1e-6
+    assert margin == pytest.approx(ce.margin, rel=1e-6)
+
+
+def test_hrp2_small_disturbance_fails_without_tightening():
+    """hrp2 with the CoM-at-rest terminal set holds nominally, but a small D breaks it at every
+    transition: a vertex on the boundary of X, pushed outward by a corner of D, leaves X_(t+1) (the
+    sample-0 rows of t+1 depend on the state only).  The counterexample is re-checked independently."""
+    cert = certify(hrp2().replace_mpc(terminal="rest"), disturbance=SMALL_BOX)
+    assert cert.holds and cert.robust_holds is False
+    assert all(not t.robust.holds and t.robust.counterexample is not None for t in cert.transitions)
+    assert 0 < cert.disturbance_radius < 1
+    for t in (cert.transitions[0], cert.transitions[7]):  # new_step and switch
+        _check_robust_counterexample_independently(t, SMALL_BOX)
+    table = summary_table(cert)
+    assert "robust strong recursive feasibility for D: DOES NOT HOLD" in table
+
+
+def test_certified_radius_is_exact():
+    """With a loose tolerance the radius is large enough to test: robust SRF holds for 0.99 r D and
+    fails for 1.01 r D (decided by the margin LPs, not the radius LPs), and at the minimising pair an
+    independent scipy LP finds the margin of ``x_next + r w`` equal to the tolerance."""
+    config, tol = hrp2().replace_mpc(terminal="rest"), 1e-4
+    phases = [cycle_phases(config.mpc)[i] for i in (0, 7)]
+    base = certify(config, tol=tol, phases=phases, disturbance=DisturbanceBox.unit())
+    for t in base.transitions:
+        r = t.robust.radius
+        assert 0 < r < 1
+        inside = certify(
+            config, tol=tol, phases=[t.phase], disturbance=DisturbanceBox.unit().scaled(0.99 * r)
+        )
+        outside = certify(
+            config, tol=tol, phases=[t.phase], disturbance=DisturbanceBox.unit().scaled(1.01 * r)
+        )
+        assert inside.robust_holds and not outside.robust_holds
+        rb = min(t.robust.blocks, key=lambda b: float(np.min(b.radii)))
+        i, j = np.unravel_index(int(np.argmin(rb.radii)), rb.radii.shape)
+        block = next(b for b in decompose(t.transition) if b.name == rb.name)
+        v = next(r_.vertices for r_ in t.blocks if r_.name == rb.name)[i]
+        x_full = np.zeros(6)
+        x_full[block.state_cols] = block.M @ v + block.c + r * rb.corners[j]
+        # The other axis at a point of its own block where it is feasible: a vertex's nominal successor.
+        other = next(b for b in decompose(t.transition) if b.name != rb.name)
+        v_other = next(r_.vertices for r_ in t.blocks if r_.name == other.name)[0]
+        x_full[other.state_cols] = other.M @ v_other + other.c
+        assert _linprog_margin(t.transition, x_full) == pytest.approx(tol, rel=1e-4)
+
+
+def _linprog_max_over_W(
+    E: np.ndarray, F: np.ndarray, d: np.ndarray, kappa_idx: np.ndarray, a: np.ndarray
+) -> float:
+    """Independent LP (scipy): max of ``a @ (x, U[kappa_idx])`` over ``E x + F U <= d``."""
+    n_x, n_u = E.shape[1], F.shape[1]
+    cost = np.zeros(n_x + n_u)
+    cost[:n_x] = -a[:n_x]
+    cost[n_x + kappa_idx] = -a[n_x:]
+    for method in ("highs-ds", "highs-ipm"):  # the dual simplex occasionally stalls (status 4): retry
+        res = linprog(
+            cost, A_ub=np.hstack([E, F]), b_ub=d, bounds=(None, None), method=method, options=LINPROG_OPTIONS
+        )
+        if res.status != 4:
+            break
+    assert res.status == 0
+    return float(-res.fun)
+
+
+def test_export_is_rechecked_by_independent_lps(tmp_path):
+    """From the .npz alone: every facet's LP maximum over W (scipy) is its stored ``facet_lp_max`` and
+    at most its offset + HULL_TOL, every vertex satisfies the facets, and the nominal and robust margins
+    are the independent phase-1 LPs at ``M v + c`` and ``M v + c + w``."""
+    from humanoid_srf.feasibility.certificate import NPZ_ROBUST_ARRAYS
+    from humanoid_srf.feasibility.exact import HULL_TOL
+
+    config = hrp2().replace_mpc(terminal="rest")
+    phases = [cycle_phases(config.mpc)[i] for i in (0, 7)]  # new_step and switch (with s_1 in kappa)
+    cert = certify(config, phases=phases, disturbance=SMALL_BOX)
+    paths = export_npz(cert, tmp_path / "npz")
+    rng = np.random.default_rng(0)
+    for path, tc in zip(paths, cert.transitions, strict=True):
+        with np.load(path) as f:
+            assert set(f.files) == set(NPZ_ARRAYS) | set(NPZ_ROBUST_ARRAYS)
+            data = {k: f[k] for k in f.files}
+        E, F, d, k_idx = data["E_t"], data["F_t"], data["d_t"], data["kappa_idx"]
+        V, normals, offsets = data["vertices"], data["facet_normals"], data["facet_offsets"]
+        assert normals.shape == (len(offsets), V.shape[1]) and len(offsets) == tc.facets > 0
+        for a, off, top in zip(normals, offsets, data["facet_lp_max"], strict=True):
+            value = _linprog_max_over_W(E, F, d, k_idx, a)
+            assert value == pytest.approx(top, abs=1e-9)
+            assert value <= off + HULL_TOL
+        assert np.max(V @ normals.T - offsets) <= 1e-7
+        tr = build_transition(config, tc.phase)
+        np.testing.assert_array_equal(tr.following.as_inequalities()[2], data["d_next"])
+        X_next = V @ data["M"].T + data["c"]
+        for i in rng.choice(len(V), 20, replace=False):
+            assert _linprog_margin(tr, X_next[i]) == pytest.approx(data["margins"][i], abs=1e-9)
+        W, R = data["disturbance_corners"], data["robust_margins"]
+        assert R.shape == (len(V), len(W)) and len(W) == 64
+        worst = np.unravel_index(int(np.argmax(R)), R.shape)
+        picks = [worst, *zip(rng.integers(len(V), size=20), rng.integers(len(W), size=20), strict=True)]
+        for i, j in picks:
+            assert _linprog_margin(tr, X_next[i] + W[j]) == pytest.approx(R[i, j], abs=1e-9)

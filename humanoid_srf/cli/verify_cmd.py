@@ -24,10 +24,47 @@ from humanoid_srf.params import ConfigError
 
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
+    from humanoid_srf.feasibility import Certificate
+    from humanoid_srf.feasibility.robust import DisturbanceBox
+
+
+#: Exit code of ``verify --method random`` when no violation was found: evidence, not a proof.
+EXIT_NO_VIOLATION_FOUND = 3
+
+DISTURBANCE_HELP = (
+    "also certify robust SRF for the disturbance box D and report per transition the certified radius "
+    "(largest r with robust SRF for r*D): comma-separated KEY=VALUE half-widths in m, m/s, m/s^2, "
+    "KEY one of c, v, a (both axes) or x.c, x.v, x.a, y.c, y.v, y.a (one axis, overrides); unnamed "
+    "coordinates are 0; 'unit' is the reference box c=0.001,v=0.01,a=0.1; e.g. c=0.0005,v=0.005,a=0.05. "
+    "With it, exit 0 only when robust SRF holds"
+)
+
+
+def parse_disturbance(spec: str | None) -> DisturbanceBox | None:
+    """The box of ``--disturbance`` (``None`` when not given); a bad spec is a :class:`ConfigError`
+    naming the flag (exit 2)."""
+    from humanoid_srf.feasibility.robust import DisturbanceBox
+
+    if spec is None:
+        return None
+    try:
+        return DisturbanceBox.parse(spec)
+    except ValueError as error:
+        raise ConfigError("--disturbance", str(error)) from None
+
+
+def exit_code(certificate: Certificate) -> int:
+    """0: (6) holds, proven (and, with a disturbance box, robust SRF holds); 1: it fails or cannot be
+    decided; 3: the random method found no violation (evidence, not a proof)."""
+    holds = certificate.holds and certificate.robust_holds is not False
+    if not holds:
+        return EXIT_FAIL
+    return EXIT_OK if certificate.complete else EXIT_NO_VIOLATION_FOUND
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
-    """Certify every transition (of a stop too with ``--stopping``); exit 0 if (6) holds, else 1.
+    """Certify every transition (of a stop too with ``--stopping``); exit 0 if (6) holds (robust SRF
+    too with ``--disturbance``), 1 if not, 3 when the random method found no violation.
 
     The outputs (``--json``, ``--export``) are checked before certifying and written atomically;
     with ``--json -`` the JSON goes to stdout and the table to stderr.
@@ -41,6 +78,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
         raise ConfigError("--seed", f"must be >= 0, got {args.seed}")
     if not (math.isfinite(args.tol) and args.tol >= 0.0):
         raise ConfigError("--tol", f"must be a finite number >= 0, got {args.tol}")
+    disturbance = parse_disturbance(args.disturbance)
     check_output(args.json, None, "--json", stdout=True)
     check_output_dir(args.export, "--export")
     if args.json and args.export and args.json.resolve() == args.export.resolve():
@@ -55,6 +93,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
         tol=args.tol,
         progress=progress if args.verbose else None,
         stopping=args.stopping,
+        disturbance=disturbance,
     )
     with report_stream(args.json):
         print(summary_table(certificate))
@@ -63,18 +102,27 @@ def cmd_verify(args: argparse.Namespace) -> int:
     if args.export:
         paths = export_npz(certificate, args.export)
         print(f"wrote {len(paths)} files to {args.export}", file=sys.stderr)
-    return EXIT_OK if certificate.holds else EXIT_FAIL
+    return exit_code(certificate)
 
 
 def register(subparsers: Subparsers) -> None:
     """Add the ``verify`` command."""
-    p = subparsers.add_parser("verify", help="certify strong recursive feasibility (Definition 1) of the MPC")
+    p = subparsers.add_parser(
+        "verify",
+        help="certify strong recursive feasibility (Definition 1) of the MPC",
+        description=(
+            "Certify strong recursive feasibility (6) at every transition. Exit codes: 0 holds (proven "
+            "by the exact method; with --disturbance: robust SRF holds too), 1 fails or cannot be decided, "
+            "2 bad input, 3 --method random found no violation (evidence, never a proof)."
+        ),
+    )
     add_config_arguments(p)
     p.add_argument(
         "--method",
         choices=("exact", "random"),
         default="exact",
-        help="exact vertex enumeration with a completeness proof (default) or the paper's random LPs",
+        help="exact vertex enumeration with a completeness proof (default) or the paper's random LPs "
+        "('no violation found' exits 3, never 0)",
     )
     p.add_argument("--lps", type=int, default=10_000, help="random method: LPs per transition (default 1e4)")
     p.add_argument("--seed", type=int, default=0, help="random method: seed (default 0)")
@@ -84,7 +132,13 @@ def register(subparsers: Subparsers) -> None:
         action="store_true",
         help="also certify every transition of a stop (no new step enters, then standing)",
     )
+    p.add_argument("--disturbance", metavar="SPEC", help=DISTURBANCE_HELP)
     p.add_argument("--json", type=Path, help="write the whole certificate as JSON ('-': stdout)")
-    p.add_argument("--export", type=Path, help="write one .npz per transition for independent re-checks")
+    p.add_argument(
+        "--export",
+        type=Path,
+        help="write one .npz per transition for independent re-checks (rows, vertices, margins, "
+        "facet_normals/facet_offsets/facet_lp_max; with --disturbance disturbance_corners, robust_margins)",
+    )
     p.add_argument("--verbose", action="store_true", help="progress messages on stderr")
     p.set_defaults(func=cmd_verify)

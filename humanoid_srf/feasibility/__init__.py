@@ -2,7 +2,8 @@
 
 Public API::
 
-    certify(config, method="exact"|"random", lps=..., seed=..., tol=1e-9, progress=None) -> Certificate
+    certify(config, method="exact"|"random", lps=..., seed=..., tol=1e-9, progress=None,
+            disturbance=None|DisturbanceBox) -> Certificate
     certify_transition(config, phase, ...) -> TransitionCertificate
     summary_table(certificate) -> str
     export_npz(certificate, directory) -> list[Path]
@@ -10,12 +11,14 @@ Public API::
 
 See :mod:`.verify` (the method), :mod:`.exact` (complete vertex enumeration with a facet certificate),
 :mod:`.random_vertices` (the paper's randomised baseline), :mod:`.margin` (LP (8) with a margin),
-:mod:`.polytope` (axis decoupling, boundedness, affine hull), :mod:`.certificate` (results, JSON, npz)
-and :mod:`.sweep` (parameter sweeps).
+:mod:`.polytope` (axis decoupling, boundedness, affine hull), :mod:`.certificate` (results, JSON, npz),
+:mod:`.robust` (robust SRF for a disturbance box, certified disturbance radius) and :mod:`.sweep`
+(parameter sweeps).
 """
 
 from humanoid_srf.feasibility.certificate import (
     NPZ_ARRAYS,
+    NPZ_ROBUST_ARRAYS,
     Certificate,
     Counterexample,
     TransitionCertificate,
@@ -24,15 +27,18 @@ from humanoid_srf.feasibility.certificate import (
     package_versions,
     summary_table,
 )
+from humanoid_srf.feasibility.robust import DisturbanceBox
 from humanoid_srf.feasibility.sweep import SweepRow, sweep, sweep_table, write_csv, write_json
 from humanoid_srf.feasibility.verify import METHODS, TOL, certify, certify_transition
 
 __all__ = [
     "METHODS",
     "NPZ_ARRAYS",
+    "NPZ_ROBUST_ARRAYS",
     "TOL",
     "Certificate",
     "Counterexample",
+    "DisturbanceBox",
     "SweepRow",
     "TransitionCertificate",
     "Verdict",

@@ -18,7 +18,8 @@ import numpy as np
 
 from humanoid_srf.atomic_io import atomic_directory, atomic_open
 from humanoid_srf.constraints import Transition
-from humanoid_srf.feasibility.robust import DisturbanceBox, RobustTransition
+from humanoid_srf.feasibility.robust import DisturbanceBox, RobustTransition, product_corners, product_margins
+from humanoid_srf.lipm import STATE_DIM
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase
 from humanoid_srf.version import __version__
@@ -101,6 +102,8 @@ class BlockResult:
     v_positions: np.ndarray
     lps: int
     reason: str = ""
+    hull_lp: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    """``(min, max)`` of ``hull_Q[i] @ v`` over W by the affine-hull LPs."""
 
     @property
     def n_facets(self) -> int:
@@ -255,7 +258,9 @@ class Certificate:
             "seconds": self.seconds,
             "disturbance": None if self.disturbance is None else self.disturbance.to_json_dict(),
             "robust_holds": self.robust_holds,
-            "disturbance_radius": None if self.disturbance_radius is None else _json_float(self.disturbance_radius),
+            "disturbance_radius": None
+            if self.disturbance_radius is None
+            else _json_float(self.disturbance_radius),
             "transitions": [t.to_json_dict() for t in self.transitions],
         }
 
@@ -280,7 +285,66 @@ def package_versions() -> dict[str, str]:
 
 
 #: Array names of :func:`export_npz`, in order.
-NPZ_ARRAYS = ("E_t", "F_t", "d_t", "kappa_idx", "M", "c", "E_next", "F_next", "d_next", "vertices", "margins")
+NPZ_ARRAYS = (
+    "E_t",
+    "F_t",
+    "d_t",
+    "kappa_idx",
+    "M",
+    "c",
+    "E_next",
+    "F_next",
+    "d_next",
+    "vertices",
+    "margins",
+    "facet_normals",
+    "facet_offsets",
+    "facet_lp_max",
+)
+#: Arrays :func:`export_npz` adds when the certificate has a disturbance box.
+NPZ_ROBUST_ARRAYS = ("disturbance_corners", "robust_margins")
+#: Largest ``vertices x corners`` table of robust margins written (else ``robust_margins`` is empty).
+MAX_ROBUST_MARGINS = 20_000_000
+
+
+def product_facet_arrays(cert: TransitionCertificate) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(normals, offsets, lp_max)`` of W_kappa in the coordinates of ``vertices`` (concat(x, kappa)).
+
+    W_kappa is the product of its blocks, so its facets are each block's facets (zero on the other
+    blocks' coordinates); where a block is not full-dimensional each equation ``Q v = r`` of its affine
+    hull is two opposite rows, ``Q v <= r`` and ``-Q v <= -r``, with the max and -min of the affine-hull
+    LPs.  ``lp_max[i]`` is the LP maximum of ``normals[i] @ v`` over W that confirmed the row: the
+    certificate claims ``lp_max[i] <= offsets[i] + HULL_TOL`` (normals in units of the normalised
+    coordinates, see :mod:`~humanoid_srf.feasibility.exact`).  Empty when the set is not complete."""
+    n = STATE_DIM + len(cert.transition.kappa_idx)
+    normals, offsets, lp_max = [np.zeros((0, n))], [np.zeros(0)], [np.zeros(0)]
+    if not cert.complete:
+        return normals[0], offsets[0], lp_max[0]
+    for b in cert.blocks:
+        rows = [(b.facet_normals, b.facet_offsets, b.facet_lp_max)]
+        if len(b.hull_r):
+            rows.append((b.hull_Q, b.hull_r, b.hull_lp[:, 1]))
+            rows.append((-b.hull_Q, -b.hull_r, -b.hull_lp[:, 0]))
+        for A, off, top in rows:
+            full = np.zeros((len(off), n))
+            full[:, b.v_positions] = A
+            normals.append(full)
+            offsets.append(np.asarray(off, float))
+            lp_max.append(np.asarray(top, float))
+    return np.vstack(normals), np.concatenate(offsets), np.concatenate(lp_max)
+
+
+def robust_arrays(cert: TransitionCertificate) -> tuple[np.ndarray, np.ndarray]:
+    """``(disturbance_corners, robust_margins)``: the corners of D (rows in the coordinates of x) and
+    the robust margin of every (vertex, corner) pair (rows as ``vertices``); empty when undecided or
+    larger than :data:`MAX_ROBUST_MARGINS`."""
+    rob = cert.robust
+    if rob is None or not rob.blocks:
+        return np.zeros((0, STATE_DIM)), np.zeros((len(cert.vertices), 0))
+    corners = product_corners(rob.blocks, STATE_DIM)
+    if not len(cert.vertices) or len(cert.vertices) * len(corners) > MAX_ROBUST_MARGINS:
+        return corners, np.zeros((len(cert.vertices), 0))
+    return corners, product_margins(rob.blocks)
 
 
 def npz_name(cert: TransitionCertificate, index: int) -> str:
@@ -290,10 +354,14 @@ def npz_name(cert: TransitionCertificate, index: int) -> str:
 
 
 def export_npz(certificate: Certificate, directory: str | Path) -> list[Path]:
-    """One ``.npz`` per transition with exactly the arrays of :data:`NPZ_ARRAYS`.
+    """One ``.npz`` per transition with the arrays of :data:`NPZ_ARRAYS` (and, with a disturbance box,
+    :data:`NPZ_ROBUST_ARRAYS`).
 
     ``E_t, F_t, d_t`` / ``E_next, F_next, d_next``: rows of (2) at t and t+1 in inequality form;
-    ``M, c``: successor map; ``vertices``: rows ``concat(x, kappa)``; ``margins``: per vertex.
+    ``M, c``: successor map; ``vertices``: rows ``concat(x, kappa)``; ``margins``: per vertex;
+    ``facet_normals, facet_offsets, facet_lp_max``: :func:`product_facet_arrays` (completeness:
+    ``W_kappa subset {facet_normals v <= facet_offsets}`` by the LP maxima, and every vertex is in W);
+    ``disturbance_corners, robust_margins``: :func:`robust_arrays` (the margin at ``M v + c + w``).
     """
     directory = Path(directory)
     paths = []
@@ -304,9 +372,17 @@ def export_npz(certificate: Certificate, directory: str | Path) -> list[Path]:
             E, F, d = tr.current.as_inequalities()
             En, Fn, dn = tr.following.as_inequalities()
             name = npz_name(cert, i)
+            normals, offsets, lp_max = product_facet_arrays(cert)
+            extra = {}
+            if certificate.disturbance is not None:
+                extra = dict(zip(NPZ_ROBUST_ARRAYS, robust_arrays(cert), strict=True))
             with atomic_open(staging / name, "wb") as fh:
                 np.savez(
                     fh,
+                    facet_normals=normals,
+                    facet_offsets=offsets,
+                    facet_lp_max=lp_max,
+                    **extra,
                     E_t=E,
                     F_t=F,
                     d_t=d,
@@ -360,11 +436,64 @@ def summary_table(certificate: Certificate) -> str:
             tail += f", margin {_fmt_margin(first.worst_margin)})"
         else:
             tail += f": {first.reason})"
+    # The robust part (with a disturbance box) reports its own LPs and time.
+    robust_seconds = sum(t.robust.seconds for t in certificate.transitions if t.robust is not None)
     lines.append(
         f"strong recursive feasibility (6): {overall}{tail}; "
-        f"{certificate.lps} LPs, {certificate.seconds:.3f} s"
+        f"{certificate.lps} LPs, {certificate.seconds - robust_seconds:.3f} s"
     )
     for t in certificate.transitions:
         if t.reason and not t.holds:
             lines.append(f"  {t.label}: {t.reason}")
+    if certificate.disturbance is not None:
+        lines.extend(robust_table(certificate))
     return "\n".join(lines)
+
+
+def _fmt_radius(value: float) -> str:
+    return "inf" if math.isinf(value) else f"{value:.4g}"
+
+
+def robust_table(certificate: Certificate) -> list[str]:
+    """Lines of the robust part of :func:`summary_table`: per transition the robust worst margin over
+    (vertex, corner of D) pairs, the certified disturbance radius (largest r with robust SRF for r D)
+    and the robust verdict; a last line with the overall robust verdict and the first counterexample."""
+    box = certificate.disturbance
+    assert box is not None
+    header = f"{'transition':<18}{'robust margin':>15}{'radius':>12}{'verdict':>10}{'LPs':>9}{'time [s]':>10}"
+    lines = ["", f"robust SRF for the disturbance box D ({box.label()}):", header, "-" * len(header)]
+    for t in certificate.transitions:
+        rob = t.robust
+        if rob is None:
+            continue
+        # 0 is in D: robust SRF fails wherever (6) fails; it is undecided where (6) is.
+        failed = rob.counterexample is not None or t.verdict == Verdict.FAILS
+        verdict = "holds" if rob.holds else "fails" if failed else "undecided"
+        lines.append(
+            f"{t.label:<18}{_fmt_margin(rob.worst_margin):>15}{_fmt_radius(rob.radius):>12}{verdict:>10}"
+            f"{rob.lps:>9}{rob.seconds:>10.3f}"
+        )
+    lines.append("-" * len(header))
+    overall = "HOLDS" if certificate.robust_holds else "DOES NOT HOLD"
+    if certificate.robust_holds and not certificate.complete:
+        overall = "NO VIOLATION FOUND (sampled vertices, not a proof)"
+    radius = certificate.disturbance_radius
+    lps = sum(t.robust.lps for t in certificate.transitions if t.robust is not None)
+    seconds = sum(t.robust.seconds for t in certificate.transitions if t.robust is not None)
+    lines.append(
+        f"robust strong recursive feasibility for D: {overall}; certified radius "
+        f"{_fmt_radius(radius or 0.0)}; {lps} LPs, {seconds:.3f} s"
+    )
+    first = next((t for t in certificate.transitions if t.robust is not None and not t.robust.holds), None)
+    if first is not None and first.robust is not None:
+        ce = first.robust.counterexample
+        detail = (
+            first.robust.reason
+            if ce is None
+            else (
+                f"{first.robust.reason}; vertex (x, kappa) = {np.round(np.r_[ce.x, ce.kappa], 6).tolist()}, "
+                f"corner w = {np.round(ce.w, 6).tolist()}"
+            )
+        )
+        lines.append(f"  first robust failure {first.label}: {detail}")
+    return lines

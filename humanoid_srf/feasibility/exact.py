@@ -60,6 +60,7 @@ class VertexSet:
         facet_normals, facet_offsets: ``facet_normals @ v <= facet_offsets`` on the affine hull.
         facet_lp_max: LP maximum of ``facet_normals[i] @ v`` over W (<= offset + tol * |normal|_scaled).
         hull_Q, hull_r: the affine hull ``hull_Q @ v = hull_r`` (rows confirmed by LPs).
+        hull_lp: ``(min, max)`` of ``hull_Q[i] @ v`` over W by those LPs (within ``tol`` of ``hull_r``).
         points: every point found (vertices or not), with witnesses, even when refused.
         lps: LPs solved.
     """
@@ -74,6 +75,7 @@ class VertexSet:
     facet_lp_max: np.ndarray = field(default_factory=lambda: np.zeros(0))
     hull_Q: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     hull_r: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    hull_lp: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     points: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     point_witnesses: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     lps: int = 0
@@ -210,6 +212,8 @@ def _start_search(
     result.lps += hull.lps
     result.dim = hull.dim
     result.hull_Q, result.hull_r = hull.Q, hull.r
+    # The affine hull LPs report q^T (v - lower) / scale; in original units Q v = that + Q lower.
+    result.hull_lp = hull.checks + (hull.Q @ box.lower)[:, None] if len(hull.Q) else np.zeros((0, 2))
     return _Search(block, lp, _Frame(box.lower, scale, hull), tol, result, points, witnesses)
 
 

@@ -156,6 +156,12 @@ class LinearProgram:
         h.run()
         self.solves += 1
         status = h.getModelStatus()
+        if status not in _STATUS and status != highspy.HighsModelStatus.kUnboundedOrInfeasible:
+            # A hot start can stall (HiGHS ``kUnknown``): solve once more from scratch before giving up.
+            h.clearSolver()
+            h.run()
+            self.solves += 1
+            status = h.getModelStatus()
         if status == highspy.HighsModelStatus.kUnboundedOrInfeasible:
             status = self._resolve_ambiguous()
         kind = _STATUS.get(status, LPStatus.ERROR)

@@ -125,7 +125,10 @@ class DisturbanceBox:
 
     def to_json_dict(self) -> dict[str, dict[str, float]]:
         """``{"x": {"c": .., "v": .., "a": ..}, "y": {...}}`` (m, m/s, m/s^2)."""
-        return {axis: dict(zip(COORDINATES, w, strict=True)) for axis, w in zip(AXES, (self.x, self.y), strict=True)}
+        return {
+            axis: dict(zip(COORDINATES, w, strict=True))
+            for axis, w in zip(AXES, (self.x, self.y), strict=True)
+        }
 
     def label(self) -> str:
         """A one-line description, e.g. ``x: c=0.0005 v=0.005 a=0.05; y: ...``."""
@@ -167,7 +170,9 @@ class RadiusLP:
     """``max r  s.t.  F' U' + r (E' w) <= d' + tol - E' x_next,  0 <= r <= RADIUS_CAP`` for one corner
     direction ``w``; hot-started (dual simplex) across successors ``x_next`` (module docstring)."""
 
-    def __init__(self, E_next: np.ndarray, F_next: np.ndarray, d_next: np.ndarray, w: np.ndarray, tol: float) -> None:
+    def __init__(
+        self, E_next: np.ndarray, F_next: np.ndarray, d_next: np.ndarray, w: np.ndarray, tol: float
+    ) -> None:
         self.E_next = np.asarray(E_next, float)
         self.upper = np.asarray(d_next, float) + tol
         n_u = F_next.shape[1]
@@ -223,7 +228,9 @@ def robust_block(block: Block, vertices: np.ndarray, box: DisturbanceBox, tol: f
     radii = np.array([[lp.solve(xn) for lp in radius_lps] for xn in X_next])
     shape = (len(X_next), len(corners))
     lps = margin_lp.solves + sum(lp.solves for lp in radius_lps)
-    return RobustBlock(block.name, corners, margins.reshape(shape), radii.reshape(shape), block.state_cols, lps)
+    return RobustBlock(
+        block.name, corners, margins.reshape(shape), radii.reshape(shape), block.state_cols, lps
+    )
 
 
 @dataclass

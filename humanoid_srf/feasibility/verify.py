@@ -32,6 +32,7 @@ from humanoid_srf.feasibility.certificate import (
     BlockResult,
     Certificate,
     Counterexample,
+    RobustCounterexample,
     TransitionCertificate,
     Verdict,
 )
@@ -40,6 +41,7 @@ from humanoid_srf.feasibility.lp import LPFailedError
 from humanoid_srf.feasibility.margin import MarginLP
 from humanoid_srf.feasibility.polytope import Block, SetStatus, decompose, full_block
 from humanoid_srf.feasibility.random_vertices import sample_vertices
+from humanoid_srf.feasibility.robust import DisturbanceBox, RobustBlock, RobustTransition, robust_block
 from humanoid_srf.lipm import STATE_DIM
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase, cycle_phases, stopping_phases
@@ -116,6 +118,7 @@ def certify_transition(
     max_vertices: int = MAX_VERTICES,
     max_facets: int = MAX_FACETS,
     walking: bool = True,
+    disturbance: DisturbanceBox | None = None,
 ) -> TransitionCertificate:
     """Property (6) at the transition ``phase -> next_phase(phase, walking)``.
 
@@ -133,6 +136,8 @@ def certify_transition(
         hull_tol, max_vertices, max_facets: see :func:`~humanoid_srf.feasibility.exact.enumerate_vertices`.
         walking: the schedule of the transition: walking (new steps keep entering the horizon) or
             stopping (:func:`~humanoid_srf.schedule.next_phase` with ``walking=False``).
+        disturbance: a box D: also check robust SRF (R) at the vertices times the corners of D and
+            compute the certified disturbance radius (:mod:`~humanoid_srf.feasibility.robust`).
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -151,6 +156,7 @@ def certify_transition(
         label = phase.label() if walking else f"stop:{phase.label()}"
         verdict = Verdict.ERROR
         reason = f"refused: {failure} at transition {label} (too large or ill-conditioned for the LP solver)"
+    robust = None if disturbance is None else _robust(transition, blocks, results, verdict, disturbance, tol)
     vertices, margins = _product(transition, results)
     complete = method == "exact" and bool(results) and all(r.status == SetStatus.BOUNDED for r in results)
     return TransitionCertificate(
@@ -166,7 +172,7 @@ def certify_transition(
         facets=_product_facets(results) if complete else None,
         # Each block's LPs, and one margin LP on the full rows of t+1 for a counterexample.
         lps=sum(r.lps for r in results) + (0 if counterexample is None else 1),
-        seconds=time.perf_counter() - start,
+        seconds=time.perf_counter() - start - (0.0 if robust is None else robust.seconds),
         complete=complete,
         tol=tol,
         transition=transition,
@@ -174,7 +180,88 @@ def certify_transition(
         counterexample=counterexample,
         curve=curve if len(blocks) == 1 else [],
         walking=walking,
+        robust=robust,
     )
+
+
+def _robust(
+    transition: Transition,
+    blocks: list[Block],
+    results: list[BlockResult],
+    verdict: str,
+    box: DisturbanceBox,
+    tol: float,
+) -> RobustTransition:
+    """Robust SRF (R) of :mod:`~humanoid_srf.feasibility.robust` on the vertices found: per block, the
+    robust margin and the radius LP at every (vertex, corner); the worst pair is re-solved on the full
+    rows of t+1 as a :class:`RobustCounterexample`.  Not decided (``holds=False``, radius 0) unless
+    the nominal verdict holds on a complete vertex set of every block (or the sampled points)."""
+    start = time.perf_counter()
+    if verdict != Verdict.HOLDS or not all(len(r.vertices) for r in results):
+        why = f"nominal SRF (6) is not established (verdict {verdict})"
+        return RobustTransition(box, False, float("nan"), 0.0, reason=why)
+    try:
+        rblocks = [robust_block(b, r.vertices, box, tol) for b, r in zip(blocks, results, strict=True)]
+    except LPFailedError as failure:
+        return RobustTransition(box, False, float("nan"), 0.0, reason=f"refused: {failure}")
+    worst = max(float(np.max(rb.margins)) for rb in rblocks)
+    radius = min(float(np.min(rb.radii)) for rb in rblocks)
+    lps = sum(rb.lps for rb in rblocks)
+    counterexample, reason = None, ""
+    if worst > tol:
+        counterexample = _robust_counterexample(transition, blocks, results, rblocks)
+        lps += 1
+        reason = (
+            f"a vertex of W_kappa disturbed by a corner of D misses X_(t+1) by {counterexample.margin:.3e} m "
+            f"({_state_only_violations(transition, counterexample.x_next, tol)})"
+        )
+    seconds = time.perf_counter() - start
+    return RobustTransition(box, worst <= tol, worst, radius, rblocks, counterexample, lps, seconds, reason)
+
+
+def _robust_counterexample(
+    transition: Transition, blocks: list[Block], results: list[BlockResult], rblocks: list[RobustBlock]
+) -> RobustCounterexample:
+    """The worst (vertex, corner) of every block assembled into a full pair, re-solved on *all* rows of
+    t+1 at ``M v + c + w`` (its margin is the worst robust margin, the largest per-block margin)."""
+    pairs, w = [], np.zeros(STATE_DIM)
+    for r, rb in zip(results, rblocks, strict=True):
+        i, j = rb.worst
+        pairs.append((r.vertices[i], r.witnesses[i]))
+        w[rb.state_cols] = rb.corners[j]
+    v, U = _assemble(transition, blocks, pairs)
+    full_margin = _full_margin(transition)
+    x_next = full_margin.successor(v) + w
+    margin, U_next = full_margin.solve_state(x_next)
+    E, F, d = transition.current.as_inequalities()
+    return RobustCounterexample(
+        x=v[:STATE_DIM],
+        kappa=v[STATE_DIM:],
+        U=U,
+        x_next=x_next,
+        margin=margin,
+        U_next=U_next,
+        group_violations=transition.following.violation(x_next, U_next),
+        witness_violation=float(np.max(E @ v[:STATE_DIM] + F @ U - d)),
+        w=w,
+    )
+
+
+def _state_only_violations(transition: Transition, x_next: np.ndarray, tol: float) -> str:
+    """The rows of t+1 that depend on the state alone (no U' can help) violated by ``x_next``, as
+    ``group k=sample`` items, or the note that the violation needs the whole U'."""
+    following = transition.following
+    En, Fn, dn = following.as_inequalities()
+    groups = following.inequality_groups()
+    samples = following.samples + (-1,) * (len(dn) - len(following.samples))  # equalities: no sample
+    state_only = ~np.any(Fn != 0.0, axis=1)
+    violated = state_only & (En @ x_next - dn > tol)
+    items = sorted(
+        {f"{groups[i]} k={samples[i]}" if samples[i] >= 0 else groups[i] for i in np.flatnonzero(violated)}
+    )
+    if not items:
+        return "no state-only row of t+1 is violated: no U' satisfies all rows"
+    return "state-only rows of t+1 violated, whatever U': " + ", ".join(items)
 
 
 def _split_blocks(transition: Transition, method: str, decouple: bool, random_per_axis: bool) -> list[Block]:
@@ -204,6 +291,7 @@ class _BlockVertices:
     facets: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
     lps: int
     curve: list[tuple[int, int]] = field(default_factory=list)
+    hull_lp: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 def _exact_vertices(block: Block, hull_tol: float, max_vertices: int, max_facets: int) -> _BlockVertices:
@@ -212,7 +300,7 @@ def _exact_vertices(block: Block, hull_tol: float, max_vertices: int, max_facets
     vs = enumerate_vertices(block, tol=hull_tol, max_vertices=max_vertices, max_facets=max_facets)
     V, Z = (vs.vertices, vs.witnesses) if vs.complete else (vs.points, vs.point_witnesses)
     facets = (vs.facet_normals, vs.facet_offsets, vs.facet_lp_max, vs.hull_Q, vs.hull_r)
-    return _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps)
+    return _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps, hull_lp=vs.hull_lp)
 
 
 def _random_vertices(
@@ -245,6 +333,7 @@ def _block_result(block: Block, found: _BlockVertices, margin_lp: MarginLP) -> B
         block.v_positions,
         block_lps,
         found.reason,
+        hull_lp=found.hull_lp,
     )
 
 
@@ -363,6 +452,7 @@ def certify(
     random_per_axis: bool = False,
     phases: list[Phase] | None = None,
     stopping: bool = False,
+    disturbance: DisturbanceBox | None = None,
     **kwargs,
 ) -> Certificate:
     """Property (6) at every transition of the walking cycle (both sides), see the module docstring.
@@ -370,7 +460,9 @@ def certify(
     ``phases`` restricts the check to some transitions (default: all of ``cycle_phases``).
     ``stopping=True`` adds every transition of a stop (:func:`~humanoid_srf.schedule.stopping_phases`
     under ``walking=False``: a stop commanded at any phase, the remaining steps, standing).  The random
-    method draws all its directions from one ``numpy.random.default_rng(seed)``.
+    method draws all its directions from one ``numpy.random.default_rng(seed)``.  ``disturbance``
+    (a :class:`~humanoid_srf.feasibility.robust.DisturbanceBox`) adds robust SRF and the certified
+    disturbance radius at every transition (:mod:`~humanoid_srf.feasibility.robust`).
     """
     start = time.perf_counter()
     rng = np.random.default_rng(seed)
@@ -392,6 +484,7 @@ def certify(
             random_per_axis=random_per_axis,
             rng=rng,
             walking=walking,
+            disturbance=disturbance,
             **kwargs,
         )
         certs.append(cert)
@@ -400,4 +493,4 @@ def certify(
                 f"{phase.label()} {cert.kind}: {cert.verdict}, {cert.n_vertices} vertices, "
                 f"worst margin {cert.worst_margin:.3e}, {cert.seconds:.3f} s"
             )
-    return Certificate(config, method, tol, seed, certs, time.perf_counter() - start)
+    return Certificate(config, method, tol, seed, certs, time.perf_counter() - start, disturbance)

@@ -6,14 +6,24 @@ walking configuration, or reads a cached verdict keyed by the SHA-256 of the par
 defines the certified sets and decides the verdict (:func:`code_fingerprint`).  A cache entry is only
 ever used for the exact parameters it was computed for: its stored hash is re-checked on reading.
 
+Cache entries are authenticated: each carries an HMAC-SHA256 of its fields (canonical JSON) keyed by
+a per-user secret, ``<cache_dir>/.key`` (32 random bytes, created once with mode 0600, trusted only
+when it is a regular file owned by the user and not readable by others).  An entry whose HMAC does not
+verify (edited, forged, copied from another key), that is not a JSON object, lacks a field or
+contradicts its own summary is a cache miss: the configuration is certified again, never trusted.
+
 :func:`certified_walk` refuses to walk (:class:`CertificateRefusedError`) when the certificate does not hold.
 """
 
 from __future__ import annotations
 
 import hashlib
+import hmac
+import importlib.metadata
 import json
 import os
+import secrets
+import stat
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -62,16 +72,63 @@ class WalkingCertificate:
         }
 
 
+#: Packages whose versions decide the verdict (the LP solver and the arrays around it, the QP solver).
+SOLVER_PACKAGES = ("numpy", "scipy", "highspy", "proxsuite")
+#: Name of the per-user HMAC key inside the cache directory.
+KEY_NAME = ".key"
+KEY_BYTES = 32
+
+
 def code_fingerprint() -> str:
-    """SHA-256 of the sources of the parameters, LIPM, schedule, constraint builder and verifier:
-    a cached verdict is stale as soon as any of them changes."""
+    """SHA-256 of the sources of this gate, the parameters, LIPM, schedule, constraint builder and
+    verifier, and of the solver versions (:data:`SOLVER_PACKAGES`): a cached verdict is stale as soon
+    as any of them changes."""
     digest = hashlib.sha256()
     feasibility = Path(__file__).resolve().parent.parent / "feasibility"
-    files = [Path(m.__file__) for m in (params, lipm, schedule, constraints)]
+    files = [Path(__file__).resolve(), *(Path(m.__file__) for m in (params, lipm, schedule, constraints))]
     for path in [*files, *sorted(feasibility.glob("*.py"))]:
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
+    for name in SOLVER_PACKAGES:
+        try:
+            version = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            version = "absent"
+        digest.update(f"{name}=={version}".encode())
     return digest.hexdigest()
+
+
+def cache_key(cache_dir: Path, create: bool = True) -> bytes | None:
+    """The per-user HMAC key ``<cache_dir>/.key``, created (mode 0600, exclusively) when missing and
+    ``create``; ``None`` (the cache is not used) when it cannot be created or read, or is not a regular
+    file of this user with no group/other permissions (someone else could have chosen it)."""
+    path = Path(cache_dir) / KEY_NAME
+    if create and not os.path.lexists(path):
+        try:
+            Path(cache_dir).mkdir(parents=True, exist_ok=True)
+            fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0), 0o600)
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(secrets.token_bytes(KEY_BYTES))
+        except FileExistsError:
+            pass  # created concurrently: read it below
+        except OSError:
+            return None
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+        with os.fdopen(fd, "rb") as fh:
+            info = os.fstat(fh.fileno())
+            key = fh.read(KEY_BYTES + 1)
+    except OSError:
+        return None
+    trusted = stat.S_ISREG(info.st_mode) and info.st_mode & 0o077 == 0
+    trusted = trusted and (not hasattr(os, "getuid") or info.st_uid == os.getuid())
+    return key if trusted and len(key) == KEY_BYTES else None
+
+
+def entry_mac(key: bytes, fields: dict[str, object]) -> str:
+    """HMAC-SHA256 (hex) of the canonical JSON of a cache entry's fields (without ``"hmac"``)."""
+    message = json.dumps(fields, sort_keys=True, separators=(",", ":"), ensure_ascii=True).encode()
+    return hmac.new(key, message, hashlib.sha256).hexdigest()
 
 
 def default_cache_dir() -> Path:
@@ -80,22 +137,49 @@ def default_cache_dir() -> Path:
     return Path(base) / "humanoid_srf" / "certificates"
 
 
-def _read_cache(path: Path, parameter_hash: str, version: str) -> WalkingCertificate | None:
-    """The cached verdict at ``path``, or ``None`` (a cache miss: certify again) when the entry cannot be
-    read, is not a JSON object with the fields of :meth:`WalkingCertificate.to_json_dict` and their
-    types, or was computed for other parameters or another code version."""
+#: The summary line of a certificate that holds (:func:`~humanoid_srf.feasibility.summary_table`).
+HOLDS_LINE = "strong recursive feasibility (6): HOLDS;"
+
+
+def _read_cache(
+    path: Path, parameter_hash: str, version: str, key: bytes | None
+) -> WalkingCertificate | None:
+    """The cached verdict at ``path``, or ``None`` (a cache miss: certify again) when there is no key,
+    the entry cannot be read, is not a JSON object with the fields of
+    :meth:`WalkingCertificate.to_json_dict` and their types plus a valid ``"hmac"`` (:func:`entry_mac`),
+    was computed for other parameters or another code version, or its verdict contradicts its summary."""
+    if key is None:
+        return None
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError, RecursionError):  # unreadable, not UTF-8, not JSON, nested too deep
         return None
     if not isinstance(data, dict):
         return None
+    mac = data.pop("hmac", None)
+    if not (isinstance(mac, str) and hmac.compare_digest(mac, entry_mac(key, data))):
+        return None  # edited, forged or written with another key: never trusted
     if data.get("parameter_hash") != parameter_hash or data.get("version") != version:
         return None  # never reuse a verdict for other parameters or another constraint builder
     robot, holds, summary = data.get("robot"), data.get("holds"), data.get("summary")
     if not (isinstance(robot, str) and isinstance(holds, bool) and isinstance(summary, str)):
         return None
+    if holds != (HOLDS_LINE in summary):
+        return None  # the verdict contradicts its own summary
     return WalkingCertificate(robot, parameter_hash, holds, summary, version, True)
+
+
+def _write_cache(
+    path: Path, verdict: WalkingCertificate, key: bytes, progress: Callable[[str], None] | None
+) -> None:
+    """Store ``verdict`` with its HMAC (atomically); an unwritable cache only costs a re-certification."""
+    fields = verdict.to_json_dict()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(path, json.dumps({**fields, "hmac": entry_mac(key, fields)}, indent=2))
+    except OSError as error:
+        if progress:
+            progress(f"could not cache the certificate in {path}: {error}")
 
 
 def walking_certificate(
@@ -108,13 +192,15 @@ def walking_certificate(
     Certified: every transition of the walking cycle (both sides) and of a stop commanded at any phase
     (:func:`~humanoid_srf.schedule.stopping_phases`), since ``walk`` may be told to stop.
 
-    ``cache_dir=None`` disables the cache.
+    ``cache_dir=None`` disables the cache; so does a key (:func:`cache_key`) that cannot be created
+    or is not trusted.  Entries are authenticated by their HMAC (module docstring).
     """
     digest = config.parameter_hash()
     version = code_fingerprint()
-    path = None if cache_dir is None else Path(cache_dir) / f"{digest}.json"
+    key = None if cache_dir is None else cache_key(Path(cache_dir))
+    path = None if cache_dir is None or key is None else Path(cache_dir) / f"{digest}.json"
     if path is not None and path.is_file():
-        cached = _read_cache(path, digest, version)
+        cached = _read_cache(path, digest, version, key)
         if cached is not None:
             if progress:
                 progress(f"certificate of {digest[:12]} read from {path}")
@@ -125,13 +211,8 @@ def walking_certificate(
     verdict = WalkingCertificate(
         config.robot.name, digest, certificate.holds, summary_table(certificate), version
     )
-    if path is not None:
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            atomic_write_text(path, json.dumps(verdict.to_json_dict(), indent=2))
-        except OSError as error:  # an unwritable cache only costs a re-certification next time
-            if progress:
-                progress(f"could not cache the certificate in {path}: {error}")
+    if path is not None and key is not None:
+        _write_cache(path, verdict, key, progress)
     return verdict
 
 
