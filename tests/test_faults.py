@@ -358,6 +358,13 @@ def _command(*args: str) -> list[str]:
     return [sys.executable, "-m", "humanoid_srf.cli", *args]
 
 
+def _default_signals() -> None:
+    """In the child: SIGINT and SIGTERM as a terminal gives them.  A test run started in the background
+    of a non-interactive shell inherits SIGINT *ignored*, which the CLI rightly respects (like nohup)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def _start_walk(tmp: Path, cache: Path, extra: tuple[str, ...] = ()) -> subprocess.Popen[str]:
     args = ["walk", "--duration", "30", "--out", str(tmp / "w.rrd"), "--summary", str(tmp / "w.json")]
     return subprocess.Popen(
@@ -366,6 +373,7 @@ def _start_walk(tmp: Path, cache: Path, extra: tuple[str, ...] = ()) -> subproce
         stderr=subprocess.PIPE,
         text=True,
         cwd=tmp,
+        preexec_fn=_default_signals,
     )
 
 
@@ -407,7 +415,12 @@ def test_an_interrupted_verify_leaves_no_output(tmp_path: Path) -> None:
     """SIGTERM while certifying: exit 143, neither the JSON nor the export directory exists."""
     args = ["verify", "--stopping", "--verbose", "--json", "c.json", "--export", "npz"]
     process = subprocess.Popen(
-        _command(*args), stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, cwd=tmp_path
+        _command(*args),
+        stderr=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+        cwd=tmp_path,
+        preexec_fn=_default_signals,
     )
     _wait_for(process, "block")  # the first progress line of the certification
     process.send_signal(signal.SIGTERM)
