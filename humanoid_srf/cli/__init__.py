@@ -21,6 +21,7 @@ import sys
 from collections.abc import Sequence
 
 from humanoid_srf.cli import (
+    campaign_cmd,
     config_cmd,
     envelope_cmd,
     pushes_cmd,
@@ -46,7 +47,16 @@ from humanoid_srf.params import ConfigError
 _SIGNAL_WORD = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
 
 #: The commands, in the order ``humanoid-srf --help`` lists them.
-_COMMANDS = (config_cmd, simulate_cmd, verify_cmd, sweep_cmd, envelope_cmd, walk_cmd, pushes_cmd)
+_COMMANDS = (
+    config_cmd,
+    simulate_cmd,
+    verify_cmd,
+    sweep_cmd,
+    envelope_cmd,
+    walk_cmd,
+    pushes_cmd,
+    campaign_cmd,
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

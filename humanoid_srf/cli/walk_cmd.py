@@ -29,6 +29,7 @@ from humanoid_srf.cli.common import (
 )
 from humanoid_srf.params import ConfigError
 from humanoid_srf.walking.commands import CommandTimeline
+from humanoid_srf.walking.model_errors import PAYLOAD_BODIES, ModelErrors
 from humanoid_srf.walking.settings import Push
 
 if TYPE_CHECKING:
@@ -52,6 +53,47 @@ def parse_push(text: str) -> Push:
     if len(values) == 4 and values[3] <= 0.0:
         raise argparse.ArgumentTypeError(f"the duration must be > 0 s, got {values[3]}")
     return Push(values[0], (values[1], values[2]), *values[3:])
+
+
+def parse_offset(text: str) -> tuple[float, float, float]:
+    """``X,Y,Z`` [m] (argparse type of ``--payload-offset``)."""
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        values = ()
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected X,Y,Z (finite numbers, metres), got {text!r}")
+    return values  # type: ignore[return-value]
+
+
+#: (flag, argparse destination, ModelErrors field) of the model-error options of ``walk``.
+_MODEL_ERROR_FLAGS = (
+    ("--payload", "payload", "payload_mass"),
+    ("--payload-offset", "payload_offset", "payload_offset"),
+    ("--payload-body", "payload_body", "payload_body"),
+    ("--mass-scale", "mass_scale", "mass_scale"),
+    ("--friction", "friction", "friction"),
+    ("--gain-scale", "gain_scale", "gain_scale"),
+    ("--velocity-noise", "velocity_noise", "velocity_noise"),
+    ("--noise-seed", "noise_seed", "noise_seed"),
+)
+
+
+def model_errors_from_arguments(args: argparse.Namespace) -> ModelErrors | None:
+    """The :class:`ModelErrors` of the model-error flags (None when none is given: the nominal walk);
+    a bad value is a ``ConfigError`` naming the flag (exit 2)."""
+    given = {
+        field: getattr(args, dest) for _, dest, field in _MODEL_ERROR_FLAGS if getattr(args, dest) is not None
+    }
+    if not given and not args.latency:
+        return None
+    errors = ModelErrors(**given, latency=args.latency)
+    try:
+        return errors.validate()
+    except ConfigError as error:
+        field = error.field.rsplit(".", 1)[-1]
+        flag = next((f for f, _, name in _MODEL_ERROR_FLAGS if name == field), "--latency")
+        raise ConfigError(flag, error.reason) from None
 
 
 def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
@@ -100,6 +142,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
         commands=commands,
         stop_at=args.stop_at,
         pushes=tuple(args.push),
+        model_errors=model_errors_from_arguments(args),
     ).validate(config)
     cache = None if args.no_cache else (args.cache_dir or default_cache_dir())
     try:
@@ -152,8 +195,27 @@ def register(subparsers: Subparsers) -> None:
         help="push the pelvis at walking time T [s] with the world force (FX, FY) [N] for DURATION [s] "
         "(default 0.1); repeatable",
     )
+    _add_model_error_arguments(p)
     p.add_argument("--out", type=Path, help="write a Rerun recording (.rrd)")
     p.add_argument("--summary", type=Path, help="write the walk summary (.json; '-': stdout)")
     p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
     p.add_argument("--no-cache", action="store_true", help="always re-certify")
     p.set_defaults(func=cmd_walk)
+
+
+def _add_model_error_arguments(p: argparse.ArgumentParser) -> None:
+    """The model errors of a walk (``ModelErrors``; what ``campaign`` prints to replay a case)."""
+    g = p.add_argument_group("model errors (the simulated robot differs from the controller's models)")
+    g.add_argument("--payload", type=float, metavar="KG", help="payload mass on the torso [kg] (default 0)")
+    g.add_argument(
+        "--payload-offset", type=parse_offset, metavar="X,Y,Z", help="payload position in its body [m]"
+    )
+    g.add_argument(
+        "--payload-body", choices=PAYLOAD_BODIES, help="body carrying the payload (default torso_2_link)"
+    )
+    g.add_argument("--mass-scale", type=float, metavar="F", help="factor on every link mass and inertia")
+    g.add_argument("--friction", type=float, metavar="MU", help="floor friction coefficient (default 1)")
+    g.add_argument("--gain-scale", type=float, metavar="F", help="factor on the actuators' kp and kv")
+    g.add_argument("--velocity-noise", type=float, metavar="MPS", help="CoM velocity noise std [m/s]")
+    g.add_argument("--noise-seed", type=int, metavar="N", help="seed of that noise (default 0)")
+    g.add_argument("--latency", action="store_true", help="one control period of measurement latency")

@@ -53,8 +53,13 @@ class WalkingController:
         self.ticks_per_sample = round(settings.ik_rate * config.mpc.sampling_time)
         self.record_every = max(1, round(settings.ik_rate / settings.record_rate))
         self.ik = WholeBodyIK(plant.robot, self.ik_dt)
-        self.estimator = StateEstimator(plant.sensors)
+        errors = settings.model_errors
+        noise = (errors.velocity_noise, errors.noise_seed) if errors is not None else (0.0, 0)
+        self.estimator = StateEstimator(plant.sensors, *noise)
+        self.latency = errors is not None and errors.latency
+        """One control period of latency: a tick uses the measurement of the tick before (a model error)."""
         self.measurement = self.estimator.measure(plant.mj_data)
+        self._latest = self.measurement
         self.q = plant.robot.q_ref.copy()
         self.base_start = plant.base_position()[:2]
         left, right = self.measurement.left_sole, self.measurement.right_sole
@@ -180,7 +185,8 @@ class WalkingController:
         self.metrics.ik_ms.append(info.solve_time * 1e3)
         self.plant.actuate(q_previous, self.q)
         self.simulated += self.ik_dt
-        self.measurement = self.estimator.measure(self.plant.mj_data)
+        latest = self.estimator.measure(self.plant.mj_data)
+        self.measurement, self._latest = (self._latest, latest) if self.latency else (latest, latest)
 
     def summary(self, wall: float, certificate_holds: bool) -> WalkSummary:
         """The summary of the walk so far (``wall``: its compute time [s])."""

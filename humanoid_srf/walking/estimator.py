@@ -55,13 +55,21 @@ class Measurement:
 
 
 class StateEstimator:
-    """Reads the simulated robot into :class:`Measurement` objects (through :class:`Sensors`)."""
+    """Reads the simulated robot into :class:`Measurement` objects (through :class:`Sensors`).
 
-    def __init__(self, sensors: Sensors) -> None:
+    ``velocity_noise`` > 0 [m/s]: Gaussian noise of that standard deviation is added to the horizontal
+    measured CoM velocity, drawn from ``numpy.random.default_rng(noise_seed)`` (a model error)."""
+
+    def __init__(self, sensors: Sensors, velocity_noise: float = 0.0, noise_seed: int = 0) -> None:
         self.sensors = sensors
+        self.velocity_noise = float(velocity_noise)
+        self._rng = np.random.default_rng(noise_seed) if velocity_noise > 0.0 else None
 
     def measure(self, mj_data: mujoco.MjData) -> Measurement:
         com, com_velocity = self.sensors.com(mj_data)
+        if self._rng is not None:
+            com_velocity = com_velocity.copy()
+            com_velocity[:2] += self._rng.normal(0.0, self.velocity_noise, 2)
         left, right = self.sensors.sole_centres(mj_data)
         return Measurement(
             com=com,

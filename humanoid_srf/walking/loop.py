@@ -55,7 +55,7 @@ def walk(
     """
     settings.validate(config)
     envelope = command_envelope(config)
-    plant = TalosPlant.load(1.0 / settings.ik_rate)
+    plant = TalosPlant.load(1.0 / settings.ik_rate, settings.model_errors)
     controller = WalkingController(config, settings, plant, sink, envelope)
     if controller.command_clipped and progress:
         walked = ", ".join(f"({e.vx:.3f}, {e.vy:.3f})" for e in controller.timeline.entries)

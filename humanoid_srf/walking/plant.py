@@ -13,6 +13,7 @@ import numpy as np
 
 from humanoid_srf.robot.mjcf import load_mujoco_model
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
+from humanoid_srf.walking.model_errors import ModelErrors, apply_to_model
 from humanoid_srf.walking.sensing import Sensors
 
 #: The body a push acts on (the pelvis).
@@ -44,11 +45,15 @@ class TalosPlant:
     pushed_body: int
 
     @classmethod
-    def load(cls, control_period: float) -> TalosPlant:
-        """Load the models (installed packages and ``models/``) and reset to keyframe 0."""
+    def load(cls, control_period: float, errors: ModelErrors | None = None) -> TalosPlant:
+        """Load the models (installed packages and ``models/``) and reset to keyframe 0; ``errors``
+        edit the MuJoCo model only (payload, masses, friction, gains), never the Pinocchio one."""
         robot = load_robot_model()
         mj_model = load_mujoco_model()
         mj_data = mujoco.MjData(mj_model)
+        if errors is not None:
+            apply_to_model(mj_model, errors)
+            mujoco.mj_setConst(mj_model, mj_data)
         mujoco.mj_resetDataKeyframe(mj_model, mj_data, 0)
         mujoco.mj_forward(mj_model, mj_data)
         joint_map = JointMap.from_models(robot, mj_model)

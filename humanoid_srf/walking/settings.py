@@ -9,6 +9,7 @@ import numpy as np
 
 from humanoid_srf.params import ConfigError, WalkingConfig
 from humanoid_srf.walking.commands import CommandTimeline
+from humanoid_srf.walking.model_errors import ModelErrors
 from humanoid_srf.walking.stabilizer import StabilizerGains
 
 #: Tolerance [s] on push times (ticks are multiples of the control period).
@@ -98,6 +99,9 @@ class WalkSettings:
             gives that acceleration [m] (1 cm: constraint (10) wants it in the sole at sample 0).
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
             prediction (False: open loop, a diagnostic of the tracking alone).
+        model_errors: how the simulated robot and its sensing differ from the controller's models
+            (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
+            velocity noise, latency); None: none, the nominal walk.
     """
 
     duration: float = 20.0
@@ -122,6 +126,7 @@ class WalkSettings:
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
     measured_acceleration: float = 0.75
     acceleration_cop_margin: float = 0.01
+    model_errors: ModelErrors | None = None
 
     def timeline(self) -> CommandTimeline:
         """The command timeline of this walk (the constant ``(speed, lateral)`` unless ``commands``)."""
@@ -184,6 +189,12 @@ class WalkSettings:
                 raise ConfigError(
                     f"walk.pushes[{i}]", f"needs a finite time, force (fx, fy) and a duration > 0, got {push}"
                 )
+        if self.model_errors is not None:
+            if not isinstance(self.model_errors, ModelErrors):
+                raise ConfigError(
+                    "walk.model_errors", f"must be ModelErrors or None, got {self.model_errors!r}"
+                )
+            self.model_errors.validate()
         if self.stop_at is not None and not (math.isfinite(self.stop_at) and self.stop_at >= 0.0):
             raise ConfigError("walk.stop_at", f"must be a time >= 0 s, got {self.stop_at}")
         T = config.mpc.sampling_time

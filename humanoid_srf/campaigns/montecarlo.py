@@ -1,0 +1,381 @@
+"""The Monte Carlo campaign (``humanoid-srf campaign``, README "Monte Carlo campaign"): many short walks
+of Talos under random commands, model errors and (optionally) pushes, and how often it falls.
+
+**Cases.**  Case ``i`` of a campaign of seed ``s`` draws everything from
+``numpy.random.default_rng(SeedSequence(s, spawn_key=(i,)))``, in this order (:func:`draw_case`):
+
+* a command timeline inside the command envelope (:func:`~humanoid_srf.walking.commands.random_timeline`,
+  each command held 3-5 s);
+* the model errors (:class:`~humanoid_srf.walking.model_errors.ModelErrors`): a payload of
+  U(0, 10) kg on ``torso_2_link`` at an offset x, y in U(-0.1, 0.1) m, z in U(0, 0.3) m; link masses
+  scaled by U(0.9, 1.1); floor friction U(0.4, 1.0); actuator gains scaled by U(0.8, 1.2); CoM
+  velocity noise of standard deviation U(0, 0.03) m/s (its own seed drawn too); one control period of
+  latency with probability 1/2;
+* with ``pushes``, one push of 0.1 s on the pelvis at a time U(0.5, duration - 0.5) s (at least
+  0.5 s), in a direction U(0, 360) deg, of impulse U(0, 30) N s.
+
+A case is therefore the same whatever the number of workers and whichever cases ran before it.
+
+**Rows** (``cases.jsonl``, one JSON object per line, appended and flushed as each case finishes):
+``case_id``, ``index``, ``seed``, ``parameters`` (``commands``, ``model_errors``, ``pushes``),
+``fell``, ``fall_reason``, ``summary`` (the walk summary), ``seconds``, ``error`` (a case that raised:
+not a fall, run again by ``--resume``), ``replay`` (the ``humanoid-srf walk`` command that walks it
+again).  The last row of a case id wins.
+
+**Summary** (:func:`summarize`): the fall rate over the cases that ran and its 95 % Wilson interval,
+the fall rate per factor in :data:`BINS` equal bins of the factor's range (latency: off / on), and the
+:data:`WORST` worst cases (falls first, earliest first; then the largest CoM tracking error).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shlex
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from humanoid_srf.executor import CaseFailure, run_cases
+from humanoid_srf.params import ConfigError, WalkingConfig
+from humanoid_srf.walking.commands import CommandTimeline, random_timeline
+from humanoid_srf.walking.model_errors import ModelErrors
+from humanoid_srf.walking.settings import Push
+
+#: Ranges the model errors are drawn from (module docstring).
+PAYLOAD_KG = (0.0, 10.0)
+PAYLOAD_OFFSET_M = ((-0.1, 0.1), (-0.1, 0.1), (0.0, 0.3))
+MASS_SCALE = (0.9, 1.1)
+FRICTION = (0.4, 1.0)
+GAIN_SCALE = (0.8, 1.2)
+VELOCITY_NOISE_MPS = (0.0, 0.03)
+LATENCY_PROBABILITY = 0.5
+PUSH_DURATION_S = 0.1
+PUSH_IMPULSE_NS = (0.0, 30.0)
+#: Bins per numeric factor, and how many worst cases the summary lists.
+BINS = 4
+WORST = 5
+#: z of the 95 % two-sided normal interval.
+Z95 = 1.959963984540054
+ROWS = "cases.jsonl"
+SUMMARY = "summary.json"
+SETTINGS = "campaign.json"
+
+
+@dataclass(frozen=True)
+class MonteCarloCase:
+    """One walk of a campaign: everything it needs (a case of :func:`humanoid_srf.executor.run_cases`)."""
+
+    case_id: str
+    index: int
+    seed: int
+    config: WalkingConfig
+    duration: float
+    commands: CommandTimeline
+    model_errors: ModelErrors
+    pushes: tuple[Push, ...] = ()
+
+    def parameters(self) -> dict[str, Any]:
+        return {
+            "commands": [[e.time, e.vx, e.vy] for e in self.commands.entries],
+            "model_errors": asdict(self.model_errors),
+            "pushes": [
+                {"time_s": p.time, "force_N": list(p.force), "duration_s": p.duration} for p in self.pushes
+            ],
+        }
+
+
+def case_id(index: int) -> str:
+    return f"c{index:05d}"
+
+
+def draw_case(
+    config: WalkingConfig, envelope: Any, seed: int, index: int, duration: float, pushes: bool
+) -> MonteCarloCase:
+    """Case ``index`` of the campaign of ``seed`` (module docstring: what is drawn, in which order)."""
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
+    commands = random_timeline(envelope, duration, rng)
+    offset = tuple(round(float(rng.uniform(*bounds)), 6) for bounds in PAYLOAD_OFFSET_M)
+    errors = ModelErrors(
+        payload_mass=round(float(rng.uniform(*PAYLOAD_KG)), 6),
+        payload_offset=offset,  # type: ignore[arg-type]
+        mass_scale=round(float(rng.uniform(*MASS_SCALE)), 6),
+        friction=round(float(rng.uniform(*FRICTION)), 6),
+        gain_scale=round(float(rng.uniform(*GAIN_SCALE)), 6),
+        velocity_noise=round(float(rng.uniform(*VELOCITY_NOISE_MPS)), 6),
+        noise_seed=int(rng.integers(2**31)),
+        latency=bool(rng.random() < LATENCY_PROBABILITY),
+    )
+    drawn: tuple[Push, ...] = ()
+    if pushes:
+        at = round(float(rng.uniform(0.5, max(0.5, duration - 0.5))), 2)
+        angle = float(rng.uniform(0.0, 2 * math.pi))
+        force = float(rng.uniform(*PUSH_IMPULSE_NS)) / PUSH_DURATION_S
+        drawn = (
+            Push(at, (round(force * math.cos(angle), 3), round(force * math.sin(angle), 3)), PUSH_DURATION_S),
+        )
+    return MonteCarloCase(case_id(index), index, seed, config, duration, commands, errors, drawn)
+
+
+def draw_cases(
+    config: WalkingConfig, cases: int, seed: int, duration: float, pushes: bool
+) -> list[MonteCarloCase]:
+    from humanoid_srf.envelope import command_envelope
+
+    envelope = command_envelope(config)
+    return [draw_case(config, envelope, seed, i, duration, pushes) for i in range(cases)]
+
+
+def run_case(case: MonteCarloCase) -> dict[str, Any]:
+    """Walk one case (no certificate gate: the campaign certifies once); returns its row fields."""
+    from humanoid_srf.walking.loop import WalkSettings, walk
+
+    settings = WalkSettings(
+        duration=case.duration, commands=case.commands, pushes=case.pushes, model_errors=case.model_errors
+    )
+    started = time.perf_counter()
+    summary = walk(case.config, settings)
+    if summary.interrupted:  # stopped mid-walk: not a result (``--resume`` runs it again)
+        raise KeyboardInterrupt("interrupted")
+    return {
+        "fell": summary.fell,
+        "fall_reason": summary.fall_reason,
+        "summary": summary.to_dict(),
+        "seconds": round(time.perf_counter() - started, 3),
+    }
+
+
+# ---------------------------------------------------------------------------------------- replays
+
+
+def timeline_path(out: Path, case: MonteCarloCase) -> Path:
+    return out / "timelines" / f"{case.case_id}.toml"
+
+
+def replay_command(case: MonteCarloCase, config_path: Path, timeline: Path) -> str:
+    """The ``humanoid-srf walk`` command that walks ``case`` again (same outcome)."""
+    e = case.model_errors
+    words = ["humanoid-srf", "walk", "--config", str(config_path), "--duration", f"{case.duration!r}"]
+    words += ["--commands", str(timeline), "--payload", repr(e.payload_mass)]
+    offset = ",".join(map(repr, e.payload_offset))  # ``=``: a value may start with "-"
+    words += [f"--payload-offset={offset}", "--payload-body", e.payload_body]
+    words += ["--mass-scale", repr(e.mass_scale), "--gain-scale", repr(e.gain_scale)]
+    if e.friction is not None:
+        words += ["--friction", repr(e.friction)]
+    words += ["--velocity-noise", repr(e.velocity_noise), "--noise-seed", str(e.noise_seed)]
+    if e.latency:
+        words.append("--latency")
+    for p in case.pushes:
+        words.append(f"--push={p.time!r},{p.force[0]!r},{p.force[1]!r},{p.duration!r}")
+    return shlex.join(words)
+
+
+# --------------------------------------------------------------------------------------- the rows
+
+
+def read_rows(path: Path) -> dict[str, dict[str, Any]]:
+    """The rows of ``cases.jsonl`` by case id (the last one of an id wins); a torn last line (an
+    interrupted write) is dropped from the file so that appending goes on cleanly."""
+    if not path.exists():
+        return {}
+    text = path.read_text()
+    rows: dict[str, dict[str, Any]] = {}
+    good = 0
+    for line in text.splitlines(keepends=True):
+        try:
+            row = json.loads(line)
+        except json.JSONDecodeError:
+            break
+        if not line.endswith("\n") or not isinstance(row, dict) or "case_id" not in row:
+            break
+        rows[row["case_id"]] = row
+        good += len(line.encode())
+    if good < len(text.encode()):
+        with open(path, "r+b") as fh:
+            fh.truncate(good)
+    return rows
+
+
+def finished(rows: dict[str, dict[str, Any]]) -> set[str]:
+    """Case ids with a result (not an error)."""
+    return {cid for cid, row in rows.items() if not row.get("error")}
+
+
+def _row(case: MonteCarloCase, outcome: dict[str, Any] | CaseFailure, replay: str) -> dict[str, Any]:
+    row: dict[str, Any] = {"case_id": case.case_id, "index": case.index, "seed": case.seed}
+    row["parameters"] = case.parameters()
+    if isinstance(outcome, CaseFailure):
+        row |= {"fell": None, "fall_reason": "", "summary": None, "seconds": 0.0, "error": outcome.error}
+    else:
+        row |= outcome | {"error": ""}
+    row["replay"] = replay
+    return row
+
+
+def run_campaign(
+    cases: list[MonteCarloCase],
+    out: Path,
+    config_path: Path,
+    workers: int = 1,
+    progress: Callable[[int, int, dict[str, Any]], None] | None = None,
+) -> dict[str, dict[str, Any]]:
+    """Run the cases not yet finished in ``out/cases.jsonl``, appending one flushed row per case as it
+    finishes; returns every row of the file by case id.  The caller certifies first (the gate)."""
+    path = out / ROWS
+    rows = read_rows(path)
+    done = finished(rows)
+    todo = [c for c in cases if c.case_id not in done]
+    for case in todo:
+        timeline = timeline_path(out, case)
+        timeline.parent.mkdir(parents=True, exist_ok=True)
+        timeline.write_text(case.commands.to_toml())
+    with open(path, "a") as fh:
+        for count, (case, outcome) in enumerate(run_cases(run_case, todo, workers), start=1):
+            row = _row(case, outcome, replay_command(case, config_path, timeline_path(out, case)))
+            fh.write(json.dumps(row) + "\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+            rows[case.case_id] = row
+            if progress is not None:
+                progress(count, len(todo), row)
+    return rows
+
+
+# ------------------------------------------------------------------------------------- statistics
+
+
+def wilson(falls: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """The Wilson score interval of a proportion ``falls / n`` ((0, 1) when n = 0)."""
+    if n == 0:
+        return 0.0, 1.0
+    p = falls / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def _rate(fell: list[bool]) -> dict[str, Any]:
+    low, high = wilson(sum(fell), len(fell))
+    rate = sum(fell) / len(fell) if fell else None
+    return {"cases": len(fell), "falls": sum(fell), "fall_rate": rate, "wilson95": [low, high]}
+
+
+def _speed(params: dict[str, Any]) -> float:
+    return max(math.hypot(vx, vy) for _, vx, vy in params["commands"])
+
+
+def _impulse(params: dict[str, Any]) -> float:
+    return sum(math.hypot(*p["force_N"]) * p["duration_s"] for p in params["pushes"])
+
+
+#: Numeric factors: name -> (value of a row's parameters, range binned).
+FACTORS: dict[str, tuple[Callable[[dict[str, Any]], float], tuple[float, float]]] = {
+    "payload_kg": (lambda p: p["model_errors"]["payload_mass"], PAYLOAD_KG),
+    "mass_scale": (lambda p: p["model_errors"]["mass_scale"], MASS_SCALE),
+    "friction": (lambda p: p["model_errors"]["friction"], FRICTION),
+    "gain_scale": (lambda p: p["model_errors"]["gain_scale"], GAIN_SCALE),
+    "velocity_noise_mps": (lambda p: p["model_errors"]["velocity_noise"], VELOCITY_NOISE_MPS),
+    "command_speed_mps": (_speed, (0.0, 0.5)),
+    "push_impulse_Ns": (_impulse, PUSH_IMPULSE_NS),
+}
+
+
+def per_factor(rows: list[dict[str, Any]], bins: int = BINS) -> dict[str, list[dict[str, Any]]]:
+    """The fall rate per factor: ``bins`` equal bins of its range (values past it go to the end bins)."""
+    table: dict[str, list[dict[str, Any]]] = {}
+    for name, (value, (low, high)) in FACTORS.items():
+        edges = np.linspace(low, high, bins + 1)
+        groups: list[list[bool]] = [[] for _ in range(bins)]
+        for row in rows:
+            x = value(row["parameters"])
+            groups[min(bins - 1, max(0, int(np.searchsorted(edges, x, side="right")) - 1))].append(
+                row["fell"]
+            )
+        table[name] = [
+            {"range": [float(edges[i]), float(edges[i + 1])]} | _rate(g) for i, g in enumerate(groups)
+        ]
+    latency = [
+        [r["fell"] for r in rows if r["parameters"]["model_errors"]["latency"] is on] for on in (False, True)
+    ]
+    table["latency"] = [{"value": on} | _rate(g) for on, g in zip((False, True), latency, strict=True)]
+    return table
+
+
+def _severity(row: dict[str, Any]) -> tuple[Any, ...]:
+    summary = row["summary"]
+    return (
+        not row["fell"],
+        summary["duration_s"] if row["fell"] else 0.0,
+        -summary["max_com_error_m"],
+        row["case_id"],
+    )
+
+
+def summarize(rows: Iterable[dict[str, Any]], settings: dict[str, Any]) -> dict[str, Any]:
+    """The campaign summary (``summary.json``) of the rows that have a result."""
+    rows = sorted(rows, key=lambda r: r["case_id"])
+    ran = [r for r in rows if not r.get("error")]
+    worst = sorted(ran, key=_severity)[:WORST]
+    return {
+        "settings": settings,
+        "errors": len(rows) - len(ran),
+        **_rate([r["fell"] for r in ran]),
+        "per_factor": per_factor(ran),
+        "worst": [
+            {
+                "case_id": r["case_id"],
+                "fell": r["fell"],
+                "fall_reason": r["fall_reason"],
+                "duration_s": r["summary"]["duration_s"],
+                "max_com_error_m": r["summary"]["max_com_error_m"],
+                "parameters": r["parameters"],
+                "replay": r["replay"],
+            }
+            for r in worst
+        ],
+    }
+
+
+def check_settings(out: Path, settings: dict[str, Any], resume: bool) -> None:
+    """Refuse to mix campaigns in one directory: without ``resume`` the directory must hold no row;
+    with it, the stored settings (but ``cases``) must be these."""
+    stored = out / SETTINGS
+    rows = out / ROWS
+    if not resume:
+        if rows.exists() and rows.stat().st_size > 0:
+            raise ConfigError(
+                "--out", f"{str(out)!r} already holds {ROWS}: pass --resume or another directory"
+            )
+        return
+    if stored.exists():
+        previous = json.loads(stored.read_text())
+        for key, value in settings.items():
+            if key != "cases" and previous.get(key) != value:
+                raise ConfigError(
+                    "--resume",
+                    f"{key} was {previous.get(key)!r} in {str(stored)!r}, now {value!r}: another campaign",
+                )
+
+
+__all__ = [
+    "BINS",
+    "FACTORS",
+    "WORST",
+    "MonteCarloCase",
+    "check_settings",
+    "draw_case",
+    "draw_cases",
+    "finished",
+    "per_factor",
+    "read_rows",
+    "replay_command",
+    "run_campaign",
+    "run_case",
+    "summarize",
+    "wilson",
+]

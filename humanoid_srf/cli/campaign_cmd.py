@@ -1,0 +1,137 @@
+"""``humanoid-srf campaign``: the Monte Carlo campaign (:mod:`humanoid_srf.campaigns.montecarlo`) --
+certify once, then walk ``--cases`` random cases (commands, model errors, optional pushes) in a
+process pool, one row per case appended to ``DIR/cases.jsonl`` as it finishes, then ``summary.json``.
+
+MuJoCo and Pinocchio are imported inside :func:`cmd_campaign` only (as in ``walk``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from humanoid_srf.atomic_io import atomic_write_text
+from humanoid_srf.cli.common import (
+    EXIT_FAIL,
+    EXIT_OK,
+    CommandError,
+    add_config_arguments,
+    check_output_dir,
+    config_from_arguments,
+    progress,
+)
+from humanoid_srf.params import ConfigError, to_toml
+
+if TYPE_CHECKING:
+    from humanoid_srf.cli.common import Subparsers
+
+#: Where the campaign goes without ``--out``.
+DEFAULT_OUT = Path("campaign")
+
+
+def check_arguments(args: argparse.Namespace) -> None:
+    """Refuse (``ConfigError`` naming the flag: exit 2) a count below 1, a duration <= 0, a seed < 0."""
+    for flag, value in (("--cases", args.cases), ("--workers", args.workers)):
+        if value < 1:
+            raise ConfigError(flag, f"must be an integer >= 1, got {value}")
+    if args.seed < 0:
+        raise ConfigError("--seed", f"must be an integer >= 0, got {args.seed}")
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        raise ConfigError("--duration", f"must be a finite time > 0 s, got {args.duration}")
+    check_output_dir(args.out, "--out")
+
+
+def _report(done: int, total: int, row: dict[str, Any]) -> None:
+    e = row["parameters"]["model_errors"]
+    what = (
+        f"payload {e['payload_mass']:.1f} kg, mass x{e['mass_scale']:.2f}, mu {e['friction']:.2f}, "
+        f"gains x{e['gain_scale']:.2f}, noise {e['velocity_noise'] * 1000:.0f} mm/s, "
+        f"latency {'on' if e['latency'] else 'off'}"
+    )
+    if row["error"]:
+        outcome = f"FAILED: {row['error']}"
+    elif row["fell"]:
+        outcome = f"fell at {row['summary']['duration_s']:.2f} s ({row['fall_reason']})"
+    else:
+        outcome = f"walked {row['summary']['duration_s']:.1f} s"
+    progress(f"[{done}/{total}] {row['case_id']}: {outcome}; {what}; {row['seconds']:.1f} s")
+
+
+def cmd_campaign(args: argparse.Namespace) -> int:
+    """Certify, run the cases not yet in ``--out``, write the summary; exit 0 when every case ran (falls
+    included), 1 when the certificate is refused or a case failed (an error, not a fall)."""
+    from humanoid_srf.campaigns import montecarlo as mc
+    from humanoid_srf.walking.gate import CertificateRefusedError, default_cache_dir, require_certificate
+
+    check_arguments(args)
+    config = config_from_arguments(args)
+    out: Path = args.out
+    settings = {
+        "robot": config.robot.name,
+        "parameter_hash": config.parameter_hash(),
+        "seed": args.seed,
+        "cases": args.cases,
+        "duration_s": args.duration,
+        "pushes": args.pushes,
+    }
+    mc.check_settings(out, settings, args.resume)
+    cache = None if args.no_cache else (args.cache_dir or default_cache_dir())
+    try:
+        require_certificate(config, cache, progress)
+    except CertificateRefusedError as refused:
+        raise CommandError(str(refused), EXIT_FAIL) from None
+    out.mkdir(parents=True, exist_ok=True)
+    config_path = (out / "config.toml").resolve()
+    atomic_write_text(config_path, to_toml(config))
+    atomic_write_text(out / mc.SETTINGS, json.dumps(settings, indent=2) + "\n")
+    cases = mc.draw_cases(config, args.cases, args.seed, args.duration, args.pushes)
+    left = len(cases) - len(mc.finished(mc.read_rows(out / mc.ROWS)) & {c.case_id for c in cases})
+    print(
+        f"campaign: {args.cases} cases of {args.duration:g} s (seed {args.seed}), {left} to run "
+        f"on {args.workers} worker(s); rows in {out / mc.ROWS}",
+        file=sys.stderr,
+    )
+    rows = mc.run_campaign(cases, out.resolve(), config_path, args.workers, _report)
+    ids = {c.case_id for c in cases}
+    summary = mc.summarize([r for cid, r in rows.items() if cid in ids], settings)
+    atomic_write_text(out / mc.SUMMARY, json.dumps(summary, indent=2) + "\n")
+    low, high = summary["wilson95"]
+    rate = summary["fall_rate"]
+    print(
+        f"{config.robot.name}: {summary['falls']} falls in {summary['cases']} cases, fall rate "
+        + ("-" if rate is None else f"{rate:.3f}")
+        + f" (95 % Wilson interval {low:.3f}-{high:.3f}); {summary['errors']} errors"
+    )
+    for worst in summary["worst"]:
+        state = f"fell at {worst['duration_s']:.2f} s" if worst["fell"] else "walked"
+        print(f"  {worst['case_id']} {state}: {worst['replay']}")
+    print(f"wrote {out / mc.ROWS}, {out / mc.SUMMARY}", file=sys.stderr)
+    return EXIT_FAIL if summary["errors"] else EXIT_OK
+
+
+def register(subparsers: Subparsers) -> None:
+    """Add the ``campaign`` command."""
+    p = subparsers.add_parser(
+        "campaign", help="Monte Carlo campaign: random commands, model errors and pushes; the fall rate"
+    )
+    add_config_arguments(p)
+    p.add_argument("--cases", type=int, required=True, help="number of cases (walks)")
+    p.add_argument("--seed", type=int, default=0, help="campaign seed (case i: SeedSequence(seed, (i,)))")
+    p.add_argument("--duration", type=float, default=10.0, help="walking time of each case [s] (default 10)")
+    p.add_argument("--pushes", action="store_true", help="one random push on the pelvis per case")
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=DEFAULT_OUT,
+        help="directory of cases.jsonl and summary.json (default campaign)",
+    )
+    p.add_argument("--resume", action="store_true", help="skip the cases already finished in --out")
+    p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
+    p.add_argument("--no-cache", action="store_true", help="always re-certify")
+    p.set_defaults(func=cmd_campaign)
