@@ -309,17 +309,3 @@ def test_one_step_error_is_measured_minus_nominal_successor_in_the_new_support_f
     w = planner.one_step_error(successor_world)
     np.testing.assert_allclose(w[[0, 3]], [-0.02, 0.01], atol=1e-12)
     np.testing.assert_allclose(w[[1, 2, 4, 5]], 0.0, atol=1e-12)
-
-
-def test_the_projector_only_handles_faults() -> None:
-    """A state from which the MPC is feasible is planned from as it is (no projection); a state
-    outside X is replaced by its closest point of X first."""
-    planner, _ = _planner_and_tracker(WalkSettings())
-    inside = planner.predicted_state()
-    output = planner.solve(inside, np.array([0.2, 0.0]))
-    assert output.projection.position_shift == 0.0 and output.projection.velocity_shift == 0.0
-    np.testing.assert_array_equal(planner.x_plan, inside)
-    thrown = planner.predicted_state() + np.array([0.0, 0.0, 0.0, 0.0, 3.0, 0.0])  # 3 m/s sideways
-    output = planner.solve(thrown, np.array([0.2, 0.0]))
-    assert output.projection.velocity_shift > 0.1
-    assert not np.allclose(planner.x_plan, thrown)

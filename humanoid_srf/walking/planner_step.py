@@ -18,14 +18,7 @@ import numpy as np
 
 from humanoid_srf.gait import GaitState, advance_gait
 from humanoid_srf.lipm import axis_dynamics, two_axis
-from humanoid_srf.mpc import (
-    FeasibleStateProjector,
-    InfeasibleMPCError,
-    MPCPlan,
-    StateProjection,
-    WalkingMPC,
-    support_frame_state,
-)
+from humanoid_srf.mpc import FeasibleStateProjector, MPCPlan, StateProjection, WalkingMPC, support_frame_state
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state
 
@@ -124,21 +117,16 @@ class PlannerStep:
         return self._A @ self.x_plan + self._B @ self.plan.jerk
 
     def solve(self, state: np.ndarray, velocity_reference: np.ndarray) -> PlannerOutput:
-        """Plan from ``state`` (world, 6,); the projection onto X is the fault handler: only when the MPC
-        has no solution from ``state`` (it left the set the certificate covers) is the state replaced by
-        its closest point of X, and the plan made from that.
+        """Project ``state`` (world, 6,) onto X at the current phase and plan from it.
 
         Raises:
             InfeasibleMPCError: when X is empty at this phase or the MPC has no solution.
         """
         start = time.perf_counter()
-        foot, phase = self.gait.support_foot, self.gait.phase
+        projection = self.projector.project(state, self.gait.support_foot, self.gait.phase)
         separation = self.mpc.nominal_separation(velocity_reference[1])
-        try:
-            self.plan = self.mpc.plan(state, foot, phase, velocity_reference, separation)
-            projection = StateProjection(np.array(state, dtype=float), 0.0, 0.0, 0.0)
-        except InfeasibleMPCError:
-            projection = self.projector.project(state, foot, phase)
-            self.plan = self.mpc.plan(projection.state, foot, phase, velocity_reference, separation)
+        self.plan = self.mpc.plan(
+            projection.state, self.gait.support_foot, self.gait.phase, velocity_reference, separation
+        )
         self.x_plan = projection.state
         return PlannerOutput(self.plan, projection, (time.perf_counter() - start) * 1e3)
