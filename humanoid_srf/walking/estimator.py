@@ -8,6 +8,7 @@ measurements, never the simulator.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import mujoco
@@ -49,7 +50,12 @@ class Measurement:
         return [centre for centre, touching in pairs if touching]
 
     def support_polygon(self) -> np.ndarray:
-        """Convex hull of the soles in contact (of both soles when none touches), counter-clockwise."""
+        """Convex hull of the soles in contact (of both soles when none touches), counter-clockwise;
+        computed once per measurement (the stabilizer and the metrics of two ticks both ask)."""
+        return self._support_polygon
+
+    @functools.cached_property
+    def _support_polygon(self) -> np.ndarray:
         soles = self.soles_in_contact()
         return support_polygon(soles or [self.left_sole, self.right_sole], SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
 

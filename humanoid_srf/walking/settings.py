@@ -52,11 +52,9 @@ def pushes_force(pushes: tuple[Push, ...], t: float) -> np.ndarray | None:
 
 
 def pushes_wrench(pushes: tuple[Push, ...], t: float) -> np.ndarray:
-    """Sum of the wrenches (6,) of the pushes acting at time ``t``."""
-    total = np.zeros(6)
-    for push in pushes:
-        total += push.wrench(t)
-    return total
+    """Sum of the wrenches (6,) of the pushes acting at time ``t`` (:func:`pushes_force`, no torque)."""
+    force = pushes_force(pushes, t)
+    return np.zeros(6) if force is None else np.r_[force, 0.0, 0.0, 0.0, 0.0]
 
 
 @dataclass(frozen=True)
