@@ -56,6 +56,7 @@ from humanoid_srf.schedule import (
     next_phase,
     transition_kind,
 )
+from humanoid_srf.tightening import stage_margins
 
 #: Constraint groups, in the order their rows appear; the equation of the paper each one implements.
 GROUPS = {"cop": "(10)", "com": "(11)", "step": "(12)", "terminal": "(13)"}
@@ -164,8 +165,8 @@ def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
     """Constraints (10)-(13) at ``phase``, in the support frame, as :class:`ConstraintSet`.
 
     Rows per group:
-        cop (10): ``A_P (p_k - s_j(k)) <= b_P`` for each constraint sample k, with ``p_k = C_0 x_k`` (9);
-        com (11): ``A_C (c_k - s_j(k)) <= b_C`` likewise;
+        cop (10): ``A_P (p_k - s_j(k)) <= b_P - mu_k`` per constraint sample k, ``p_k = C_0 x_k`` (9);
+        com (11): ``A_C (c_k - s_j(k)) <= b_C - mu_k`` likewise (``mu_k``: :mod:`~humanoid_srf.tightening`);
         step (12): ``A_S (s_j - s_{j-1}) <= b_S`` for j = 1..m (``s_0 = 0``, the current foot);
         terminal (13): ``xi_N - p_N = 0`` per axis, or the CoM at rest (equality rows, see
         :func:`terminal_rows`).
@@ -200,11 +201,13 @@ def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
     groups: list[str] = []
     samples: list[int] = []
 
+    margins = stage_margins(config)
+
     def add(name: str, index: int, region: Polygon, Ex: np.ndarray, Fu: np.ndarray) -> None:
         A, b = region.A_array, region.b_array
         rows_E.append(A @ Ex)
         rows_F.append(A @ Fu)
-        rows_d.append(b)
+        rows_d.append(b if margins is None or name == "step" else b - margins.row_margins(name, index, A))
         groups.extend([name] * len(b))
         samples.extend([index] * len(b))
 

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from humanoid_srf.atomic_io import atomic_write_text
+from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.errors import HumanoidSRFError
 
 if sys.version_info >= (3, 11):
@@ -331,19 +332,34 @@ class MPCParameters:
 
 @dataclass(frozen=True)
 class WalkingConfig:
-    """Everything the MPC and its certificate depend on."""
+    """Everything the MPC and its certificate depend on.
+
+    ``disturbance`` is the box ``D`` of one-step errors the MPC is designed for: its constraints are
+    tightened for it (:mod:`humanoid_srf.tightening`) and the certificate proves robust SRF against it;
+    ``D = 0`` (the default, and a TOML file without a ``[disturbance]`` table) is the paper's nominal
+    formulation.
+    """
 
     robot: RobotGeometry
     mpc: MPCParameters
+    disturbance: DisturbanceBox = field(default_factory=DisturbanceBox)
 
     def validate(self) -> WalkingConfig:
         self.robot.validate()
         self.mpc.validate()
+        if not isinstance(self.disturbance, DisturbanceBox):
+            raise ConfigError("disturbance", f"must be a DisturbanceBox, got {self.disturbance!r:.60}")
         return self
 
     def replace_mpc(self, **changes: Any) -> WalkingConfig:
         """A validated copy with some MPC fields changed (``horizon``, ``steps``, ...)."""
-        return WalkingConfig(self.robot, dataclasses.replace(self.mpc, **changes)).validate()
+        return WalkingConfig(
+            self.robot, dataclasses.replace(self.mpc, **changes), self.disturbance
+        ).validate()
+
+    def with_disturbance(self, disturbance: DisturbanceBox) -> WalkingConfig:
+        """A validated copy designed for the disturbance box ``disturbance``."""
+        return WalkingConfig(self.robot, self.mpc, disturbance).validate()
 
     def to_dict(self) -> dict[str, Any]:
         return _to_plain(self)
@@ -414,7 +430,23 @@ def talos() -> WalkingConfig:
     return WalkingConfig(robot, mpc).validate()
 
 
-PRESETS = {"hrp2": hrp2, "talos": talos}
+#: The disturbance box of :func:`talos_robust` [m, m/s, m/s^2 per axis: c, c', c''].  Sized from the
+#: one-step errors measured walking 20 s at 0.3 m/s (p99 of |w|: x 4.2 mm, 47 mm/s; y 2.9 mm,
+#: 35 mm/s; c'' 0 when the loop plans from the plan's acceleration): each axis is the largest multiple
+#: of that p99 profile for which the tightened MPC certifies robust SRF (the axes decouple): 99 % of it
+#: in x, 18 % in y (the lateral transfer at the phase with one sample on the last step binds), rounded
+#: down.  README "The robust certificate".
+TALOS_DISTURBANCE = DisturbanceBox(x=(0.004, 0.045, 0.0), y=(0.0005, 0.006, 0.0))
+
+
+def talos_robust() -> WalkingConfig:
+    """:func:`talos` with its MPC tightened for, and certified against, :data:`TALOS_DISTURBANCE`."""
+    base = talos()
+    robot = dataclasses.replace(base.robot, name="talos_robust")
+    return WalkingConfig(robot, base.mpc, TALOS_DISTURBANCE).validate()
+
+
+PRESETS = {"hrp2": hrp2, "talos": talos, "talos_robust": talos_robust}
 
 
 def preset(name: str) -> WalkingConfig:
@@ -439,6 +471,8 @@ def _to_plain(obj: Any) -> Any:
         return {"A": [list(r) for r in obj.A], "b": list(obj.b)}
     if dataclasses.is_dataclass(obj):
         return {f.name: _to_plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+    if isinstance(obj, tuple):
+        return [_to_plain(v) for v in obj]
     return obj
 
 
@@ -480,6 +514,7 @@ def to_toml(config: WalkingConfig, base: str | None = None) -> str:
     plain = config.to_dict()
     emit("robot", plain["robot"])
     emit("mpc", plain["mpc"])
+    emit("disturbance", plain["disturbance"])
     return "\n".join(lines) + "\n"
 
 
@@ -521,7 +556,10 @@ _SCHEMA: dict[str, Any] = {
         "terminal": None,
         "weights": {f.name: None for f in dataclasses.fields(CostWeights)},
     },
+    "disturbance": {"x": None, "y": None},
 }
+#: Tables a file may leave out without naming a base (their absence has a documented meaning).
+_OPTIONAL_TABLES = {"disturbance": "the nominal formulation, D = 0"}
 
 
 def _check_table(data: Any, path: str, schema: dict[str, Any], base: str | None) -> dict[str, Any]:
@@ -649,6 +687,7 @@ def read_config_dict(data: dict[str, Any]) -> LoadedConfig:
         data = _fill(body, preset(base).to_dict(), "", filled)
     else:
         data = {k: v for k, v in data.items() if k != "base"} if "base" in data else data
+    data = {**{k: _ZERO_TABLES[k] for k in _OPTIONAL_TABLES if k not in data}, **data}
     _check_table(data, "", _SCHEMA, base)
     r, m = data["robot"], data["mpc"]
     robot = RobotGeometry(
@@ -671,7 +710,27 @@ def read_config_dict(data: dict[str, Any]) -> LoadedConfig:
         terminal=_string(m, "terminal", "mpc"),
         weights=weights,
     )
-    return LoadedConfig(WalkingConfig(robot, mpc).validate(), base, tuple(filled))
+    disturbance = _disturbance(data["disturbance"])
+    return LoadedConfig(WalkingConfig(robot, mpc, disturbance).validate(), base, tuple(filled))
+
+
+#: The value of each optional table when a file leaves it out.
+_ZERO_TABLES: dict[str, Any] = {"disturbance": {"x": [0.0, 0.0, 0.0], "y": [0.0, 0.0, 0.0]}}
+
+
+def _disturbance(data: dict[str, Any]) -> DisturbanceBox:
+    """``[disturbance]``: ``x`` and ``y``, three half-widths ``[c, v, a]`` each (m, m/s, m/s^2)."""
+    widths = []
+    for axis in ("x", "y"):
+        value = data[axis]
+        field_name = f"disturbance.{axis}"
+        if not isinstance(value, list | tuple) or len(value) != 3:
+            raise ConfigError(field_name, f"must be a list of 3 half-widths [c, v, a], got {value!r:.60}")
+        numbers = tuple(_float(v, field_name, "a number") for v in value)
+        if not all(math.isfinite(v) and v >= 0.0 for v in numbers):
+            raise ConfigError(field_name, f"half-widths must be finite numbers >= 0, got {list(numbers)}")
+        widths.append(numbers)
+    return DisturbanceBox(widths[0], widths[1])
 
 
 def config_from_dict(data: dict[str, Any]) -> WalkingConfig:

@@ -32,7 +32,8 @@ if TYPE_CHECKING:
 EXIT_NO_VIOLATION_FOUND = 3
 
 DISTURBANCE_HELP = (
-    "also certify robust SRF for the disturbance box D and report per transition the certified radius "
+    "certify robust SRF for this disturbance box D (default: the configuration's [disturbance] box, "
+    "which its MPC is tightened for; none when that is 0) and report per transition the certified radius "
     "(largest r with robust SRF for r*D): comma-separated KEY=VALUE half-widths in m, m/s, m/s^2, "
     "KEY one of c, v, a (both axes) or x.c, x.v, x.a, y.c, y.v, y.a (one axis, overrides); unnamed "
     "coordinates are 0; 'unit' is the reference box c=0.001,v=0.01,a=0.1; e.g. c=0.0005,v=0.005,a=0.05. "
@@ -79,6 +80,8 @@ def cmd_verify(args: argparse.Namespace) -> int:
     if not (math.isfinite(args.tol) and args.tol >= 0.0):
         raise ConfigError("--tol", f"must be a finite number >= 0, got {args.tol}")
     disturbance = parse_disturbance(args.disturbance)
+    if disturbance is None and not config.disturbance.is_zero:
+        disturbance = config.disturbance  # the box the configuration's MPC is tightened for
     check_output(args.json, None, "--json", stdout=True)
     check_output_dir(args.export, "--export")
     if args.json and args.export and args.json.resolve() == args.export.resolve():

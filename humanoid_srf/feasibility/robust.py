@@ -38,132 +38,13 @@ from typing import Any
 
 import numpy as np
 
+from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPStatus
 from humanoid_srf.feasibility.margin import MarginLP
 from humanoid_srf.feasibility.polytope import Block
 
-#: Spec keys of the state coordinates of one axis, in the order of x (16): position, velocity, acceleration.
-COORDINATES = ("c", "v", "a")
-AXES = ("x", "y")
 #: Upper bound of r in the radius LP; an optimum at the cap is reported as ``inf``.
 RADIUS_CAP = 1e6
-#: The reference box of ``--disturbance unit``: 1 mm, 1 cm/s, 10 cm/s^2 on both axes.
-UNIT_HALF_WIDTHS = (1e-3, 1e-2, 1e-1)
-
-
-@dataclass(frozen=True)
-class DisturbanceBox:
-    """The box ``D = {w : |w[3 a + k]| <= half_widths[a][k]}`` for axis ``a`` (x, y) and coordinate
-    ``k`` (c, c', c'') in the units of x (16): m, m/s, m/s^2.  ``D = 0`` is the nominal certificate."""
-
-    x: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    y: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-    def __post_init__(self) -> None:
-        for axis, widths in zip(AXES, (self.x, self.y), strict=True):
-            if len(widths) != 3:
-                raise ValueError(f"axis {axis}: 3 half-widths (c, v, a) expected, got {len(widths)}")
-            for name, h in zip(COORDINATES, widths, strict=True):
-                if not (isinstance(h, int | float) and math.isfinite(h) and h >= 0.0):
-                    raise ValueError(f"{axis}.{name} must be a finite number >= 0, got {h!r}")
-
-    @classmethod
-    def uniform(cls, c: float, v: float, a: float) -> DisturbanceBox:
-        """The same half-widths on both axes."""
-        return cls((c, v, a), (c, v, a))
-
-    @classmethod
-    def unit(cls) -> DisturbanceBox:
-        """The reference box :data:`UNIT_HALF_WIDTHS` (``--disturbance unit``)."""
-        return cls.uniform(*UNIT_HALF_WIDTHS)
-
-    @classmethod
-    def parse(cls, spec: str) -> DisturbanceBox:
-        """A box from ``"unit"`` or comma-separated ``KEY=VALUE`` items, ``KEY`` one of ``c, v, a``
-        (both axes) or ``x.c, y.a, ...`` (one axis, overriding a both-axes item), values in SI units;
-        unnamed coordinates are 0.  Raises ``ValueError`` on a malformed spec."""
-        text = spec.strip()
-        if text == "unit":
-            return cls.unit()
-        widths = {axis: [0.0, 0.0, 0.0] for axis in AXES}
-        items = [item.strip() for item in text.split(",")]
-        if not text or any(not item for item in items):
-            raise ValueError(f"empty item in {spec!r} (expected e.g. 'c=0.001,v=0.01,a=0.1' or 'unit')")
-        both, single = _parse_items(items)
-        for name, value in both.items():
-            for axis in AXES:
-                widths[axis][COORDINATES.index(name)] = value
-        for (axis, name), value in single.items():
-            widths[axis][COORDINATES.index(name)] = value
-        return cls(tuple(widths["x"]), tuple(widths["y"]))  # type: ignore[arg-type]
-
-    @property
-    def vector(self) -> np.ndarray:
-        """Half-widths in the order of x (16): ``(c_x, c'_x, c''_x, c_y, c'_y, c''_y)``."""
-        return np.array([*self.x, *self.y], dtype=float)
-
-    @property
-    def is_zero(self) -> bool:
-        return not np.any(self.vector)
-
-    def scaled(self, r: float) -> DisturbanceBox:
-        """``r D``."""
-        return DisturbanceBox(tuple(r * h for h in self.x), tuple(r * h for h in self.y))  # type: ignore[arg-type]
-
-    def corners(self, state_cols: np.ndarray) -> np.ndarray:
-        """Corners of D restricted to the coordinates ``state_cols`` (rows, in that order): every sign
-        pattern of the non-zero half-widths (zero half-widths are 0 in every corner); one zero row when
-        all are zero."""
-        h = self.vector[np.asarray(state_cols, dtype=int)]
-        free = np.flatnonzero(h > 0.0)
-        rows = []
-        for signs in itertools.product((-1.0, 1.0), repeat=len(free)):
-            w = np.zeros(len(h))
-            w[free] = np.array(signs) * h[free]
-            rows.append(w)
-        return np.array(rows)
-
-    def to_json_dict(self) -> dict[str, dict[str, float]]:
-        """``{"x": {"c": .., "v": .., "a": ..}, "y": {...}}`` (m, m/s, m/s^2)."""
-        return {
-            axis: dict(zip(COORDINATES, w, strict=True))
-            for axis, w in zip(AXES, (self.x, self.y), strict=True)
-        }
-
-    def label(self) -> str:
-        """A one-line description, e.g. ``x: c=0.0005 v=0.005 a=0.05; y: ...``."""
-        return "; ".join(
-            f"{axis}: " + " ".join(f"{n}={h:g}" for n, h in zip(COORDINATES, w, strict=True))
-            for axis, w in zip(AXES, (self.x, self.y), strict=True)
-        )
-
-
-def _parse_items(items: list[str]) -> tuple[dict[str, float], dict[tuple[str, str], float]]:
-    """``KEY=VALUE`` items split into both-axes keys and per-axis keys (see :meth:`DisturbanceBox.parse`)."""
-    both: dict[str, float] = {}
-    single: dict[tuple[str, str], float] = {}
-    for item in items:
-        key, sep, raw = item.partition("=")
-        key = key.strip()
-        if not sep:
-            raise ValueError(f"item {item!r} is not KEY=VALUE")
-        try:
-            value = float(raw)
-        except ValueError:
-            raise ValueError(f"{key}: {raw.strip()!r} is not a number") from None
-        if not (math.isfinite(value) and value >= 0.0):
-            raise ValueError(f"{key}: must be a finite number >= 0, got {raw.strip()!r}")
-        axis, dot, name = key.rpartition(".")
-        if name not in COORDINATES or (dot and axis not in AXES):
-            raise ValueError(f"unknown key {key!r} (expected c, v, a or x.c, ..., y.a)")
-        target = (axis, name) if dot else name
-        if target in (single if dot else both):
-            raise ValueError(f"{key} given twice")
-        if dot:
-            single[(axis, name)] = value
-        else:
-            both[name] = value
-    return both, single
 
 
 class RadiusLP:

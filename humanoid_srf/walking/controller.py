@@ -71,7 +71,7 @@ class WalkingController:
             timeline, self.command_clipped = timeline.saturated(envelope)
         self.timeline = timeline
         self.supervisor = Supervisor(settings, self.ik_dt, timeline)
-        self.metrics = WalkMetrics()
+        self.metrics = WalkMetrics(disturbance=config.disturbance.vector)
         self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt)
         self.last_stabilizer: StabilizerOutput | None = None
         self.time = 0.0

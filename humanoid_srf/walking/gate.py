@@ -139,6 +139,9 @@ def default_cache_dir() -> Path:
 
 #: The summary line of a certificate that holds (:func:`~humanoid_srf.feasibility.summary_table`).
 HOLDS_LINE = "strong recursive feasibility (6): HOLDS;"
+#: The robust verdict line of the summary (with a disturbance box), and its holding form.
+ROBUST_LINE = "robust strong recursive feasibility for D:"
+ROBUST_HOLDS_LINE = "robust strong recursive feasibility for D: HOLDS;"
 
 
 def _read_cache(
@@ -164,7 +167,7 @@ def _read_cache(
     robot, holds, summary = data.get("robot"), data.get("holds"), data.get("summary")
     if not (isinstance(robot, str) and isinstance(holds, bool) and isinstance(summary, str)):
         return None
-    if holds != (HOLDS_LINE in summary):
+    if holds != (HOLDS_LINE in summary and (ROBUST_LINE not in summary or ROBUST_HOLDS_LINE in summary)):
         return None  # the verdict contradicts its own summary
     return WalkingCertificate(robot, parameter_hash, holds, summary, version, True)
 
@@ -190,7 +193,9 @@ def walking_certificate(
     """Certify ``config`` with the exact method, or reuse the cached verdict.
 
     Certified: every transition of the walking cycle (both sides) and of a stop commanded at any phase
-    (:func:`~humanoid_srf.schedule.stopping_phases`), since ``walk`` may be told to stop.
+    (:func:`~humanoid_srf.schedule.stopping_phases`), since ``walk`` may be told to stop; when the
+    configuration has a disturbance box D (its MPC is then tightened for it), robust SRF against D at
+    every one of them too (the verdict holds only when both do).
 
     ``cache_dir=None`` disables the cache; so does a key (:func:`cache_key`) that cannot be created
     or is not trusted.  Entries are authenticated by their HMAC (module docstring).
@@ -207,10 +212,10 @@ def walking_certificate(
             return cached
     if progress:
         progress(f"certifying {config.robot.name} (parameter hash {digest[:12]}) with the exact method")
-    certificate = certify(config, method="exact", stopping=True)
-    verdict = WalkingCertificate(
-        config.robot.name, digest, certificate.holds, summary_table(certificate), version
-    )
+    box = None if config.disturbance.is_zero else config.disturbance
+    certificate = certify(config, method="exact", stopping=True, disturbance=box)
+    holds = certificate.holds and certificate.robust_holds is not False
+    verdict = WalkingCertificate(config.robot.name, digest, holds, summary_table(certificate), version)
     if path is not None and key is not None:
         _write_cache(path, verdict, key, progress)
     return verdict

@@ -42,7 +42,10 @@ class WalkSummary:
     walking; ``command_clipped``: the command was outside the command envelope and was saturated to it,
     ``applied_command`` the (vx, vy) [m/s] actually commanded (the last entry of a timeline);
     ``pushes``: the pushes applied (time, fx, fy, duration, impulse); ``interrupted``: the walk was
-    stopped by an interrupt (SIGINT/SIGTERM) at ``duration_s``.
+    stopped by an interrupt (SIGINT/SIGTERM) at ``duration_s``; ``disturbance_box``: the box D of the
+    configuration (half-widths per axis, c, c', c''), which its MPC is tightened and certified for;
+    ``outside_disturbance``: the walking samples whose one-step error left D (some ``|w_i| > h_i``:
+    the certificate does not cover those steps; with D = 0 every sample with an error counts).
     """
 
     fell: bool
@@ -78,6 +81,8 @@ class WalkSummary:
     applied_command: list[float] = field(default_factory=lambda: [0.0, 0.0])
     pushes: list[dict[str, float]] = field(default_factory=list)
     interrupted: bool = False
+    disturbance_box: dict[str, list[float]] = field(default_factory=dict)
+    outside_disturbance: int = 0
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
@@ -116,6 +121,8 @@ class WalkMetrics:
     standing_errors: list[np.ndarray] = field(default_factory=list)
     projections: int = 0
     max_projection_velocity: float = 0.0
+    #: half-widths (6,) of the configuration's disturbance box D (c, c', c'' per axis)
+    disturbance: np.ndarray = field(default_factory=lambda: np.zeros(6))
 
     def record_plan(self, projection: StateProjection, milliseconds: float) -> None:
         """One MPC sample: its projection of the measured state onto X and its compute time."""
@@ -135,6 +142,10 @@ class WalkMetrics:
         stand-still after a stop (a double support the certificate does not cover) apart."""
         if error is not None:
             (self.standing_errors if standing else self.one_step_errors).append(np.abs(error))
+
+    def outside_disturbance(self) -> int:
+        """Walking samples whose one-step error left the box D (some ``|w_i| > h_i``)."""
+        return sum(bool(np.any(w > self.disturbance)) for w in self.one_step_errors)
 
     def record_tick(
         self,
@@ -202,4 +213,6 @@ class WalkMetrics:
             projections=self.projections,
             max_projection_position_m=self.max_projection,
             max_projection_velocity_mps=self.max_projection_velocity,
+            disturbance_box={"x": self.disturbance[:3].tolist(), "y": self.disturbance[3:].tolist()},
+            outside_disturbance=self.outside_disturbance(),
         )
