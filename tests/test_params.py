@@ -199,7 +199,8 @@ def test_a_base_preset_fills_the_missing_keys_and_says_which():
     }
     # An almost empty file is the base preset itself.
     assert read_config_dict({"base": "hrp2"}).config == hrp2()
-    assert len(read_config_dict({"base": "hrp2"}).from_base) == 22  # 20 robot and mpc leaves, disturbance.x and .y
+    # 20 robot and mpc leaves, and disturbance.x, disturbance.y
+    assert len(read_config_dict({"base": "hrp2"}).from_base) == 22
 
 
 @pytest.mark.parametrize("base", ["hrp2", "talos"])
