@@ -1,8 +1,13 @@
-"""Benchmark: time of one MPC step (constraint update + QP solve) on the LIPM closed loop.
+"""Benchmark: time of one MPC step.
 
-Usage: python benchmarks/bench_mpc.py [--duration 20] [--repeats 3]
-Prints the median and 95th percentile per preset, warm versus cold start (the first visit of each
-phase, which builds its matrices and solver, is excluded: that is set-up, not a step).
+Usage: python benchmarks/bench_mpc.py [--duration 20] [--repeats 3] [--walk-duration 10]
+
+1. The loop's path: what the walking loop does at every sample (:meth:`PlannerStep.solve`: the probe
+   solve from the measured state, and the projector only on the fault path), timed inside real Talos
+   walks in MuJoCo (the summary's ``mpc_ms_median``), with the number of fault samples.
+2. The QP alone (constraint update + proxsuite solve) on the LIPM closed loop, per preset, warm versus
+   cold start (the first visit of each phase, which builds its matrices and solver, is excluded: that
+   is set-up, not a step).
 """
 
 from __future__ import annotations
@@ -38,11 +43,31 @@ def solve_times(name: str, warm: bool, duration: float) -> tuple[np.ndarray, int
     return np.array(times), mpc.fallbacks
 
 
+def loop_path(walk_duration: float, repeats: int) -> None:
+    """Part 1 of the module docstring: median over ``repeats`` walks of the per-walk median."""
+    from humanoid_srf.walking.loop import walk
+    from humanoid_srf.walking.settings import WalkSettings
+
+    medians, faults = [], []
+    for _ in range(repeats):
+        summary = walk(preset("talos"), WalkSettings(duration=walk_duration, speed=0.3))
+        medians.append(summary.mpc_ms_median)
+        faults.append(summary.projections)
+    print(
+        f"loop path (talos, {walk_duration:g} s at 0.3 m/s, {repeats} walks): MPC step median "
+        f"{np.median(medians):.3f} ms (per walk {', '.join(f'{m:.3f}' for m in medians)}), "
+        f"fault-path samples {faults}"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="walked seconds per run")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--walk-duration", type=float, default=10.0, help="seconds per walk (0: skip)")
     args = parser.parse_args()
+    if args.walk_duration > 0:
+        loop_path(args.walk_duration, args.repeats)
     print(f"{'preset':8} {'start':5} {'median ms':>10} {'p95 ms':>8} {'solves':>7} {'fallbacks':>9}")
     medians = {}
     for name in ("hrp2", "talos"):

@@ -36,6 +36,9 @@ _INF = 1e20
 NOMINAL_STEP_MARGIN = 0.01
 #: Largest constraint violation [m] accepted in a returned plan.
 FEASIBILITY_TOL = 1e-6
+#: Iteration cap of a probe solve (:meth:`WalkingMPC.plan` with ``probe=True``): the walk's warm-started
+#: plans take 12-20 iterations; 100 leaves 5x that before a state is handed to the fault path.
+PROBE_MAX_ITER = 100
 _POSITION_ROWS = (0, 3)
 _ACCEPTED = (
     proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED,
@@ -69,8 +72,13 @@ def nominal_separation(config: WalkingConfig, lateral_velocity: float) -> float:
     margin + |v| t_s)``.  Only the cost changes (the pull towards ``n_j``), never the constraints.
     """
     (_, y_min), _ = config.robot.step_region.bounds()
+    return _separation(config, float(y_min), lateral_velocity)
+
+
+def _separation(config: WalkingConfig, y_min: float, lateral_velocity: float) -> float:
+    """:func:`nominal_separation` with the lateral lower bound ``y_min`` of S already computed."""
     reach = abs(float(lateral_velocity)) * config.mpc.step_duration
-    return max(config.robot.feet_separation, float(y_min) + NOMINAL_STEP_MARGIN + reach)
+    return max(config.robot.feet_separation, y_min + NOMINAL_STEP_MARGIN + reach)
 
 
 class InfeasibleMPCError(HumanoidSRFError, RuntimeError):
@@ -298,6 +306,8 @@ class WalkingMPC:
         self.fallbacks = 0
         N = config.mpc.horizon
         self._Phi, self._Gamma = state_prediction(config.mpc.sampling_time, N)
+        # S's lateral lower bound (nominal_separation), computed once: its vertex enumeration is not free.
+        self._step_y_min = float(config.robot.step_region.bounds()[0][1])
 
     # ------------------------------------------------------------------------------------ QP data
     def _phase_qp(self, phase: Phase) -> _PhaseQP:
@@ -378,7 +388,7 @@ class WalkingMPC:
 
     def nominal_separation(self, lateral_velocity: float) -> float:
         """:func:`nominal_separation` of this MPC's configuration."""
-        return nominal_separation(self.config, lateral_velocity)
+        return _separation(self.config, self._step_y_min, lateral_velocity)
 
     def plan(
         self,
@@ -387,11 +397,19 @@ class WalkingMPC:
         phase: Phase,
         velocity: np.ndarray,
         separation: float | None = None,
+        probe: bool = False,
     ) -> MPCPlan:
         """Solve the MPC at ``phase`` from the CoM state ``x_world`` (6,) with the support foot at
         ``support_foot`` (2,), tracking the CoM velocity command ``velocity`` (2,), the nominal steps
         ``separation`` [m] apart laterally (None: ``robot.feet_separation``; see
         :meth:`nominal_separation`).
+
+        ``probe=True`` is the walking loop's normal path: one solve with proxsuite's own infeasibility
+        detection and at most :data:`PROBE_MAX_ITER` iterations, and no fallback and no diagnosis when
+        it does not solve (the error's ``groups`` are then empty): a state outside X costs a few
+        milliseconds, not the closest-feasible iterations that a far infeasible state can drag to
+        seconds.  A probe that fails on a feasible state (proxsuite's detection misfires on thin sets)
+        only sends the caller to its fault path.
 
         Raises:
             InfeasibleMPCError: when no U satisfies (10)-(13) from this state.
@@ -415,7 +433,13 @@ class WalkingMPC:
         else:
             solver.update(g=g, b=b_eq, u=upper)
         guess = self._shifted_guess(phase) if self.warm_start else None
-        U, solved, iterations = self._solve(solver, guess, cs, upper, b_eq)
+        if probe:
+            U, solved, iterations = self._probe(solver, guess, cs, upper, b_eq)
+            if not solved:
+                self._previous = None
+                raise InfeasibleMPCError(x_world, support_foot, phase, {})
+        else:
+            U, solved, iterations = self._solve(solver, guess, cs, upper, b_eq)
         if not solved:
             # On a thin feasible set (a state on the boundary of X) the tight tolerance may not be
             # reached: solve afresh, cold, to the acceptance tolerance before declaring infeasibility.
@@ -431,6 +455,25 @@ class WalkingMPC:
         elapsed = time.perf_counter() - start
         self._previous = (phase, U, np.array(result.y), np.array(result.z))
         return self._make_plan(phase, support_foot, x, U, elapsed, iterations)
+
+    @classmethod
+    def _probe(
+        cls,
+        solver: proxsuite.proxqp.dense.QP,
+        guess: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
+        cs: ConstraintSet,
+        upper: np.ndarray,
+        b_eq: np.ndarray,
+    ) -> tuple[np.ndarray, bool, int]:
+        """:meth:`_solve` with proxsuite's infeasibility detection on and the iterations capped
+        (:meth:`plan` with ``probe=True``); the solver's settings are restored afterwards."""
+        settings = solver.settings
+        saved = settings.primal_infeasibility_solving, settings.max_iter
+        settings.primal_infeasibility_solving, settings.max_iter = False, PROBE_MAX_ITER
+        try:
+            return cls._solve(solver, guess, cs, upper, b_eq)
+        finally:
+            settings.primal_infeasibility_solving, settings.max_iter = saved
 
     @staticmethod
     def _solve(

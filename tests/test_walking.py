@@ -69,21 +69,22 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: ~5e-7 m (floating-point non-determinism in the solvers), far inside these.  History: issue 8 split
 #: the loop (0.74054 m, CoP median 43.16 mm), then gave the velocity integral anti-windup (0.73550 m,
 #: 43.29 mm); the stabilizer alone gave 0.90547 m, 36.71 mm; with the MPC's acceleration partly from
-#: the measured CoP (measured_acceleration = 0.75), these.  A change of the controller that moves these
-#: is a behaviour change: re-record them in the same commit and say so.
+#: the measured CoP (measured_acceleration = 0.75), 0.92700 m, 28.66 mm; planning from the measured
+#: state itself, the projector only on the fault path (issue 10, item 4), these.  A change of the
+#: controller that moves these is a behaviour change: re-record them in the same commit and say so.
 GOLDEN_4S = {
-    "distance_m": (0.9270016, 1e-3),
-    "lateral_m": (-0.0292518, 1e-3),
-    "cop_tracking_median_m": (0.0286553, 1e-4),
-    "cop_tracking_p95_m": (0.0693992, 1e-4),
-    "max_com_error_m": (0.0045201, 1e-4),
-    "final_com_speed_mps": (0.4129960, 1e-3),
+    "distance_m": (0.9414538, 1e-3),
+    "lateral_m": (-0.0261585, 1e-3),
+    "cop_tracking_median_m": (0.0299763, 1e-4),
+    "cop_tracking_p95_m": (0.0721333, 1e-4),
+    "max_com_error_m": (0.0044427, 1e-4),
+    "final_com_speed_mps": (0.4202635, 1e-3),
 }
 
 
 def test_short_walk_reproduces_the_golden_figures(short_walk) -> None:
     summary, _, _ = short_walk
-    assert summary.steps == 4 and summary.projected_states == 0
+    assert summary.steps == 4 and summary.projected_states == 0 and summary.projections == 0
     for key, (value, tolerance) in GOLDEN_4S.items():
         assert abs(getattr(summary, key) - value) <= tolerance, (key, getattr(summary, key), value)
 

@@ -8,7 +8,7 @@ import pytest
 
 from humanoid_srf.gait import GaitState
 from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
-from humanoid_srf.mpc import StateProjection
+from humanoid_srf.mpc import InfeasibleMPCError, StateProjection, WalkingMPC
 from humanoid_srf.params import talos
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import Measurement, lipm_state
@@ -240,6 +240,29 @@ def test_planner_step_predicts_by_equation_15_and_lands_on_the_measured_sole() -
     assert planner.gait.phase == Phase(0, Side.LEFT, planner.gait.phase.steps)
     planner.land(np.array([0.31, 0.12]))
     np.testing.assert_array_equal(planner.gait.support_foot, [0.31, 0.12])
+
+
+def test_planner_plans_from_the_measured_state_and_projects_only_on_a_fault() -> None:
+    """Issue 10 (item 4): a state in X is planned from as measured (no projection); a state outside X
+    (a CoM pushed to 2 m/s) goes through the fault path, which moves it into X and still plans."""
+    planner, _ = _planner_and_tracker(WalkSettings())
+    planner.advance(walking=True)
+    inside = planner.predicted_state()
+    out = planner.solve(inside, np.array([0.2, 0.0]))
+    assert out.projection.position_shift == 0.0 and out.projection.velocity_shift == 0.0
+    np.testing.assert_array_equal(planner.x_plan, inside)
+    planner.advance(walking=True)
+    pushed = planner.predicted_state()
+    pushed[1] += 2.0
+    with pytest.raises(InfeasibleMPCError) as probe:  # the probe alone: no fallback, no diagnosis
+        WalkingMPC(talos()).plan(
+            pushed, planner.gait.support_foot, planner.gait.phase, np.zeros(2), probe=True
+        )
+    assert probe.value.groups == {}
+    out = planner.solve(pushed, np.array([0.2, 0.0]))
+    assert out.projection.velocity_shift > 0.5
+    np.testing.assert_allclose(planner.x_plan, out.projection.state)
+    assert np.isfinite(out.plan.U).all()
 
 
 def test_tracker_reference_is_the_plan_at_the_next_sample() -> None:

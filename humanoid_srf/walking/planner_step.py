@@ -3,10 +3,11 @@
 1. advance the gait by one sample (:func:`~humanoid_srf.gait.advance_gait`); at a foot switch the new
    support foot is where the sole *really* landed (:meth:`PlannerStep.land`), so the MPC keeps planning
    from reality;
-2. project the measured state onto X (5) (:class:`~humanoid_srf.mpc.FeasibleStateProjector`): the full
-   robot is not a LIPM and its measured state may lie just outside X; planning from its closest point
-   of X keeps every plan inside the certified set;
-3. solve the MPC (:class:`~humanoid_srf.mpc.WalkingMPC`) from that state.
+2. solve the MPC (:class:`~humanoid_srf.mpc.WalkingMPC`) from the measured state;
+3. only when it cannot (the measured state left X: the full robot is not a LIPM, and a push or a
+   one-step error outside the certified box D can take it out), the fault path: project the measured
+   state onto X (5) (:class:`~humanoid_srf.mpc.FeasibleStateProjector`) and plan from its closest
+   point of X; the metrics count every such sample with its shifts.
 """
 
 from __future__ import annotations
@@ -18,7 +19,14 @@ import numpy as np
 
 from humanoid_srf.gait import GaitState, advance_gait
 from humanoid_srf.lipm import axis_dynamics, two_axis
-from humanoid_srf.mpc import FeasibleStateProjector, MPCPlan, StateProjection, WalkingMPC, support_frame_state
+from humanoid_srf.mpc import (
+    FeasibleStateProjector,
+    InfeasibleMPCError,
+    MPCPlan,
+    StateProjection,
+    WalkingMPC,
+    support_frame_state,
+)
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state
 
@@ -117,16 +125,25 @@ class PlannerStep:
         return self._A @ self.x_plan + self._B @ self.plan.jerk
 
     def solve(self, state: np.ndarray, velocity_reference: np.ndarray) -> PlannerOutput:
-        """Project ``state`` (world, 6,) onto X at the current phase and plan from it.
+        """Plan from ``state`` (world, 6,); only when the MPC cannot plan from it (the measured state
+        left X, which the certificate then does not cover) plan from its projection onto X.
+
+        The normal path is one probe solve of the MPC (:meth:`~humanoid_srf.mpc.WalkingMPC.plan`,
+        ``probe=True``); the projection it returns is the identity (zero shifts).  The fault path, the
+        projector (:class:`~humanoid_srf.mpc.FeasibleStateProjector`) and a full solve, is counted by
+        the metrics with the shifts it made.
 
         Raises:
             InfeasibleMPCError: when X is empty at this phase or the MPC has no solution.
         """
         start = time.perf_counter()
-        projection = self.projector.project(state, self.gait.support_foot, self.gait.phase)
+        foot, phase = self.gait.support_foot, self.gait.phase
         separation = self.mpc.nominal_separation(velocity_reference[1])
-        self.plan = self.mpc.plan(
-            projection.state, self.gait.support_foot, self.gait.phase, velocity_reference, separation
-        )
+        try:
+            self.plan = self.mpc.plan(state, foot, phase, velocity_reference, separation, probe=True)
+            projection = StateProjection(np.array(state, dtype=float), 0.0, 0.0, 0.0)
+        except InfeasibleMPCError:
+            projection = self.projector.project(state, foot, phase)
+            self.plan = self.mpc.plan(projection.state, foot, phase, velocity_reference, separation)
         self.x_plan = projection.state
         return PlannerOutput(self.plan, projection, (time.perf_counter() - start) * 1e3)
