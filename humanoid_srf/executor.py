@@ -1,7 +1,7 @@
-"""Run many independent cases, serially or in a process pool, and stream their results as they finish.
+"""Run many independent cases, serially, in a process pool or on a Ray cluster, and stream their
+results as they finish.
 
-The one executor of the many-case commands (``sweep``, ``pushes``; issue 12 adds Ray behind the same
-call).  Its contract:
+The one executor of the many-case commands (``campaign``, ``sweep``, ``pushes``).  Its contract:
 
 * a **case** is a plain, picklable description (a frozen dataclass) with a stable ``case_id`` (str),
   unique within a run; everything the computation needs is in it (seeds included), so that
@@ -20,16 +20,29 @@ open MuJoCo/Pinocchio/HiGHS handles or half-initialised state, as a ``fork`` wou
 fresh interpreter that imports the function's module on its first case and keeps it (and any
 module-level cache of that module, e.g. loaded models) for the cases that follow.
 
+A :class:`RayEngine` in place of the number of workers runs each case as a Ray task (``ray`` is the
+optional extra ``cluster``: ``pip install -e ".[cluster]"``; it is imported only then).  The function
+and the cases travel by pickle: a module-level function is pickled *by reference*, so every node of
+the cluster must have the same package installed (the workers of a local Ray started by
+:func:`ray.init` inherit this process's environment, ``PYTHONPATH`` included).  Results are gathered
+with :func:`ray.wait` as they finish; closing the iterator early cancels the tasks not finished
+(``ray.cancel(force=True)``).  Ray's own connection is process-wide: :func:`connect_ray` attaches this
+process to a cluster (kept for the next runs), and when it already is attached (a test that started a
+local Ray) that connection is used whatever the engine's address.  A local Ray started by
+:func:`run_cases` itself (``RayEngine(address=None)``) is shut down when the run ends.
+
 This module is generic: it imports nothing of :mod:`humanoid_srf`.
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import signal
 import traceback
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass
+from types import ModuleType
 from typing import Any, Protocol, TypeVar
 
 #: Start method of the worker processes (``fork`` is never used: see the module docstring).
@@ -65,6 +78,38 @@ class CaseFailure:
         return f"case {self.case_id} failed: {self.error}"
 
 
+@dataclass(frozen=True)
+class RayEngine:
+    """Run the cases as Ray tasks (one CPU each).
+
+    Attributes:
+        address: ``"auto"`` (the cluster started on this machine by ``ray start``), ``"HOST:PORT"``
+            (its head), or ``None``: start a local Ray in this process for the run (tests, benchmarks).
+        num_cpus: CPUs of that local Ray (``None``: all); ignored with an address.
+    """
+
+    address: str | None = None
+    num_cpus: int | None = None
+
+    def __str__(self) -> str:
+        return f"Ray at {self.address}" if self.address else "a local Ray"
+
+
+#: What runs the cases: a number of local worker processes, or a Ray cluster.
+Engine = int | RayEngine
+
+#: Niceness of the workers of a local Ray started here (Ray's default is 15: see :func:`connect_ray`);
+#: on a cluster, ``RAY_worker_niceness=0 ray start ...`` sets it (README).
+WORKER_NICENESS = 0
+
+#: The extra that installs Ray, named in :class:`EngineError` messages.
+RAY_EXTRA = 'pip install -e ".[cluster]"'
+
+
+class EngineError(RuntimeError):
+    """Ray is not installed, or no cluster answers at the address (raised before any case runs)."""
+
+
 #: ``progress(done, total, case, outcome)``, called in the parent after each finished case.
 Progress = Callable[[int, int, Any, Any], None]
 
@@ -82,9 +127,12 @@ def _call(function: Callable[[C], R], case: C) -> R | CaseFailure:
         return _failure(case.case_id, error)
 
 
-def _check(cases: Iterable[C], workers: int) -> list[C]:
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+def _check(cases: Iterable[C], workers: Engine) -> list[C]:
+    if isinstance(workers, RayEngine):
+        if workers.num_cpus is not None and workers.num_cpus < 1:
+            raise ValueError(f"num_cpus must be >= 1, got {workers.num_cpus!r}")
+    elif isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1 or a RayEngine, got {workers!r}")
     cases = list(cases)
     seen: set[str] = set()
     for case in cases:
@@ -100,13 +148,14 @@ def _check(cases: Iterable[C], workers: int) -> list[C]:
 def run_cases(
     function: Callable[[C], R],
     cases: Iterable[C],
-    workers: int = 1,
+    workers: Engine = 1,
     progress: Progress | None = None,
 ) -> Iterator[tuple[C, R | CaseFailure]]:
     """Run ``function`` on every case and yield ``(case, result)`` as each finishes.
 
-    ``function`` must be importable by name (a module-level function) when ``workers > 1``, and the
-    cases and results picklable.  ``progress(done, total, case, result)`` is called in this process
+    ``workers`` is a number of local processes or a :class:`RayEngine`.  ``function`` must be
+    importable by name (a module-level function) when ``workers > 1`` or on Ray, and the cases and
+    results picklable.  ``progress(done, total, case, result)`` is called in this process
     before each pair is yielded.  Every case is yielded exactly once, its result being a
     :class:`CaseFailure` when it raised.  Closing the iterator early (``break``, an interrupt)
     cancels the cases not started yet and waits for the running ones.
@@ -114,10 +163,16 @@ def run_cases(
     Raises:
         ValueError: ``workers < 1``, or two cases with the same ``case_id``.
         TypeError: a case without a str ``case_id``.
+        EngineError: on Ray, ``ray`` is not installed or the cluster does not answer.
     """
     cases = _check(cases, workers)
     total = len(cases)
-    stream = _serial(function, cases) if workers == 1 or total <= 1 else _pool(function, cases, workers)
+    if isinstance(workers, RayEngine):
+        stream = _ray(function, cases, workers)
+    elif workers == 1 or total <= 1:
+        stream = _serial(function, cases)
+    else:
+        stream = _pool(function, cases, workers)
     for done, (case, outcome) in enumerate(stream, start=1):
         if progress is not None:
             progress(done, total, case, outcome)
@@ -144,4 +199,82 @@ def _pool(function: Callable[[C], R], cases: list[C], workers: int) -> Iterator[
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-__all__ = ["START_METHOD", "Case", "CaseFailure", "Progress", "run_cases"]
+# -------------------------------------------------------------------------------------------- Ray
+
+
+def _import_ray() -> ModuleType:
+    try:
+        import ray
+    except ImportError:
+        raise EngineError(f"ray is not installed: {RAY_EXTRA}") from None
+    return ray
+
+
+def connect_ray(engine: RayEngine) -> bool:
+    """Attach this process to the engine's Ray (start a local one when ``address`` is None); returns
+    whether this call did (False: it already was attached, that connection is kept).
+
+    The SIGTERM handler this process had is restored afterwards (``ray.init`` replaces it).
+
+    Raises:
+        EngineError: ``ray`` is not installed, or no cluster at the address (``auto``: none started
+            on this machine).
+    """
+    ray = _import_ray()
+    if ray.is_initialized():
+        return False
+    handler = signal.getsignal(signal.SIGTERM)
+    options: dict[str, Any] = {"log_to_driver": False}  # a case's failure comes back as a CaseFailure
+    if engine.address is None:
+        # Ray runs its workers at nice 15 by default (RayConfig ``worker_niceness``): on a machine
+        # shared with other work that starves the cases, which are this run's main work.
+        system = {"worker_niceness": WORKER_NICENESS}
+        options |= {"num_cpus": engine.num_cpus, "include_dashboard": False, "_system_config": system}
+    try:
+        ray.init(address=engine.address, **options)
+    except ConnectionError as error:
+        hint = "start one with `ray start --head`, or give the head's HOST:PORT"
+        raise EngineError(f"no Ray cluster at {engine.address!r} ({error}); {hint}") from None
+    finally:
+        if handler is not None:
+            signal.signal(signal.SIGTERM, handler)
+    return True
+
+
+def _ray(
+    function: Callable[[C], R], cases: list[C], engine: RayEngine
+) -> Iterator[tuple[C, R | CaseFailure]]:
+    ray = _import_ray()
+    started = connect_ray(engine) and engine.address is None  # a local Ray of this run only
+    task = ray.remote(num_cpus=1, max_retries=0)(_call)  # a dead worker is a failure, as in the pool
+    pending: dict[Any, int] = {task.remote(function, c): i for i, c in enumerate(cases)}
+    try:
+        while pending:
+            finished, _ = ray.wait(list(pending), num_returns=1)
+            for ref in finished:
+                case = cases[pending.pop(ref)]
+                try:
+                    outcome = ray.get(ref)
+                except Exception as error:  # a worker that died, a result that does not unpickle, ...
+                    outcome = _failure(case.case_id, error)
+                yield case, outcome
+    finally:
+        for ref in pending:
+            ray.cancel(ref, force=True)
+        if started:
+            ray.shutdown()
+
+
+__all__ = [
+    "RAY_EXTRA",
+    "START_METHOD",
+    "WORKER_NICENESS",
+    "Case",
+    "CaseFailure",
+    "Engine",
+    "EngineError",
+    "Progress",
+    "RayEngine",
+    "connect_ray",
+    "run_cases",
+]

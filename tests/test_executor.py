@@ -1,16 +1,21 @@
-"""The executor (humanoid_srf.executor): every case once, the same results with 1 and 2 workers,
-results streamed as they finish, a failing case reported (not raised), and the sweep on top of it."""
+"""The executor (humanoid_srf.executor): every case once, the same results with 1 and 2 workers and on
+a local Ray, results streamed as they finish, a failing case reported (not raised), the sweep on top of
+it, and the ``--ray`` flag's errors."""
 
 from __future__ import annotations
 
 import os
+import sys
 import time
 from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
-from humanoid_srf.executor import CaseFailure, run_cases
+from humanoid_srf.cli import main
+from humanoid_srf.executor import CaseFailure, EngineError, RayEngine, connect_ray, run_cases
+
+RAY_MISSING = 'ray is not installed (pip install -e ".[cluster]"): the Ray engine is not tested'
 
 
 @dataclass(frozen=True)
@@ -103,3 +108,69 @@ def test_sweep_gives_the_same_rows_with_1_and_2_workers():
     assert same[0] == same[1]
     assert [(r.horizon, r.steps) for r in rows[0]] == [(8, 1), (8, 2)]
     assert [r.status for r in rows[0]] == ["fails", "invalid"]
+
+
+# ------------------------------------------------------------------------------------------------ Ray
+
+
+def dies_or_seeded(case: Case) -> tuple[int, float]:
+    """``seeded``, but a negative seed kills the worker (a crash in a C extension looks the same)."""
+    if case.seed < 0:
+        os._exit(3)
+    return seeded(case)
+
+
+def test_without_ray_the_engine_names_the_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # ``import ray`` raises ImportError
+    with pytest.raises(EngineError, match=r'ray is not installed: pip install -e "\.\[cluster\]"'):
+        list(run_cases(seeded, CASES, workers=RayEngine("auto")))
+    assert main(["sweep", "--ray", "auto", "--horizon", "8", "--steps", "1"]) == 2
+    assert main(["campaign", "--cases", "1", "--ray", "auto"]) == 2
+
+
+def test_no_cluster_for_auto_is_one_clear_line(monkeypatch, tmp_path, capsys):
+    ray = pytest.importorskip("ray", reason=RAY_MISSING)
+    if ray.is_initialized():
+        pytest.skip("this process is attached to a Ray already")
+    monkeypatch.setenv("RAY_TMPDIR", str(tmp_path))  # where ``auto`` looks for a cluster: none there
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    with pytest.raises(EngineError, match=r"no Ray cluster at 'auto'.*ray start --head"):
+        connect_ray(RayEngine("auto"))
+    assert main(["pushes", "--ray", "auto", "--directions", "1", "--phases", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "--ray" in err and "ray start --head" in err and "Traceback" not in err
+
+
+def test_workers_and_ray_are_exclusive(capsys):
+    with pytest.raises(SystemExit) as exited:
+        main(["campaign", "--cases", "1", "--workers", "2", "--ray", "auto"])
+    assert exited.value.code == 2
+    assert "not allowed with argument" in capsys.readouterr().err
+
+
+def test_a_local_ray_gives_the_serial_results_and_reports_failures(monkeypatch):
+    """The executor's own local Ray (started and shut down by the run): the same values as in this
+    process, every case once, a raising case and a dead worker as failures, the others unharmed."""
+    ray = pytest.importorskip("ray", reason=RAY_MISSING)
+    if ray.is_initialized():
+        pytest.skip("this process is attached to a Ray already")
+    # The workers import this module by name (the function is pickled by reference): put it on the
+    # path they inherit from the local Ray this run starts.
+    here = os.path.dirname(__file__)
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [here, os.environ.get("PYTHONPATH")])))
+    cases = [*CASES, Case("bad", 2, fail=True), Case("dies", -1)]
+    seen = []
+    pairs = list(
+        run_cases(dies_or_seeded, cases, RayEngine(num_cpus=2), progress=lambda *a: seen.append(a[:2]))
+    )
+    assert not ray.is_initialized()  # the run's own Ray is shut down
+    results = {case.case_id: result for case, result in pairs}
+    assert sorted(results) == sorted(c.case_id for c in cases)
+    assert [done for done, _ in seen] == list(range(1, len(cases) + 1))
+    serial = _values(run_cases(seeded, CASES, workers=1))
+    assert {c.case_id: results[c.case_id][1] for c in CASES} == serial
+    assert os.getpid() not in {results[c.case_id][0] for c in CASES}
+    assert isinstance(results["bad"], CaseFailure)
+    assert results["bad"].error == "ValueError: case bad was told to fail"
+    assert "seeded" in results["bad"].traceback
+    assert isinstance(results["dies"], CaseFailure) and results["dies"].case_id == "dies"

@@ -41,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-from humanoid_srf.executor import CaseFailure, run_cases
+from humanoid_srf.executor import CaseFailure, Engine, run_cases
 from humanoid_srf.params import ConfigError, WalkingConfig
 from humanoid_srf.walking.commands import CommandTimeline, random_timeline
 from humanoid_srf.walking.model_errors import ModelErrors
@@ -221,11 +221,13 @@ def run_campaign(
     cases: list[MonteCarloCase],
     out: Path,
     config_path: Path,
-    workers: int = 1,
+    workers: Engine = 1,
     progress: Callable[[int, int, dict[str, Any]], None] | None = None,
 ) -> dict[str, dict[str, Any]]:
     """Run the cases not yet finished in ``out/cases.jsonl``, appending one flushed row per case as it
-    finishes; returns every row of the file by case id.  The caller certifies first (the gate)."""
+    finishes (in completion order: :func:`summarize` sorts); returns every row of the file by case id.
+    ``workers``: local processes or a :class:`~humanoid_srf.executor.RayEngine`.  The caller certifies
+    first (the gate)."""
     path = out / ROWS
     rows = read_rows(path)
     done = finished(rows)

@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from humanoid_srf.errors import HumanoidSRFError
-from humanoid_srf.executor import CaseFailure, run_cases
+from humanoid_srf.executor import CaseFailure, Engine, RayEngine, run_cases
 from humanoid_srf.params import ConfigError, WalkingConfig
 
 if TYPE_CHECKING:
@@ -409,7 +409,8 @@ class PushCampaignResult:
     phases: tuple[PushPhase, ...]
     results: tuple[PushResult, ...]
     baseline: Trial | None
-    workers: int
+    #: The number of local workers, or where the cases ran on Ray (``"Ray at auto"``).
+    workers: int | str
     seconds: float
 
     @property
@@ -470,7 +471,7 @@ def _failed(case: PushCase, failure: CaseFailure) -> PushResult:
 def run_campaign(
     config: WalkingConfig,
     campaign: PushCampaign,
-    workers: int = 1,
+    workers: Engine = 1,
     progress: Callable[[int, int, PushResult], None] | None = None,
     baseline: bool = True,
 ) -> PushCampaignResult:
@@ -508,7 +509,7 @@ def run_campaign(
         phases,
         tuple(done[case.case_id] for case in cases),
         base,
-        workers,
+        str(workers) if isinstance(workers, RayEngine) else workers,
         time.perf_counter() - started,
     )
 
@@ -554,7 +555,8 @@ def table(result: PushCampaignResult) -> str:
         lines.append(f"worst: {_impulse(worst.max_impulse_Ns)} N s, {where}{falls}")
     walks = sum(r.walks for r in result.results)
     lines.append(
-        f"{len(result.results)} cases, {walks} walks, {result.seconds:.0f} s on {result.workers} worker(s)"
+        f"{len(result.results)} cases, {walks} walks, {result.seconds:.0f} s on "
+        + (result.workers if isinstance(result.workers, str) else f"{result.workers} worker(s)")
     )
     for failed in result.failures:
         lines.append(f"case {failed.case_id} failed: {failed.error}")

@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -21,8 +20,11 @@ from humanoid_srf.cli.common import (
     EXIT_OK,
     CommandError,
     add_config_arguments,
+    add_engine_arguments,
     check_output_dir,
     config_from_arguments,
+    describe_engine,
+    engine_from_arguments,
     progress,
 )
 from humanoid_srf.params import ConfigError, to_toml
@@ -36,9 +38,8 @@ DEFAULT_OUT = Path("campaign")
 
 def check_arguments(args: argparse.Namespace) -> None:
     """Refuse (``ConfigError`` naming the flag: exit 2) a count below 1, a duration <= 0, a seed < 0."""
-    for flag, value in (("--cases", args.cases), ("--workers", args.workers)):
-        if value < 1:
-            raise ConfigError(flag, f"must be an integer >= 1, got {value}")
+    if args.cases < 1:
+        raise ConfigError("--cases", f"must be an integer >= 1, got {args.cases}")
     if args.seed < 0:
         raise ConfigError("--seed", f"must be an integer >= 0, got {args.seed}")
     if not (math.isfinite(args.duration) and args.duration > 0):
@@ -70,6 +71,7 @@ def cmd_campaign(args: argparse.Namespace) -> int:
 
     check_arguments(args)
     config = config_from_arguments(args)
+    engine = engine_from_arguments(args)
     out: Path = args.out
     settings = {
         "robot": config.robot.name,
@@ -93,10 +95,10 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     left = len(cases) - len(mc.finished(mc.read_rows(out / mc.ROWS)) & {c.case_id for c in cases})
     print(
         f"campaign: {args.cases} cases of {args.duration:g} s (seed {args.seed}), {left} to run "
-        f"on {args.workers} worker(s); rows in {out / mc.ROWS}",
+        f"on {describe_engine(engine)}; rows in {out / mc.ROWS}",
         file=sys.stderr,
     )
-    rows = mc.run_campaign(cases, out.resolve(), config_path, args.workers, _report)
+    rows = mc.run_campaign(cases, out.resolve(), config_path, engine, _report)
     ids = {c.case_id for c in cases}
     summary = mc.summarize([r for cid, r in rows.items() if cid in ids], settings)
     atomic_write_text(out / mc.SUMMARY, json.dumps(summary, indent=2) + "\n")
@@ -124,7 +126,7 @@ def register(subparsers: Subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="campaign seed (case i: SeedSequence(seed, (i,)))")
     p.add_argument("--duration", type=float, default=10.0, help="walking time of each case [s] (default 10)")
     p.add_argument("--pushes", action="store_true", help="one random push on the pelvis per case")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
+    add_engine_arguments(p)
     p.add_argument(
         "--out",
         type=Path,

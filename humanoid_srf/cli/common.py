@@ -25,6 +25,7 @@ from humanoid_srf.atomic_io import (
     check_output_file,
 )
 from humanoid_srf.errors import HumanoidSRFError
+from humanoid_srf.executor import RAY_EXTRA, Engine, EngineError, RayEngine, connect_ray
 from humanoid_srf.params import (
     PRESETS,
     TERMINAL_CONSTRAINTS,
@@ -70,6 +71,45 @@ class CommandError(HumanoidSRFError):
 def progress(message: str) -> None:
     """Print one indented progress line on stderr (flushed: it is interleaved with long runs)."""
     print(f"  {message}", file=sys.stderr, flush=True)
+
+
+def add_engine_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--workers N | --ray auto|ADDRESS``: where the cases run (:func:`engine_from_arguments`)."""
+    engine = parser.add_mutually_exclusive_group()
+    engine.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    engine.add_argument(
+        "--ray",
+        metavar="auto|ADDRESS",
+        help="run the cases on a Ray cluster: 'auto' (started on this machine by `ray start --head`) "
+        f"or its head's HOST:PORT (needs the extra: {RAY_EXTRA})",
+    )
+
+
+def engine_from_arguments(args: argparse.Namespace) -> Engine:
+    """The engine of ``--workers``/``--ray``, connected (``--ray``) before any work starts.
+
+    Raises:
+        ConfigError: ``--workers`` below 1; ``--ray`` empty, ray not installed, or no cluster there
+            (exit 2).
+    """
+    if args.ray is not None:
+        if not args.ray.strip():
+            raise ConfigError("--ray", "must be 'auto' or the head's HOST:PORT, got ''")
+        engine = RayEngine(args.ray.strip())
+        try:
+            connect_ray(engine)
+        except EngineError as error:
+            raise ConfigError("--ray", str(error)) from None
+        return engine
+    workers = os.cpu_count() or 1 if args.workers is None else args.workers
+    if workers < 1:
+        raise ConfigError("--workers", f"must be an integer >= 1, got {workers}")
+    return workers
+
+
+def describe_engine(engine: Engine) -> str:
+    """``"2 worker(s)"`` or ``"Ray at auto"``, for the progress lines."""
+    return str(engine) if isinstance(engine, RayEngine) else f"{engine} worker(s)"
 
 
 def add_config_arguments(parser: argparse.ArgumentParser, overrides: bool = True) -> None:
@@ -294,9 +334,12 @@ __all__ = [
     "InterruptSignals",
     "Interrupted",
     "add_config_arguments",
+    "add_engine_arguments",
     "check_output",
     "check_output_dir",
     "config_from_arguments",
+    "describe_engine",
+    "engine_from_arguments",
     "finish_recording",
     "is_stdout",
     "loaded_from_arguments",

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -18,7 +17,10 @@ from humanoid_srf.cli.common import (
     EXIT_OK,
     CommandError,
     add_config_arguments,
+    add_engine_arguments,
     config_from_arguments,
+    describe_engine,
+    engine_from_arguments,
     progress,
 )
 from humanoid_srf.params import ConfigError
@@ -31,7 +33,6 @@ if TYPE_CHECKING:
 _POSITIVE = (
     ("--directions", "directions", True),
     ("--phases", "phases", True),
-    ("--workers", "workers", True),
     ("--steady-cycles", "steady_cycles", True),
     ("--push-duration", "push_duration", False),
     ("--resolution", "resolution", False),
@@ -101,6 +102,7 @@ def cmd_pushes(args: argparse.Namespace) -> int:
 
     check_arguments(args)
     config = config_from_arguments(args)
+    engine = engine_from_arguments(args)
     campaign = PushCampaign(
         speed=args.speed,
         directions=args.directions,
@@ -120,11 +122,11 @@ def cmd_pushes(args: argparse.Namespace) -> int:
     total = campaign.directions * campaign.phases
     print(
         f"push campaign: {campaign.directions} directions x {campaign.phases} phases = {total} cases "
-        f"on {args.workers} worker(s)",
+        f"on {describe_engine(engine)}",
         file=sys.stderr,
     )
     try:
-        result = run_campaign(config, campaign, workers=args.workers, progress=_report)
+        result = run_campaign(config, campaign, workers=engine, progress=_report)
     except CampaignError as error:
         raise CommandError(str(error), EXIT_FAIL) from None
     print(table(result))
@@ -157,7 +159,7 @@ def register(subparsers: Subparsers) -> None:
     p.add_argument(
         "--max-impulse", type=float, default=256.0, help="largest impulse tried [N s] (default 256)"
     )
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
+    add_engine_arguments(p)
     p.add_argument("--out", type=Path, help="directory for pushes.json, pushes.csv and pushes.png")
     p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
     p.add_argument("--no-cache", action="store_true", help="always re-certify")

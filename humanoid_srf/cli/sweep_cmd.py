@@ -4,14 +4,19 @@ durations (and samplings)."""
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, TypeVar
 
 from humanoid_srf.atomic_io import atomic_directory
-from humanoid_srf.cli.common import EXIT_OK, check_output_dir
+from humanoid_srf.cli.common import (
+    EXIT_OK,
+    add_engine_arguments,
+    check_output_dir,
+    describe_engine,
+    engine_from_arguments,
+)
 from humanoid_srf.params import TERMINAL_CONSTRAINTS, ConfigError, load_config, preset
 
 if TYPE_CHECKING:
@@ -33,8 +38,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from humanoid_srf.feasibility.sweep import sweep, sweep_table, write_csv, write_json
 
     check_output_dir(args.out, "--out")
-    if args.workers < 1:
-        raise ConfigError("--workers", f"must be >= 1, got {args.workers}")
+    engine = engine_from_arguments(args)
     base = load_config(args.config) if args.config else preset(args.preset)
     if args.terminal:
         base = base.replace_mpc(terminal=args.terminal)
@@ -43,14 +47,14 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     durations = parse_list(float, args.step_duration, "--step-duration")
     samplings = parse_list(float, args.sampling, "--sampling") if args.sampling else [base.mpc.sampling_time]
     total = len(horizons) * len(steps) * len(durations) * len(samplings)
-    print(f"sweeping {total} combinations on {args.workers} worker(s)", file=sys.stderr)
+    print(f"sweeping {total} combinations on {describe_engine(engine)}", file=sys.stderr)
     done: list[object] = []
 
     def count(row: object) -> None:
         done.append(row)
         print(f"  {len(done)}/{total}", file=sys.stderr, flush=True)
 
-    rows = sweep(base, horizons, steps, durations, samplings, workers=args.workers, progress=count)
+    rows = sweep(base, horizons, steps, durations, samplings, workers=engine, progress=count)
     print(sweep_table(rows))
     if args.out:
         with atomic_directory(args.out) as directory:  # a new directory appears complete
@@ -73,6 +77,6 @@ def register(subparsers: Subparsers) -> None:
     p.add_argument("--steps", default="1,2,3", help="comma-separated m values")
     p.add_argument("--step-duration", default="0.4,0.8,1.2", help="comma-separated t_s values [s]")
     p.add_argument("--sampling", default="", help="comma-separated T values [s] (default: the preset's)")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (default: all cores)")
+    add_engine_arguments(p)
     p.add_argument("--out", type=Path, help="directory for sweep.csv and sweep.json")
     p.set_defaults(func=cmd_sweep)
