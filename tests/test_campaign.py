@@ -38,10 +38,10 @@ def _same(a: dict, b: dict) -> None:
 
 
 @pytest.fixture(scope="module")
-def campaigns(tmp_path_factory):
+def campaigns(tmp_path_factory, certificate_cache):
     """The same 6 cases through 1 and through 2 workers (one certificate, cached)."""
     root = tmp_path_factory.mktemp("campaign")
-    cache = ["--cache-dir", str(root / "cache")]
+    cache = ["--cache-dir", str(certificate_cache)]
     for workers in (1, 2):
         code = main(
             ["campaign", *CASES, "--workers", str(workers), "--out", str(root / f"w{workers}"), *cache]
