@@ -80,8 +80,8 @@ def add_engine_arguments(parser: argparse.ArgumentParser) -> None:
     engine.add_argument(
         "--ray",
         metavar="auto|ADDRESS",
-        help="run the cases on a Ray cluster: 'auto' (started on this machine by `ray start --head`) "
-        f"or its head's HOST:PORT (needs the extra: {RAY_EXTRA})",
+        help="run the cases on a Ray cluster: 'auto' (RAY_ADDRESS, else the Ray started on this machine, "
+        f"e.g. by `ray start --head`) or its head's HOST:PORT (needs the extra: {RAY_EXTRA})",
     )
 
 
