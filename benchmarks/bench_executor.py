@@ -133,9 +133,11 @@ def main() -> None:
     )
     print(f"walks: Ray's cost per case over the 2-worker pool {1000 * (on_ray - two):+.1f} ms")
     pool_cost, ray_cost = cheap["pool, 2 workers"][0], cheap["Ray, 2 CPUs"][0]
+    ratio = f" ({ray_cost / pool_cost:.1f}x)" if pool_cost > 0 else " (the pool's is below the noise)"
     print(
         f"trivial: per case {1000 * pool_cost:.2f} ms (pool, 2 workers) vs {1000 * ray_cost:.2f} ms (Ray): "
-        f"Ray's overhead {1000 * (ray_cost - pool_cost):+.2f} ms per case ({ray_cost / pool_cost:.1f}x)"
+        f"Ray's overhead {1000 * (ray_cost - pool_cost):+.2f} ms per case{ratio}; a pool's start "
+        f"{cheap['pool, 2 workers'][1]:.2f} s per run"
     )
 
 
