@@ -24,6 +24,24 @@ Choices the paper leaves open (each explicit, see :mod:`humanoid_srf.params` and
     * C and S_j are the polygons of :class:`~humanoid_srf.params.RobotGeometry`, mirrored by the side
       of the foot they are relative to.
 
+Turning (:mod:`humanoid_srf.yaw`)
+    The yaw increments ``delta_1..delta_m`` of the predicted steps are decided before the QP, so every
+    region keeps its shape and only turns: with ``theta_j`` the yaw of foot j in the support frame
+    (``theta_0 = 0``) and ``R_j`` its rotation,
+
+    * (10) of sample k on foot j: ``A_P R_j^T (p_k - s_j) <= b_P``;
+    * (11) of sample k, rotated with the support foot of that sample: ``A_C R_j^T (c_k - s_j) <= b_C``;
+    * (12), rotated with the previous foot: ``A_S R_{j-1}^T (s_j - s_{j-1}) <= b_S - t(delta_j)``, where
+      ``t_r(delta) = max(0, h_{R(delta) P}(a_r) - h_P(a_r))`` (``h`` the support function, ``a_r`` row r
+      of ``A_S``) shrinks S by how much farther the turned sole reaches than the straight one along
+      each edge normal: the no-crossing bound of S was drawn for parallel feet, so a turned foot
+      (whose corners swing towards the other foot, toe or heel) keeps the same clearance.
+    * at a switch the successor is re-expressed in the new foot's frame (:func:`successor_map`): the
+      positions translated by ``-s_1``, then positions, velocities and accelerations rotated by
+      ``-delta_1``, so ``M`` couples x and y.
+
+    Zero increments give exactly today's matrices (no rotation is applied for an angle of exactly 0).
+
 Equalities
     (13) is kept as equality rows ``E_eq x + F_eq U = d_eq`` for the QP;
     :meth:`ConstraintSet.as_inequalities` writes each as two inequality rows for the verifier.
@@ -56,6 +74,7 @@ from humanoid_srf.schedule import (
     next_phase,
     transition_kind,
 )
+from humanoid_srf.yaw import advance_increments, relative_yaws, rotation
 
 #: Constraint groups, in the order their rows appear; the equation of the paper each one implements.
 GROUPS = {"cop": "(10)", "com": "(11)", "step": "(12)", "terminal": "(13)"}
@@ -100,7 +119,9 @@ class ConstraintSet:
     """Constraints (2) at one phase: ``E x + F U <= d`` and ``E_eq x + F_eq U = d_eq``.
 
     ``groups[r]`` / ``eq_groups[r]`` name the group of each row (a key of :data:`GROUPS`) and
-    ``samples[r]`` the prediction sample (or footstep index for ``"step"``) it comes from.
+    ``samples[r]`` the prediction sample (or footstep index for ``"step"``) it comes from;
+    ``increments`` are the yaw increments of the m predicted steps the rows were built for
+    (:mod:`humanoid_srf.yaw`; zeros when walking straight).
     """
 
     phase: Phase
@@ -114,6 +135,7 @@ class ConstraintSet:
     groups: tuple[str, ...]
     samples: tuple[int, ...]
     eq_groups: tuple[str, ...]
+    increments: tuple[float, ...] = ()
 
     def as_inequalities(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(E, F, d)`` with every equality written as two inequality rows (``<=`` and ``>=``)."""
@@ -160,18 +182,22 @@ def constraint_samples(config: WalkingConfig) -> range:
     return range(0, N + 1) if config.mpc.constraint_samples == "0..N" else range(1, N + 1)
 
 
-def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
+def build_constraints(
+    config: WalkingConfig, phase: Phase, increments: tuple[float, ...] | None = None
+) -> ConstraintSet:
     """Constraints (10)-(13) at ``phase``, in the support frame, as :class:`ConstraintSet`.
 
-    Rows per group:
-        cop (10): ``A_P (p_k - s_j(k)) <= b_P`` for each constraint sample k, with ``p_k = C_0 x_k`` (9);
-        com (11): ``A_C (c_k - s_j(k)) <= b_C`` likewise;
-        step (12): ``A_S (s_j - s_{j-1}) <= b_S`` for j = 1..m (``s_0 = 0``, the current foot);
-        terminal (13): ``xi_N - p_N = 0`` per axis, or the CoM at rest (equality rows, see
-        :func:`terminal_rows`).
+    ``increments``: yaw increments of the m predicted steps (:mod:`humanoid_srf.yaw`; None: straight).
+    Rows per group (``R_j`` the rotation of foot j, the identity without turning; module docstring):
+        cop (10): ``A_P R_j^T (p_k - s_j(k)) <= b_P`` for each constraint sample k, ``p_k = C_0 x_k`` (9);
+        com (11): ``A_C R_j^T (c_k - s_j(k)) <= b_C`` likewise;
+        step (12): ``A_S R_{j-1}^T (s_j - s_{j-1}) <= b_S - t(delta_j)`` for j = 1..m (``s_0 = 0``);
+        terminal (13): ``xi_N - p_N = 0`` per axis, or the CoM at rest (:func:`terminal_rows`).
     """
     mpc, robot = config.mpc, config.robot
     N, m = mpc.horizon, mpc.steps
+    increments = _checked_increments(config, increments)
+    thetas = (0.0, *relative_yaws(increments))
     layout = ULayout(N, m)
     omega = robot.omega
     Phi, Gamma = state_prediction(mpc.sampling_time, N)
@@ -200,8 +226,10 @@ def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
     groups: list[str] = []
     samples: list[int] = []
 
-    def add(name: str, index: int, region: Polygon, Ex: np.ndarray, Fu: np.ndarray) -> None:
+    def add(name: str, index: int, region: Polygon, Ex: np.ndarray, Fu: np.ndarray, theta: float) -> None:
         A, b = region.A_array, region.b_array
+        if theta != 0.0:  # the region turns with its foot: A R^T
+            A = A @ rotation(theta).T
         rows_E.append(A @ Ex)
         rows_F.append(A @ Fu)
         rows_d.append(b)
@@ -213,15 +241,10 @@ def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
         for k in constraint_samples(config):
             j = int(feet[k])
             Ex, Fu = point(row, k)
-            add(name, k, region_of(config, sides[j]), Ex, Fu - footstep(j))
+            add(name, k, region_of(config, sides[j]), Ex, Fu - footstep(j), thetas[j])
     for j in range(1, m + 1):
-        add(
-            "step",
-            j,
-            step_region(config, sides[j - 1]),
-            np.zeros((2, STATE_DIM)),
-            footstep(j) - footstep(j - 1),
-        )
+        region = turned_step_region(config, sides[j - 1], increments[j - 1])
+        add("step", j, region, np.zeros((2, STATE_DIM)), footstep(j) - footstep(j - 1), thetas[j - 1])
 
     E_eq, F_eq, eq_groups = terminal_rows(config, point)
     return ConstraintSet(
@@ -236,7 +259,35 @@ def build_constraints(config: WalkingConfig, phase: Phase) -> ConstraintSet:
         groups=tuple(groups),
         samples=tuple(samples),
         eq_groups=eq_groups,
+        increments=increments,
     )
+
+
+def _checked_increments(config: WalkingConfig, increments: tuple[float, ...] | None) -> tuple[float, ...]:
+    """``increments`` as a tuple of m finite floats (zeros for None)."""
+    m = config.mpc.steps
+    if increments is None:
+        return (0.0,) * m
+    values = tuple(float(v) for v in increments)
+    if len(values) != m or not all(np.isfinite(values)):
+        raise ValueError(f"increments must be m = {m} finite yaw increments [rad], got {increments!r}")
+    return values
+
+
+def turned_step_region(config: WalkingConfig, from_side: Side, increment: float) -> Polygon:
+    """S_j of (12) for a step turned by ``increment`` [rad] relative to the foot of side ``from_side``:
+    each edge ``a_r p <= b_r`` moved in by ``max(0, h_{R P}(a_r) - h_P(a_r))`` (``P`` the sole of the
+    new foot, ``h`` its support function), the extra reach of the turned sole along that normal.
+    ``increment == 0`` is :func:`step_region` itself."""
+    region = step_region(config, from_side)
+    if increment == 0.0:
+        return region
+    sole = sole_region(config, from_side.other).vertices()
+    A = region.A_array
+    straight = (A @ sole.T).max(axis=1)
+    turned = (A @ (sole @ rotation(increment).T).T).max(axis=1)
+    b = region.b_array - np.maximum(0.0, turned - straight)
+    return Polygon(A=region.A, b=tuple(float(v) for v in b))
 
 
 def terminal_rows(
@@ -284,8 +335,12 @@ class Transition:
         return self.M @ np.concatenate([x, kappa]) + self.c
 
 
-def successor_map(config: WalkingConfig, switch: bool) -> tuple[np.ndarray, np.ndarray]:
-    """``(M, c)`` of ``x_next = M @ concat(x, kappa) + c`` (1) with kappa of :meth:`ULayout.kappa`."""
+def successor_map(config: WalkingConfig, switch: bool, yaw: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """``(M, c)`` of ``x_next = M @ concat(x, kappa) + c`` (1) with kappa of :meth:`ULayout.kappa`.
+
+    At a switch onto a foot turned by ``yaw`` [rad] (its increment ``delta_1``), the successor is
+    translated by ``-s_1`` and then rotated by ``-yaw`` (positions, velocities and accelerations of
+    both axes): ``M`` couples x and y unless ``yaw == 0``."""
     A0, B0 = axis_dynamics(config.mpc.sampling_time)
     A, B = two_axis(A0), two_axis(B0)
     blocks = [A, B]
@@ -293,20 +348,45 @@ def successor_map(config: WalkingConfig, switch: bool) -> tuple[np.ndarray, np.n
         shift = np.zeros((STATE_DIM, 2))
         shift[0, 0] = shift[3, 1] = -1.0
         blocks.append(shift)
-    return np.hstack(blocks), np.zeros(STATE_DIM)
+    M = np.hstack(blocks)
+    if switch and yaw != 0.0:
+        M = state_rotation(-yaw) @ M
+    return M, np.zeros(STATE_DIM)
 
 
-def build_transition(config: WalkingConfig, phase: Phase, walking: bool = True) -> Transition:
-    """The transition from ``phase`` to the next phase (walking: new steps keep entering the horizon)."""
-    following_phase = next_phase(phase, config.mpc, walking)
+def state_rotation(theta: float) -> np.ndarray:
+    """6 x 6 rotation by ``theta`` of a state in the layout (16): position, velocity and acceleration
+    each rotate as 2-D vectors."""
+    return np.kron(rotation(theta), np.eye(3))
+
+
+def build_transition(
+    config: WalkingConfig,
+    phase: Phase,
+    walking: bool = True,
+    increments: tuple[float, ...] | None = None,
+    entering: float | None = None,
+) -> Transition:
+    """The transition from ``phase`` to the next phase (walking: new steps keep entering the horizon).
+
+    ``increments``: the yaw increments of the m predicted steps at ``phase`` (None: straight).  Those
+    at the next phase follow by :func:`humanoid_srf.yaw.advance_increments`: shifted at a switch, and
+    ``entering`` (None: unchanged) for the step entering the horizon.  So
+    ``increments = constant_increments(mpc, d)`` gives the time-invariant turning cycle of increment d,
+    and ``entering = d'`` at a new-step transition the change to the level d' of Theta.
+    """
+    mpc = config.mpc
+    increments = _checked_increments(config, increments)
+    following_phase = next_phase(phase, mpc, walking)
     switch = is_switch(phase, following_phase)
-    current = build_constraints(config, phase)
-    M, c = successor_map(config, switch)
+    current = build_constraints(config, phase, increments)
+    following_increments = advance_increments(increments, phase, mpc, walking, entering)
+    M, c = successor_map(config, switch, increments[0] if switch else 0.0)
     return Transition(
         current=current,
-        following=build_constraints(config, following_phase),
-        kind=transition_kind(phase, config.mpc, walking),
-        new_step=inserts_step(phase, config.mpc, walking),
+        following=build_constraints(config, following_phase, following_increments),
+        kind=transition_kind(phase, mpc, walking),
+        new_step=inserts_step(phase, mpc, walking),
         kappa_idx=current.layout.kappa(switch),
         M=M,
         c=c,

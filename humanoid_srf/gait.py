@@ -23,11 +23,13 @@ class GaitState:
         phase: the schedule phase (sample in step, support side, steps in use).
         support_foot: position (2,) of the current support foot.
         walking: False once a stop has been commanded: no new step enters the horizon.
+        support_yaw: world yaw of the current support foot [rad] (the planned one: the MPC's frame).
     """
 
     phase: Phase
     support_foot: np.ndarray
     walking: bool = True
+    support_yaw: float = 0.0
 
     @property
     def standing(self) -> bool:
@@ -46,8 +48,12 @@ def initial_gait(
 
 def advance_gait(gait: GaitState, plan: MPCPlan, config: WalkingConfig, walking: bool) -> GaitState:
     """The gait one sample later, after ``plan`` was applied; at a switch the swing foot lands on the
-    plan's first footstep.  ``walking=False`` commands a stop (no new step enters the horizon)."""
+    plan's first footstep, turned by its planned yaw.  ``walking=False`` commands a stop (no new step
+    enters the horizon)."""
     following = next_phase(gait.phase, config.mpc, walking)
     if not is_switch(gait.phase, following):
         return replace(gait, phase=following, walking=walking)
-    return GaitState(phase=following, support_foot=np.array(plan.footsteps[0]), walking=walking)
+    yaw = float(plan.footstep_yaws[0]) if len(plan.footstep_yaws) else gait.support_yaw
+    return GaitState(
+        phase=following, support_foot=np.array(plan.footsteps[0]), walking=walking, support_yaw=yaw
+    )

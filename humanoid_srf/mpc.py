@@ -11,6 +11,12 @@ Cost (weights in :class:`~humanoid_srf.params.CostWeights`), per axis, over the 
 with ``n_j = (v_x t_s, +-delta + v_y t_s)``.  The constraints are exactly those of
 :func:`humanoid_srf.constraints.build_constraints`, so the certified set is the solved set.
 
+Turning (:mod:`humanoid_srf.yaw`): with the yaw increments of the predicted steps given, everything is
+in the frame of the (turned) current support foot; the velocity reference ``v_ref`` is a command in
+that frame, rotated at each sample with the foot carrying it (``R_j(k) v_ref``), and the nominal step
+``n_j`` is rotated by the mean of the rotations of feet j-1 and j (``(R_{j-1} + R_j) / 2 n_j``: the chord
+of a turn about the midpoint between the feet).  Zero increments give exactly the straight cost.
+
 The QP is solved with proxsuite (dense), one solver object per phase of the cycle (its Hessian and
 constraint matrix depend only on the phase), warm-started from the previous plan shifted by a sample.
 """
@@ -18,17 +24,18 @@ constraint matrix depend only on the phase), warm-started from the previous plan
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import proxsuite
 from scipy.optimize import linprog
 
-from humanoid_srf.constraints import GROUPS, ConstraintSet, build_constraints
+from humanoid_srf.constraints import GROUPS, ConstraintSet, ULayout, build_constraints
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.lipm import STATE_DIM, cop_row, state_cop, state_prediction
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase, foot_indices, foot_sides
+from humanoid_srf.yaw import relative_yaws, rotation
 
 _INF = 1e20
 #: How far inside the step region S the trailing nominal step of sideways walking stays [m]
@@ -45,17 +52,29 @@ _ACCEPTED = (
 )
 
 
-def support_frame_state(x_world: np.ndarray, support_foot: np.ndarray) -> np.ndarray:
-    """CoM state relative to the support foot (positions shifted, velocities/accelerations unchanged)."""
+def support_frame_state(x_world: np.ndarray, support_foot: np.ndarray, yaw: float = 0.0) -> np.ndarray:
+    """CoM state (16) relative to the support foot at ``support_foot`` (2,) turned by ``yaw`` [rad]:
+    positions shifted, then positions, velocities and accelerations rotated by ``-yaw`` (not at all
+    for ``yaw == 0``)."""
     x = np.array(x_world, dtype=float)
-    x[list(_POSITION_ROWS)] -= np.asarray(support_foot, dtype=float)
-    return x
+    x[..., list(_POSITION_ROWS)] -= np.asarray(support_foot, dtype=float)
+    return _rotate_states(x, -yaw)
 
 
-def world_frame_state(x_support: np.ndarray, support_foot: np.ndarray) -> np.ndarray:
-    x = np.array(x_support, dtype=float)
+def world_frame_state(x_support: np.ndarray, support_foot: np.ndarray, yaw: float = 0.0) -> np.ndarray:
+    """Inverse of :func:`support_frame_state` (for one state (6,) or a stack (..., 6))."""
+    x = _rotate_states(np.array(x_support, dtype=float), yaw)
     x[..., list(_POSITION_ROWS)] += np.asarray(support_foot, dtype=float)
     return x
+
+
+def _rotate_states(x: np.ndarray, theta: float) -> np.ndarray:
+    """States (..., 6) with each of position, velocity, acceleration rotated by ``theta``."""
+    if theta == 0.0:
+        return x
+    R = rotation(theta)
+    pairs = np.stack([x[..., :3], x[..., 3:]], axis=-1) @ R.T  # (..., 3, 2)
+    return np.concatenate([pairs[..., 0], pairs[..., 1]], axis=-1)
 
 
 def nominal_separation(config: WalkingConfig, lateral_velocity: float) -> float:
@@ -125,6 +144,9 @@ class MPCPlan:
         foot_of_sample: foot index (0 current, j step j) of each sample 0..N.
         solve_seconds: wall time of the constraint update and the solve.
         iterations: proxsuite iterations.
+        support_yaw: world yaw of the current support foot [rad].
+        footstep_yaws: world yaws of the m predicted footsteps [rad].
+        increments: the yaw increments (support frame) the plan was made with.
     """
 
     phase: Phase
@@ -137,6 +159,9 @@ class MPCPlan:
     foot_of_sample: np.ndarray
     solve_seconds: float
     iterations: int
+    support_yaw: float = 0.0
+    footstep_yaws: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    increments: tuple[float, ...] = ()
 
 
 def _new_solver(n: int, n_eq: int, n_in: int, eps_abs: float = 1e-8) -> proxsuite.proxqp.dense.QP:
@@ -216,11 +241,14 @@ class FeasibleStateProjector:
         self.margin = margin
         self.config = config
         self._w = np.tile(np.asarray(weights, dtype=float), 2)
-        self._qps: dict[Phase, tuple[ConstraintSet, proxsuite.proxqp.dense.QP]] = {}
+        self._qps: dict[tuple[Phase, tuple[float, ...]], tuple[ConstraintSet, proxsuite.proxqp.dense.QP]] = {}
 
-    def _qp(self, phase: Phase) -> tuple[ConstraintSet, proxsuite.proxqp.dense.QP]:
-        if phase not in self._qps:
-            cs = build_constraints(self.config, phase)
+    def _qp(
+        self, phase: Phase, increments: tuple[float, ...] | None = None
+    ) -> tuple[ConstraintSet, proxsuite.proxqp.dense.QP]:
+        key = (phase, _increments(self.config, increments))
+        if key not in self._qps:
+            cs = build_constraints(self.config, phase, key[1])
             n_x, n_u = STATE_DIM, cs.layout.size
             H = np.zeros((n_x + n_u, n_x + n_u))
             H[:n_x, :n_x] = np.diag(self._w)
@@ -235,30 +263,38 @@ class FeasibleStateProjector:
                 np.full(len(cs.d), -_INF),
                 cs.d - self.margin,
             )
-            self._qps[phase] = (cs, solver)
-        return self._qps[phase]
+            self._qps[key] = (cs, solver)
+        return self._qps[key]
 
-    def project(self, x_world: np.ndarray, support_foot: np.ndarray, phase: Phase) -> StateProjection:
-        """The state of X(phase) closest to ``x_world`` (world frame, support foot at ``support_foot``).
+    def project(
+        self,
+        x_world: np.ndarray,
+        support_foot: np.ndarray,
+        phase: Phase,
+        yaw: float = 0.0,
+        increments: tuple[float, ...] | None = None,
+    ) -> StateProjection:
+        """The state of X(phase) closest to ``x_world`` (world frame, support foot at ``support_foot``
+        turned by ``yaw``, the predicted steps by the yaw ``increments``; None: straight).
 
         Raises:
             InfeasibleMPCError: when X(phase) is empty (no state at all admits a plan).
         """
         support_foot = np.asarray(support_foot, dtype=float)
-        x_meas = support_frame_state(x_world, support_foot)
-        cs, solver = self._qp(phase)
+        x_meas = support_frame_state(x_world, support_foot, yaw)
+        cs, solver = self._qp(phase, increments)
         z = self._solve(cs, solver, x_meas)
         if not _meets(cs, z):
             # A failed solve must not seed the next ones (they warm start from it): start afresh, cold.
-            del self._qps[phase]
-            cs, solver = self._qp(phase)
+            del self._qps[(phase, cs.increments)]
+            cs, solver = self._qp(phase, increments)
             z = self._solve(cs, solver, x_meas)
         if not _meets(cs, z):
             raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x_meas))
         x = z[:STATE_DIM]
         delta = x - x_meas
         return StateProjection(
-            state=world_frame_state(x, support_foot),
+            state=world_frame_state(x, support_foot, yaw),
             distance=float(np.sqrt(self._w @ delta**2)),
             position_shift=float(np.hypot(delta[0], delta[3])),
             velocity_shift=float(np.hypot(delta[1], delta[4])),
@@ -274,11 +310,36 @@ class FeasibleStateProjector:
         return np.array(solver.results.x)
 
 
+def _increments(config: WalkingConfig, increments: tuple[float, ...] | None) -> tuple[float, ...]:
+    """The yaw increments as a hashable tuple of m floats (zeros for None)."""
+    if increments is None:
+        return (0.0,) * config.mpc.steps
+    return tuple(float(v) for v in increments)
+
+
 def _meets(cs: ConstraintSet, z: np.ndarray) -> bool:
     """Whether ``z = (x, U)`` is finite and meets the constraints to :data:`FEASIBILITY_TOL`."""
     if not np.all(np.isfinite(z)):
         return False
     return max(cs.violation(z[:STATE_DIM], z[STATE_DIM:]).values()) <= FEASIBILITY_TOL
+
+
+@dataclass
+class _CostTerms:
+    """Residual blocks ``r = Q U + R x + Rv v + r0`` of the cost, with their weights."""
+
+    Q: list[np.ndarray] = field(default_factory=list)
+    R: list[np.ndarray] = field(default_factory=list)
+    Rv: list[np.ndarray] = field(default_factory=list)
+    r0: list[float] = field(default_factory=list)
+    weight: list[float] = field(default_factory=list)
+
+    def add(self, q: np.ndarray, r: np.ndarray, rv: np.ndarray, c0: float, wt: float) -> None:
+        self.Q.append(q)
+        self.R.append(r)
+        self.Rv.append(rv)
+        self.r0.append(c0)
+        self.weight.append(wt)
 
 
 class WalkingMPC:
@@ -292,40 +353,55 @@ class WalkingMPC:
     def __init__(self, config: WalkingConfig, warm_start: bool = True) -> None:
         self.config = config
         self.warm_start = warm_start
-        self._phases: dict[Phase, _PhaseQP] = {}
+        self._phases: dict[tuple[Phase, tuple[float, ...]], _PhaseQP] = {}
         self._previous: tuple[Phase, np.ndarray, np.ndarray, np.ndarray] | None = None
+        #: The yaw increments of the previous plan (its first one turns the frame at a switch).
+        self._previous_increments: tuple[float, ...] = (0.0,) * config.mpc.steps
         #: Number of solves that needed a fresh solver set-up (diagnostics).
         self.fallbacks = 0
         N = config.mpc.horizon
         self._Phi, self._Gamma = state_prediction(config.mpc.sampling_time, N)
 
     # ------------------------------------------------------------------------------------ QP data
-    def _phase_qp(self, phase: Phase) -> _PhaseQP:
-        if phase not in self._phases:
-            self._phases[phase] = self._build_phase_qp(phase)
-        return self._phases[phase]
+    def _phase_qp(self, phase: Phase, increments: tuple[float, ...] | None = None) -> _PhaseQP:
+        key = (phase, _increments(self.config, increments))
+        if key not in self._phases:
+            self._phases[key] = self._build_phase_qp(phase, key[1])
+        return self._phases[key]
 
-    def _build_phase_qp(self, phase: Phase) -> _PhaseQP:
+    def _build_phase_qp(self, phase: Phase, increments: tuple[float, ...]) -> _PhaseQP:
         cfg = self.config
-        N, m = cfg.mpc.horizon, cfg.mpc.steps
-        constraints = build_constraints(cfg, phase)
-        layout = constraints.layout
-        nU = layout.size
-        w = cfg.mpc.weights
+        constraints = build_constraints(cfg, phase, increments)
+        nU = constraints.layout.size
+        thetas = (0.0, *relative_yaws(increments))
+        # Residual blocks r = Q U + R x + Rv v + r0, stacked with their weights.
+        terms = _CostTerms()
+        self._tracking_terms(terms, phase, constraints.layout, thetas)
+        self._footstep_terms(terms, phase, constraints.layout, thetas)
+        Qm, Rm, Rvm = np.array(terms.Q), np.array(terms.R), np.array(terms.Rv)
+        W = np.array(terms.weight)
+        H = Qm.T @ (W[:, None] * Qm)
+        solver = _new_solver(nU, len(constraints.d_eq), len(constraints.d))
+        delta = cfg.robot.feet_separation
+        return _PhaseQP(
+            constraints=constraints,
+            H=H,
+            G_x=Qm.T @ (W[:, None] * Rm),
+            G_v=Qm.T @ (W[:, None] * Rvm),
+            g_0=Qm.T @ (W * np.array(terms.r0)),
+            G_s=Qm.T @ (W * np.array(terms.r0)) / delta,
+            solver=solver,
+        )
+
+    def _tracking_terms(
+        self, terms: _CostTerms, phase: Phase, layout: ULayout, thetas: tuple[float, ...]
+    ) -> None:
+        """Velocity (rotated with the foot of each sample), CoP and jerk terms, per axis."""
+        cfg = self.config
+        N, nU, w = cfg.mpc.horizon, layout.size, cfg.mpc.weights
         feet = foot_indices(phase, cfg.mpc)
         Phi, Gamma = self._Phi, self._Gamma
         cop = cop_row(cfg.robot.omega)[0]  # the CoP (9) as a row on the axis state
-
-        # Residual blocks r = Q U + R x + Rv v + r0, stacked with their weights.
-        Q, R, Rv, r0, weight = [], [], [], [], []
-
-        def term(q: np.ndarray, r: np.ndarray, rv: np.ndarray, c0: float, wt: float) -> None:
-            Q.append(q)
-            R.append(r)
-            Rv.append(rv)
-            r0.append(c0)
-            weight.append(wt)
-
         for axis in range(2):
             cols, xs = layout.jerk(axis), slice(3 * axis, 3 * axis + 3)
             for k in range(1, N + 1):
@@ -336,40 +412,43 @@ class WalkingMPC:
                     q, r, rv = np.zeros(nU), np.zeros(6), np.zeros(2)
                     q[cols] = row @ Gamma[k]
                     r[xs] = row @ Phi[k]
-                    rv[axis] = -vel
+                    theta = thetas[int(feet[k])]
+                    if theta == 0.0 or vel == 0.0:
+                        rv[axis] = -vel
+                    else:  # c'_k - R_j(k) v_ref
+                        rv[:] = -vel * rotation(theta)[axis]
                     if vel == 0.0 and feet[k] >= 1:  # CoP relative to its foot
                         q[layout.step_columns(int(feet[k]))[axis]] -= 1.0
-                    term(q, r, rv, 0.0, wt)
+                    terms.add(q, r, rv, 0.0, wt)
             for k in range(N):
                 q = np.zeros(nU)
                 q[cols.start + k] = 1.0
-                term(q, np.zeros(6), np.zeros(2), 0.0, w.jerk)
+                terms.add(q, np.zeros(6), np.zeros(2), 0.0, w.jerk)
+
+    def _footstep_terms(
+        self, terms: _CostTerms, phase: Phase, layout: ULayout, thetas: tuple[float, ...]
+    ) -> None:
+        """The pull of each step towards its nominal step ``n_j`` (rotated, see the module docstring)."""
+        cfg = self.config
+        m, nU = cfg.mpc.steps, layout.size
         sides = foot_sides(phase, m + 1)
         t_s, delta = cfg.mpc.step_duration, cfg.robot.feet_separation
         for j in range(1, m + 1):
+            turned = thetas[j - 1] != 0.0 or thetas[j] != 0.0
+            R = (rotation(thetas[j - 1]) + rotation(thetas[j])) / 2 if turned else np.eye(2)
             for axis in range(2):
                 q = np.zeros(nU)
                 q[layout.step_columns(j)[axis]] = 1.0
                 if j >= 2:
                     q[layout.step_columns(j - 1)[axis]] = -1.0
                 rv = np.zeros(2)
-                rv[axis] = -t_s
-                offset = -sides[j].sign * delta if axis == 1 else 0.0
-                term(q, np.zeros(6), rv, offset, w.footstep)
-
-        Qm, Rm, Rvm = np.array(Q), np.array(R), np.array(Rv)
-        W = np.array(weight)
-        H = Qm.T @ (W[:, None] * Qm)
-        solver = _new_solver(nU, len(constraints.d_eq), len(constraints.d))
-        return _PhaseQP(
-            constraints=constraints,
-            H=H,
-            G_x=Qm.T @ (W[:, None] * Rm),
-            G_v=Qm.T @ (W[:, None] * Rvm),
-            g_0=Qm.T @ (W * np.array(r0)),
-            G_s=Qm.T @ (W * np.array(r0)) / delta,
-            solver=solver,
-        )
+                if turned:
+                    rv[:] = -t_s * R[axis]
+                    offset = -sides[j].sign * delta * R[axis, 1]
+                else:
+                    rv[axis] = -t_s
+                    offset = -sides[j].sign * delta if axis == 1 else 0.0
+                terms.add(q, np.zeros(6), rv, offset, cfg.mpc.weights.footstep)
 
     # ------------------------------------------------------------------------------------- solve
     def reset(self) -> None:
@@ -387,11 +466,15 @@ class WalkingMPC:
         phase: Phase,
         velocity: np.ndarray,
         separation: float | None = None,
+        support_yaw: float = 0.0,
+        increments: tuple[float, ...] | None = None,
     ) -> MPCPlan:
         """Solve the MPC at ``phase`` from the CoM state ``x_world`` (6,) with the support foot at
         ``support_foot`` (2,), tracking the CoM velocity command ``velocity`` (2,), the nominal steps
         ``separation`` [m] apart laterally (None: ``robot.feet_separation``; see
-        :meth:`nominal_separation`).
+        :meth:`nominal_separation`).  Turning: the support foot has the world yaw ``support_yaw``
+        [rad], ``velocity`` is in its frame, and the predicted steps turn by the yaw ``increments``
+        (:mod:`humanoid_srf.yaw`; None: straight).
 
         Raises:
             InfeasibleMPCError: when no U satisfies (10)-(13) from this state.
@@ -400,8 +483,8 @@ class WalkingMPC:
         if not (np.all(np.isfinite(x_world)) and np.all(np.isfinite(velocity))):
             raise ValueError(f"the MPC needs a finite state and command, got {x_world} and {velocity}")
         support_foot = np.asarray(support_foot, dtype=float)
-        x = support_frame_state(x_world, support_foot)
-        data = self._phase_qp(phase)
+        x = support_frame_state(x_world, support_foot, support_yaw)
+        data = self._phase_qp(phase, increments)
         cs = data.constraints
         offset = data.g_0 if separation is None else data.G_s * separation
         g = data.G_x @ x + data.G_v @ np.asarray(velocity, dtype=float) + offset
@@ -414,7 +497,7 @@ class WalkingMPC:
             data.initialised = True
         else:
             solver.update(g=g, b=b_eq, u=upper)
-        guess = self._shifted_guess(phase) if self.warm_start else None
+        guess = self._shifted_guess(phase, cs.increments) if self.warm_start else None
         U, solved, iterations = self._solve(solver, guess, cs, upper, b_eq)
         if not solved:
             # On a thin feasible set (a state on the boundary of X) the tight tolerance may not be
@@ -430,7 +513,8 @@ class WalkingMPC:
         result = solver.results
         elapsed = time.perf_counter() - start
         self._previous = (phase, U, np.array(result.y), np.array(result.z))
-        return self._make_plan(phase, support_foot, x, U, elapsed, iterations)
+        self._previous_increments = cs.increments
+        return self._make_plan(data, support_foot, support_yaw, x, U, elapsed, iterations)
 
     @staticmethod
     def _solve(
@@ -455,41 +539,70 @@ class WalkingMPC:
         solved = result.info.status in _ACCEPTED and violation <= FEASIBILITY_TOL
         return U, solved, int(result.info.iter)
 
-    def _shifted_guess(self, phase: Phase) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-        """The previous solution shifted by one sample, re-expressed after a foot switch."""
+    def _shifted_guess(
+        self, phase: Phase, increments: tuple[float, ...]
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The previous solution shifted by one sample, re-expressed after a foot switch (translated,
+        and rotated by the yaw of the new support foot)."""
         if self._previous is None:
             return None
         previous_phase, U, y, z = self._previous
-        layout = self._phase_qp(phase).constraints.layout
+        previous_increments = self._previous_increments
+        layout = self._phase_qp(phase, increments).constraints.layout
         shifted = U.copy()
+        switch = phase.support != previous_phase.support
         for axis in range(2):
             jerks = U[layout.jerk(axis)]
             shifted[layout.jerk(axis)] = np.r_[jerks[1:], jerks[-1]]
-            if phase.support != previous_phase.support:
+            if switch:
                 steps = U[layout.step(axis)]
                 rel = steps - steps[0]
                 shifted[layout.step(axis)] = np.r_[rel[1:], 2 * rel[-1] - (rel[-2] if len(rel) > 1 else 0.0)]
+        turn = previous_increments[0] if switch else 0.0
+        if turn != 0.0:
+            R = rotation(-turn)
+            for cols in ((layout.jerk(0), layout.jerk(1)), (layout.step(0), layout.step(1))):
+                pair = np.stack([shifted[cols[0]], shifted[cols[1]]])
+                rotated = R @ pair
+                shifted[cols[0]], shifted[cols[1]] = rotated[0], rotated[1]
         return shifted, y, z
 
     def _make_plan(
-        self, phase: Phase, support_foot: np.ndarray, x: np.ndarray, U: np.ndarray, seconds: float, iters: int
+        self,
+        data: _PhaseQP,
+        support_foot: np.ndarray,
+        support_yaw: float,
+        x: np.ndarray,
+        U: np.ndarray,
+        seconds: float,
+        iters: int,
     ) -> MPCPlan:
-        layout = self._phase_qp(phase).constraints.layout
+        cs = data.constraints
+        layout, phase = cs.layout, cs.phase
         states = np.empty((self.config.mpc.horizon + 1, 6))
         for axis in range(2):
             states[:, 3 * axis : 3 * axis + 3] = (
                 self._Phi @ x[3 * axis : 3 * axis + 3] + self._Gamma @ U[layout.jerk(axis)]
             )
         cop = state_cop(states, self.config.robot.omega)
+        steps = np.stack([U[layout.step(0)], U[layout.step(1)]], axis=1)
+        jerk = U[layout.kappa(switch=False)]
+        if support_yaw != 0.0:
+            R = rotation(support_yaw)
+            cop, steps, jerk = cop @ R.T, steps @ R.T, R @ jerk
+        thetas = relative_yaws(cs.increments)
         return MPCPlan(
             phase=phase,
             support_foot=support_foot,
-            jerk=U[layout.kappa(switch=False)],
+            jerk=jerk,
             U=U,
-            states=world_frame_state(states, support_foot),
+            states=world_frame_state(states, support_foot, support_yaw),
             cop=cop + support_foot,
-            footsteps=np.stack([U[layout.step(0)], U[layout.step(1)]], axis=1) + support_foot,
+            footsteps=steps + support_foot,
             foot_of_sample=foot_indices(phase, self.config.mpc),
             solve_seconds=seconds,
             iterations=iters,
+            support_yaw=support_yaw,
+            footstep_yaws=np.array([support_yaw + t for t in thetas]),
+            increments=cs.increments,
         )

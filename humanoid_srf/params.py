@@ -63,6 +63,17 @@ TALOS_COM_HEIGHT = 0.85
 its torque limit in single support (measurements in ``models/README.md``)."""
 
 
+TALOS_HIP_YAW_INWARD = 0.349065850399
+"""Inward limit [rad] of Talos's hip yaw (``leg_left_1_joint`` lower / ``leg_right_1_joint`` upper bound
+of ``talos_reduced.urdf``, checked against the model in tests/test_yaw.py): the toe of a leg turning
+towards the other leg."""
+TALOS_HIP_YAW_OUTWARD = 1.57079632679
+"""Outward limit [rad] of Talos's hip yaw (the other bound of the same joints)."""
+#: Default set Theta of yaw increments per step [rad]: the quantisation the walk applies to the yaw
+#: command, and the set a turning certificate has to cover.
+YAW_LEVELS = (-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3)
+
+
 class ConfigError(HumanoidSRFError, ValueError):
     """An impossible or malformed parameter; ``field`` names it, the message says why."""
 
@@ -352,6 +363,58 @@ class WalkingConfig:
         """SHA-256 of the canonical JSON of the parameters (key of cached certificates)."""
         text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+@dataclass(frozen=True)
+class YawParameters:
+    """Turning: the yaw schedule decided before the position QP (:mod:`humanoid_srf.yaw`).
+
+    Not part of :class:`WalkingConfig` (whose hash keys the certificates of the zero-yaw cycle): the
+    walk carries it in its settings.
+
+    Attributes:
+        levels: Theta, the finite set of yaw increments per step [rad] the command is quantised to;
+            sorted, distinct, containing 0 (default :data:`YAW_LEVELS`).
+        inward_limit: largest yaw increment [rad per step] of a new foot turning its toe towards the
+            stance foot.  Default :data:`TALOS_HIP_YAW_INWARD`: with the pelvis at the mean heading of the
+            feet each hip carries about half of the feet's relative yaw, so this keeps a factor 2 on
+            the hip yaw joint limit (for the pelvis lagging the feet and the swing).
+        outward_limit: the same for the toe turning away [rad per step].  Default 0.6 rad, well inside
+            twice :data:`TALOS_HIP_YAW_OUTWARD`: the outward hip range is four times the inward one,
+            the limit is then the swing's duration, not the joint.
+        dither: carry the quantisation error of each step over to the next (a sigma-delta quantiser):
+            the mean yaw rate then follows the command between two levels of Theta; False keeps one
+            constant level for a constant command (the time-invariant cycle).
+    """
+
+    levels: tuple[float, ...] = YAW_LEVELS
+    inward_limit: float = TALOS_HIP_YAW_INWARD
+    outward_limit: float = 0.6
+    dither: bool = True
+
+    def validate(self) -> YawParameters:
+        levels = self.levels
+        if not isinstance(levels, tuple) or not all(_is_number(v) for v in levels) or not levels:
+            raise ConfigError("yaw.levels", f"must be a non-empty tuple of numbers, got {levels!r:.60}")
+        if not all(math.isfinite(v) and abs(v) < math.pi / 2 for v in levels):
+            raise ConfigError("yaw.levels", f"each level must be finite and within +-pi/2 rad, got {levels}")
+        if np.any(np.diff(levels) <= 0.0):
+            raise ConfigError("yaw.levels", f"must be sorted and distinct, got {levels}")
+        if 0.0 not in levels:
+            raise ConfigError("yaw.levels", f"must contain 0 (walking straight), got {levels}")
+        for name in ("inward_limit", "outward_limit"):
+            value = getattr(self, name)
+            if not (_is_number(value) and math.isfinite(value) and value >= 0.0):
+                raise ConfigError(f"yaw.{name}", f"must be a finite number of radians >= 0, got {value!r}")
+        if not isinstance(self.dither, bool):
+            raise ConfigError("yaw.dither", f"must be true or false, got {self.dither!r}")
+        return self
+
+    def max_rate(self, step_duration: float) -> float:
+        """The largest sustained yaw rate [rad/s]: every other step turns inward, so the largest level
+        allowed both ways, per step of ``step_duration`` [s]."""
+        both = min(self.inward_limit, self.outward_limit)
+        return max((abs(v) for v in self.levels if abs(v) <= both + 1e-12), default=0.0) / step_duration
 
 
 # ---------------------------------------------------------------------------------------------- presets

@@ -21,7 +21,7 @@ LAYERS: list[tuple[str, ...]] = [
         "humanoid_srf.atomic_io",
     ),
     ("humanoid_srf.params",),
-    ("humanoid_srf.lipm", "humanoid_srf.schedule"),
+    ("humanoid_srf.lipm", "humanoid_srf.schedule", "humanoid_srf.yaw"),
     ("humanoid_srf.constraints",),
     ("humanoid_srf.mpc", "humanoid_srf.feasibility", "humanoid_srf.envelope"),
     ("humanoid_srf.gait", "humanoid_srf.simulation"),

@@ -30,7 +30,7 @@ from humanoid_srf.cli.common import (
 from humanoid_srf.params import ConfigError
 from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.model_errors import PAYLOAD_BODIES, ModelErrors
-from humanoid_srf.walking.settings import Push
+from humanoid_srf.walking.settings import Push, check_yaw_rate
 
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
@@ -101,10 +101,14 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
     print(
         f"{config.robot.name}: walked {summary.duration_s:.1f} s, {summary.steps} steps, "
         f"{summary.distance_m:.2f} m forward ({summary.mean_speed_mps:.3f} m/s), "
-        f"{summary.lateral_m:.2f} m sideways; fell: {summary.fell}"
+        f"{summary.lateral_m:.2f} m sideways"
+        + (f", turned {summary.heading_change_rad:.2f} rad" if any(summary.yaw_increments_used) else "")
+        + f"; fell: {summary.fell}"
         + (f" ({summary.fall_reason})" if summary.fell else "")
         + (f"; interrupted at {summary.duration_s:.1f} s" if summary.interrupted else "")
     )
+    if summary.turning_certificate:
+        print(f"  turning certificate {summary.turning_certificate}")
     print(
         f"  worst CoP excursion {summary.max_cop_margin_violation_m * 1000:.1f} mm, worst CoM error "
         f"{summary.max_com_error_m * 1000:.1f} mm, CoP tracking median "
@@ -130,15 +134,16 @@ def cmd_walk(args: argparse.Namespace) -> int:
     speed = args.speed if args.speed is not None else (0.0 if args.lateral else DEFAULT_SPEED)
     commands = None
     if args.commands is not None:
-        if args.speed is not None or args.lateral:
+        if args.speed is not None or args.lateral or args.yaw_rate:
             raise ConfigError(
-                "--commands", "a timeline replaces --speed and --lateral: give one or the other"
+                "--commands", "a timeline replaces --speed, --lateral and --yaw-rate: give one or the other"
             )
         commands = CommandTimeline.load(args.commands)
     settings = WalkSettings(
         duration=args.duration,
         speed=speed,
         lateral=args.lateral,
+        yaw_rate=check_yaw_rate(args.yaw_rate, "--yaw-rate"),
         commands=commands,
         stop_at=args.stop_at,
         pushes=tuple(args.push),
@@ -178,6 +183,14 @@ def register(subparsers: Subparsers) -> None:
         help=f"forward velocity command [m/s] (default {DEFAULT_SPEED}, or 0 when --lateral is given)",
     )
     p.add_argument("--lateral", type=float, default=0.0, help="lateral velocity command [m/s] (default 0)")
+    p.add_argument(
+        "--yaw-rate",
+        type=float,
+        default=0.0,
+        metavar="W",
+        help="yaw-rate command [rad/s], counter-clockwise (default 0); quantised to the yaw increments "
+        "per step of the yaw schedule, limited to its largest rate (reported)",
+    )
     p.add_argument(
         "--commands",
         type=Path,

@@ -1,7 +1,8 @@
 """Command timelines: piecewise-constant CoM velocity commands with a linear ramp between entries.
 
 A timeline is a list of entries ``(time, vx, vy[, yaw_rate])`` -- from ``time`` [s of walking] on,
-command ``(vx, vy)`` [m/s]; ``yaw_rate`` [rad/s] is reserved for turning (read, kept, not walked yet).
+command ``(vx, vy)`` [m/s, in the frame of the support foot] and ``yaw_rate`` [rad/s, counter-clockwise;
+optional, default 0].  The yaw rate ramps like the velocity (:meth:`CommandTimeline.yaw_at`).
 
 Semantics of :meth:`CommandTimeline.at`: the walk starts from rest (value 0).  At entry ``i`` (time
 ``t_i``, value ``v_i``) the command ramps linearly from ``p_i``, the value in force at ``t_i`` (the
@@ -63,8 +64,7 @@ OPTIONAL_FIELDS = ("yaw_rate",)
 
 @dataclass(frozen=True)
 class CommandEntry:
-    """From ``time`` [s of walking] on, command ``(vx, vy)`` [m/s]; ``yaw_rate`` [rad/s] is reserved
-    for turning (kept, not walked yet)."""
+    """From ``time`` [s of walking] on, command ``(vx, vy)`` [m/s] and ``yaw_rate`` [rad/s]."""
 
     time: float
     vx: float
@@ -74,6 +74,11 @@ class CommandEntry:
     @property
     def velocity(self) -> np.ndarray:
         return np.array([self.vx, self.vy])
+
+    @property
+    def value(self) -> np.ndarray:
+        """``(vx, vy, yaw_rate)``: what ramps."""
+        return np.array([self.vx, self.vy, self.yaw_rate])
 
 
 @dataclass(frozen=True)
@@ -92,16 +97,16 @@ class CommandTimeline:
     def __post_init__(self) -> None:
         object.__setattr__(self, "entries", tuple(self.entries))
         _check_timeline(self.entries, self.ramp, "commands")
-        starts = [np.zeros(2)]  # p_i: the value in force when entry i arrives
+        starts = [np.zeros(3)]  # p_i: the value (vx, vy, yaw_rate) in force when entry i arrives
         for previous, entry in itertools.pairwise(self.entries):
             starts.append(_ramped(starts[-1], previous, entry.time, self.ramp))
         object.__setattr__(self, "_starts", tuple(starts))
         object.__setattr__(self, "_times", [e.time for e in self.entries])
 
     @classmethod
-    def constant(cls, vx: float, vy: float, ramp: float = 1.0) -> CommandTimeline:
-        """One entry at 0: the constant command ``(vx, vy)``, reached after ``ramp`` seconds."""
-        return cls((CommandEntry(0.0, float(vx), float(vy)),), ramp)
+    def constant(cls, vx: float, vy: float, ramp: float = 1.0, yaw_rate: float = 0.0) -> CommandTimeline:
+        """One entry at 0: the constant command ``(vx, vy, yaw_rate)``, reached after ``ramp`` seconds."""
+        return cls((CommandEntry(0.0, float(vx), float(vy), float(yaw_rate)),), ramp)
 
     @classmethod
     def load(cls, path: Path, ramp: float = 1.0) -> CommandTimeline:
@@ -135,9 +140,17 @@ class CommandTimeline:
 
     def at(self, t: float) -> np.ndarray:
         """The command ``(vx, vy)`` [m/s] at walking time ``t`` [s] (zero before 0)."""
+        return self._value(t)[:2]
+
+    def yaw_at(self, t: float) -> float:
+        """The yaw-rate command [rad/s] at walking time ``t`` [s] (zero before 0), ramped like the
+        velocity."""
+        return float(self._value(t)[2])
+
+    def _value(self, t: float) -> np.ndarray:
         i = bisect.bisect_right(self._times, t + TIME_TOL) - 1
         if i < 0:
-            return np.zeros(2)
+            return np.zeros(3)
         return _ramped(self._starts[i], self.entries[i], t, self.ramp)
 
     def saturated(self, envelope: CommandEnvelope) -> tuple[CommandTimeline, bool]:
@@ -150,13 +163,29 @@ class CommandTimeline:
             entries.append(CommandEntry(entry.time, float(v[0]), float(v[1]), entry.yaw_rate))
         return CommandTimeline(tuple(entries), self.ramp), clipped
 
+    def yaw_limited(self, max_rate: float) -> tuple[CommandTimeline, bool]:
+        """Every entry's ``yaw_rate`` clipped to ``+-max_rate`` [rad/s] (the largest rate the yaw
+        schedule walks); ``True`` when any entry was clipped.  The velocities are left alone."""
+        entries, clipped = [], False
+        for entry in self.entries:
+            rate = min(max(entry.yaw_rate, -max_rate), max_rate)
+            clipped |= rate != entry.yaw_rate
+            entries.append(CommandEntry(entry.time, entry.vx, entry.vy, rate))
+        return CommandTimeline(tuple(entries), self.ramp), clipped
+
+    def yaw_rates(self) -> list[float]:
+        """The yaw rates [rad/s] of the entries."""
+        return [e.yaw_rate for e in self.entries]
+
     def changes(self) -> list[float]:
         """The entry times [s]."""
         return list(self._times)
 
     def to_toml(self) -> str:
         """The timeline as a TOML document :meth:`load` reads back (the ramp is not part of it)."""
-        lines = ["# humanoid_srf command timeline: from `time` [s] on, command (vx, vy) [m/s]"]
+        lines = [
+            "# humanoid_srf command timeline: from `time` [s] on, command (vx, vy) [m/s], yaw_rate [rad/s]"
+        ]
         for e in self.entries:
             lines += ["", "[[command]]", f"time = {e.time!r}", f"vx = {e.vx!r}", f"vy = {e.vy!r}"]
             if e.yaw_rate != 0.0:
@@ -176,7 +205,7 @@ def _ramped(start: np.ndarray, entry: CommandEntry, t: float, ramp: float) -> np
     Written so that with ``p = 0`` and ``t_i = 0`` it gives the very floats of ``r * v`` (``0 + x`` and
     ``v - 0`` are exact in IEEE arithmetic): a constant timeline reproduces the constant command."""
     rise = 1.0 if ramp == 0.0 else max(0.0, min(1.0, (t - entry.time) / ramp))
-    return start + rise * (entry.velocity - start)
+    return start + rise * (entry.value - start)
 
 
 def _check_timeline(entries: tuple[CommandEntry, ...], ramp: float, name: str) -> None:

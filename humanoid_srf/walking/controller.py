@@ -63,12 +63,15 @@ class WalkingController:
         self.q = plant.robot.q_ref.copy()
         self.base_start = plant.base_position()[:2]
         left, right = self.measurement.left_sole, self.measurement.right_sole
-        self.planner = PlannerStep(config, GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy()))
+        self.planner = PlannerStep(
+            config, GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy()), settings.yaw
+        )
         self.tracker = Tracker(config, settings, left, right, envelope)
         timeline = settings.timeline()
         self.command_clipped = False
         if envelope is not None:
             timeline, self.command_clipped = timeline.saturated(envelope)
+        timeline, self.yaw_clipped = timeline.yaw_limited(settings.yaw.max_rate(config.mpc.step_duration))
         self.timeline = timeline
         self.supervisor = Supervisor(settings, self.ik_dt, timeline)
         self.metrics = WalkMetrics()
@@ -144,7 +147,7 @@ class WalkingController:
         """The MPC sample at walking time ``t``: gait advance, foot switch, mode, plan."""
         measurement, planner, tracker = self.measurement, self.planner, self.tracker
         stopping = self.supervisor.stop_commanded(t)
-        if planner.advance(walking=not stopping):
+        if planner.advance(walking=not stopping, yaw_rate=self.supervisor.yaw_rate(t)):
             self._switch_support()
         was_standing = self.supervisor.mode is WalkMode.STANDING
         mode = self.supervisor.update(t, planner.gait.standing)
@@ -161,7 +164,10 @@ class WalkingController:
             settings.acceleration_cop_margin,
         )
         self.metrics.record_one_step_error(planner.one_step_error(state), standing=mode is WalkMode.STANDING)
-        output = planner.solve(state, tracker.velocity_reference(command, measurement.com_velocity, stopping))
+        reference = tracker.velocity_reference(
+            command, measurement.com_velocity, stopping, planner.gait.support_yaw
+        )
+        output = planner.solve(state, reference)
         self.metrics.record_plan(output.projection, output.milliseconds)
         if self.sink:
             self.sink(plan_record(t, output.plan, self.config.robot.com_height))
@@ -173,7 +179,11 @@ class WalkingController:
         measured = self.measurement.sole(support)
         robot, q = self.plant.robot, self.q
         self.tracker.reanchor(
-            ik_sole_centre(robot, q, Side.LEFT), ik_sole_centre(robot, q, Side.RIGHT), support, measured
+            ik_sole_centre(robot, q, Side.LEFT),
+            ik_sole_centre(robot, q, Side.RIGHT),
+            support,
+            measured,
+            self.planner.gait.support_yaw,
         )
         self.planner.land(measured)
         self.metrics.steps += 1
@@ -198,4 +208,5 @@ class WalkingController:
             simulated=self.simulated,
             wall=wall,
             certificate_holds=certificate_holds,
+            turning=(sorted(self.planner.increments_used), self.yaw_clipped),
         )

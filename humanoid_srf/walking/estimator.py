@@ -30,6 +30,7 @@ class Measurement:
         contacts: floor contacts of the soles and their CoP.
         base_height: height of the floating base [m].
         trunk_tilt: angle between the base's z axis and the vertical [rad].
+        left_yaw, right_yaw: yaws of the sole boxes [rad] (counter-clockwise from the x axis).
     """
 
     com: np.ndarray
@@ -39,6 +40,12 @@ class Measurement:
     contacts: ContactState
     base_height: float
     trunk_tilt: float
+    left_yaw: float = 0.0
+    right_yaw: float = 0.0
+
+    def sole_yaw(self, side: Side) -> float:
+        """Yaw [rad] of the sole of ``side``."""
+        return self.left_yaw if side is Side.LEFT else self.right_yaw
 
     def sole(self, side: Side) -> np.ndarray:
         """(x, y) of the sole box centre of ``side``."""
@@ -56,8 +63,14 @@ class Measurement:
 
     @functools.cached_property
     def _support_polygon(self) -> np.ndarray:
-        soles = self.soles_in_contact()
-        return support_polygon(soles or [self.left_sole, self.right_sole], SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
+        pairs = (
+            (self.left_sole, self.left_yaw, self.contacts.left),
+            (self.right_sole, self.right_yaw, self.contacts.right),
+        )
+        touching = [(c, y) for c, y, t in pairs if t] or [(c, y) for c, y, _ in pairs]
+        return support_polygon(
+            [c for c, _ in touching], SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, [y for _, y in touching]
+        )
 
 
 class StateEstimator:
@@ -77,6 +90,7 @@ class StateEstimator:
             com_velocity = com_velocity.copy()
             com_velocity[:2] += self._rng.normal(0.0, self.velocity_noise, 2)
         left, right = self.sensors.sole_centres(mj_data)
+        left_yaw, right_yaw = self.sensors.sole_yaws(mj_data)
         return Measurement(
             com=com,
             com_velocity=com_velocity,
@@ -85,6 +99,8 @@ class StateEstimator:
             contacts=self.sensors.contacts(mj_data),
             base_height=float(mj_data.qpos[2]),
             trunk_tilt=trunk_tilt(mj_data),
+            left_yaw=left_yaw,
+            right_yaw=right_yaw,
         )
 
 
@@ -97,10 +113,10 @@ def lipm_state(measurement: Measurement, acceleration: np.ndarray) -> np.ndarray
 
 
 def cop_acceleration(
-    com: np.ndarray, cop: np.ndarray, support_foot: np.ndarray, omega: float, margin: float
+    com: np.ndarray, cop: np.ndarray, support_foot: np.ndarray, omega: float, margin: float, yaw: float = 0.0
 ) -> np.ndarray:
     """The horizontal CoM acceleration (2,) that a CoP ``cop`` implies by (9), ``c'' = omega^2 (c - p)``,
     with the CoP first clamped into the support sole centred at ``support_foot``, ``margin`` inside its
-    edges (where constraint (10) wants it at sample 0)."""
-    sole = sole_rectangle(support_foot, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
+    edges (where constraint (10) wants it at sample 0); the sole turned by ``yaw`` [rad]."""
+    sole = sole_rectangle(support_foot, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, yaw)
     return omega**2 * (np.asarray(com)[:2] - clamp_to_polygon(cop, sole, margin))

@@ -5,10 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 
-def sole_rectangle(centre: np.ndarray, half_length: float, half_width: float) -> np.ndarray:
-    """Corners (4, 2), counter-clockwise, of a sole aligned with x and centred at ``centre``."""
+def sole_rectangle(centre: np.ndarray, half_length: float, half_width: float, yaw: float = 0.0) -> np.ndarray:
+    """Corners (4, 2), counter-clockwise, of a sole centred at ``centre`` and turned by ``yaw`` [rad]
+    (aligned with x for ``yaw == 0``, exactly)."""
     corners = np.array([[half_length, half_width], [-half_length, half_width], [-half_length, -half_width]])
     corners = np.vstack([corners, [half_length, -half_width]])
+    if yaw != 0.0:
+        c, s = np.cos(yaw), np.sin(yaw)
+        corners = corners @ np.array([[c, s], [-s, c]])
     return np.asarray(centre, dtype=float)[:2] + corners
 
 
@@ -34,11 +38,46 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     return np.array(lower[:-1] + upper[:-1])
 
 
-def support_polygon(centres: list[np.ndarray], half_length: float, half_width: float) -> np.ndarray:
-    """Convex hull (counter-clockwise) of the soles in contact, given their centres."""
+def support_polygon(
+    centres: list[np.ndarray], half_length: float, half_width: float, yaws: list[float] | None = None
+) -> np.ndarray:
+    """Convex hull (counter-clockwise) of the soles in contact, given their centres (and yaws [rad])."""
     if not centres:
         raise ValueError("no sole in contact")
-    return convex_hull(np.vstack([sole_rectangle(c, half_length, half_width) for c in centres]))
+    yaws = [0.0] * len(centres) if yaws is None else yaws
+    rectangles = [sole_rectangle(c, half_length, half_width, y) for c, y in zip(centres, yaws, strict=True)]
+    return convex_hull(np.vstack(rectangles))
+
+
+def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Distance [m] between two convex polygons (counter-clockwise vertices); 0 when they overlap.
+
+    Separated convex polygons are closest at a vertex of one and an edge of the other, and they overlap
+    exactly when no edge normal of either separates them (the separating axis theorem)."""
+
+    def separated() -> bool:
+        for poly, other in ((a, b), (b, a)):
+            edges = np.roll(poly, -1, axis=0) - poly
+            normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
+            for n, p in zip(normals, poly, strict=True):
+                if np.all((other - p) @ n > 0.0):
+                    return True
+        return False
+
+    if not separated():
+        return 0.0
+
+    def point_segment(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> float:
+        d = s1 - s0
+        t = float(np.clip((p - s0) @ d / (d @ d), 0.0, 1.0))
+        return float(np.linalg.norm(p - (s0 + t * d)))
+
+    return min(
+        point_segment(p, s0, s1)
+        for poly, other in ((a, b), (b, a))
+        for p in poly
+        for s0, s1 in zip(other, np.roll(other, -1, axis=0), strict=True)
+    )
 
 
 def outside_distance(point: np.ndarray, polygon: np.ndarray) -> float:

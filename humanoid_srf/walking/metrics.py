@@ -9,8 +9,9 @@ import numpy as np
 
 from humanoid_srf.lipm import capture_point, state_capture_point
 from humanoid_srf.mpc import StateProjection
+from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
 from humanoid_srf.walking.estimator import Measurement
-from humanoid_srf.walking.geometry import outside_distance
+from humanoid_srf.walking.geometry import outside_distance, polygon_distance, sole_rectangle
 from humanoid_srf.walking.tracker import TrackingReference
 
 #: A projection counts in ``projections`` when it moves the state by more than this [m, m/s] (numerical
@@ -43,6 +44,14 @@ class WalkSummary:
     ``applied_command`` the (vx, vy) [m/s] actually commanded (the last entry of a timeline);
     ``pushes``: the pushes applied (time, fx, fy, duration, impulse); ``interrupted``: the walk was
     stopped by an interrupt (SIGINT/SIGTERM) at ``duration_s``.
+
+    Turning: ``heading_change_rad`` is the change of the heading (the circular mean of the measured
+    sole yaws, unwrapped tick by tick) over the walk, ``mean_yaw_rate_radps`` that change over
+    ``duration_s``; ``min_feet_distance_m`` the smallest distance between the two measured sole
+    rectangles (0: they overlapped); ``yaw_increments_used`` the levels of Theta the yaw schedule gave
+    the steps [rad per step], ``yaw_command_clipped`` whether a yaw-rate command was beyond the
+    schedule's largest rate; ``turning_certificate``: ``""`` when every step was straight, otherwise
+    says that the certificate of the walk covers the zero-yaw cycle only.
     """
 
     fell: bool
@@ -78,6 +87,12 @@ class WalkSummary:
     applied_command: list[float] = field(default_factory=lambda: [0.0, 0.0])
     pushes: list[dict[str, float]] = field(default_factory=list)
     interrupted: bool = False
+    heading_change_rad: float = 0.0
+    mean_yaw_rate_radps: float = 0.0
+    min_feet_distance_m: float = 0.0
+    yaw_increments_used: list[float] = field(default_factory=list)
+    yaw_command_clipped: bool = False
+    turning_certificate: str = ""
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
@@ -89,6 +104,17 @@ def _per_axis(errors: list[np.ndarray], statistic: Callable[..., np.ndarray]) ->
         return {}
     values = statistic(np.array(errors), axis=0)
     return {"x": [float(v) for v in values[:3]], "y": [float(v) for v in values[3:]]}
+
+
+def _turning_certificate(increments: list[float]) -> str:
+    """What the certificate says about the turning steps (see :class:`WalkSummary`)."""
+    turned = sorted(v for v in increments if v != 0.0)
+    if not turned:
+        return ""
+    return (
+        f"pending: steps turned by the yaw increments {turned} rad per step; the gate certified the "
+        "zero-yaw cycle only, the certificate of these increments is not yet computed"
+    )
 
 
 def _median(values: list[float]) -> float:
@@ -116,6 +142,23 @@ class WalkMetrics:
     standing_errors: list[np.ndarray] = field(default_factory=list)
     projections: int = 0
     max_projection_velocity: float = 0.0
+    heading: float | None = None
+    heading_start: float = 0.0
+    min_feet_distance: float = float("inf")
+
+    def record_feet(self, measurement: Measurement) -> None:
+        """The heading (circular mean of the sole yaws, unwrapped) and the distance between the soles."""
+        yaws = (measurement.left_yaw, measurement.right_yaw)
+        mean = float(np.arctan2(np.sin(yaws).sum(), np.cos(yaws).sum()))
+        if self.heading is None:
+            self.heading = self.heading_start = mean
+        else:
+            self.heading += float(np.angle(np.exp(1j * (mean - self.heading))))
+        soles = [
+            sole_rectangle(centre, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, yaw)
+            for centre, yaw in ((measurement.left_sole, yaws[0]), (measurement.right_sole, yaws[1]))
+        ]
+        self.min_feet_distance = min(self.min_feet_distance, polygon_distance(*soles))
 
     def record_plan(self, projection: StateProjection, milliseconds: float) -> None:
         """One MPC sample: its projection of the measured state onto X and its compute time."""
@@ -152,6 +195,7 @@ class WalkMetrics:
             self.max_cop = max(self.max_cop, outside_distance(cop, polygon))
             if track and len(measurement.soles_in_contact()) == 1:  # the LIPM's CoP is real
                 self.cop_errors.append(float(np.linalg.norm(cop - reference.cop)))
+        self.record_feet(measurement)
         com_error = float(np.linalg.norm(measurement.com[:2] - reference.com[:2]))
         self.max_com_error = max(self.max_com_error, com_error)
         if track:
@@ -168,11 +212,21 @@ class WalkMetrics:
         simulated: float,
         wall: float,
         certificate_holds: bool,
+        turning: tuple[list[float], bool] = ([], False),
     ) -> WalkSummary:
         """The summary of a walk of ``duration`` [s] (``simulated`` with the weight shift, ``wall`` of
-        compute) that moved the base by ``displacement`` (x, y) [m]."""
+        compute) that moved the base by ``displacement`` (x, y) [m]; ``turning``: the yaw increments
+        the steps took and whether the yaw command was clipped."""
         distance, lateral = (float(v) for v in displacement)
+        heading = 0.0 if self.heading is None else self.heading - self.heading_start
+        increments, yaw_clipped = turning
         return WalkSummary(
+            heading_change_rad=heading,
+            mean_yaw_rate_radps=heading / duration if duration > 0 else 0.0,
+            min_feet_distance_m=0.0 if self.heading is None else self.min_feet_distance,
+            yaw_increments_used=[float(v) for v in increments],
+            yaw_command_clipped=yaw_clipped,
+            turning_certificate=_turning_certificate(increments),
             fell=bool(fall_reason),
             fall_reason=fall_reason,
             duration_s=duration,

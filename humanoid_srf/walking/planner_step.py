@@ -7,6 +7,13 @@
    robot is not a LIPM and its measured state may lie just outside X; planning from its closest point
    of X keeps every plan inside the certified set;
 3. solve the MPC (:class:`~humanoid_srf.mpc.WalkingMPC`) from that state.
+
+Turning: the planner keeps the world yaw of the support foot (the planned one, ``gait.support_yaw``:
+the MPC's frame is that foot's, turned) and the yaw increments of the predicted steps
+(:mod:`humanoid_srf.yaw`).  When a step enters the horizon it gets the increment the yaw schedule
+gives for the yaw-rate command (:func:`~humanoid_srf.yaw.quantise`); the steps already in the horizon
+keep theirs.  At a switch the increments shift (the state is re-expressed in the new foot's frame by
+:func:`~humanoid_srf.mpc.support_frame_state` with the new yaw).
 """
 
 from __future__ import annotations
@@ -19,8 +26,10 @@ import numpy as np
 from humanoid_srf.gait import GaitState, advance_gait
 from humanoid_srf.lipm import axis_dynamics, two_axis
 from humanoid_srf.mpc import FeasibleStateProjector, MPCPlan, StateProjection, WalkingMPC, support_frame_state
-from humanoid_srf.params import WalkingConfig
+from humanoid_srf.params import WalkingConfig, YawParameters
+from humanoid_srf.schedule import foot_sides, next_phase
 from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state
+from humanoid_srf.yaw import advance_increments, entering_step, quantise, zero_increments
 
 
 @dataclass(frozen=True)
@@ -42,8 +51,17 @@ class PlannerStep:
         x_plan: the state (world) the last plan was made from.
     """
 
-    def __init__(self, config: WalkingConfig, gait: GaitState) -> None:
+    def __init__(self, config: WalkingConfig, gait: GaitState, yaw: YawParameters | None = None) -> None:
         self.config = config
+        self.yaw = YawParameters() if yaw is None else yaw
+        #: Yaw increments of the m predicted steps (support frame) the next plan is made with.
+        self.increments = zero_increments(config.mpc)
+        #: Increment of the current support foot relative to the foot before it.
+        self.support_increment = 0.0
+        #: The yaw schedule's carried-over quantisation error [rad].
+        self.yaw_residual = 0.0
+        #: Every increment the schedule gave a step (for the summary).
+        self.increments_used: set[float] = set()
         self.mpc = WalkingMPC(config)
         self.projector = FeasibleStateProjector(config)
         self.gait = gait
@@ -53,18 +71,38 @@ class PlannerStep:
         A0, B0 = axis_dynamics(config.mpc.sampling_time)
         self._A, self._B = two_axis(A0), two_axis(B0)
 
-    def advance(self, walking: bool) -> bool:
+    def advance(self, walking: bool, yaw_rate: float = 0.0) -> bool:
         """Advance the gait one sample after the last plan (no-op before the first); ``walking=False``
-        once a stop is commanded.  Returns True at a foot switch."""
+        once a stop is commanded; ``yaw_rate`` [rad/s] is the yaw command in force (for a step entering
+        the horizon).  Returns True at a foot switch."""
         if self.plan is None:
             return False
         previous = self.gait.phase.support
         predicted = self.predicted_state()
+        self._advance_increments(walking, yaw_rate)
         self.gait = advance_gait(self.gait, self.plan, self.config, walking=walking)
         # The nominal successor A x + B kappa (15) in the frame the MPC plans in at t+1: the support foot
         # is the plan's footstep at a switch (before :meth:`land` replaces it by the measured sole).
-        self.nominal_successor = support_frame_state(predicted, self.gait.support_foot)
+        self.nominal_successor = support_frame_state(predicted, self.gait.support_foot, self.gait.support_yaw)
         return self.gait.phase.support != previous
+
+    def _advance_increments(self, walking: bool, yaw_rate: float) -> None:
+        """The yaw increments one sample later: shifted at a switch, and the step entering the horizon
+        scheduled for ``yaw_rate`` (one level of Theta at most from the step before it)."""
+        mpc, phase = self.config.mpc, self.gait.phase
+        j = entering_step(phase, mpc, walking)
+        shifted = advance_increments(self.increments, phase, mpc, walking)
+        if next_phase(phase, mpc, walking).support != phase.support:
+            self.support_increment = self.increments[0]
+        entering = None
+        if j >= 1:
+            before = shifted[j - 2] if j >= 2 else self.support_increment
+            side = foot_sides(next_phase(phase, mpc, walking), mpc.steps + 1)[j]
+            entering, self.yaw_residual = quantise(
+                yaw_rate, before, self.yaw_residual, side, mpc.step_duration, self.yaw
+            )
+            self.increments_used.add(entering)
+        self.increments = advance_increments(self.increments, phase, mpc, walking, entering)
 
     def one_step_error(self, state: np.ndarray) -> np.ndarray | None:
         """``w_t = x(t+1) - (A x(t) + B kappa(t))`` (6,), layout (16), in the support frame of t+1, for
@@ -72,7 +110,8 @@ class PlannerStep:
         switch it includes the landing error (the measured sole against the planned footstep)."""
         if self.nominal_successor is None:
             return None
-        return support_frame_state(state, self.gait.support_foot) - self.nominal_successor
+        gait = self.gait
+        return support_frame_state(state, gait.support_foot, gait.support_yaw) - self.nominal_successor
 
     def land(self, measured_sole: np.ndarray) -> None:
         """After a foot switch: the support foot is the measured sole (2,), not the planned footstep."""
@@ -106,7 +145,10 @@ class PlannerStep:
         acceleration = self.predicted_acceleration()
         if measured_acceleration != 0.0 and cop is not None and self.plan is not None:
             omega = self.config.robot.omega
-            measured = cop_acceleration(measurement.com, cop, self.gait.support_foot, omega, cop_margin)
+            gait = self.gait
+            measured = cop_acceleration(
+                measurement.com, cop, gait.support_foot, omega, cop_margin, gait.support_yaw
+            )
             acceleration = acceleration + measured_acceleration * (measured - acceleration)
         return lipm_state(measurement, acceleration)
 
@@ -117,16 +159,27 @@ class PlannerStep:
         return self._A @ self.x_plan + self._B @ self.plan.jerk
 
     def solve(self, state: np.ndarray, velocity_reference: np.ndarray) -> PlannerOutput:
-        """Project ``state`` (world, 6,) onto X at the current phase and plan from it.
+        """Project ``state`` (world, 6,) onto X at the current phase and plan from it;
+        ``velocity_reference`` (2,) is in the frame of the support foot.
 
         Raises:
             InfeasibleMPCError: when X is empty at this phase or the MPC has no solution.
         """
         start = time.perf_counter()
-        projection = self.projector.project(state, self.gait.support_foot, self.gait.phase)
+        gait = self.gait
+        increments = self.increments
+        projection = self.projector.project(
+            state, gait.support_foot, gait.phase, gait.support_yaw, increments
+        )
         separation = self.mpc.nominal_separation(velocity_reference[1])
         self.plan = self.mpc.plan(
-            projection.state, self.gait.support_foot, self.gait.phase, velocity_reference, separation
+            projection.state,
+            gait.support_foot,
+            gait.phase,
+            velocity_reference,
+            separation,
+            gait.support_yaw,
+            increments,
         )
         self.x_plan = projection.state
         return PlannerOutput(self.plan, projection, (time.perf_counter() - start) * 1e3)

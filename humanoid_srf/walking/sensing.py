@@ -64,6 +64,14 @@ class Sensors:
         """Measured (x, y) of the centres of the left and right sole boxes (world)."""
         return mj_data.geom_xpos[self._soles[0], :2].copy(), mj_data.geom_xpos[self._soles[1], :2].copy()
 
+    def sole_yaws(self, mj_data: mujoco.MjData) -> tuple[float, float]:
+        """Measured yaws [rad] of the left and right sole boxes (world)."""
+        yaws = []
+        for geom in self._soles:
+            xmat = mj_data.geom_xmat[geom]  # row-major 3 x 3 rotation
+            yaws.append(float(np.arctan2(xmat[3], xmat[0])))
+        return yaws[0], yaws[1]
+
     def configuration(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """Pinocchio ``(q, v)`` of the simulated robot."""
         q = self.joint_map.mujoco_to_pin_q(mj_data.qpos)

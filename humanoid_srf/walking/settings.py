@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from humanoid_srf.params import ConfigError, WalkingConfig
+from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
 from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.model_errors import ModelErrors
 from humanoid_srf.walking.stabilizer import StabilizerGains
@@ -57,15 +57,36 @@ def pushes_wrench(pushes: tuple[Push, ...], t: float) -> np.ndarray:
     return np.zeros(6) if force is None else np.r_[force, 0.0, 0.0, 0.0, 0.0]
 
 
+#: Largest yaw-rate command accepted [rad/s]: half a turn per second is no walking command (the yaw
+#: schedule limits the rate it walks far below, see :meth:`~humanoid_srf.params.YawParameters.max_rate`).
+MAX_YAW_RATE = math.pi
+
+
+def check_yaw_rate(value: object, field_name: str) -> float:
+    """``value`` as a yaw rate [rad/s]: a finite number within +-:data:`MAX_YAW_RATE`, else a
+    :class:`~humanoid_srf.params.ConfigError` naming ``field_name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ConfigError(field_name, f"must be a finite yaw rate in rad/s, got {value!r}")
+    if abs(value) > MAX_YAW_RATE:
+        raise ConfigError(
+            field_name, f"|{value}| rad/s is more than {MAX_YAW_RATE:.4f} rad/s (half a turn/s)"
+        )
+    return float(value)
+
+
 @dataclass(frozen=True)
 class WalkSettings:
     """How to walk.
 
     Attributes:
         duration: walking time after the initial weight shift [s].
-        speed, lateral: constant CoM velocity command [m/s], reached after ``ramp``.
+        speed, lateral: constant CoM velocity command [m/s], reached after ``ramp``, in the frame of
+            the support foot (forward, leftward).
+        yaw_rate: constant yaw-rate command [rad/s] (counter-clockwise), reached after ``ramp``; the
+            walk quantises it to the increments per step of ``yaw`` (:mod:`humanoid_srf.yaw`).
+        yaw: the yaw schedule's set Theta of increments and its inward/outward limits.
         commands: a command timeline instead (:class:`~humanoid_srf.walking.commands.CommandTimeline`,
-            its own ramp between entries); ``speed`` and ``lateral`` are then ignored.
+            its own ramp between entries); ``speed``, ``lateral`` and ``yaw_rate`` are then ignored.
         stop_at: time [s, from the start of walking] of a stop command (None: never).
         ik_rate: IK (and actuator target) rate [Hz]; a multiple of 1/T.
         swing_height: apex height of the swing foot [m].
@@ -125,12 +146,14 @@ class WalkSettings:
     measured_acceleration: float = 0.75
     acceleration_cop_margin: float = 0.01
     model_errors: ModelErrors | None = None
+    yaw_rate: float = 0.0
+    yaw: YawParameters = field(default_factory=YawParameters)
 
     def timeline(self) -> CommandTimeline:
         """The command timeline of this walk (the constant ``(speed, lateral)`` unless ``commands``)."""
         if self.commands is not None:
             return self.commands
-        return CommandTimeline.constant(self.speed, self.lateral, self.ramp)
+        return CommandTimeline.constant(self.speed, self.lateral, self.ramp, self.yaw_rate)
 
     def validate(self, config: WalkingConfig) -> WalkSettings:
         """Raise :class:`~humanoid_srf.params.ConfigError` naming the first bad field."""
@@ -176,6 +199,10 @@ class WalkSettings:
         for name in ("speed", "lateral"):
             if not math.isfinite(getattr(self, name)):
                 raise ConfigError(f"walk.{name}", f"must be finite, got {getattr(self, name)}")
+        check_yaw_rate(self.yaw_rate, "walk.yaw_rate")
+        if not isinstance(self.yaw, YawParameters):
+            raise ConfigError("walk.yaw", f"must be YawParameters, got {self.yaw!r:.60}")
+        self.yaw.validate()
         for i, push in enumerate(self.pushes):
             if not (
                 math.isfinite(push.time)

@@ -78,6 +78,13 @@ class Supervisor:
             return np.zeros(2)
         return self.timeline.at(t + self.control_period)
 
+    def yaw_rate(self, t: float) -> float:
+        """The yaw-rate command [rad/s] for the control period starting at ``t`` (like
+        :meth:`command`: the timeline's value at its end, zero once a stop is commanded)."""
+        if self.stop_commanded(t):
+            return 0.0
+        return self.timeline.yaw_at(t + self.control_period)
+
     def update(self, t: float, gait_standing: bool) -> WalkMode:
         """The mode at walking time ``t`` (call at every MPC sample, with the gait after its advance)."""
         if gait_standing:

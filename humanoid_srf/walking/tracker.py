@@ -12,6 +12,9 @@
 * **Velocity integral**: the full robot's CoP differs from the LIPM's by slowly varying offsets, which a
   velocity-tracking MPC alone leaves as a steady-state velocity error; an integral of it is added to the
   MPC's velocity *reference* (never to its certified constraints).
+* **Turning**: each foot is held at its planned yaw (the stance feet where they landed, the swing foot
+  interpolating from its lift-off yaw to the plan's first footstep yaw); the IK's pelvis and torso
+  follow the mean heading of the feet.  Velocities are compared in the support foot's frame.
 * **Settling**: standing after a stop, both feet stay down and the CoM follows :func:`settle_path` to
   the middle of the feet (a double support the MPC's LIPM does not model).
 """
@@ -44,9 +47,13 @@ WEIGHT_SHIFT_MOTION = 0.8
 WEIGHT_SHIFT_FRACTION = 0.25
 
 
-def sole_pose(centre: np.ndarray, z: float = 0.0) -> pin.SE3:
-    """Flat pose of the sole frame whose box centre is at ``centre`` (x, y)."""
-    return pose_from_xy_yaw(centre[0] - SOLE_CENTER_X, centre[1], 0.0, z)
+def sole_pose(centre: np.ndarray, z: float = 0.0, yaw: float = 0.0) -> pin.SE3:
+    """Flat pose, turned by ``yaw`` [rad], of the sole frame whose box centre is at ``centre`` (x, y)
+    (the box centre lies ``SOLE_CENTER_X`` ahead of the frame along the foot)."""
+    if yaw == 0.0:
+        return pose_from_xy_yaw(centre[0] - SOLE_CENTER_X, centre[1], 0.0, z)
+    x = centre[0] - SOLE_CENTER_X * math.cos(yaw)
+    return pose_from_xy_yaw(x, centre[1] - SOLE_CENTER_X * math.sin(yaw), yaw, z)
 
 
 def ik_sole_centre(robot: RobotModel, q: np.ndarray, side: Side) -> np.ndarray:
@@ -145,6 +152,8 @@ class Tracker:
         self.ik_dt = 1.0 / settings.ik_rate
         #: Sole centres in the IK's world, where the stance feet are held.
         self.ik_feet = {Side.LEFT: np.array(left, dtype=float), Side.RIGHT: np.array(right, dtype=float)}
+        #: The planned yaws [rad] the feet are held at (world).
+        self.foot_yaws = {Side.LEFT: 0.0, Side.RIGHT: 0.0}
         #: IK support sole minus measured support sole (maps the MPC's world into the IK's).
         self.ik_offset = np.zeros(2)
         #: Measured CoM minus the IK model's CoM at the last MPC sample (servo lag and compliance).
@@ -167,11 +176,18 @@ class Tracker:
         return IKTargets(com_start + blend * (goal - com_start), sole_pose(left), sole_pose(right))
 
     def reanchor(
-        self, ik_left: np.ndarray, ik_right: np.ndarray, support: Side, measured: np.ndarray
+        self,
+        ik_left: np.ndarray,
+        ik_right: np.ndarray,
+        support: Side,
+        measured: np.ndarray,
+        support_yaw: float = 0.0,
     ) -> None:
-        """After a foot switch: the IK holds its feet where its model has them, and the offset between
-        the worlds is re-measured at the new support sole (``measured``, MPC world)."""
+        """After a foot switch: the IK holds its feet where its model has them (the new support foot at
+        its planned yaw ``support_yaw``), and the offset between the worlds is re-measured at the new
+        support sole (``measured``, MPC world)."""
         self.ik_feet = {Side.LEFT: ik_left, Side.RIGHT: ik_right}
+        self.foot_yaws[support] = float(support_yaw)
         self.ik_offset = self.ik_feet[support] - measured
 
     def start_settling(self, t: float, measurement: Measurement) -> None:
@@ -184,12 +200,17 @@ class Tracker:
         self.lag = measured_com[:2] - (ik_com[:2] - self.ik_offset)
 
     def velocity_reference(
-        self, command: np.ndarray, measured_velocity: np.ndarray, stopping: bool
+        self, command: np.ndarray, measured_velocity: np.ndarray, stopping: bool, yaw: float = 0.0
     ) -> np.ndarray:
         """The MPC's velocity reference (2,): the command plus the integral correction (the command
-        alone once a stop is commanded, when the integral is frozen)."""
+        alone once a stop is commanded, when the integral is frozen); both in the frame of the support
+        foot, whose world yaw is ``yaw`` [rad] (the measured velocity is world)."""
+        velocity = measured_velocity[:2]
+        if yaw != 0.0:
+            c, s = math.cos(yaw), math.sin(yaw)
+            velocity = np.array([c * velocity[0] + s * velocity[1], -s * velocity[0] + c * velocity[1]])
         if self.settings.feedback and not stopping:
-            self.velocity_integral.update(command - measured_velocity[:2], self.config.mpc.sampling_time)
+            self.velocity_integral.update(command - velocity, self.config.mpc.sampling_time)
         if stopping:
             return command
         reference = command + self.velocity_integral.correction()
@@ -210,7 +231,9 @@ class Tracker:
         # The MPC plans from the measured CoM; the IK moves its own model by the planned increments (it
         # starts each sample where it is, not where the lagging robot is), hence the lag is subtracted.
         lag_weight = self.settings.lag_compensation
-        poses = {side: sole_pose(self.ik_feet[side]) for side in (Side.LEFT, Side.RIGHT)}
+        poses = {
+            side: sole_pose(self.ik_feet[side], yaw=self.foot_yaws[side]) for side in (Side.LEFT, Side.RIGHT)
+        }
         contact = {Side.LEFT: True, Side.RIGHT: True}
         velocity: dict[Side, np.ndarray | None] = {Side.LEFT: None, Side.RIGHT: None}
         if gait.standing and self.settle is not None:
@@ -250,17 +273,21 @@ class Tracker:
         swing = gait.phase.support.other
         t_s, ds = self.config.mpc.step_duration, self.settings.double_support
         target = plan.footsteps[0] + self.ik_offset
+        target_yaw = float(plan.footstep_yaws[0]) if len(plan.footstep_yaws) else 0.0
         if ds < t_step < t_s - ds:
             contact[swing] = False
             sample = swing_foot_trajectory(
-                (*self.ik_feet[swing], 0.0),  # where the swing foot lifted off
-                (*target, 0.0),
+                (*self.ik_feet[swing], self.foot_yaws[swing]),  # where the swing foot lifted off
+                (*target, target_yaw),
                 t_step - ds,
                 t_s - 2 * ds,
                 self.settings.swing_height,
             )
             poses[swing] = sample.pose
-            poses[swing].translation[0] -= SOLE_CENTER_X
+            if sample.pose.rotation[1, 0] == 0.0:  # not turned: the frame is SOLE_CENTER_X behind along x
+                poses[swing].translation[0] -= SOLE_CENTER_X
+            else:
+                poses[swing].translation[:2] -= SOLE_CENTER_X * sample.pose.rotation[:2, 0]
             velocity[swing] = sample.velocity
         elif t_step >= t_s - ds:
-            poses[swing] = sole_pose(target)
+            poses[swing] = sole_pose(target, yaw=target_yaw)

@@ -1,0 +1,182 @@
+"""The yaw schedule: the orientation of every predicted footstep, decided before the position QP.
+
+As in Herdt et al. (2010), the orientations are fixed first so that the position problem stays a QP:
+with the yaw of each foot known, the constraints (10)-(12) of a rotated foot are linear in the
+positions again (:func:`humanoid_srf.constraints.build_constraints`).
+
+Conventions
+    * Yaws are counter-clockwise [rad].  The *increment* ``delta_j`` of predicted step ``j`` is its yaw
+      relative to the foot before it (``j = 1`` relative to the current support foot); the *relative
+      yaw* ``theta_j = delta_1 + ... + delta_j`` is its yaw in the current support frame.  A plan carries
+      ``m`` increments (one per predicted step, :class:`~humanoid_srf.params.MPCParameters` ``steps``).
+    * A step is *inward* when the new foot turns its toe towards the stance foot: a right foot turning
+      counter-clockwise, a left foot clockwise (``delta * side.sign < 0``).  Talos's hip yaw joints
+      allow far less inward than outward (:data:`~humanoid_srf.params.TALOS_HIP_YAW_INWARD`), hence
+      two limits (:class:`~humanoid_srf.params.YawParameters`).
+
+The schedule (:func:`next_increment`, :func:`yaw_schedule`)
+    Each step the commanded increment ``yaw_rate * t_s`` (plus, with ``dither``, the quantisation error
+    carried over from the step before) is quantised to the nearest level of Theta allowed for that
+    step's side and direction, and moves at most one level of Theta away from the increment of the step
+    before it (a rate limit).  So every increment lies in Theta, and two consecutive increments are equal
+    or neighbours in Theta: exactly the transitions a certificate of Theta has to cover (a constant
+    increment, and the change to a neighbouring level at the step entering the horizon).
+
+In the walking loop (:func:`advance_increments`) the increments of the steps already in the horizon
+are committed; only the step entering the horizon gets a new one.
+
+Pure numpy: no solver, no robot.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from humanoid_srf.params import MPCParameters, YawParameters
+from humanoid_srf.schedule import Phase, Side, inserts_step, is_switch, next_phase, steps_in_horizon
+
+#: Levels of Theta within this distance [rad] of a limit are allowed by it (limits typed as decimals).
+LEVEL_TOL = 1e-9
+
+
+def rotation(theta: float) -> np.ndarray:
+    """The 2 x 2 rotation by ``theta`` [rad]; exactly the identity for ``theta == 0``."""
+    if theta == 0.0:
+        return np.eye(2)
+    c, s = math.cos(theta), math.sin(theta)
+    return np.array([[c, -s], [s, c]])
+
+
+def wrap_angle(theta: float) -> float:
+    """``theta`` wrapped into ``[-pi, pi)``."""
+    return (theta + math.pi) % (2 * math.pi) - math.pi
+
+
+def is_inward(side: Side, increment: float) -> bool:
+    """Whether a step of the ``side`` foot by ``increment`` turns its toe towards the stance foot."""
+    return increment * side.sign < 0.0
+
+
+def allowed_levels(side: Side, yaw: YawParameters) -> tuple[float, ...]:
+    """The levels of Theta a step of the ``side`` foot may take under the inward/outward limits."""
+    return tuple(
+        v
+        for v in yaw.levels
+        if abs(v) <= (yaw.inward_limit if is_inward(side, v) else yaw.outward_limit) + LEVEL_TOL
+    )
+
+
+def next_increment(target: float, previous: float, side: Side, yaw: YawParameters) -> float:
+    """The increment of a step of the ``side`` foot: the level of Theta closest to ``target`` [rad]
+    among those the step may take (:func:`allowed_levels`) that are at most one level of Theta away from
+    ``previous`` (the increment of the step before; snapped to Theta first).  Ties go to the smaller
+    magnitude."""
+    levels = list(yaw.levels)
+    index = int(np.argmin([abs(v - previous) for v in levels]))
+    reachable = set(levels[max(0, index - 1) : index + 2]) & set(allowed_levels(side, yaw))
+    if not reachable:  # the limits of this side are tighter than a level's move: the limits win
+        allowed = allowed_levels(side, yaw)
+        reachable = {min(allowed, key=lambda v: abs(v - previous))}
+    return min(sorted(reachable), key=lambda v: (abs(v - target), abs(v)))
+
+
+def quantise(
+    yaw_rate: float, previous: float, residual: float, side: Side, step_duration: float, yaw: YawParameters
+) -> tuple[float, float]:
+    """``(increment, residual)`` of the next step of the ``side`` foot for a yaw-rate command
+    [rad/s]: :func:`next_increment` of ``yaw_rate * t_s + residual``.  With ``yaw.dither`` the new
+    residual is the error ``target - increment``, clipped to the largest level of Theta: the steps
+    after a rate-limited change (one level per step) catch up the heading lost meanwhile, and a command
+    beyond Theta does not wind it up further; without, it stays 0."""
+    target = yaw_rate * step_duration + (residual if yaw.dither else 0.0)
+    increment = next_increment(target, previous, side, yaw)
+    if not yaw.dither:
+        return increment, 0.0
+    bound = max(abs(v) for v in yaw.levels)
+    return increment, float(np.clip(target - increment, -bound, bound))
+
+
+def yaw_schedule(
+    yaw_rates: list[float],
+    first_side: Side,
+    step_duration: float,
+    yaw: YawParameters,
+    previous: float = 0.0,
+    residual: float = 0.0,
+) -> list[float]:
+    """The increments of consecutive steps, the first by the ``first_side`` foot, for the yaw-rate
+    commands ``yaw_rates`` [rad/s] in force when each step is scheduled (sides alternate)."""
+    increments, side = [], first_side
+    for rate in yaw_rates:
+        previous, residual = quantise(rate, previous, residual, side, step_duration, yaw)
+        increments.append(previous)
+        side = side.other
+    return increments
+
+
+def relative_yaws(increments: tuple[float, ...]) -> tuple[float, ...]:
+    """``theta_j = delta_1 + ... + delta_j``, the yaw of predicted step ``j`` in the support frame; the
+    sum of zeros is exactly 0."""
+    return tuple(float(v) for v in np.cumsum(increments)) if any(increments) else (0.0,) * len(increments)
+
+
+def constant_increments(mpc: MPCParameters, increment: float) -> tuple[float, ...]:
+    """The increments of the time-invariant turning cycle: ``increment`` for every predicted step."""
+    return (float(increment),) * mpc.steps
+
+
+def zero_increments(mpc: MPCParameters) -> tuple[float, ...]:
+    """Walking straight."""
+    return (0.0,) * mpc.steps
+
+
+def entering_step(phase: Phase, mpc: MPCParameters, walking: bool = True) -> int:
+    """Index (1..m) of the predicted step entering the horizon at ``phase -> next``, 0 when none."""
+    if not inserts_step(phase, mpc, walking):
+        return 0
+    return steps_in_horizon(next_phase(phase, mpc, walking), mpc)
+
+
+def advance_increments(
+    increments: tuple[float, ...],
+    phase: Phase,
+    mpc: MPCParameters,
+    walking: bool = True,
+    entering: float | None = None,
+) -> tuple[float, ...]:
+    """The increments at the phase after ``phase``, given those at ``phase`` (m of them).
+
+    At a foot switch step 1 becomes the support foot: the others move down by one (the last is
+    repeated).  When a step enters the horizon (:func:`entering_step`) and ``entering`` is given, that
+    step (and the steps beyond it, which carry no sample yet) takes the increment ``entering``; the
+    steps already in the horizon keep theirs.
+    """
+    if len(increments) != mpc.steps:
+        raise ValueError(f"increments must hold m = {mpc.steps} values, got {len(increments)}")
+    result = list(increments)
+    following = next_phase(phase, mpc, walking)
+    if is_switch(phase, following):
+        result = result[1:] + result[-1:]
+    j = entering_step(phase, mpc, walking)
+    if entering is not None and j >= 1:
+        result[j - 1 :] = [float(entering)] * (mpc.steps - j + 1)
+    return tuple(result)
+
+
+__all__ = [
+    "LEVEL_TOL",
+    "advance_increments",
+    "allowed_levels",
+    "constant_increments",
+    "entering_step",
+    "is_inward",
+    "next_increment",
+    "quantise",
+    "relative_yaws",
+    "rotation",
+    "wrap_angle",
+    "yaw_schedule",
+    "zero_increments",
+]
