@@ -85,17 +85,32 @@ def next_increment(target: float, previous: float, side: Side, yaw: YawParameter
 def quantise(
     yaw_rate: float, previous: float, residual: float, side: Side, step_duration: float, yaw: YawParameters
 ) -> tuple[float, float]:
-    """``(increment, residual)`` of the next step of the ``side`` foot for a yaw-rate command
-    [rad/s]: :func:`next_increment` of ``yaw_rate * t_s + residual``.  With ``yaw.dither`` the new
-    residual is the error ``target - increment``, clipped to the largest level of Theta: the steps
-    after a rate-limited change (one level per step) catch up the heading lost meanwhile, and a command
-    beyond Theta does not wind it up further; without, it stays 0."""
-    target = yaw_rate * step_duration + (residual if yaw.dither else 0.0)
-    increment = next_increment(target, previous, side, yaw)
-    if not yaw.dither:
-        return increment, 0.0
+    """``(increment, error)`` of the next step of the ``side`` foot for a yaw-rate command [rad/s]:
+    :func:`next_increment` of ``target = c + r`` with ``c = yaw_rate * t_s`` and ``r`` the heading
+    error carried over (``residual``), and ``error = target - increment``.
+
+    With ``yaw.dither`` the carried error is clipped to ``[min(0, c) - g, max(0, c) + g]`` (``g`` half
+    the largest gap of Theta) and to the largest level: a rate-limited change (one level per step) is
+    caught up afterwards, but by no more than one step of the command, and an error against the
+    command's sign is at most the quantisation error (no ringing after a turn stops).  Without
+    ``dither`` the error is ignored (one constant level for a constant command)."""
+    command = yaw_rate * step_duration
+    gap = max(np.diff(yaw.levels), default=0.0) / 2
     bound = max(abs(v) for v in yaw.levels)
-    return increment, float(np.clip(target - increment, -bound, bound))
+    low, high = max(-bound, min(0.0, command) - gap), min(bound, max(0.0, command) + gap)
+    carried = float(np.clip(residual, low, high)) if yaw.dither else 0.0
+    target = command + carried
+    increment = next_increment(target, previous, side, yaw)
+    return increment, target - increment
+
+
+def heading_error(command_heading: float, yaw_rate: float, lead: float, planned_heading: float) -> float:
+    """The heading error [rad] the walking loop carries into :func:`quantise` for a step entering the
+    horizon: the commanded heading (the integral of the yaw-rate command so far, extrapolated at
+    ``yaw_rate`` over ``lead`` [s], the time until the step before it lands) minus the planned yaw of
+    that step before.  So the planned footsteps follow the commanded heading without the lag of the
+    horizon (a step is scheduled about 1.5 s before it lands)."""
+    return command_heading + yaw_rate * lead - planned_heading
 
 
 def yaw_schedule(
@@ -171,6 +186,7 @@ __all__ = [
     "allowed_levels",
     "constant_increments",
     "entering_step",
+    "heading_error",
     "is_inward",
     "next_increment",
     "quantise",

@@ -12,8 +12,12 @@ Turning: the planner keeps the world yaw of the support foot (the planned one, `
 the MPC's frame is that foot's, turned) and the yaw increments of the predicted steps
 (:mod:`humanoid_srf.yaw`).  When a step enters the horizon it gets the increment the yaw schedule
 gives for the yaw-rate command (:func:`~humanoid_srf.yaw.quantise`); the steps already in the horizon
-keep theirs.  At a switch the increments shift (the state is re-expressed in the new foot's frame by
-:func:`~humanoid_srf.mpc.support_frame_state` with the new yaw).
+keep theirs; the schedule carries the error between the commanded heading (extrapolated to the landing
+of the step before) and the planned one (:func:`~humanoid_srf.yaw.heading_error`).  At a switch the
+increments shift (the state is re-expressed in the new foot's frame by
+:func:`~humanoid_srf.mpc.support_frame_state` with the new yaw).  The support yaw is the planned one,
+not the measured sole's: the IK holds each foot at its planned yaw (as it holds its position where its
+model has it), and straight walking keeps exactly the frames of before.
 """
 
 from __future__ import annotations
@@ -29,7 +33,14 @@ from humanoid_srf.mpc import FeasibleStateProjector, MPCPlan, StateProjection, W
 from humanoid_srf.params import WalkingConfig, YawParameters
 from humanoid_srf.schedule import foot_sides, next_phase
 from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state
-from humanoid_srf.yaw import advance_increments, entering_step, quantise, zero_increments
+from humanoid_srf.yaw import (
+    advance_increments,
+    entering_step,
+    heading_error,
+    quantise,
+    relative_yaws,
+    zero_increments,
+)
 
 
 @dataclass(frozen=True)
@@ -58,8 +69,8 @@ class PlannerStep:
         self.increments = zero_increments(config.mpc)
         #: Increment of the current support foot relative to the foot before it.
         self.support_increment = 0.0
-        #: The yaw schedule's carried-over quantisation error [rad].
-        self.yaw_residual = 0.0
+        #: The integral of the yaw-rate command so far [rad] (the commanded heading).
+        self.command_heading = gait.support_yaw
         #: Every increment the schedule gave a step (for the summary).
         self.increments_used: set[float] = set()
         self.mpc = WalkingMPC(config)
@@ -90,17 +101,24 @@ class PlannerStep:
         """The yaw increments one sample later: shifted at a switch, and the step entering the horizon
         scheduled for ``yaw_rate`` (one level of Theta at most from the step before it)."""
         mpc, phase = self.config.mpc, self.gait.phase
+        self.command_heading += yaw_rate * mpc.sampling_time
+        following = next_phase(phase, mpc, walking)
         j = entering_step(phase, mpc, walking)
+        switch = following.support != phase.support
         shifted = advance_increments(self.increments, phase, mpc, walking)
-        if next_phase(phase, mpc, walking).support != phase.support:
+        if switch:
             self.support_increment = self.increments[0]
         entering = None
         if j >= 1:
             before = shifted[j - 2] if j >= 2 else self.support_increment
-            side = foot_sides(next_phase(phase, mpc, walking), mpc.steps + 1)[j]
-            entering, self.yaw_residual = quantise(
-                yaw_rate, before, self.yaw_residual, side, mpc.step_duration, self.yaw
-            )
+            side = foot_sides(following, mpc.steps + 1)[j]
+            # The step before the entering one: its planned world yaw and when it lands.
+            thetas = (0.0, *relative_yaws(self.increments))
+            planned = self.gait.support_yaw + thetas[j - 1 + int(switch)]
+            P = mpc.samples_per_step
+            lead = (P - following.sample + (j - 2) * P) * mpc.sampling_time if j >= 2 else 0.0
+            error = heading_error(self.command_heading, yaw_rate, lead, planned)
+            entering, _ = quantise(yaw_rate, before, error, side, mpc.step_duration, self.yaw)
             self.increments_used.add(entering)
         self.increments = advance_increments(self.increments, phase, mpc, walking, entering)
 

@@ -1,0 +1,237 @@
+"""Turning: the yaw schedule (humanoid_srf.yaw) and the rotated constraints of the one builder."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from humanoid_srf.constraints import (
+    build_constraints,
+    build_transition,
+    state_rotation,
+    successor_map,
+    turned_step_region,
+)
+from humanoid_srf.mpc import WalkingMPC, support_frame_state, world_frame_state
+from humanoid_srf.params import (
+    TALOS_HIP_YAW_INWARD,
+    TALOS_HIP_YAW_OUTWARD,
+    ConfigError,
+    Polygon,
+    YawParameters,
+    talos,
+)
+from humanoid_srf.schedule import Phase, Side, cycle_phases
+from humanoid_srf.yaw import (
+    advance_increments,
+    allowed_levels,
+    constant_increments,
+    entering_step,
+    is_inward,
+    next_increment,
+    quantise,
+    relative_yaws,
+    rotation,
+    yaw_schedule,
+)
+
+CONFIG = talos()
+YAW = YawParameters()
+
+
+# ------------------------------------------------------------------------------------ the schedule
+def test_inward_is_the_toe_turning_towards_the_stance_foot() -> None:
+    assert is_inward(Side.RIGHT, 0.1) and not is_inward(Side.LEFT, 0.1)
+    assert is_inward(Side.LEFT, -0.1) and not is_inward(Side.RIGHT, -0.1)
+    assert not is_inward(Side.LEFT, 0.0)
+
+
+def test_the_inward_limit_removes_levels_of_one_sign_per_side() -> None:
+    yaw = YawParameters(inward_limit=0.15, outward_limit=0.3)
+    assert allowed_levels(Side.LEFT, yaw) == (-0.1, 0.0, 0.1, 0.2, 0.3)
+    assert allowed_levels(Side.RIGHT, yaw) == (-0.3, -0.2, -0.1, 0.0, 0.1)
+
+
+def test_an_increment_moves_one_level_at_most_and_respects_the_limits() -> None:
+    assert next_increment(0.3, 0.0, Side.LEFT, YAW) == 0.1  # rate limit: one level per step
+    assert next_increment(0.3, 0.1, Side.LEFT, YAW) == 0.2
+    assert next_increment(0.04, 0.0, Side.LEFT, YAW) == 0.0
+    assert next_increment(-1.0, -0.3, Side.RIGHT, YAW) == -0.3  # Theta's end
+    tight = YawParameters(inward_limit=0.1)
+    # A right foot turning counter-clockwise turns inward: at most 0.1, even from 0.3.
+    assert next_increment(0.3, 0.3, Side.RIGHT, tight) == 0.1
+    assert next_increment(0.3, 0.3, Side.LEFT, tight) == 0.3
+
+
+def test_a_constant_command_without_dither_settles_on_the_nearest_level() -> None:
+    plain = YawParameters(dither=False)
+    increments = yaw_schedule([0.3] * 6, Side.LEFT, 0.8, plain)  # 0.24 rad per step
+    assert increments == [0.1, 0.2, 0.2, 0.2, 0.2, 0.2]
+
+
+def test_dither_follows_the_mean_rate_between_levels() -> None:
+    increments = yaw_schedule([0.3] * 40, Side.LEFT, 0.8, YAW)
+    assert set(increments) <= set(YAW.levels)
+    assert all(abs(b - a) <= 0.1 + 1e-12 for a, b in zip(increments, increments[1:], strict=False))
+    # The heading lost while ramping up one level per step is caught up: the total follows 40 x 0.24.
+    assert abs(sum(increments) - 40 * 0.24) <= 0.3 + 1e-9
+    assert abs(np.mean(increments[10:]) - 0.24) < 0.02
+
+
+def test_a_command_beyond_theta_does_not_wind_up() -> None:
+    increments = yaw_schedule([2.0] * 10 + [0.0] * 6, Side.LEFT, 0.8, YAW)
+    assert increments[9] == 0.3
+    assert increments[-1] == 0.0  # back to straight within a few steps after the command stops
+
+
+def test_quantise_without_turning_is_exactly_zero() -> None:
+    assert quantise(0.0, 0.0, 0.0, Side.LEFT, 0.8, YAW) == (0.0, 0.0)
+    assert relative_yaws((0.0, 0.0)) == (0.0, 0.0)
+    assert relative_yaws((0.1, 0.2)) == pytest.approx((0.1, 0.3))
+
+
+def test_increments_shift_at_a_switch_and_change_only_for_the_entering_step() -> None:
+    mpc = CONFIG.mpc
+    P = mpc.samples_per_step
+    assert entering_step(Phase(0, Side.RIGHT, 2), mpc) == 2  # step 2 enters at sample 0 -> 1
+    assert advance_increments((0.1, 0.2), Phase(0, Side.RIGHT, 2), mpc, entering=0.3) == (0.1, 0.3)
+    assert entering_step(Phase(3, Side.RIGHT, 2), mpc) == 0
+    assert advance_increments((0.1, 0.2), Phase(3, Side.RIGHT, 2), mpc, entering=0.3) == (0.1, 0.2)
+    assert advance_increments((0.1, 0.2), Phase(P - 1, Side.RIGHT, 2), mpc) == (0.2, 0.2)
+
+
+def test_yaw_parameters_are_validated() -> None:
+    for bad, field in (
+        (YawParameters(levels=(0.1, 0.0)), "yaw.levels"),
+        (YawParameters(levels=(-0.1, 0.1)), "yaw.levels"),
+        (YawParameters(levels=(0.0, 2.0)), "yaw.levels"),
+        (YawParameters(inward_limit=-0.1), "yaw.inward_limit"),
+        (YawParameters(outward_limit=math.nan), "yaw.outward_limit"),
+    ):
+        with pytest.raises(ConfigError) as error:
+            bad.validate()
+        assert error.value.field == field
+    assert YAW.max_rate(0.8) == pytest.approx(0.3 / 0.8)
+
+
+def test_the_hip_yaw_limits_are_those_of_the_talos_model() -> None:
+    pytest.importorskip("pinocchio")
+    from humanoid_srf.robot.model import load_robot_model
+
+    model = load_robot_model().model
+    left = model.joints[model.getJointId("leg_left_1_joint")].idx_q
+    right = model.joints[model.getJointId("leg_right_1_joint")].idx_q
+    # Left hip yaw > 0 turns the left toe outward (counter-clockwise); the right leg mirrors it.
+    assert model.lowerPositionLimit[left] == pytest.approx(-TALOS_HIP_YAW_INWARD)
+    assert model.upperPositionLimit[left] == pytest.approx(TALOS_HIP_YAW_OUTWARD)
+    assert model.upperPositionLimit[right] == pytest.approx(TALOS_HIP_YAW_INWARD)
+    assert model.lowerPositionLimit[right] == pytest.approx(-TALOS_HIP_YAW_OUTWARD)
+
+
+# -------------------------------------------------------------------------- the rotated builder
+def _region_corners(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return Polygon(tuple(map(tuple, A)), tuple(b)).vertices()
+
+
+def test_zero_increments_give_the_straight_matrices_exactly() -> None:
+    for phase in cycle_phases(CONFIG.mpc):
+        straight = build_transition(CONFIG, phase)
+        zero = build_transition(CONFIG, phase, increments=constant_increments(CONFIG.mpc, 0.0))
+        for a, b in ((straight.current, zero.current), (straight.following, zero.following)):
+            for name in ("E", "F", "d", "E_eq", "F_eq", "d_eq"):
+                assert np.array_equal(getattr(a, name), getattr(b, name)), name
+        assert np.array_equal(straight.M, zero.M)
+
+
+def test_the_cop_region_of_a_turned_foot_has_the_turned_corners() -> None:
+    """(10) on step 1 turned by 0.3 rad: with the state fixed at 0 and all jerks 0 except that
+    footstep 1 sits at s, the set of CoPs allowed at a sample on step 1 is s + R(0.3) P: its
+    corners are the sole corners, rotated by hand."""
+    phase = Phase(0, Side.RIGHT, 2)
+    theta = 0.3
+    cs = build_constraints(CONFIG, phase, (theta, 0.0))
+    k = CONFIG.mpc.samples_per_step + 1  # a sample on step 1
+    rows = [r for r, (g, s) in enumerate(zip(cs.groups, cs.samples, strict=True)) if g == "cop" and s == k]
+    # The CoP p_k depends on U; relative to footstep 1 the rows read A' (p - s_1) <= b: recover A'
+    # from the footstep columns (coefficient -A').
+    cols = list(cs.layout.step_columns(1))
+    A_rot = -cs.F[np.ix_(rows, cols)]
+    corners = _region_corners(A_rot, cs.d[rows])
+    half_l, half_w = 0.2208 / 2, 0.1344 / 2
+    c, s = math.cos(theta), math.sin(theta)
+    expected = [(c * x - s * y, s * x + c * y) for x, y in ((half_l, half_w), (-half_l, half_w))]
+    expected += [(c * x - s * y, s * x + c * y) for x, y in ((-half_l, -half_w), (half_l, -half_w))]
+    for corner in expected:
+        assert np.min(np.linalg.norm(corners - np.array(corner), axis=1)) < 1e-12
+
+
+def test_the_com_region_turns_with_the_foot_of_its_sample_and_step_region_with_the_previous() -> None:
+    phase = Phase(0, Side.RIGHT, 2)
+    d1, d2 = 0.2, -0.1
+    cs = build_constraints(CONFIG, phase, (d1, d2))
+    straight = build_constraints(CONFIG, phase)
+    P = CONFIG.mpc.samples_per_step
+    pick = lambda c, g, s: [
+        r for r, (gg, ss) in enumerate(zip(c.groups, c.samples, strict=True)) if (gg, ss) == (g, s)
+    ]  # noqa: E731
+    # The CoM region at a sample on the current foot is not turned; on step 1 it is turned by d1.
+    r0 = pick(cs, "com", 0)
+    assert np.array_equal(cs.E[r0], straight.E[r0])
+    r1 = pick(cs, "com", P + 1)
+    cols = list(cs.layout.step_columns(1))
+    np.testing.assert_allclose(
+        -cs.F[np.ix_(r1, cols)], CONFIG.robot.com_region.mirrored().A_array @ rotation(d1).T
+    )
+    # Step 2 relative to step 1: S of a step from the left foot (step 1 is a left step), turned by
+    # d1 and moved in by the extra reach of a sole turned by d2.
+    r2 = pick(cs, "step", 2)
+    region = turned_step_region(CONFIG, Side.LEFT, d2)
+    np.testing.assert_allclose(
+        cs.F[np.ix_(r2, list(cs.layout.step_columns(2)))], region.A_array @ rotation(d1).T
+    )
+    np.testing.assert_allclose(cs.d[r2], region.b_array)
+
+
+def test_the_turned_step_region_keeps_the_turned_sole_clear_of_the_stance_foot() -> None:
+    """The no-crossing edge of S (y >= width + 2 cm for a left step) moves in by exactly the extra
+    lateral reach of the turned sole: L/2 |sin d| + W/2 cos d - W/2."""
+    d = 0.3
+    region = turned_step_region(CONFIG, Side.RIGHT, d)
+    (_, y_min), _ = region.bounds()
+    (_, y0), _ = CONFIG.robot.step_region.bounds()
+    L, W = 0.2208, 0.1344
+    assert y_min - y0 == pytest.approx(L / 2 * math.sin(d) + W / 2 * math.cos(d) - W / 2)
+    assert turned_step_region(CONFIG, Side.RIGHT, 0.0) == CONFIG.robot.step_region
+
+
+def test_the_switch_re_expresses_the_state_in_the_turned_frame() -> None:
+    rng = np.random.default_rng(3)
+    x, kappa = rng.normal(size=6), rng.normal(size=4)
+    yaw = 0.25
+    M, _ = successor_map(CONFIG, True, yaw)
+    straight, _ = successor_map(CONFIG, True)
+    world_next = straight @ np.concatenate([x, kappa])  # positions relative to s_1, old axes
+    expected = state_rotation(-yaw) @ world_next
+    np.testing.assert_allclose(M @ np.concatenate([x, kappa]), expected)
+    assert np.any(M[:3, 3:6] != 0.0)  # x and y coupled
+    # The same as mapping through the world frame with the frame helpers.
+    foot = np.array([kappa[2], kappa[3]])
+    world = world_frame_state(straight[:, :8] @ np.concatenate([x, kappa[:2]]), np.zeros(2))
+    np.testing.assert_allclose(support_frame_state(world, foot, yaw), expected)
+
+
+def test_the_mpc_plans_turned_footsteps_inside_their_turned_regions() -> None:
+    mpc = WalkingMPC(CONFIG)
+    phase = Phase(0, Side.RIGHT, 2)
+    x = np.zeros(6)
+    foot, yaw = np.array([1.0, 2.0]), 0.7
+    x[[0, 3]] = foot + rotation(yaw) @ np.array([0.0, 0.05])
+    plan = mpc.plan(x, foot, phase, np.zeros(2), None, yaw, (0.2, 0.3))
+    np.testing.assert_allclose(plan.footstep_yaws, [0.9, 1.2])
+    # Step 1 (a left step) lies in S turned with the support foot (yaw 0.7).
+    local = rotation(-yaw) @ (plan.footsteps[0] - foot)
+    assert turned_step_region(CONFIG, Side.RIGHT, 0.2).contains(local, tol=1e-6)
+    # Turning in place the step goes sideways in the foot's frame and the CoP stays under the feet.
+    assert abs(local[0]) < 0.1 and local[1] > 0.15
