@@ -49,6 +49,7 @@ Equalities
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -193,13 +194,71 @@ def build_constraints(
         com (11): ``A_C R_j^T (c_k - s_j(k)) <= b_C`` likewise;
         step (12): ``A_S R_{j-1}^T (s_j - s_{j-1}) <= b_S - t(delta_j)`` for j = 1..m (``s_0 = 0``);
         terminal (13): ``xi_N - p_N = 0`` per axis, or the CoM at rest (:func:`terminal_rows`).
+
+    The straight blocks of a phase (:func:`_phase_blocks`) are computed once and cached; the yaw
+    increments only turn their regions, so a new set of increments costs a few small products.
     """
-    mpc, robot = config.mpc, config.robot
-    N, m = mpc.horizon, mpc.steps
     increments = _checked_increments(config, increments)
     thetas = (0.0, *relative_yaws(increments))
+    blocks, (E_eq, F_eq, eq_groups), layout = _phase_blocks(config, phase)
+    rows_E, rows_F, rows_d = [], [], []
+    groups: list[str] = []
+    samples: list[int] = []
+    for block in blocks:
+        A, b = block.A, block.b
+        if block.step:  # (12): S moved in by the extra reach of the turned sole
+            b = turned_step_region(config, block.side, increments[block.step - 1]).b_array
+        theta = thetas[block.foot]
+        if theta != 0.0:  # the region turns with its foot: A R^T
+            A = A @ rotation(theta).T
+        rows_E.append(A @ block.Ex)
+        rows_F.append(A @ block.Fu)
+        rows_d.append(b)
+        groups.extend([block.name] * len(b))
+        samples.extend([block.index] * len(b))
+    return ConstraintSet(
+        phase=phase,
+        layout=layout,
+        E=np.vstack(rows_E),
+        F=np.vstack(rows_F),
+        d=np.concatenate(rows_d),
+        E_eq=E_eq,
+        F_eq=F_eq,
+        d_eq=np.zeros(len(eq_groups)),
+        groups=tuple(groups),
+        samples=tuple(samples),
+        eq_groups=eq_groups,
+        increments=increments,
+    )
+
+
+@dataclass(frozen=True)
+class _Block:
+    """Rows ``A (Ex x + Fu U) <= b`` of one region at one sample (or step), before turning.
+
+    ``foot``: the foot whose yaw turns the region; ``step``: the footstep index j of a (12) block
+    (0 for the others); ``side``: the side of the foot (12) is relative to."""
+
+    name: str
+    index: int
+    foot: int
+    step: int
+    side: Side
+    A: np.ndarray
+    b: np.ndarray
+    Ex: np.ndarray
+    Fu: np.ndarray
+
+
+@functools.lru_cache(maxsize=512)
+def _phase_blocks(
+    config: WalkingConfig, phase: Phase
+) -> tuple[tuple[_Block, ...], tuple[np.ndarray, np.ndarray, tuple[str, ...]], ULayout]:
+    """The straight blocks of (10)-(12) at ``phase``, the terminal rows (13) and the layout (cached:
+    the arrays are shared, never modified)."""
+    mpc, robot = config.mpc, config.robot
+    N, m = mpc.horizon, mpc.steps
     layout = ULayout(N, m)
-    omega = robot.omega
     Phi, Gamma = state_prediction(mpc.sampling_time, N)
     feet = foot_indices(phase, mpc)
     sides = foot_sides(phase, m + 1)
@@ -220,47 +279,22 @@ def build_constraints(
             S[[0, 1], list(layout.step_columns(j))] = 1.0
         return S
 
-    rows_E: list[np.ndarray] = []
-    rows_F: list[np.ndarray] = []
-    rows_d: list[np.ndarray] = []
-    groups: list[str] = []
-    samples: list[int] = []
-
-    def add(name: str, index: int, region: Polygon, Ex: np.ndarray, Fu: np.ndarray, theta: float) -> None:
-        A, b = region.A_array, region.b_array
-        if theta != 0.0:  # the region turns with its foot: A R^T
-            A = A @ rotation(theta).T
-        rows_E.append(A @ Ex)
-        rows_F.append(A @ Fu)
-        rows_d.append(b)
-        groups.extend([name] * len(b))
-        samples.extend([index] * len(b))
-
-    cop, pos = cop_row(omega)[0], np.array([1.0, 0.0, 0.0])
+    blocks: list[_Block] = []
+    cop, pos = cop_row(robot.omega)[0], np.array([1.0, 0.0, 0.0])
     for name, row, region_of in (("cop", cop, sole_region), ("com", pos, com_region)):
         for k in constraint_samples(config):
             j = int(feet[k])
             Ex, Fu = point(row, k)
-            add(name, k, region_of(config, sides[j]), Ex, Fu - footstep(j), thetas[j])
+            region = region_of(config, sides[j])
+            blocks.append(
+                _Block(name, k, j, 0, sides[j], region.A_array, region.b_array, Ex, Fu - footstep(j))
+            )
     for j in range(1, m + 1):
-        region = turned_step_region(config, sides[j - 1], increments[j - 1])
-        add("step", j, region, np.zeros((2, STATE_DIM)), footstep(j) - footstep(j - 1), thetas[j - 1])
-
-    E_eq, F_eq, eq_groups = terminal_rows(config, point)
-    return ConstraintSet(
-        phase=phase,
-        layout=layout,
-        E=np.vstack(rows_E),
-        F=np.vstack(rows_F),
-        d=np.concatenate(rows_d),
-        E_eq=E_eq,
-        F_eq=F_eq,
-        d_eq=np.zeros(len(eq_groups)),
-        groups=tuple(groups),
-        samples=tuple(samples),
-        eq_groups=eq_groups,
-        increments=increments,
-    )
+        region = step_region(config, sides[j - 1])
+        Fu = footstep(j) - footstep(j - 1)
+        zero = np.zeros((2, STATE_DIM))
+        blocks.append(_Block("step", j, j - 1, j, sides[j - 1], region.A_array, region.b_array, zero, Fu))
+    return tuple(blocks), terminal_rows(config, point), layout
 
 
 def _checked_increments(config: WalkingConfig, increments: tuple[float, ...] | None) -> tuple[float, ...]:
@@ -274,6 +308,7 @@ def _checked_increments(config: WalkingConfig, increments: tuple[float, ...] | N
     return values
 
 
+@functools.lru_cache(maxsize=1024)
 def turned_step_region(config: WalkingConfig, from_side: Side, increment: float) -> Polygon:
     """S_j of (12) for a step turned by ``increment`` [rad] relative to the foot of side ``from_side``:
     each edge ``a_r p <= b_r`` moved in by ``max(0, h_{R P}(a_r) - h_P(a_r))`` (``P`` the sole of the

@@ -191,7 +191,6 @@ class _PhaseQP:
     g_0: np.ndarray
     G_s: np.ndarray
     solver: proxsuite.proxqp.dense.QP
-    initialised: bool = False
 
 
 #: Default weights of the state projection on (c, c', c'') per axis: a metre of position error costs as
@@ -246,9 +245,12 @@ class FeasibleStateProjector:
     def _qp(
         self, phase: Phase, increments: tuple[float, ...] | None = None
     ) -> tuple[ConstraintSet, proxsuite.proxqp.dense.QP]:
+        """The projection QP of ``phase`` and the yaw ``increments``, one solver each (updating the rows
+        of a warm solver to other increments can take proxsuite thousands of iterations)."""
         key = (phase, _increments(self.config, increments))
+        increments = key[1]
         if key not in self._qps:
-            cs = build_constraints(self.config, phase, key[1])
+            cs = build_constraints(self.config, phase, increments)
             n_x, n_u = STATE_DIM, cs.layout.size
             H = np.zeros((n_x + n_u, n_x + n_u))
             H[:n_x, :n_x] = np.diag(self._w)
@@ -273,9 +275,14 @@ class FeasibleStateProjector:
         phase: Phase,
         yaw: float = 0.0,
         increments: tuple[float, ...] | None = None,
+        guess: np.ndarray | None = None,
     ) -> StateProjection:
         """The state of X(phase) closest to ``x_world`` (world frame, support foot at ``support_foot``
         turned by ``yaw``, the predicted steps by the yaw ``increments``; None: straight).
+
+        ``guess``: a U (support frame) to start a fresh solver from (with the measured state), e.g. the
+        MPC's previous plan shifted; without it a fresh solver starts cold.  A solver that has solved
+        before starts from its previous result.
 
         Raises:
             InfeasibleMPCError: when X(phase) is empty (no state at all admits a plan).
@@ -283,7 +290,7 @@ class FeasibleStateProjector:
         support_foot = np.asarray(support_foot, dtype=float)
         x_meas = support_frame_state(x_world, support_foot, yaw)
         cs, solver = self._qp(phase, increments)
-        z = self._solve(cs, solver, x_meas)
+        z = self._solve(cs, solver, x_meas) if guess is None else self._solve(cs, solver, x_meas, guess)
         if not _meets(cs, z):
             # A failed solve must not seed the next ones (they warm start from it): start afresh, cold.
             del self._qps[(phase, cs.increments)]
@@ -300,10 +307,22 @@ class FeasibleStateProjector:
             velocity_shift=float(np.hypot(delta[1], delta[4])),
         )
 
-    def _solve(self, cs: ConstraintSet, solver: proxsuite.proxqp.dense.QP, x_meas: np.ndarray) -> np.ndarray:
-        """One solve of the projection QP towards ``x_meas`` (support frame): ``z = (x, U)``."""
+    def _solve(
+        self,
+        cs: ConstraintSet,
+        solver: proxsuite.proxqp.dense.QP,
+        x_meas: np.ndarray,
+        guess: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """One solve of the projection QP towards ``x_meas`` (support frame): ``z = (x, U)``, a fresh
+        solver started from ``(x_meas, guess)`` when a guess is given."""
         solver.update(g=np.r_[-self._w * x_meas, np.zeros(cs.layout.size)], update_preconditioner=False)
-        solver.solve()
+        fresh = solver.settings.initial_guess != proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+        if fresh and guess is not None:
+            solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
+            solver.solve(np.r_[x_meas, guess], np.zeros(len(cs.d_eq)), np.zeros(len(cs.d)))
+        else:
+            solver.solve()
         # Later solves of this phase start from this one (set only after a first solve: proxsuite 0.8
         # crashes when it warm starts from no result).
         solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
@@ -354,6 +373,9 @@ class WalkingMPC:
         self.config = config
         self.warm_start = warm_start
         self._phases: dict[tuple[Phase, tuple[float, ...]], _PhaseQP] = {}
+        self._solvers: dict[Phase, proxsuite.proxqp.dense.QP] = {}
+        #: The yaw increments whose constraint rows each phase's solver holds (absent: not initialised).
+        self._loaded: dict[Phase, tuple[float, ...]] = {}
         self._previous: tuple[Phase, np.ndarray, np.ndarray, np.ndarray] | None = None
         #: The yaw increments of the previous plan (its first one turns the frame at a switch).
         self._previous_increments: tuple[float, ...] = (0.0,) * config.mpc.steps
@@ -381,7 +403,9 @@ class WalkingMPC:
         Qm, Rm, Rvm = np.array(terms.Q), np.array(terms.R), np.array(terms.Rv)
         W = np.array(terms.weight)
         H = Qm.T @ (W[:, None] * Qm)
-        solver = _new_solver(nU, len(constraints.d_eq), len(constraints.d))
+        # One solver per phase: other yaw increments only turn the constraint rows (H is the same).
+        solver = self._solvers.get(phase) or _new_solver(nU, len(constraints.d_eq), len(constraints.d))
+        self._solvers[phase] = solver
         delta = cfg.robot.feet_separation
         return _PhaseQP(
             constraints=constraints,
@@ -492,12 +516,15 @@ class WalkingMPC:
         b_eq = cs.d_eq - cs.E_eq @ x
         solver = data.solver
         lower = np.full_like(upper, -_INF)
-        if not data.initialised:
+        loaded = self._loaded.get(phase)
+        if loaded is None:
             solver.init(data.H, g, cs.F_eq, b_eq, cs.F, lower, upper)
-            data.initialised = True
+        elif loaded != cs.increments:  # the same QP with turned rows
+            solver.update(g=g, b=b_eq, C=cs.F, u=upper, update_preconditioner=False)
         else:
             solver.update(g=g, b=b_eq, u=upper)
-        guess = self._shifted_guess(phase, cs.increments) if self.warm_start else None
+        self._loaded[phase] = cs.increments
+        guess = self.shifted_guess(phase, cs.increments) if self.warm_start else None
         U, solved, iterations = self._solve(solver, guess, cs, upper, b_eq)
         if not solved:
             # On a thin feasible set (a state on the boundary of X) the tight tolerance may not be
@@ -539,8 +566,8 @@ class WalkingMPC:
         solved = result.info.status in _ACCEPTED and violation <= FEASIBILITY_TOL
         return U, solved, int(result.info.iter)
 
-    def _shifted_guess(
-        self, phase: Phase, increments: tuple[float, ...]
+    def shifted_guess(
+        self, phase: Phase, increments: tuple[float, ...] | None = None
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         """The previous solution shifted by one sample, re-expressed after a foot switch (translated,
         and rotated by the yaw of the new support foot)."""
@@ -548,7 +575,7 @@ class WalkingMPC:
             return None
         previous_phase, U, y, z = self._previous
         previous_increments = self._previous_increments
-        layout = self._phase_qp(phase, increments).constraints.layout
+        layout = ULayout(self.config.mpc.horizon, self.config.mpc.steps)
         shifted = U.copy()
         switch = phase.support != previous_phase.support
         for axis in range(2):

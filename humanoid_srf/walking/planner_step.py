@@ -186,8 +186,14 @@ class PlannerStep:
         start = time.perf_counter()
         gait = self.gait
         increments = self.increments
+        # A turning walk visits new (phase, increments) pairs: their fresh projection solvers start from
+        # the previous plan, shifted (straight walking keeps one warm solver per phase).
+        guess = None
+        if any(increments) and self.mpc.warm_start:
+            shifted = self.mpc.shifted_guess(gait.phase, increments)
+            guess = None if shifted is None else shifted[0]
         projection = self.projector.project(
-            state, gait.support_foot, gait.phase, gait.support_yaw, increments
+            state, gait.support_foot, gait.phase, gait.support_yaw, increments, guess
         )
         separation = self.mpc.nominal_separation(velocity_reference[1])
         self.plan = self.mpc.plan(
