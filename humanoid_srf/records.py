@@ -134,6 +134,7 @@ class FrameRecord:
         push_force: ``(3,)`` world-frame force on the pelvis while a push acts [N], else ``None``.
         push_point: ``(3,)`` where ``push_force`` acts (the pelvis position) [m]; given with
             ``push_force`` and only with it.
+        left_foot_yaw, right_foot_yaw: measured yaws of the soles [rad] (0: aligned with x).
 
     The last five fields are optional (default ``None``): the recorder logs nothing for a field that is
     ``None`` in every frame, and only the frames that have it otherwise.
@@ -160,9 +161,13 @@ class FrameRecord:
     zmp_desired: np.ndarray | None = None
     push_force: np.ndarray | None = None
     push_point: np.ndarray | None = None
+    left_foot_yaw: float = 0.0
+    right_foot_yaw: float = 0.0
 
     def __post_init__(self) -> None:
         nb = len(self.body_names)
+        _set(self, "left_foot_yaw", float(self.left_foot_yaw))
+        _set(self, "right_foot_yaw", float(self.right_foot_yaw))
         _set(self, "time", float(self.time))
         _set(self, "body_positions", _array(self.body_positions, (nb, 3), "FrameRecord.body_positions"))
         _set(self, "body_quats_wxyz", _array(self.body_quats_wxyz, (nb, 4), "FrameRecord.body_quats_wxyz"))

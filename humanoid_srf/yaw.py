@@ -68,18 +68,56 @@ def allowed_levels(side: Side, yaw: YawParameters) -> tuple[float, ...]:
     )
 
 
-def next_increment(target: float, previous: float, side: Side, yaw: YawParameters) -> float:
+def next_increment(
+    target: float,
+    previous: float,
+    side: Side,
+    yaw: YawParameters,
+    command: float | None = None,
+    error: float = 0.0,
+) -> float:
     """The increment of a step of the ``side`` foot: the level of Theta closest to ``target`` [rad]
     among those the step may take (:func:`allowed_levels`) that are at most one level of Theta away from
     ``previous`` (the increment of the step before; snapped to Theta first).  Ties go to the smaller
-    magnitude."""
+    magnitude.
+
+    With ``command`` (the commanded increment ``yaw_rate * t_s``) and the heading ``error`` carried
+    into this step, a level is taken only if the heading it leaves to catch up, ``error - (level -
+    command)``, still covers the extra turn of braking back to ``command`` one level per step
+    (:func:`braking_turn`): a rate-limited heading then approaches the commanded one without
+    overshooting it.  When no level passes (already overshooting), the one closest to ``command``."""
     levels = list(yaw.levels)
     index = int(np.argmin([abs(v - previous) for v in levels]))
     reachable = set(levels[max(0, index - 1) : index + 2]) & set(allowed_levels(side, yaw))
     if not reachable:  # the limits of this side are tighter than a level's move: the limits win
         allowed = allowed_levels(side, yaw)
         reachable = {min(allowed, key=lambda v: abs(v - previous))}
-    return min(sorted(reachable), key=lambda v: (abs(v - target), abs(v)))
+    ranked = sorted(sorted(reachable), key=lambda v: (abs(v - target), abs(v)))
+    if command is None:
+        return ranked[0]
+    for level in ranked:
+        left = error - (level - command)  # heading still to turn after this step, beyond the command
+        excess = braking_turn(level, command, yaw.levels)
+        if (level > command and left >= excess - LEVEL_TOL) or (
+            level < command and -left >= excess - LEVEL_TOL
+        ):
+            return level
+        if abs(level - command) <= LEVEL_TOL:
+            return level
+    return min(ranked, key=lambda v: (abs(v - command), abs(v)))
+
+
+def braking_turn(level: float, command: float, levels: tuple[float, ...]) -> float:
+    """The turn beyond ``command`` [rad] of the steps that bring the increment back from ``level`` to
+    ``command`` one level of Theta per step: the sum of ``|l - command|`` over the levels strictly
+    between them."""
+    low, high = sorted((level, command))
+    return float(sum(abs(v - command) for v in levels if low < v < high))
+
+
+#: Largest heading error [rad] the yaw schedule carries (:func:`quantise`): a deficit beyond it (a
+#: robot kept from turning for seconds) is forgotten rather than caught up.
+MAX_HEADING_ERROR = 1.0
 
 
 def quantise(
@@ -87,20 +125,16 @@ def quantise(
 ) -> tuple[float, float]:
     """``(increment, error)`` of the next step of the ``side`` foot for a yaw-rate command [rad/s]:
     :func:`next_increment` of ``target = c + r`` with ``c = yaw_rate * t_s`` and ``r`` the heading
-    error carried over (``residual``), and ``error = target - increment``.
-
-    With ``yaw.dither`` the carried error is clipped to ``[min(0, c) - g, max(0, c) + g]`` (``g`` half
-    the largest gap of Theta) and to the largest level: a rate-limited change (one level per step) is
-    caught up afterwards, but by no more than one step of the command, and an error against the
-    command's sign is at most the quantisation error (no ringing after a turn stops).  Without
-    ``dither`` the error is ignored (one constant level for a constant command)."""
+    error carried over (``residual``, clipped to +-:data:`MAX_HEADING_ERROR`), braking-aware, and
+    ``error = target - increment``.  Without ``yaw.dither`` the error is ignored (one constant level,
+    the nearest, for a constant command)."""
     command = yaw_rate * step_duration
-    gap = max(np.diff(yaw.levels), default=0.0) / 2
-    bound = max(abs(v) for v in yaw.levels)
-    low, high = max(-bound, min(0.0, command) - gap), min(bound, max(0.0, command) + gap)
-    carried = float(np.clip(residual, low, high)) if yaw.dither else 0.0
+    if not yaw.dither:
+        increment = next_increment(command, previous, side, yaw)
+        return increment, command - increment
+    carried = float(np.clip(residual, -MAX_HEADING_ERROR, MAX_HEADING_ERROR))
     target = command + carried
-    increment = next_increment(target, previous, side, yaw)
+    increment = next_increment(target, previous, side, yaw, command, carried)
     return increment, target - increment
 
 

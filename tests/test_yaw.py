@@ -74,7 +74,7 @@ def test_a_constant_command_without_dither_settles_on_the_nearest_level() -> Non
 def test_dither_follows_the_mean_rate_between_levels() -> None:
     increments = yaw_schedule([0.3] * 40, Side.LEFT, 0.8, YAW)
     assert set(increments) <= set(YAW.levels)
-    assert all(abs(b - a) <= 0.1 + 1e-12 for a, b in zip(increments, increments[1:], strict=False))
+    assert np.all(np.abs(np.diff(increments)) <= 0.1 + 1e-12)
     # The heading lost while ramping up one level per step is caught up: the total follows 40 x 0.24.
     assert abs(sum(increments) - 40 * 0.24) <= 0.3 + 1e-9
     assert abs(np.mean(increments[10:]) - 0.24) < 0.02

@@ -72,8 +72,27 @@ def envelope_report(config: WalkingConfig, envelope: CommandEnvelope) -> str:
         "  (1) the step region bound (S + M S) / (2 t_s); (2) the continuous-time CoM region bound, rough;",
         "  (4) where the cost's nominal steps lie in S (beyond it the MPC walks below its command);",
         "  the border is (3), the sampled steady gait (see humanoid_srf.envelope)",
+        "",
+        *yaw_rate_lines(config),
     ]
     return "\n".join(lines)
+
+
+def yaw_rate_lines(config: WalkingConfig) -> list[str]:
+    """The turning limits the walk applies (the yaw schedule's defaults, :mod:`humanoid_srf.yaw`)."""
+    from humanoid_srf.params import YawParameters
+
+    yaw = YawParameters()
+    t_s = config.mpc.step_duration
+    levels = ", ".join(f"{v:+g}" for v in yaw.levels)
+    return [
+        f"  yaw rate: at most {yaw.max_rate(t_s):.4f} rad/s sustained (the largest yaw increment allowed "
+        f"inward and outward, {yaw.max_rate(t_s) * t_s:g} rad per step of {t_s:g} s); a larger command is "
+        "limited to it (reported by walk)",
+        f"  yaw increments per step Theta = {{{levels}}} rad, inward <= {yaw.inward_limit:.3f} rad, "
+        f"outward <= {yaw.outward_limit:.3f} rad (Talos hip yaw), one level of Theta per step at most;",
+        "  the (vx, vy) envelope above is that of straight walking (a turning certificate is pending)",
+    ]
 
 
 def cmd_envelope(args: argparse.Namespace) -> int:

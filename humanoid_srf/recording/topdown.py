@@ -115,10 +115,11 @@ def send_frame_transform(rec: rr.RecordingStream, frames: Sequence[FrameRecord])
 
 
 def send_feet_and_polygon(rec: rr.RecordingStream, frames: Sequence[FrameRecord], scene: SceneConfig) -> None:
-    """Both measured soles and the support polygon of each frame."""
+    """Both measured soles (turned by their measured yaws) and the support polygon of each frame."""
     times, n = frame_times(frames), len(frames)
     centers = np.stack([stacked(frames, "left_foot"), stacked(frames, "right_foot")], axis=1)[:, :, :2]
-    soles = footprints_xy(centers.reshape(-1, 2), np.zeros(2 * n), scene.sole_length, scene.sole_width)
+    yaws = np.array([(f.left_foot_yaw, f.right_foot_yaw) for f in frames]).reshape(-1)
+    soles = footprints_xy(centers.reshape(-1, 2), yaws, scene.sole_length, scene.sole_width)
     _strip_style(rec, f"{FRAME}/feet", "measured_feet", "feet", WIDE_LINE_RADIUS)
     column = strips(soles.reshape(-1, 2), np.full(2 * n, 5), 2, from_above=True)
     _send_strips(rec, f"{FRAME}/feet", times, column, np.full(n, 2))

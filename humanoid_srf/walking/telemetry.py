@@ -20,7 +20,14 @@ Sink = Callable[[FrameRecord | PlanRecord], None]
 def plan_record(t: float, plan: MPCPlan, com_height: float) -> PlanRecord:
     """The plan made at walking time ``t``."""
     return PlanRecord(
-        t, plan.footsteps, plan.states[:, [0, 3]], plan.cop, plan.support_foot, com_height=com_height
+        t,
+        plan.footsteps,
+        plan.states[:, [0, 3]],
+        plan.cop,
+        plan.support_foot,
+        footstep_yaws=plan.footstep_yaws if len(plan.footstep_yaws) == len(plan.footsteps) else None,
+        support_yaw=plan.support_yaw,
+        com_height=com_height,
     )
 
 
@@ -63,4 +70,6 @@ def frame_record(
         zmp_desired=None if stabilized is None else stabilized.zmp_desired,
         push_force=None if push_force is None else np.r_[push_force[:2], 0.0],
         push_point=None if push_force is None else data.xpos[plant.pushed_body],
+        left_foot_yaw=measurement.left_yaw,
+        right_foot_yaw=measurement.right_yaw,
     )
