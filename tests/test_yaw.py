@@ -167,26 +167,27 @@ def test_the_cop_region_of_a_turned_foot_has_the_turned_corners() -> None:
         assert np.min(np.linalg.norm(corners - np.array(corner), axis=1)) < 1e-12
 
 
+def _rows(cs, group: str, index: int) -> list[int]:
+    return [r for r, key in enumerate(zip(cs.groups, cs.samples, strict=True)) if key == (group, index)]
+
+
 def test_the_com_region_turns_with_the_foot_of_its_sample_and_step_region_with_the_previous() -> None:
     phase = Phase(0, Side.RIGHT, 2)
     d1, d2 = 0.2, -0.1
     cs = build_constraints(CONFIG, phase, (d1, d2))
     straight = build_constraints(CONFIG, phase)
     P = CONFIG.mpc.samples_per_step
-    pick = lambda c, g, s: [
-        r for r, (gg, ss) in enumerate(zip(c.groups, c.samples, strict=True)) if (gg, ss) == (g, s)
-    ]  # noqa: E731
     # The CoM region at a sample on the current foot is not turned; on step 1 it is turned by d1.
-    r0 = pick(cs, "com", 0)
+    r0 = _rows(cs, "com", 0)
     assert np.array_equal(cs.E[r0], straight.E[r0])
-    r1 = pick(cs, "com", P + 1)
+    r1 = _rows(cs, "com", P + 1)
     cols = list(cs.layout.step_columns(1))
     np.testing.assert_allclose(
         -cs.F[np.ix_(r1, cols)], CONFIG.robot.com_region.mirrored().A_array @ rotation(d1).T
     )
     # Step 2 relative to step 1: S of a step from the left foot (step 1 is a left step), turned by
     # d1 and moved in by the extra reach of a sole turned by d2.
-    r2 = pick(cs, "step", 2)
+    r2 = _rows(cs, "step", 2)
     region = turned_step_region(CONFIG, Side.LEFT, d2)
     np.testing.assert_allclose(
         cs.F[np.ix_(r2, list(cs.layout.step_columns(2)))], region.A_array @ rotation(d1).T

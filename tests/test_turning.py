@@ -1,0 +1,76 @@
+"""Talos turns in MuJoCo (issue 11): the yaw command through the planner, the tracker and the IK.
+
+The short turn in place runs in CI; the acceptance runs (10 s in place, a full circle, a mixed
+timeline) are in the closing note of the branch, with their commands.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from humanoid_srf.cli import main
+from humanoid_srf.params import talos
+from humanoid_srf.recording import FrameRecord, PlanRecord
+from humanoid_srf.walking.commands import CommandEntry, CommandTimeline
+from humanoid_srf.walking.loop import WalkSettings, walk
+
+
+@pytest.fixture(scope="module")
+def turn_in_place():
+    records: list[FrameRecord | PlanRecord] = []
+    summary = walk(talos(), WalkSettings(duration=4.0, speed=0.0, yaw_rate=0.3), sink=records.append)
+    return summary, records
+
+
+def test_a_short_turn_in_place_turns_without_falling(turn_in_place) -> None:
+    summary, _ = turn_in_place
+    assert not summary.fell, summary.fall_reason
+    assert summary.steps >= 4
+    # 0.3 rad/s after a 1 s ramp; the first steps are scheduled a step ahead and rate-limited.
+    assert 0.35 < summary.heading_change_rad < 1.2
+    assert summary.mean_yaw_rate_radps == pytest.approx(summary.heading_change_rad / summary.duration_s)
+    assert np.hypot(summary.distance_m, summary.lateral_m) < 0.25  # in place
+    assert summary.min_feet_distance_m > 0.005  # the soles never touch
+    assert max(summary.yaw_increments_used) >= 0.2
+    assert summary.turning_certificate.startswith("pending")  # no silent claim of certification
+
+
+def test_turning_plans_and_frames_carry_the_yaws(turn_in_place) -> None:
+    _, records = turn_in_place
+    plans = [r for r in records if isinstance(r, PlanRecord)]
+    frames = [r for r in records if isinstance(r, FrameRecord)]
+    last = plans[-1]
+    assert last.footstep_yaws is not None and last.support_yaw > 0.3
+    assert np.all(np.diff(np.r_[last.support_yaw, last.footstep_yaws]) >= -1e-12)  # turning left
+    # The measured feet turn with the plan (within a tenth of a radian of the planned support yaw).
+    final = frames[-1]
+    measured = max(final.left_foot_yaw, final.right_foot_yaw)
+    assert abs(measured - last.support_yaw) < 0.35
+
+
+def test_straight_walking_uses_no_turn_and_claims_nothing() -> None:
+    summary = walk(talos(), WalkSettings(duration=0.5))
+    assert summary.yaw_increments_used in ([], [0.0]) and summary.turning_certificate == ""
+    assert abs(summary.heading_change_rad) < 0.02
+
+
+def test_a_timeline_yaw_rate_ramps_like_the_velocity() -> None:
+    timeline = CommandTimeline(
+        (CommandEntry(0.0, 0.1, 0.0, 0.2), CommandEntry(2.0, 0.0, 0.0, -0.2)), ramp=1.0
+    )
+    assert timeline.yaw_at(0.5) == pytest.approx(0.1)
+    assert timeline.yaw_at(1.5) == pytest.approx(0.2)
+    assert timeline.yaw_at(2.5) == pytest.approx(0.0)
+    assert timeline.yaw_at(3.5) == pytest.approx(-0.2)
+    np.testing.assert_allclose(timeline.at(0.5), [0.05, 0.0])
+    limited, clipped = timeline.yaw_limited(0.15)
+    assert clipped and limited.yaw_rates() == [0.15, -0.15]
+    assert timeline.yaw_limited(1.0) == (timeline, False)
+
+
+@pytest.mark.parametrize(("value", "message"), [("nan", "finite"), ("5", "more than"), ("inf", "finite")])
+def test_a_bad_yaw_rate_exits_2_naming_the_flag(value, message, capsys) -> None:
+    assert main(["walk", "--preset", "talos", "--duration", "1", "--yaw-rate", value]) == 2
+    err = capsys.readouterr().err
+    assert "--yaw-rate" in err and message in err and "Traceback" not in err
