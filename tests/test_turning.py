@@ -34,6 +34,7 @@ def test_a_short_turn_in_place_turns_without_falling(turn_in_place) -> None:
     assert summary.min_feet_distance_m > 0.005  # the soles never touch
     assert max(summary.yaw_increments_used) >= 0.2
     assert summary.turning_certificate.startswith("pending")  # no silent claim of certification
+    assert not summary.certificate_holds
 
 
 def test_turning_plans_and_frames_carry_the_yaws(turn_in_place) -> None:

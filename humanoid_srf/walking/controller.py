@@ -207,6 +207,7 @@ class WalkingController:
             final=self.measurement,
             simulated=self.simulated,
             wall=wall,
-            certificate_holds=certificate_holds,
+            # The gate certifies the straight cycle: a walk with a turned step is not covered by it.
+            certificate_holds=certificate_holds and not any(self.planner.increments_used),
             turning=(sorted(self.planner.increments_used), self.yaw_clipped),
         )

@@ -33,7 +33,8 @@ class WalkSummary:
     the plan's CoP (9) in single support; ``projected_states``: MPC samples whose measured state was
     moved into X by more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move;
     ``certificate_holds``: the walk was gated by a certificate that holds
-    (:func:`~humanoid_srf.walking.gate.certified_walk`), False for an ungated :func:`walk`;
+    (:func:`~humanoid_srf.walking.gate.certified_walk`) and covers every step walked (False for an
+    ungated :func:`walk`, and once a step turned: see ``turning_certificate``);
     ``samples``, ``disturbance_max``, ``disturbance_p99``: the one-step errors
     ``w_t = x(t+1) - (A x(t) + B kappa(t))`` of the MPC samples while walking, per axis (``"x"``,
     ``"y"``) and coordinate (c [m], c' [m/s], c'' [m/s^2]), in the support frame the MPC plans in
