@@ -23,6 +23,7 @@ constraint matrix depend only on the phase), warm-started from the previous plan
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 
@@ -33,7 +34,7 @@ from scipy.optimize import linprog
 from humanoid_srf.constraints import GROUPS, ConstraintSet, ULayout, build_constraints
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.lipm import STATE_DIM, cop_row, state_cop, state_prediction
-from humanoid_srf.params import WalkingConfig
+from humanoid_srf.params import Polygon, WalkingConfig
 from humanoid_srf.schedule import Phase, foot_indices, foot_sides
 from humanoid_srf.yaw import relative_yaws, rotation
 
@@ -87,9 +88,23 @@ def nominal_separation(config: WalkingConfig, lateral_velocity: float) -> float:
     to keep the trailing nominal step ``NOMINAL_STEP_MARGIN`` inside S: ``s = max(delta, y_min +
     margin + |v| t_s)``.  Only the cost changes (the pull towards ``n_j``), never the constraints.
     """
-    (_, y_min), _ = config.robot.step_region.bounds()
+    y_min = _step_region_y_min(config.robot.step_region)
     reach = abs(float(lateral_velocity)) * config.mpc.step_duration
     return max(config.robot.feet_separation, float(y_min) + NOMINAL_STEP_MARGIN + reach)
+
+
+@functools.lru_cache(maxsize=64)
+def _step_region_y_min(region: Polygon) -> float:
+    """The smallest lateral offset of the step region S (asked at every MPC sample)."""
+    (_, y_min), _ = region.bounds()
+    return float(y_min)
+
+
+@functools.lru_cache(maxsize=2048)
+def _constraints(config: WalkingConfig, phase: Phase, increments: tuple[float, ...]) -> ConstraintSet:
+    """:func:`~humanoid_srf.constraints.build_constraints`, once per (phase, increments) for both the
+    MPC and the projector (their arrays are never modified)."""
+    return build_constraints(config, phase, increments)
 
 
 class InfeasibleMPCError(HumanoidSRFError, RuntimeError):
@@ -250,7 +265,7 @@ class FeasibleStateProjector:
         key = (phase, _increments(self.config, increments))
         increments = key[1]
         if key not in self._qps:
-            cs = build_constraints(self.config, phase, increments)
+            cs = _constraints(self.config, phase, increments)
             n_x, n_u = STATE_DIM, cs.layout.size
             H = np.zeros((n_x + n_u, n_x + n_u))
             H[:n_x, :n_x] = np.diag(self._w)
@@ -393,7 +408,7 @@ class WalkingMPC:
 
     def _build_phase_qp(self, phase: Phase, increments: tuple[float, ...]) -> _PhaseQP:
         cfg = self.config
-        constraints = build_constraints(cfg, phase, increments)
+        constraints = _constraints(cfg, phase, increments)
         nU = constraints.layout.size
         thetas = (0.0, *relative_yaws(increments))
         # Residual blocks r = Q U + R x + Rv v + r0, stacked with their weights.
