@@ -28,7 +28,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from humanoid_srf import constraints, lipm, params, schedule
+from humanoid_srf import constraints, lipm, params, schedule, yaw
 from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.feasibility import certify, summary_table
@@ -80,12 +80,13 @@ KEY_BYTES = 32
 
 
 def code_fingerprint() -> str:
-    """SHA-256 of the sources of this gate, the parameters, LIPM, schedule, constraint builder and
-    verifier, and of the solver versions (:data:`SOLVER_PACKAGES`): a cached verdict is stale as soon
-    as any of them changes."""
+    """SHA-256 of the sources of this gate, the parameters, LIPM, schedule, yaw schedule, constraint
+    builder and verifier, and of the solver versions (:data:`SOLVER_PACKAGES`): a cached verdict is
+    stale as soon as any of them changes."""
     digest = hashlib.sha256()
     feasibility = Path(__file__).resolve().parent.parent / "feasibility"
-    files = [Path(__file__).resolve(), *(Path(m.__file__) for m in (params, lipm, schedule, constraints))]
+    modules = (params, lipm, schedule, yaw, constraints)
+    files = [Path(__file__).resolve(), *(Path(m.__file__) for m in modules)]
     for path in [*files, *sorted(feasibility.glob("*.py"))]:
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
