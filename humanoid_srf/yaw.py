@@ -214,6 +214,41 @@ def advance_increments(
     return tuple(result)
 
 
+def neighbours(level: float, yaw: YawParameters) -> tuple[float, ...]:
+    """The levels of Theta at most one level away from ``level`` (itself included)."""
+    levels = list(yaw.levels)
+    index = int(np.argmin([abs(v - level) for v in levels]))
+    return tuple(levels[max(0, index - 1) : index + 2])
+
+
+def turning_cases(
+    phase: Phase, mpc: MPCParameters, yaw: YawParameters, walking: bool = True
+) -> list[tuple[tuple[float, ...], float | None]]:
+    """The ``(increments, entering)`` pairs the walk's schedule can produce at ``phase`` (for
+    :func:`humanoid_srf.constraints.build_transition`): every tuple of m increments, each allowed for its
+    foot's side and at most one level from the one before it (the first from any level: the support
+    foot's own increment is not in the tuple), and, when a step enters the horizon, each level it may
+    take (a neighbour of the step before it, allowed for its side); ``entering`` is None otherwise.
+    Constant tuples are the time-invariant cycles; the others the neighbour changes."""
+    sides = [phase.support if j % 2 == 0 else phase.support.other for j in range(mpc.steps + 1)]
+    tuples: list[tuple[float, ...]] = [(v,) for v in allowed_levels(sides[1], yaw)]
+    for j in range(2, mpc.steps + 1):
+        allowed = set(allowed_levels(sides[j], yaw))
+        tuples = [(*t, v) for t in tuples for v in neighbours(t[-1], yaw) if v in allowed]
+    j = entering_step(phase, mpc, walking)
+    if j == 0:
+        return [(t, None) for t in tuples]
+    following = next_phase(phase, mpc, walking)
+    side = following.support if j % 2 == 0 else following.support.other
+    cases = []
+    for t in tuples:
+        shifted = advance_increments(t, phase, mpc, walking)
+        before = shifted[j - 2] if j >= 2 else shifted[0]
+        allowed = set(allowed_levels(side, yaw))
+        cases += [(t, v) for v in neighbours(before, yaw) if v in allowed]
+    return cases
+
+
 __all__ = [
     "LEVEL_TOL",
     "advance_increments",
@@ -222,10 +257,12 @@ __all__ = [
     "entering_step",
     "heading_error",
     "is_inward",
+    "neighbours",
     "next_increment",
     "quantise",
     "relative_yaws",
     "rotation",
+    "turning_cases",
     "wrap_angle",
     "yaw_schedule",
     "zero_increments",

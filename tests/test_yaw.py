@@ -236,3 +236,55 @@ def test_the_mpc_plans_turned_footsteps_inside_their_turned_regions() -> None:
     assert turned_step_region(CONFIG, Side.RIGHT, 0.2).contains(local, tol=1e-6)
     # Turning in place the step goes sideways in the foot's frame and the CoP stays under the feet.
     assert abs(local[0]) < 0.1 and local[1] > 0.15
+
+
+def test_the_turning_cases_cover_every_pair_the_walk_schedules() -> None:
+    """Run the planner's schedule on the LIPM through a mixed yaw command: every (phase, increments,
+    entering) it produces is among :func:`turning_cases` (what a certificate of Theta must cover)."""
+    from humanoid_srf.gait import initial_gait
+    from humanoid_srf.lipm import axis_dynamics, two_axis
+    from humanoid_srf.simulation import standing_state
+    from humanoid_srf.walking.planner_step import PlannerStep
+    from humanoid_srf.yaw import turning_cases
+
+    A0, B0 = axis_dynamics(CONFIG.mpc.sampling_time)
+    A, B = two_axis(A0), two_axis(B0)
+    gait = initial_gait(CONFIG)
+    planner, x = PlannerStep(CONFIG, gait), standing_state(gait)
+    seen = set()
+    for rate in [0.0] * 5 + [0.3] * 40 + [-0.37] * 40 + [0.1] * 30:
+        phase, before = planner.gait.phase, planner.increments
+        if planner.plan is not None:  # the first sample plans before any advance
+            planner.advance(walking=True, yaw_rate=rate)
+            j = entering_step(phase, CONFIG.mpc)
+            entering = planner.increments[j - 1] if j >= 1 else None
+            assert (before, entering) in turning_cases(phase, CONFIG.mpc, YAW), (phase, before, entering)
+            seen.add((phase, before, entering))
+        x = A @ x + B @ planner.solve(x, np.zeros(2)).plan.jerk
+    assert len(seen) > 40
+    assert any(len(set(b)) > 1 for _, b, _ in seen)  # neighbour changes happened
+
+
+@pytest.mark.parametrize("increments", [(0.2, 0.3), (-0.3, -0.2), (0.0, 0.1)])
+def test_the_successor_sees_the_same_constraints_after_a_turned_switch(increments) -> None:
+    """At a foot switch onto a turned foot, the successor ``M (x, kappa)`` and the plan shifted into
+    the new foot's frame meet the CoP and CoM rows of the next phase exactly as the plan met those one
+    sample later in the current phase: the builder, ``successor_map`` and ``advance_increments`` agree
+    on the frames (what the certificate of Theta relies on)."""
+    P = CONFIG.mpc.samples_per_step
+    phase = Phase(P - 1, Side.RIGHT, CONFIG.mpc.steps)
+    transition = build_transition(CONFIG, phase, increments=increments)
+    mpc = WalkingMPC(CONFIG)
+    x = np.array([0.0, 0.1, 0.0, 0.05, 0.2, 0.0])
+    plan = mpc.plan(x, np.zeros(2), phase, np.array([0.1, 0.0]), None, 0.0, increments)
+    U = plan.U
+    x_next = transition.successor(x, U[transition.kappa_idx])
+    shifted = mpc.shifted_guess(transition.following.phase, transition.following.increments)
+    assert shifted is not None
+    U_next = shifted[0]
+    now, later = transition.current, transition.following
+    for group in ("cop", "com"):
+        for k in range(CONFIG.mpc.horizon):
+            a = (now.E @ x + now.F @ U - now.d)[_rows(now, group, k + 1)]
+            b = (later.E @ x_next + later.F @ U_next - later.d)[_rows(later, group, k)]
+            np.testing.assert_allclose(b, a, atol=1e-9, err_msg=f"{group} k={k}")
