@@ -234,7 +234,8 @@ class FeasibleStateProjector:
     """Closest point of X(phase) (5), the states from which the MPC of ``config`` is feasible.
 
     ``min ||W (x - x_measured)||^2 + eps ||U||^2  s.t.  E x + F U <= d, E_eq x + F_eq U = d_eq``, one
-    proxsuite QP per phase over ``(x, U)``, on the very matrices of the MPC.  A robot tracking the plan
+    proxsuite QP per phase (and per set of yaw increments when turning) over ``(x, U)``, on the very
+    matrices of the MPC.  A robot tracking the plan
     imperfectly may measure a state just outside X (model mismatch); planning from its projection keeps
     every plan inside the certified set, and the distance says how far reality was from it.
 
