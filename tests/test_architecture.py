@@ -22,7 +22,7 @@ LAYERS: list[tuple[str, ...]] = [
         "humanoid_srf.disturbance",
     ),
     ("humanoid_srf.params",),
-    ("humanoid_srf.lipm", "humanoid_srf.schedule"),
+    ("humanoid_srf.lipm", "humanoid_srf.schedule", "humanoid_srf.yaw"),
     ("humanoid_srf.tightening",),
     ("humanoid_srf.constraints",),
     ("humanoid_srf.mpc", "humanoid_srf.feasibility", "humanoid_srf.envelope"),

@@ -8,6 +8,17 @@
    one-step error outside the certified box D can take it out), the fault path: project the measured
    state onto X (5) (:class:`~humanoid_srf.mpc.FeasibleStateProjector`) and plan from its closest
    point of X; the metrics count every such sample with its shifts.
+
+Turning: the planner keeps the world yaw of the support foot (the planned one, ``gait.support_yaw``:
+the MPC's frame is that foot's, turned) and the yaw increments of the predicted steps
+(:mod:`humanoid_srf.yaw`).  When a step enters the horizon it gets the increment the yaw schedule
+gives for the yaw-rate command (:func:`~humanoid_srf.yaw.quantise`); the steps already in the horizon
+keep theirs; the schedule carries the error between the commanded heading (extrapolated to the landing
+of the step before) and the planned one (:func:`~humanoid_srf.yaw.heading_error`).  At a switch the
+increments shift (the state is re-expressed in the new foot's frame by
+:func:`~humanoid_srf.mpc.support_frame_state` with the new yaw).  The support yaw is the planned one,
+not the measured sole's: the IK holds each foot at its planned yaw (as it holds its position where its
+model has it), and straight walking keeps exactly the frames of before.
 """
 
 from __future__ import annotations
@@ -27,8 +38,17 @@ from humanoid_srf.mpc import (
     WalkingMPC,
     support_frame_state,
 )
-from humanoid_srf.params import WalkingConfig
+from humanoid_srf.params import WalkingConfig, YawParameters
+from humanoid_srf.schedule import foot_sides, next_phase
 from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state
+from humanoid_srf.yaw import (
+    advance_increments,
+    entering_step,
+    heading_error,
+    quantise,
+    relative_yaws,
+    zero_increments,
+)
 
 
 @dataclass(frozen=True)
@@ -50,8 +70,17 @@ class PlannerStep:
         x_plan: the state (world) the last plan was made from.
     """
 
-    def __init__(self, config: WalkingConfig, gait: GaitState) -> None:
+    def __init__(self, config: WalkingConfig, gait: GaitState, yaw: YawParameters | None = None) -> None:
         self.config = config
+        self.yaw = YawParameters() if yaw is None else yaw
+        #: Yaw increments of the m predicted steps (support frame) the next plan is made with.
+        self.increments = zero_increments(config.mpc)
+        #: Increment of the current support foot relative to the foot before it.
+        self.support_increment = 0.0
+        #: The integral of the yaw-rate command so far [rad] (the commanded heading).
+        self.command_heading = gait.support_yaw
+        #: Every increment the schedule gave a step (for the summary).
+        self.increments_used: set[float] = set()
         self.mpc = WalkingMPC(config)
         self.projector = FeasibleStateProjector(config)
         self.gait = gait
@@ -61,18 +90,45 @@ class PlannerStep:
         A0, B0 = axis_dynamics(config.mpc.sampling_time)
         self._A, self._B = two_axis(A0), two_axis(B0)
 
-    def advance(self, walking: bool) -> bool:
+    def advance(self, walking: bool, yaw_rate: float = 0.0) -> bool:
         """Advance the gait one sample after the last plan (no-op before the first); ``walking=False``
-        once a stop is commanded.  Returns True at a foot switch."""
+        once a stop is commanded; ``yaw_rate`` [rad/s] is the yaw command in force (for a step entering
+        the horizon).  Returns True at a foot switch."""
         if self.plan is None:
             return False
         previous = self.gait.phase.support
         predicted = self.predicted_state()
+        self._advance_increments(walking, yaw_rate)
         self.gait = advance_gait(self.gait, self.plan, self.config, walking=walking)
         # The nominal successor A x + B kappa (15) in the frame the MPC plans in at t+1: the support foot
         # is the plan's footstep at a switch (before :meth:`land` replaces it by the measured sole).
-        self.nominal_successor = support_frame_state(predicted, self.gait.support_foot)
+        self.nominal_successor = support_frame_state(predicted, self.gait.support_foot, self.gait.support_yaw)
         return self.gait.phase.support != previous
+
+    def _advance_increments(self, walking: bool, yaw_rate: float) -> None:
+        """The yaw increments one sample later: shifted at a switch, and the step entering the horizon
+        scheduled for ``yaw_rate`` (one level of Theta at most from the step before it)."""
+        mpc, phase = self.config.mpc, self.gait.phase
+        self.command_heading += yaw_rate * mpc.sampling_time
+        following = next_phase(phase, mpc, walking)
+        j = entering_step(phase, mpc, walking)
+        switch = following.support != phase.support
+        shifted = advance_increments(self.increments, phase, mpc, walking)
+        if switch:
+            self.support_increment = self.increments[0]
+        entering = None
+        if j >= 1:
+            before = shifted[j - 2] if j >= 2 else self.support_increment
+            side = foot_sides(following, mpc.steps + 1)[j]
+            # The step before the entering one: its planned world yaw and when it lands.
+            thetas = (0.0, *relative_yaws(self.increments))
+            planned = self.gait.support_yaw + thetas[j - 1 + int(switch)]
+            P = mpc.samples_per_step
+            lead = (P - following.sample + (j - 2) * P) * mpc.sampling_time if j >= 2 else 0.0
+            error = heading_error(self.command_heading, yaw_rate, lead, planned)
+            entering, _ = quantise(yaw_rate, before, error, side, mpc.step_duration, self.yaw)
+            self.increments_used.add(entering)
+        self.increments = advance_increments(self.increments, phase, mpc, walking, entering)
 
     def one_step_error(self, state: np.ndarray) -> np.ndarray | None:
         """``w_t = x(t+1) - (A x(t) + B kappa(t))`` (6,), layout (16), in the support frame of t+1, for
@@ -80,7 +136,8 @@ class PlannerStep:
         switch it includes the landing error (the measured sole against the planned footstep)."""
         if self.nominal_successor is None:
             return None
-        return support_frame_state(state, self.gait.support_foot) - self.nominal_successor
+        gait = self.gait
+        return support_frame_state(state, gait.support_foot, gait.support_yaw) - self.nominal_successor
 
     def land(self, measured_sole: np.ndarray) -> None:
         """After a foot switch: the support foot is the measured sole (2,), not the planned footstep."""
@@ -114,7 +171,10 @@ class PlannerStep:
         acceleration = self.predicted_acceleration()
         if measured_acceleration != 0.0 and cop is not None and self.plan is not None:
             omega = self.config.robot.omega
-            measured = cop_acceleration(measurement.com, cop, self.gait.support_foot, omega, cop_margin)
+            gait = self.gait
+            measured = cop_acceleration(
+                measurement.com, cop, gait.support_foot, omega, cop_margin, gait.support_yaw
+            )
             acceleration = acceleration + measured_acceleration * (measured - acceleration)
         return lipm_state(measurement, acceleration)
 
@@ -126,7 +186,8 @@ class PlannerStep:
 
     def solve(self, state: np.ndarray, velocity_reference: np.ndarray) -> PlannerOutput:
         """Plan from ``state`` (world, 6,); only when the MPC cannot plan from it (the measured state
-        left X, which the certificate then does not cover) plan from its projection onto X.
+        left X, which the certificate then does not cover) plan from its projection onto X;
+        ``velocity_reference`` (2,) is in the frame of the support foot.
 
         The normal path is one probe solve of the MPC (:meth:`~humanoid_srf.mpc.WalkingMPC.plan`,
         ``probe=True``); the projection it returns is the identity (zero shifts).  The fault path, the
@@ -137,13 +198,21 @@ class PlannerStep:
             InfeasibleMPCError: when X is empty at this phase or the MPC has no solution.
         """
         start = time.perf_counter()
-        foot, phase = self.gait.support_foot, self.gait.phase
+        gait = self.gait
+        increments = self.increments
         separation = self.mpc.nominal_separation(velocity_reference[1])
+        args = (gait.phase, velocity_reference, separation, gait.support_yaw, increments)
+        # A turning walk visits new (phase, increments) pairs: a fresh projection solver starts from the
+        # previous plan, shifted (taken before the probe, which forgets the plan when it fails).
+        shifted = self.mpc.shifted_guess(gait.phase, increments) if any(increments) else None
         try:
-            self.plan = self.mpc.plan(state, foot, phase, velocity_reference, separation, probe=True)
+            self.plan = self.mpc.plan(state, gait.support_foot, *args, probe=True)
             projection = StateProjection(np.array(state, dtype=float), 0.0, 0.0, 0.0)
         except InfeasibleMPCError:
-            projection = self.projector.project(state, foot, phase)
-            self.plan = self.mpc.plan(projection.state, foot, phase, velocity_reference, separation)
+            guess = None if shifted is None or not self.mpc.warm_start else shifted[0]
+            projection = self.projector.project(
+                state, gait.support_foot, gait.phase, gait.support_yaw, increments, guess
+            )
+            self.plan = self.mpc.plan(projection.state, gait.support_foot, *args)
         self.x_plan = projection.state
         return PlannerOutput(self.plan, projection, (time.perf_counter() - start) * 1e3)
