@@ -33,7 +33,7 @@ def test_a_short_turn_in_place_turns_without_falling(turn_in_place) -> None:
     assert np.hypot(summary.distance_m, summary.lateral_m) < 0.25  # in place
     assert summary.min_feet_distance_m > 0.005  # the soles never touch
     assert max(summary.yaw_increments_used) >= 0.2
-    assert summary.turning_certificate.startswith("pending")  # no silent claim of certification
+    assert summary.turning_certificate.startswith("not covered")  # an ungated walk claims nothing
     assert not summary.certificate_holds
 
 
@@ -75,3 +75,24 @@ def test_a_bad_yaw_rate_exits_2_naming_the_flag(value, message, capsys) -> None:
     assert main(["walk", "--preset", "talos", "--duration", "1", "--yaw-rate", value]) == 2
     err = capsys.readouterr().err
     assert "--yaw-rate" in err and message in err and "Traceback" not in err
+
+
+def test_the_turning_schedule_lists_every_transition_the_yaw_schedule_can_produce() -> None:
+    from humanoid_srf.feasibility.turning import turning_schedule
+    from humanoid_srf.params import YawParameters
+    from humanoid_srf.schedule import cycle_phases, stopping_phases
+
+    config = talos()
+    yaw = YawParameters(levels=(-0.1, 0.0, 0.1))
+    cases = turning_schedule(config, yaw)
+    labels = [c.label() for c in cases]
+    assert len(labels) == len(set(labels))
+    assert {c.phase for c in cases if c.walking} == set(cycle_phases(config.mpc))
+    assert {c.phase for c in cases if not c.walking} == set(stopping_phases(config.mpc))
+    assert all(v in yaw.levels for c in cases for v in c.increments)
+    assert all(c.entering is None or c.entering in yaw.levels for c in cases)
+    # the straight cycle is one of the cases at every phase; a change of level enters at a new step
+    straight = [c for c in cases if c.walking and not any(c.increments) and c.entering in (None, 0.0)]
+    assert len(straight) == len(cycle_phases(config.mpc))
+    assert any(c.entering is not None and c.entering != c.increments[-1] for c in cases)
+    assert len(turning_schedule(config, yaw, stopping=False)) < len(cases)

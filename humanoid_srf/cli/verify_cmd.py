@@ -26,6 +26,7 @@ if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
     from humanoid_srf.feasibility import Certificate
     from humanoid_srf.feasibility.robust import DisturbanceBox
+    from humanoid_srf.params import WalkingConfig, YawParameters
 
 
 #: Exit code of ``verify --method random`` when no violation was found: evidence, not a proof.
@@ -73,6 +74,8 @@ def cmd_verify(args: argparse.Namespace) -> int:
     from humanoid_srf.feasibility import certify, export_npz, summary_table
 
     config = config_from_arguments(args)
+    if args.turning is not None:
+        return verify_turning(config, args)
     if args.lps < 1:
         raise ConfigError("--lps", f"must be >= 1, got {args.lps}")
     if args.seed < 0:
@@ -108,6 +111,36 @@ def cmd_verify(args: argparse.Namespace) -> int:
     return exit_code(certificate)
 
 
+def parse_levels(spec: str) -> YawParameters:
+    """``--turning``: ``default`` (the walk's Theta) or comma-separated increments [rad per step]; a bad
+    list is a :class:`ConfigError` naming the flag (exit 2)."""
+    from humanoid_srf.params import YawParameters
+
+    if spec.strip() == "default":
+        return YawParameters().validate()
+    try:
+        levels = tuple(float(v) for v in spec.split(","))
+    except ValueError:
+        expected = "'default' or numbers like -0.2,0,0.2"
+        raise ConfigError("--turning", f"expected {expected}, got {spec!r}") from None
+    try:
+        return YawParameters(levels=levels).validate()
+    except ConfigError as error:
+        raise ConfigError("--turning", error.reason) from None
+
+
+def verify_turning(config: WalkingConfig, args: argparse.Namespace) -> int:
+    """``verify --turning``: the certificate of turning for Theta, through the walk gate's cache (so a
+    later ``walk`` with a yaw command starts at once); exit 0 when it holds, 1 when not."""
+    from humanoid_srf.walking.gate import default_cache_dir, turning_walk_certificate
+
+    yaw_parameters = parse_levels(args.turning)
+    cache_dir = None if args.no_cache else (args.cache_dir or default_cache_dir())
+    verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, progress)
+    print(verdict.summary)
+    return EXIT_OK if verdict.holds else EXIT_FAIL
+
+
 def register(subparsers: Subparsers) -> None:
     """Add the ``verify`` command."""
     p = subparsers.add_parser(
@@ -136,6 +169,17 @@ def register(subparsers: Subparsers) -> None:
         help="also certify every transition of a stop (no new step enters, then standing)",
     )
     p.add_argument("--disturbance", metavar="SPEC", help=DISTURBANCE_HELP)
+    p.add_argument(
+        "--turning",
+        metavar="LEVELS",
+        help="certify turning instead: every transition (walking and stopping) the yaw schedule can produce "
+        "with Theta = LEVELS (comma-separated yaw increments per step [rad], or 'default' for the walk's "
+        "Theta); the verdict goes to the walk gate's certificate cache",
+    )
+    p.add_argument(
+        "--cache-dir", type=Path, help="--turning: certificate cache (default ~/.cache/humanoid_srf)"
+    )
+    p.add_argument("--no-cache", action="store_true", help="--turning: neither read nor write the cache")
     p.add_argument("--json", type=Path, help="write the whole certificate as JSON ('-': stdout)")
     p.add_argument(
         "--export",

@@ -119,6 +119,8 @@ def certify_transition(
     max_facets: int = MAX_FACETS,
     walking: bool = True,
     disturbance: DisturbanceBox | None = None,
+    increments: tuple[float, ...] | None = None,
+    entering: float | None = None,
 ) -> TransitionCertificate:
     """Property (6) at the transition ``phase -> next_phase(phase, walking)``.
 
@@ -138,11 +140,14 @@ def certify_transition(
             stopping (:func:`~humanoid_srf.schedule.next_phase` with ``walking=False``).
         disturbance: a box D: also check robust SRF (R) at the vertices times the corners of D and
             compute the certified disturbance radius (:mod:`~humanoid_srf.feasibility.robust`).
+        increments, entering: turning: the yaw increments of the predicted steps at ``phase`` and the
+            level taken by the step entering the horizon (:func:`~humanoid_srf.constraints.build_transition`;
+            None: straight).
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     start = time.perf_counter()
-    transition = build_transition(config, phase, walking)
+    transition = build_transition(config, phase, walking, increments, entering)
     blocks = _split_blocks(transition, method, decouple, random_per_axis)
     full_margin = _full_margin(transition)
     rng = rng if rng is not None else np.random.default_rng(seed)

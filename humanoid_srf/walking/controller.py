@@ -198,8 +198,11 @@ class WalkingController:
         latest = self.estimator.measure(self.plant.mj_data)
         self.measurement, self._latest = (self._latest, latest) if self.latency else (latest, latest)
 
-    def summary(self, wall: float, certificate_holds: bool) -> WalkSummary:
-        """The summary of the walk so far (``wall``: its compute time [s])."""
+    def summary(
+        self, wall: float, certificate_holds: bool, turning_certified: tuple[float, ...] | None = None
+    ) -> WalkSummary:
+        """The summary of the walk so far (``wall``: its compute time [s]; ``turning_certified``: Theta
+        when the gate certified turning for it)."""
         return self.metrics.summary(
             fall_reason=self.fall,
             duration=self.time,
@@ -207,7 +210,15 @@ class WalkingController:
             final=self.measurement,
             simulated=self.simulated,
             wall=wall,
-            # The gate certifies the straight cycle: a walk with a turned step is not covered by it.
-            certificate_holds=certificate_holds and not any(self.planner.increments_used),
+            # A turned step is covered only by the certificate of turning (Theta).
+            certificate_holds=certificate_holds
+            and turning_covered(self.planner.increments_used, turning_certified),
             turning=(sorted(self.planner.increments_used), self.yaw_clipped),
+            turning_certified=turning_certified,
         )
+
+
+def turning_covered(increments: set[float] | list[float], certified: tuple[float, ...] | None) -> bool:
+    """Every turned increment the walk took lies in the certified Theta (True when none turned)."""
+    turned = [v for v in increments if v != 0.0]
+    return not turned or (certified is not None and all(v in certified for v in turned))

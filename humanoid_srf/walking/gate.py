@@ -17,6 +17,7 @@ contradicts its own summary is a cache miss: the configuration is certified agai
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import hmac
 import importlib.metadata
@@ -32,7 +33,8 @@ from humanoid_srf import constraints, lipm, params, schedule, yaw
 from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.feasibility import certify, summary_table
-from humanoid_srf.params import WalkingConfig
+from humanoid_srf.feasibility.turning import certify_turning
+from humanoid_srf.params import WalkingConfig, YawParameters
 from humanoid_srf.walking.loop import Sink, WalkSettings, WalkSummary, walk
 
 
@@ -143,6 +145,9 @@ HOLDS_LINE = "strong recursive feasibility (6): HOLDS;"
 #: The robust verdict line of the summary (with a disturbance box), and its holding form.
 ROBUST_LINE = "robust strong recursive feasibility for D:"
 ROBUST_HOLDS_LINE = "robust strong recursive feasibility for D: HOLDS;"
+#: The verdict line of a certificate of turning (:meth:`TurningCertificate.table`), and its holding form.
+TURNING_LINE = "strong recursive feasibility (6) while turning:"
+TURNING_HOLDS_LINE = "strong recursive feasibility (6) while turning: HOLDS;"
 
 
 def _read_cache(
@@ -168,9 +173,17 @@ def _read_cache(
     robot, holds, summary = data.get("robot"), data.get("holds"), data.get("summary")
     if not (isinstance(robot, str) and isinstance(holds, bool) and isinstance(summary, str)):
         return None
-    if holds != (HOLDS_LINE in summary and (ROBUST_LINE not in summary or ROBUST_HOLDS_LINE in summary)):
+    if holds != _summary_holds(summary):
         return None  # the verdict contradicts its own summary
     return WalkingCertificate(robot, parameter_hash, holds, summary, version, True)
+
+
+def _summary_holds(summary: str) -> bool:
+    """The verdict a summary states: the nominal line, the robust one when present, the turning one
+    for a certificate of turning."""
+    if TURNING_LINE in summary:
+        return TURNING_HOLDS_LINE in summary
+    return HOLDS_LINE in summary and (ROBUST_LINE not in summary or ROBUST_HOLDS_LINE in summary)
 
 
 def _write_cache(
@@ -222,6 +235,46 @@ def walking_certificate(
     return verdict
 
 
+def turning_digest(config: WalkingConfig, yaw_parameters: YawParameters) -> str:
+    """The cache key of a certificate of turning: the parameters and the yaw schedule's Theta and limits."""
+    fields = {"config": config.parameter_hash(), "yaw": dataclasses.asdict(yaw_parameters)}
+    return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
+
+
+def turning_walk_certificate(
+    config: WalkingConfig,
+    yaw_parameters: YawParameters,
+    cache_dir: Path | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> WalkingCertificate:
+    """Certify turning (every transition of Theta, walking and stopping,
+    :func:`~humanoid_srf.feasibility.turning.certify_turning`), or reuse the cached verdict (same
+    cache, key :func:`turning_digest`)."""
+    digest = turning_digest(config, yaw_parameters)
+    version = code_fingerprint()
+    key = None if cache_dir is None else cache_key(Path(cache_dir))
+    path = None if cache_dir is None or key is None else Path(cache_dir) / f"turning-{digest}.json"
+    if path is not None and path.is_file():
+        cached = _read_cache(path, digest, version, key)
+        if cached is not None:
+            if progress:
+                progress(f"certificate of turning {digest[:12]} read from {path}")
+            return cached
+    if progress:
+        progress(
+            f"certifying turning for {config.robot.name}, Theta = {list(yaw_parameters.levels)} rad per step "
+            "(every transition of the cycle and of a stop; cached once computed)"
+        )
+    certificate = certify_turning(config, yaw_parameters, stopping=True, progress=progress)
+    verdict = WalkingCertificate(config.robot.name, digest, certificate.holds, certificate.table(), version)
+    if progress:
+        state = "holds" if verdict.holds else "DOES NOT HOLD"
+        progress(f"certificate of turning: {state}, {certificate.seconds:.1f} s")
+    if path is not None and key is not None:
+        _write_cache(path, verdict, key, progress)
+    return verdict
+
+
 def require_certificate(
     config: WalkingConfig,
     cache_dir: Path | None = None,
@@ -243,7 +296,18 @@ def certified_walk(
     progress: Callable[[str], None] | None = None,
     cache_dir: Path | None = None,
 ) -> tuple[WalkSummary, WalkingCertificate]:
-    """Certify, then walk.  Raises :class:`CertificateRefusedError` (before any physics) when (6) fails."""
+    """Certify, then walk.  Raises :class:`CertificateRefusedError` (before any physics) when (6) fails;
+    a walk commanded to turn (a yaw rate anywhere in its timeline) also needs the certificate of
+    turning for its Theta (:func:`turning_walk_certificate`)."""
     settings.validate(config)
     verdict = require_certificate(config, cache_dir, progress)
-    return walk(config, settings, sink=sink, progress=progress, certificate=verdict), verdict
+    theta = None
+    if any(entry.yaw_rate != 0.0 for entry in settings.timeline().entries):
+        turning = turning_walk_certificate(config, settings.yaw, cache_dir, progress)
+        if not turning.holds:
+            raise CertificateRefusedError(turning)
+        theta = settings.yaw.levels
+    summary = walk(
+        config, settings, sink=sink, progress=progress, certificate=verdict, turning_certified=theta
+    )
+    return summary, verdict

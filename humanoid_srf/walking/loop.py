@@ -46,12 +46,14 @@ def walk(
     sink: Sink | None = None,
     progress: Callable[[str], None] | None = None,
     certificate: Verdict | None = None,
+    turning_certified: tuple[float, ...] | None = None,
 ) -> WalkSummary:
     """Walk Talos in MuJoCo with the MPC of ``config``; returns the summary (``fell`` when it fell).
 
     This function does not certify: the gate that refuses uncertified parameters is
     :func:`humanoid_srf.walking.gate.certified_walk`, which passes its ``certificate`` on; the summary's
-    ``certificate_holds`` is True only when a holding certificate was passed.
+    ``certificate_holds`` is True only when a holding certificate was passed and, once a step turned,
+    ``turning_certified`` (Theta, from the gate's certificate of turning) covers its increments.
     """
     settings.validate(config)
     envelope = command_envelope(config)
@@ -70,7 +72,7 @@ def walk(
     except KeyboardInterrupt:  # SIGINT, or SIGTERM turned into one by the caller: stop, keep the summary
         interrupted = True
     holds = certificate is not None and certificate.holds
-    summary = controller.summary(time.perf_counter() - start, certificate_holds=holds)
+    summary = controller.summary(time.perf_counter() - start, holds, turning_certified)
     summary.interrupted = interrupted
     summary.command_clipped = controller.command_clipped
     summary.applied_command = [float(v) for v in controller.timeline.entries[-1].velocity]

@@ -112,14 +112,20 @@ def _per_axis(errors: list[np.ndarray], statistic: Callable[..., np.ndarray]) ->
     return {"x": [float(v) for v in values[:3]], "y": [float(v) for v in values[3:]]}
 
 
-def _turning_certificate(increments: list[float]) -> str:
-    """What the certificate says about the turning steps (see :class:`WalkSummary`)."""
+def _turning_certificate(increments: list[float], certified: tuple[float, ...] | None) -> str:
+    """What the certificate says about the turning steps (see :class:`WalkSummary`): ``certified`` is
+    Theta when the gate certified turning for it (:mod:`humanoid_srf.feasibility.turning`)."""
     turned = sorted(v for v in increments if v != 0.0)
     if not turned:
         return ""
+    if certified is not None and all(v in certified for v in turned):
+        return (
+            f"certified: steps turned by the yaw increments {turned} rad per step, every transition of "
+            f"Theta = {list(certified)} (walking and stopping) certified by the gate"
+        )
     return (
-        f"pending: steps turned by the yaw increments {turned} rad per step; the gate certified the "
-        "zero-yaw cycle only, the certificate of these increments is not yet computed"
+        f"not covered: steps turned by the yaw increments {turned} rad per step; the gate certified the "
+        "zero-yaw cycle only (walk through the gate with a yaw command to certify Theta)"
     )
 
 
@@ -225,10 +231,12 @@ class WalkMetrics:
         wall: float,
         certificate_holds: bool,
         turning: tuple[list[float], bool] = ([], False),
+        turning_certified: tuple[float, ...] | None = None,
     ) -> WalkSummary:
         """The summary of a walk of ``duration`` [s] (``simulated`` with the weight shift, ``wall`` of
         compute) that moved the base by ``displacement`` (x, y) [m]; ``turning``: the yaw increments
-        the steps took and whether the yaw command was clipped."""
+        the steps took and whether the yaw command was clipped; ``turning_certified``: Theta when the
+        gate certified turning for it."""
         distance, lateral = (float(v) for v in displacement)
         heading = 0.0 if self.heading is None else self.heading - self.heading_start
         increments, yaw_clipped = turning
@@ -238,7 +246,7 @@ class WalkMetrics:
             min_feet_distance_m=0.0 if self.heading is None else self.min_feet_distance,
             yaw_increments_used=[float(v) for v in increments],
             yaw_command_clipped=yaw_clipped,
-            turning_certificate=_turning_certificate(increments),
+            turning_certificate=_turning_certificate(increments, turning_certified),
             fell=bool(fall_reason),
             fall_reason=fall_reason,
             duration_s=duration,

@@ -1,0 +1,152 @@
+"""The certificate of turning: property (6) for every yaw increment of a finite set Theta.
+
+The walk's yaw schedule (:mod:`humanoid_srf.yaw`) gives every predicted step an increment of Theta,
+at most one level from the step before it, within the inward/outward limits of its side.  In the
+support frame the cycle of a constant increment is time-invariant (the regions only turn), and a
+change of command moves the increment of the step *entering* the horizon to a neighbouring level.
+So the transitions a turning walk can meet are, at every phase of the walking cycle and of a stop,
+the pairs ``(increments, entering)`` of :func:`~humanoid_srf.yaw.turning_cases`: each is certified
+like a transition of today's cycle (:func:`~humanoid_srf.feasibility.verify.certify_transition`, the
+exact method, on the x-y coupled rows and successor map of
+:func:`~humanoid_srf.constraints.build_transition`).
+
+Covered: every transition the schedule can produce with the configured Theta and limits, walking and
+stopping (a stop keeps the increments of the steps already in the horizon).  Not covered: a yaw that
+is not a level of Theta (the walk never plans one), the measured sole's yaw differing from the
+planned one (the MPC plans in the planned foot's frame), and the full robot's deviation from the LIPM
+(the nominal certificate's limit; see the robust certificate).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from humanoid_srf.feasibility.certificate import TransitionCertificate, Verdict
+from humanoid_srf.feasibility.verify import certify_transition
+from humanoid_srf.params import WalkingConfig, YawParameters
+from humanoid_srf.schedule import Phase, cycle_phases, stopping_phases
+from humanoid_srf.yaw import turning_cases
+
+__all__ = ["TurningCase", "TurningCertificate", "certify_turning", "turning_schedule"]
+
+
+@dataclass(frozen=True)
+class TurningCase:
+    """One transition of a turning walk: ``phase -> next`` (walking or stopping) with the predicted
+    steps' yaw increments ``increments`` and the level ``entering`` of the step entering the horizon
+    (None when none enters)."""
+
+    phase: Phase
+    walking: bool
+    increments: tuple[float, ...]
+    entering: float | None
+
+    def label(self) -> str:
+        start = self.phase.label() if self.walking else f"stop:{self.phase.label()}"
+        turn = "/".join(f"{v:+.2f}" for v in self.increments)
+        return start + f" [{turn}" + ("" if self.entering is None else f" -> {self.entering:+.2f}") + "]"
+
+
+def turning_schedule(config: WalkingConfig, yaw: YawParameters, stopping: bool = True) -> list[TurningCase]:
+    """Every transition a walk with the yaw schedule ``yaw`` can meet (module docstring), walking cycle
+    first, then (``stopping``) every transition of a stop."""
+    schedule = [(p, True) for p in cycle_phases(config.mpc)]
+    if stopping:
+        schedule += [(p, False) for p in stopping_phases(config.mpc)]
+    return [
+        TurningCase(phase, walking, tuple(increments), entering)
+        for phase, walking in schedule
+        for increments, entering in turning_cases(phase, config.mpc, yaw, walking)
+    ]
+
+
+@dataclass
+class TurningCertificate:
+    """Property (6) at every :class:`TurningCase` of ``levels`` (Theta)."""
+
+    levels: tuple[float, ...]
+    cases: list[TurningCase]
+    certificates: list[TransitionCertificate]
+    seconds: float = 0.0
+    stopping: bool = True
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def holds(self) -> bool:
+        return bool(self.certificates) and all(c.verdict == Verdict.HOLDS for c in self.certificates)
+
+    def first_failure(self) -> tuple[TurningCase, TransitionCertificate] | None:
+        for case, cert in zip(self.cases, self.certificates, strict=True):
+            if cert.verdict != Verdict.HOLDS:
+                return case, cert
+        return None
+
+    def table(self) -> str:
+        """Per increment level of the entering step (or the constant level): transitions, the worst
+        margin, vertices, facets, time; then the verdict line."""
+        rows: dict[str, list[TransitionCertificate]] = {}
+        for case, cert in zip(self.cases, self.certificates, strict=True):
+            key = (
+                "constant"
+                if len(set(case.increments)) == 1 and case.entering in (None, case.increments[0])
+                else "change"
+            )
+            rows.setdefault(f"{key} {case.increments[-1]:+.2f}", []).append(cert)
+        columns = ("transitions", 12), ("vertices", 10), ("facets", 9), ("worst margin", 14), ("time [s]", 10)
+        header = f"{'cases':<18}" + "".join(f"{name:>{width}}" for name, width in columns)
+        lines = [f"turning certificate, Theta = {list(self.levels)} rad per step", header, "-" * len(header)]
+        for key in sorted(rows):
+            certs = rows[key]
+            lines.append(
+                f"{key:<18}{len(certs):>12}{sum(c.n_vertices for c in certs):>10}"
+                f"{sum(c.facets or 0 for c in certs):>9}{max(c.worst_margin for c in certs):>14.3e}"
+                f"{sum(c.seconds for c in certs):>10.2f}"
+            )
+        lines.append("-" * len(header))
+        failure = self.first_failure()
+        verdict = "HOLDS" if self.holds else "DOES NOT HOLD"
+        tail = "" if failure is None else f" (first failure: {failure[0].label()}: {failure[1].verdict})"
+        lines.append(
+            f"strong recursive feasibility (6) while turning: {verdict}{tail}; "
+            f"{len(self.cases)} transitions, {self.seconds:.1f} s"
+        )
+        return "\n".join(lines)
+
+    def to_json_dict(self) -> dict[str, Any]:
+        return {
+            "levels": list(self.levels),
+            "holds": self.holds,
+            "transitions": len(self.cases),
+            "seconds": self.seconds,
+            "cases": [
+                {"label": case.label(), **cert.to_json_dict()}
+                for case, cert in zip(self.cases, self.certificates, strict=True)
+            ],
+        }
+
+
+def certify_turning(
+    config: WalkingConfig,
+    yaw: YawParameters,
+    stopping: bool = True,
+    progress: Callable[[str], None] | None = None,
+) -> TurningCertificate:
+    """Certify every transition of :func:`turning_schedule` with the exact method (module docstring);
+    ``progress`` gets one line every 25 transitions and one per failure."""
+    start = time.perf_counter()
+    cases = turning_schedule(config, yaw, stopping)
+    certificates = []
+    for index, case in enumerate(cases, 1):
+        cert = certify_transition(
+            config, case.phase, walking=case.walking, increments=case.increments, entering=case.entering
+        )
+        certificates.append(cert)
+        if progress is not None and (index % 25 == 0 or cert.verdict != Verdict.HOLDS or index == len(cases)):
+            progress(
+                f"turning [{index}/{len(cases)}] {case.label()}: {cert.verdict}, {cert.n_vertices} vertices, "
+                f"{time.perf_counter() - start:.1f} s"
+            )
+    return TurningCertificate(yaw.levels, cases, certificates, time.perf_counter() - start, stopping)
