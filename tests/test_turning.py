@@ -96,3 +96,32 @@ def test_the_turning_schedule_lists_every_transition_the_yaw_schedule_can_produc
     assert len(straight) == len(cycle_phases(config.mpc))
     assert any(c.entering is not None and c.entering != c.increments[-1] for c in cases)
     assert len(turning_schedule(config, yaw, stopping=False)) < len(cases)
+
+
+def test_a_turning_walk_is_refused_without_its_certificate_and_walks_once_it_is_cached(
+    certificate_cache, monkeypatch, capsys
+) -> None:
+    """The gate: no cached certificate of turning -> exit 1 naming `verify --turning=...`; a cached
+    holding verdict (HMAC-authenticated) is read back and passed to the walk."""
+    from humanoid_srf.cli import main
+    from humanoid_srf.feasibility.turning import TurningCertificate
+    from humanoid_srf.params import YawParameters
+    from humanoid_srf.walking import gate
+
+    args = ["walk", "--preset", "talos", "--speed", "0", "--yaw-rate", "0.3", "--duration", "1"]
+    args += ["--cache-dir", str(certificate_cache)]
+    assert main(args) == 1
+    assert "verify --turning=-0.3,-0.2,-0.1,0,0.1,0.2,0.3" in capsys.readouterr().err
+    yaw = YawParameters()
+    # The certificate itself takes hours on the coupled rows; the gate's cache logic is what is tested
+    # here, with a verdict standing in for it.
+    fake = TurningCertificate(yaw.levels, [], [], 1.0)
+    monkeypatch.setattr(fake.__class__, "holds", property(lambda self: True))
+    monkeypatch.setattr(gate, "certify_turning", lambda *a, **k: fake)
+    verdict = gate.turning_walk_certificate(talos(), yaw, certificate_cache)
+    assert verdict.holds and not verdict.cached
+    again = gate.cached_turning_certificate(talos(), yaw, certificate_cache)
+    assert again is not None and again.holds and again.cached
+    assert (
+        gate.cached_turning_certificate(talos(), YawParameters(levels=(0.0, 0.1)), certificate_cache) is None
+    )

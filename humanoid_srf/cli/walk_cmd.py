@@ -36,6 +36,7 @@ if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
     from humanoid_srf.params import WalkingConfig
     from humanoid_srf.walking.loop import WalkSummary
+    from humanoid_srf.walking.settings import WalkSettings
 
 
 #: Forward speed [m/s] commanded when neither --speed nor --lateral is given.
@@ -121,6 +122,26 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
     )
 
 
+def turning_gate(
+    config: WalkingConfig, settings: WalkSettings, cache: Path | None, uncertified: bool
+) -> tuple[float, ...] | None:
+    """Theta when the walk turns and its certificate of turning is cached and holds; ``None`` when it
+    walks straight, or turns with ``--uncertified-turning`` (said on stderr; the summary then says the
+    turned steps are not covered).  Raises :class:`CertificateRefusedError` otherwise."""
+    from humanoid_srf.walking.gate import TurningNotCertifiedError, require_turning_certificate
+
+    if not settings.turns():
+        return None
+    try:
+        require_turning_certificate(config, settings.yaw, cache, progress)
+    except TurningNotCertifiedError:
+        if not uncertified:
+            raise
+        progress("--uncertified-turning: walking with turned steps the certificate does not cover")
+        return None
+    return settings.yaw.levels
+
+
 def cmd_walk(args: argparse.Namespace) -> int:
     """Refuse (exit 1) unless the certificate holds, then walk; exit 1 if the robot fell, else 0."""
     from humanoid_srf.recording.mujoco_meshes import talos_recorder
@@ -152,6 +173,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
     cache = None if args.no_cache else (args.cache_dir or default_cache_dir())
     try:
         verdict = require_certificate(config, cache, progress)
+        theta = turning_gate(config, settings, cache, args.uncertified_turning)
     except CertificateRefusedError as refused:
         raise CommandError(str(refused), EXIT_FAIL) from None
     recorder, recording = None, pending_output(args.out)  # a temporary .rrd, renamed when closed
@@ -159,7 +181,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
         if recording is not None:
             recorder = talos_recorder(recording.path, verdict.markdown())
         sink = None if recorder is None else recorder.add
-        summary = walk(config, settings, sink=sink, progress=progress, certificate=verdict)
+        summary = walk(config, settings, sink, progress, certificate=verdict, turning_certified=theta)
     except (RobotDataNotFoundError, FileNotFoundError) as error:
         raise ConfigError("model", str(error)) from None
     finally:
@@ -213,6 +235,12 @@ def register(subparsers: Subparsers) -> None:
     p.add_argument("--summary", type=Path, help="write the walk summary (.json; '-': stdout)")
     p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
     p.add_argument("--no-cache", action="store_true", help="always re-certify")
+    p.add_argument(
+        "--uncertified-turning",
+        action="store_true",
+        help="turn even without a cached certificate of turning (`verify --turning`); the summary then "
+        "says the turned steps are not covered and certificate_holds is false",
+    )
     p.set_defaults(func=cmd_walk)
 
 

@@ -33,7 +33,7 @@ from humanoid_srf import constraints, lipm, params, schedule, yaw
 from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.feasibility import certify, summary_table
-from humanoid_srf.feasibility.turning import certify_turning
+from humanoid_srf.feasibility.turning import certify_turning, turning_schedule
 from humanoid_srf.params import WalkingConfig, YawParameters
 from humanoid_srf.walking.loop import Sink, WalkSettings, WalkSummary, walk
 
@@ -47,6 +47,19 @@ class CertificateRefusedError(HumanoidSRFError, RuntimeError):
             f"(parameter hash {verdict.parameter_hash[:12]})\n{verdict.summary}"
         )
         self.verdict = verdict
+
+
+class TurningNotCertifiedError(CertificateRefusedError):
+    """A walk commanded to turn, and no certificate of turning for its Theta in the cache."""
+
+    def __init__(self, robot: str, levels: tuple[float, ...], transitions: int) -> None:
+        HumanoidSRFError.__init__(
+            self,
+            f"refusing to turn: no certificate of turning for {robot} with Theta = {list(levels)} rad per "
+            f"step in the cache; compute it once with `humanoid-srf verify --turning="
+            f"{','.join(f'{v:g}' for v in levels)}` ({transitions} transitions), or walk straight",
+        )
+        self.verdict = None
 
 
 @dataclass(frozen=True)
@@ -241,6 +254,43 @@ def turning_digest(config: WalkingConfig, yaw_parameters: YawParameters) -> str:
     return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
 
 
+def cached_turning_certificate(
+    config: WalkingConfig,
+    yaw_parameters: YawParameters,
+    cache_dir: Path | None,
+    progress: Callable[[str], None] | None = None,
+) -> WalkingCertificate | None:
+    """The cached certificate of turning for ``config`` and ``yaw_parameters`` (None: not computed,
+    or not trusted: see :func:`_read_cache`)."""
+    digest = turning_digest(config, yaw_parameters)
+    key = None if cache_dir is None else cache_key(Path(cache_dir), create=False)
+    path = None if cache_dir is None or key is None else Path(cache_dir) / f"turning-{digest}.json"
+    if path is None or not path.is_file():
+        return None
+    cached = _read_cache(path, digest, code_fingerprint(), key)
+    if cached is not None and progress:
+        progress(f"certificate of turning {digest[:12]} read from {path}")
+    return cached
+
+
+def require_turning_certificate(
+    config: WalkingConfig,
+    yaw_parameters: YawParameters,
+    cache_dir: Path | None,
+    progress: Callable[[str], None] | None = None,
+) -> WalkingCertificate:
+    """The cached certificate of turning, raising :class:`TurningNotCertifiedError` when there is none
+    (computing it takes long: ``verify --turning`` does it once) and :class:`CertificateRefusedError`
+    when it does not hold."""
+    verdict = cached_turning_certificate(config, yaw_parameters, cache_dir, progress)
+    if verdict is None:
+        transitions = len(turning_schedule(config, yaw_parameters))
+        raise TurningNotCertifiedError(config.robot.name, yaw_parameters.levels, transitions)
+    if not verdict.holds:
+        raise CertificateRefusedError(verdict)
+    return verdict
+
+
 def turning_walk_certificate(
     config: WalkingConfig,
     yaw_parameters: YawParameters,
@@ -250,16 +300,12 @@ def turning_walk_certificate(
     """Certify turning (every transition of Theta, walking and stopping,
     :func:`~humanoid_srf.feasibility.turning.certify_turning`), or reuse the cached verdict (same
     cache, key :func:`turning_digest`)."""
-    digest = turning_digest(config, yaw_parameters)
-    version = code_fingerprint()
+    cached = cached_turning_certificate(config, yaw_parameters, cache_dir, progress)
+    if cached is not None:
+        return cached
+    digest, version = turning_digest(config, yaw_parameters), code_fingerprint()
     key = None if cache_dir is None else cache_key(Path(cache_dir))
     path = None if cache_dir is None or key is None else Path(cache_dir) / f"turning-{digest}.json"
-    if path is not None and path.is_file():
-        cached = _read_cache(path, digest, version, key)
-        if cached is not None:
-            if progress:
-                progress(f"certificate of turning {digest[:12]} read from {path}")
-            return cached
     if progress:
         progress(
             f"certifying turning for {config.robot.name}, Theta = {list(yaw_parameters.levels)} rad per step "
@@ -297,15 +343,13 @@ def certified_walk(
     cache_dir: Path | None = None,
 ) -> tuple[WalkSummary, WalkingCertificate]:
     """Certify, then walk.  Raises :class:`CertificateRefusedError` (before any physics) when (6) fails;
-    a walk commanded to turn (a yaw rate anywhere in its timeline) also needs the certificate of
-    turning for its Theta (:func:`turning_walk_certificate`)."""
+    a walk commanded to turn (a yaw rate anywhere in its timeline) also needs the cached certificate of
+    turning for its Theta (:func:`require_turning_certificate`)."""
     settings.validate(config)
     verdict = require_certificate(config, cache_dir, progress)
     theta = None
-    if any(entry.yaw_rate != 0.0 for entry in settings.timeline().entries):
-        turning = turning_walk_certificate(config, settings.yaw, cache_dir, progress)
-        if not turning.holds:
-            raise CertificateRefusedError(turning)
+    if settings.turns():
+        require_turning_certificate(config, settings.yaw, cache_dir, progress)
         theta = settings.yaw.levels
     summary = walk(
         config, settings, sink=sink, progress=progress, certificate=verdict, turning_certified=theta

@@ -155,6 +155,10 @@ class WalkSettings:
             return self.commands
         return CommandTimeline.constant(self.speed, self.lateral, self.ramp, self.yaw_rate)
 
+    def turns(self) -> bool:
+        """Whether the walk is commanded to turn (a yaw rate anywhere in its timeline)."""
+        return any(entry.yaw_rate != 0.0 for entry in self.timeline().entries)
+
     def validate(self, config: WalkingConfig) -> WalkSettings:
         """Raise :class:`~humanoid_srf.params.ConfigError` naming the first bad field."""
         for name in ("duration", "ik_rate", "weight_shift", "record_rate", "swing_height"):
