@@ -128,8 +128,7 @@ def certify_transition(
         config: the walking parameters (validated).
         phase: start of the transition (one of :func:`~humanoid_srf.schedule.cycle_phases`).
         method: ``"exact"`` (proof) or ``"random"`` (the paper's baseline, ``lps`` LPs (7)).
-        lps: number of random LPs (random method).
-        seed: seed of the numpy Generator (random method) unless ``rng`` is given.
+        lps, seed: random method: number of LPs, seed of the numpy Generator (unless ``rng`` is given).
         tol: (6) holds at a vertex iff its margin <= tol [m].
         progress: called with short messages.
         decouple: exact method: use the per-axis product structure when present (else full dimension).
@@ -138,11 +137,8 @@ def certify_transition(
         hull_tol, max_vertices, max_facets: see :func:`~humanoid_srf.feasibility.exact.enumerate_vertices`.
         walking: the schedule of the transition: walking (new steps keep entering the horizon) or
             stopping (:func:`~humanoid_srf.schedule.next_phase` with ``walking=False``).
-        disturbance: a box D: also check robust SRF (R) at the vertices times the corners of D and
-            compute the certified disturbance radius (:mod:`~humanoid_srf.feasibility.robust`).
-        increments, entering: turning: the yaw increments of the predicted steps at ``phase`` and the
-            level taken by the step entering the horizon (:func:`~humanoid_srf.constraints.build_transition`;
-            None: straight).
+        disturbance: a box D: also robust SRF (R) and the certified radius (:mod:`.robust`).
+        increments, entering: turning (:func:`~humanoid_srf.constraints.build_transition`).
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
