@@ -414,7 +414,27 @@ def talos() -> WalkingConfig:
     return WalkingConfig(robot, mpc).validate()
 
 
-PRESETS = {"hrp2": hrp2, "talos": talos}
+#: Chamfer [m] of the two toe corners of :func:`talos_hexagonal` (along each edge).
+TALOS_TOE_CHAMFER = 0.03
+
+
+def talos_hexagonal() -> WalkingConfig:
+    """:func:`talos` with a hexagonal sole: the two toe corners chamfered by :data:`TALOS_TOE_CHAMFER`
+    (rows ``x +- y <= L/2 + W/2 - chamfer``), so that the CoP constraint (10) couples x and y and the
+    verifier cannot split W_kappa by axis (its coupled, exact method certifies it).  Everything else is
+    the talos preset."""
+    base = talos()
+    half_l, half_w = TALOS_SOLE_LENGTH / 2, TALOS_SOLE_WIDTH / 2
+    toe = half_l + half_w - TALOS_TOE_CHAMFER
+    sole = Polygon(
+        A=((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0), (1.0, 1.0), (1.0, -1.0)),
+        b=(half_l, half_l, half_w, half_w, toe, toe),
+    )
+    robot = dataclasses.replace(base.robot, name="talos_hexagonal", sole=sole)
+    return WalkingConfig(robot, base.mpc).validate()
+
+
+PRESETS = {"hrp2": hrp2, "talos": talos, "talos_hexagonal": talos_hexagonal}
 
 
 def preset(name: str) -> WalkingConfig:

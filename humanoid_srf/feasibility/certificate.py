@@ -104,6 +104,10 @@ class BlockResult:
     reason: str = ""
     hull_lp: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     """``(min, max)`` of ``hull_Q[i] @ v`` over W by the affine-hull LPs."""
+    outer_vertices: int = 0
+    """Vertices of the LP-proven outer polytope (:mod:`~humanoid_srf.feasibility.coupled`)."""
+    outer_margin: float = float("nan")
+    """Worst margin over those vertices: the certified upper bound of the margin over W_kappa."""
 
     @property
     def n_facets(self) -> int:

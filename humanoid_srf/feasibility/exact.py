@@ -30,6 +30,7 @@ from humanoid_srf.feasibility.polytope import (
     AffineHull,
     Block,
     BoundingBox,
+    Chart,
     SetStatus,
     affine_hull,
     bounding_box,
@@ -63,6 +64,8 @@ class VertexSet:
         hull_lp: ``(min, max)`` of ``hull_Q[i] @ v`` over W by those LPs (within ``tol`` of ``hull_r``).
         points: every point found (vertices or not), with witnesses, even when refused.
         lps: LPs solved.
+        member_residuals: coupled method only: per vertex, the largest violation of (2) by its witness.
+        chart: the k coordinates of the affine hull the facets were computed in (bounded sets only).
     """
 
     status: str
@@ -79,6 +82,8 @@ class VertexSet:
     points: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     point_witnesses: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     lps: int = 0
+    member_residuals: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    chart: Chart | None = None
 
     @property
     def complete(self) -> bool:
@@ -124,6 +129,7 @@ def enumerate_vertices(
     if box.status != SetStatus.BOUNDED:
         return result
     search = _start_search(block, lp, box, tol, result)
+    result.chart = Chart.of(box, search.frame.scale, search.frame.hull)
     if search.frame.dim == 0:
         result.vertices, result.witnesses = np.array(search.points[:1]), np.array(search.witnesses[:1])
         _finish_points(search)
@@ -181,8 +187,8 @@ class _Frame:
 @dataclass
 class _Search:
     """State of the incremental hull (step 3): the points of W_kappa found so far, with their witnesses
-    and hull coordinates ``Y``, the facets confirmed by the LP (7) (key -> LP maximum) and the result
-    being filled (its ``lps`` counts every LP)."""
+    and hull coordinates ``Y``, the facets tested in earlier rounds, the LP (7) values of the final
+    facets and the result being filled (its ``lps`` counts every LP)."""
 
     block: Block
     lp: LinearProgram
@@ -192,10 +198,11 @@ class _Search:
     points: list[np.ndarray]
     witnesses: list[np.ndarray]
     Y: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
-    confirmed: dict[tuple, float] = field(default_factory=dict)
+    values: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    tested: set[tuple] = field(default_factory=set)
 
 
-def _normalising_scale(box: BoundingBox) -> np.ndarray:
+def normalising_scale(box: BoundingBox) -> np.ndarray:
     """Width of the bounding box per coordinate, floored at 1e-9 of the largest width (or of 1)."""
     width = box.upper - box.lower
     return np.maximum(width, 1e-9 * max(1.0, float(np.max(np.abs(width)))))
@@ -207,7 +214,7 @@ def _start_search(
     """Steps 1-2: seed the points with the bounding box's optima, then compute the affine hull (its
     LPs may add points) and record its dimension and equations in ``result``."""
     points, witnesses = list(box.points), list(box.witnesses)
-    scale = _normalising_scale(box)
+    scale = normalising_scale(box)
     hull = affine_hull(block, lp, box, scale, tol, points, witnesses)
     result.lps += hull.lps
     result.dim = hull.dim
@@ -232,19 +239,40 @@ def _drop_duplicates(search: _Search) -> None:
     search.Y = Y[keep]
 
 
+def _beneath_beyond(search: _Search, max_vertices: int, max_facets: int) -> np.ndarray:
+    """Steps 3-4: recompute the hull and test its facets until no LP finds a point beyond one; returns
+    the facets of that last hull (rows ``(a, off)``, ``a^T y + off <= 0``).  Within the loop a facet
+    already tested in an earlier round is skipped (a speed-up only); the last hull's facets are then
+    *every one* confirmed by its own LP (:func:`_confirm_every_facet`), which is the certificate.
+    Raises :class:`_EnumerationStopError` when a budget is exceeded, qhull fails or an LP fails."""
+    while True:
+        facets = _hull_facets(search, max_vertices, max_facets)
+        if _test_facets(search, facets):
+            continue
+        if not _confirm_every_facet(search, facets):
+            return facets
+
+
 def _facet_key(eq: np.ndarray, tol: float) -> tuple:
-    """Identifies a facet equation across hull recomputations (rounded to ``100 * tol``)."""
+    """Identifies a facet equation across hull recomputations (rounded to ``100 * tol``): only to skip
+    re-testing it within the loop, never to confirm it (see :func:`_confirm_every_facet`)."""
     return tuple(np.round(eq / (100 * tol)).astype(np.int64))
 
 
-def _beneath_beyond(search: _Search, max_vertices: int, max_facets: int) -> np.ndarray:
-    """Steps 3-4: recompute the hull and test its unconfirmed facets until no LP finds a point beyond
-    one; returns the facets (rows ``(a, off)``, ``a^T y + off <= 0``), all confirmed.  Raises
-    :class:`_EnumerationStopError` when a budget is exceeded, qhull fails or an LP fails."""
-    while True:
-        facets = _hull_facets(search, max_vertices, max_facets)
-        if not _test_facets(search, facets):
-            return facets
+def _confirm_every_facet(search: _Search, facets: np.ndarray) -> bool:
+    """The LP (7) of every facet of the final hull, its value kept in ``search.values``; a maximiser
+    beyond a facet (by more than ``tol``) is added and ``True`` returned (the loop goes on)."""
+    values = np.zeros(len(facets))
+    found = False
+    for i, eq in enumerate(facets):
+        v, z, y, values[i] = _facet_lp(search, eq)
+        if values[i] > search.tol and np.min(np.max(np.abs(search.Y - y[None, :]), axis=1)) > search.tol:
+            search.points.append(v)
+            search.witnesses.append(z)
+            search.Y = np.vstack([search.Y, y])
+            found = True
+    search.values = values
+    return found
 
 
 def _hull_facets(search: _Search, max_vertices: int, max_facets: int) -> np.ndarray:
@@ -267,15 +295,15 @@ def _hull_facets(search: _Search, max_vertices: int, max_facets: int) -> np.ndar
 
 
 def _test_facets(search: _Search, facets: np.ndarray) -> bool:
-    """One round of step 3: the LP (7) ``max a^T y`` over W at every facet not yet confirmed.
+    """One round of step 3: the LP (7) ``max a^T y`` over W at every facet not tested before.
 
     A maximiser beyond the facet (by more than ``tol``) is a new point of W_kappa outside the hull and
-    is added; otherwise the facet is confirmed with its LP maximum.  Returns whether a point was added.
+    is added; otherwise the facet is remembered as tested.  Returns whether a point was added.
     """
     new_found = False
     for eq in facets:
         key = _facet_key(eq, search.tol)
-        if key in search.confirmed:
+        if key in search.tested:
             continue
         v, z, y, value = _facet_lp(search, eq)
         if value > search.tol:
@@ -286,7 +314,7 @@ def _test_facets(search: _Search, facets: np.ndarray) -> bool:
             search.Y = np.vstack([search.Y, y])
             new_found = True
         else:
-            search.confirmed[key] = value
+            search.tested.add(key)
     return new_found
 
 
@@ -314,7 +342,7 @@ def _store_facet_certificate(search: _Search, facets: np.ndarray) -> None:
     normals = (A_y @ frame.hull.basis.T) / frame.scale[None, :]
     offsets = -off_y + normals @ frame.lower + A_y @ (frame.hull.basis.T @ frame.hull.origin)
     result.facet_normals, result.facet_offsets = normals, offsets
-    result.facet_lp_max = np.array([search.confirmed[_facet_key(eq, search.tol)] for eq in facets]) + offsets
+    result.facet_lp_max = search.values + offsets
 
 
 def _vertex_mask(Y: np.ndarray, facets: np.ndarray, k: int) -> np.ndarray:

@@ -170,6 +170,11 @@ class LinearProgram:
         z = np.array(h.getSolution().col_value)
         return LPResult(kind, float(h.getInfo().objective_function_value), z)
 
+    def row_duals(self) -> np.ndarray:
+        """Row duals of the last optimal solve (HiGHS sign: ``<= 0`` on an active row of a
+        minimisation), for dual certificates (:mod:`~humanoid_srf.feasibility.coupled`)."""
+        return np.array(self._h.getSolution().row_dual)
+
     def _resolve_ambiguous(self) -> highspy.HighsModelStatus:
         """Tell "unbounded" from "infeasible" with a zero-cost feasibility solve."""
         h = self._h

@@ -29,6 +29,7 @@ class MarginLP:
         self, E_next: np.ndarray, F_next: np.ndarray, d_next: np.ndarray, M: np.ndarray, c: np.ndarray
     ) -> None:
         self.E_next, self.d_next = np.asarray(E_next, float), np.asarray(d_next, float)
+        self.F_next = np.asarray(F_next, float)
         self.M, self.c = np.asarray(M, float), np.asarray(c, float)
         n_u = F_next.shape[1]
         A = np.hstack([F_next, -np.ones((F_next.shape[0], 1))])
@@ -53,13 +54,18 @@ class MarginLP:
     def solve_state(self, x_next: np.ndarray) -> tuple[float, np.ndarray]:
         """``(margin, U')`` at the state ``x_next`` of t+1 (e.g. a disturbed successor ``M v + c + w``);
         see :meth:`solve`."""
-        self._lp.set_row_upper(self.d_next - self.E_next @ x_next)
+        rhs = self.d_next - self.E_next @ x_next
+        self._lp.set_row_upper(rhs)
         res = self._lp.solve()
         if res.status is LPStatus.UNBOUNDED:
             return float("-inf"), np.zeros(self.n_u)
         if not res.optimal:
             raise LPFailedError(f"margin LP failed ({res.status.value})")
-        return res.value, res.z[:-1]
+        U_next = res.z[:-1]
+        # An upper bound that the solver's feasibility tolerance cannot lower: the largest residual of
+        # the rows of t+1 at the U' found (the LP value may sit up to 1e-9 below it).
+        residual = float(np.max(self.F_next @ U_next - rhs)) if len(rhs) else float("-inf")
+        return max(res.value, residual), U_next
 
     def margins(self, V: np.ndarray) -> np.ndarray:
         """Margins at every row of ``V``."""

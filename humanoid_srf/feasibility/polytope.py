@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg
 
 from humanoid_srf.constraints import Transition
 from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPStatus
@@ -352,3 +353,46 @@ def affine_hull(
     Q = comp.T / scale[None, :]
     r = comp.T @ origin + Q @ lower
     return AffineHull(origin, basis, Q, r, np.array(checks).reshape(-1, 2), lps)
+
+
+@dataclass
+class Chart:
+    """k coordinates ``y = w[cols]`` of the affine hull, ``w = (v - lower) / scale`` (unit box).
+
+    On the hull ``w = origin + G (y - origin[cols])``; when the hull is full-dimensional ``cols`` is
+    every coordinate and ``G`` the identity.
+    """
+
+    lower: np.ndarray
+    scale: np.ndarray
+    origin: np.ndarray
+    cols: np.ndarray
+    G: np.ndarray
+
+    @classmethod
+    def of(cls, box: BoundingBox, scale: np.ndarray, hull: AffineHull) -> Chart:
+        n, k = hull.basis.shape
+        if k == n:
+            return cls(box.lower, scale, hull.origin, np.arange(n), np.eye(n))
+        _, _, piv = scipy.linalg.qr(hull.basis.T, pivoting=True)
+        cols = np.sort(piv[:k])
+        G = hull.basis @ np.linalg.inv(hull.basis[cols])
+        return cls(box.lower, scale, hull.origin, cols, G)
+
+    @property
+    def k(self) -> int:
+        return len(self.cols)
+
+    def point(self, y: np.ndarray) -> np.ndarray:
+        """v (original units) of the chart point y."""
+        return self.lower + self.scale * (self.origin + self.G @ (y - self.origin[self.cols]))
+
+    def cost(self, a: np.ndarray) -> tuple[np.ndarray, float]:
+        """``(c, c0)`` with ``a . y = c . v + c0`` on the hull."""
+        c = np.zeros(len(self.lower))
+        c[self.cols] = a / self.scale[self.cols]
+        return c, float(-(c @ self.lower))
+
+    def normal(self, n_v: np.ndarray) -> np.ndarray:
+        """The chart normal ``a`` with ``a . y = n_v . v + constant`` on the hull."""
+        return self.G.T @ (self.scale * n_v)

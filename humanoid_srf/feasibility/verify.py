@@ -36,6 +36,7 @@ from humanoid_srf.feasibility.certificate import (
     TransitionCertificate,
     Verdict,
 )
+from humanoid_srf.feasibility.coupled import enumerate_coupled, outer_vertices
 from humanoid_srf.feasibility.exact import HULL_TOL, MAX_FACETS, MAX_VERTICES, enumerate_vertices
 from humanoid_srf.feasibility.lp import LPFailedError
 from humanoid_srf.feasibility.margin import MarginLP
@@ -292,15 +293,25 @@ class _BlockVertices:
     lps: int
     curve: list[tuple[int, int]] = field(default_factory=list)
     hull_lp: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    outer: np.ndarray | None = None
+    """Vertices of the LP-proven outer polytope when they differ from ``V`` (axis-wise method)."""
 
 
 def _exact_vertices(block: Block, hull_tol: float, max_vertices: int, max_facets: int) -> _BlockVertices:
     """Exact method: the complete vertex set with its facet certificate
     (:func:`~humanoid_srf.feasibility.exact.enumerate_vertices`), or every point found when incomplete."""
-    vs = enumerate_vertices(block, tol=hull_tol, max_vertices=max_vertices, max_facets=max_facets)
+    outer, outer_lps = None, 0
+    if block.name == "full":  # the axes do not decouple: the exact outer polytope (coupled.py)
+        vs = enumerate_coupled(block, tol=hull_tol, max_vertices=max_vertices)
+    else:
+        vs = enumerate_vertices(block, tol=hull_tol, max_vertices=max_vertices, max_facets=max_facets)
+        if vs.complete and vs.dim > 0:
+            outer = outer_vertices(block, vs)
     V, Z = (vs.vertices, vs.witnesses) if vs.complete else (vs.points, vs.point_witnesses)
     facets = (vs.facet_normals, vs.facet_offsets, vs.facet_lp_max, vs.hull_Q, vs.hull_r)
-    return _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps, hull_lp=vs.hull_lp)
+    found = _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps + outer_lps, hull_lp=vs.hull_lp)
+    found.outer = outer
+    return found
 
 
 def _random_vertices(
@@ -322,7 +333,12 @@ def _block_result(block: Block, found: _BlockVertices, margin_lp: MarginLP) -> B
     Z = found.Z.reshape(-1, block.n_z) if found.Z.size else np.zeros((0, block.n_z))
     margins = margin_lp.margins(V) if len(V) else np.zeros(0)
     block_lps = found.lps + len(V)
-    return BlockResult(
+    # The certified bound: the worst margin over the vertices of the LP-proven outer polytope (the
+    # vertices themselves for the coupled method, whose vertex set *is* that polytope's).
+    outer = found.outer if found.outer is not None else V
+    outer_margins = margins if found.outer is None else margin_lp.margins(outer)
+    block_lps += 0 if found.outer is None else len(outer)
+    result = BlockResult(
         block.name,
         found.status,
         found.dim,
@@ -335,6 +351,9 @@ def _block_result(block: Block, found: _BlockVertices, margin_lp: MarginLP) -> B
         found.reason,
         hull_lp=found.hull_lp,
     )
+    result.outer_vertices = len(outer)
+    result.outer_margin = float(np.max(outer_margins)) if len(outer_margins) else float("nan")
+    return result
 
 
 def _certify_blocks(
@@ -382,10 +401,20 @@ def _verdict(
         if r.status != SetStatus.BOUNDED:
             verdict, reason = _status_verdict(r.status), f"block {r.name}: {r.reason}"
             break
+        if not len(r.vertices):  # a bounded, non-empty set has a vertex: never a silent pass
+            verdict, reason = Verdict.ERROR, f"block {r.name}: bounded W_kappa but no vertex was found"
+            break
     counterexample = _worst_vertex_counterexample(transition, blocks, results, full_margin, tol)
     # A violation at a point of W_kappa refutes (6) whatever the completeness of the enumeration.
     if counterexample is not None and verdict in (Verdict.HOLDS, Verdict.REFUSED):
         verdict, reason = Verdict.FAILS, _failure_reason(counterexample, tol)
+    bound = max((r.outer_margin for r in results), default=float("nan"))
+    if verdict == Verdict.HOLDS and not bound <= tol:  # also NaN: no bound, no proof
+        verdict = Verdict.REFUSED
+        reason = (
+            f"refused: every vertex found satisfies (6), but the margin over the LP-proven outer polytope "
+            f"is {bound:.3e} m > tol {tol:g} (the tolerances of the enumeration could hide a violation)"
+        )
     return verdict, reason, counterexample
 
 
