@@ -222,7 +222,7 @@ def _cut_until_members(
     membership LP's answer, shared across rebuilds: a vertex is identified by its exact coordinates)."""
     for _ in range(MAX_ROUNDS):
         cuts = []
-        for key, y in zip(polytope.keys(), polytope.vertices(), strict=True):
+        for key, y in zip(polytope.vertex_keys(), polytope.vertices(), strict=True):
             if key not in members:
                 members[key] = oracle.membership(oracle.chart.point(y))
             t, _, n_v = members[key]
@@ -266,7 +266,7 @@ def _apply_cuts(oracle: _Oracle, polytope: ExactPolytope, lp_max: list[float], c
     whether any cut off a vertex."""
     grid = 2.0**GRID_BITS
     cut_any = False
-    present = set(polytope.keys())
+    present = set(polytope.vertex_keys())
     for _, key, n_v in sorted(cuts, key=lambda c: -c[0]):
         if key not in present:
             continue
@@ -275,7 +275,7 @@ def _apply_cuts(oracle: _Oracle, polytope: ExactPolytope, lp_max: list[float], c
         if polytope.add(A, dyadic_offset(bound), loosen=LOOSEN):
             lp_max.append(top)
             cut_any = True
-            present = set(polytope.keys())
+            present = set(polytope.vertex_keys())
     return cut_any
 
 
@@ -284,8 +284,8 @@ def _store(result: VertexSet, oracle: _Oracle, polytope: ExactPolytope, members:
     chart = oracle.chart
     Y = polytope.vertices()
     result.vertices = np.array([chart.point(y) for y in Y]).reshape(-1, len(chart.lower))
-    result.witnesses = np.array([members[key][1] for key in polytope.keys()])
-    result.member_residuals = np.array([members[key][0] for key in polytope.keys()])
+    result.witnesses = np.array([members[key][1] for key in polytope.vertex_keys()])
+    result.member_residuals = np.array([members[key][0] for key in polytope.vertex_keys()])
     grid = 2.0**GRID_BITS
     facet = np.count_nonzero(polytope.tight, axis=0) >= chart.k
     normals, offsets, tops = [], [], []
@@ -318,7 +318,11 @@ def outer_vertices(block: Block, found: VertexSet) -> np.ndarray:
     for n_v, top_v in zip(found.facet_normals, found.facet_lp_max, strict=True):
         a = chart.normal(n_v)
         # On the hull a . y = n_v . v + const (see Chart.point).
-        const = -float(n_v @ chart.lower) - float((chart.scale * n_v) @ chart.origin) + float(a @ chart.origin[chart.cols])
+        const = (
+            -float(n_v @ chart.lower)
+            - float((chart.scale * n_v) @ chart.origin)
+            + float(a @ chart.origin[chart.cols])
+        )
         size = float(np.max(np.abs(a)))
         # The rounded normal A / 2**bits = a / size + e with |e_i| <= 2**-(bits+1), y in the box.
         bound = (float(top_v) + const) / size + k * 2.0**-GRID_BITS * (1.0 + BOX_SLACK)

@@ -98,9 +98,9 @@ class ExactPolytope:
 
     def key(self, j: int) -> tuple[tuple[int, ...], int]:
         """Vertex ``j`` exactly, ``(numerators, denominator)`` in lowest terms (a hashable identity)."""
-        return self.keys()[j]
+        return self.vertex_keys()[j]
 
-    def keys(self) -> list[tuple[tuple[int, ...], int]]:
+    def vertex_keys(self) -> list[tuple[tuple[int, ...], int]]:
         """:meth:`key` of every vertex."""
         if self._keys is None:
             self._keys = [(tuple(v.num), v.den) for v in self._vertices]
@@ -129,7 +129,11 @@ class ExactPolytope:
         unsure_band = 1e-9 * (np.abs(Y) @ np.abs(a) + abs(float(B))) + float(loosen)
         unsure = np.flatnonzero(np.abs(sf) <= unsure_band)
         exact = {int(j): self._slack(A, B, int(j)) for j in unsure}
-        hair = [Fraction(-x, self._vertices[j].den) for j, x in exact.items() if 0 < -x <= loosen * self._vertices[j].den]
+        hair = [
+            Fraction(-x, self._vertices[j].den)
+            for j, x in exact.items()
+            if 0 < -x <= loosen * self._vertices[j].den
+        ]
         if hair:
             raise_by = math.ceil(max(hair))
             B += raise_by
@@ -167,7 +171,10 @@ class ExactPolytope:
             return [], []
         # Vertices tight at each row, as bitsets: a pair is adjacent iff no third vertex is tight at
         # every row tight at both (the combinatorial test).
-        column_bits = [int.from_bytes(np.packbits(T[:, i], bitorder="little").tobytes(), "little") for i in range(T.shape[1])]
+        column_bits = [
+            int.from_bytes(np.packbits(T[:, i], bitorder="little").tobytes(), "little")
+            for i in range(T.shape[1])
+        ]
         out, out_tight = [], []
         for mi, pi in zip(*candidates, strict=True):
             q, p = int(minus[mi]), int(plus[pi])
