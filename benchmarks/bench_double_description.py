@@ -4,7 +4,8 @@ cdd gets the H-representation of W (x and all U) of one axis at the critical tra
 compute its V-representation (then project the vertices onto (x, kappa)); the exact method of
 :mod:`humanoid_srf.feasibility.exact` works on the projection directly.  cdd runs in a child process
 with a timeout, for growing horizons N (the lifted set grows with N, its projection does not).
-If pycddlib is not importable the script says so and exits 0.
+If pycddlib (``pip install pycddlib-standalone``, the ``cdd`` extra) is not importable the script says
+so and exits 0.
 
     python benchmarks/bench_double_description.py [--timeout 60] [--horizons 4,6,8,10,16]
 """

@@ -255,7 +255,9 @@ def test_unbounded_w_kappa_detected():
 
 
 def test_coupled_case_is_never_answered_wrongly():
-    """A hexagonal sole couples the axes: full-dimensional enumeration, certified or refused."""
+    """A hexagonal sole couples the axes: full-dimensional exact enumeration (coupled.py), certified
+    (holds with a complete vertex set, or fails with a counterexample), never refused; a small budget
+    is refused with the reason, and no point found may violate (6) either way."""
     base = hrp2()
     sole = Polygon(
         A=((1.0, 0.0), (-1.0, 0.0), (1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)),
@@ -264,18 +266,17 @@ def test_coupled_case_is_never_answered_wrongly():
     config = WalkingConfig(dataclasses.replace(base.robot, sole=sole), base.mpc).validate()
     phase = cycle_phases(config.mpc)[0]
     assert [b.name for b in decompose(build_transition(config, phase))] == ["full"]
-    cert = certify_transition(config, phase, max_vertices=2000, max_facets=20_000)
-    assert cert.verdict in (Verdict.HOLDS, Verdict.FAILS, Verdict.REFUSED)
+    cert = certify_transition(config, phase)
+    assert cert.verdict in (Verdict.HOLDS, Verdict.FAILS), cert.reason
     if cert.verdict == Verdict.FAILS:
-        assert not cert.holds
         _check_counterexample_independently(cert)
     else:
-        # HOLDS must be a complete proof, REFUSED must say why; either way no point found may violate (6).
-        assert cert.complete == (cert.verdict == Verdict.HOLDS)
-        assert cert.holds == (cert.verdict == Verdict.HOLDS)
-        assert cert.counterexample is None
-        assert cert.verdict == Verdict.HOLDS or "refused" in cert.reason
+        assert cert.complete and cert.counterexample is None
         _check_points_independently(cert)
+    small = certify_transition(config, phase, max_vertices=300)
+    assert small.verdict == Verdict.REFUSED and "refused" in small.reason and not small.holds
+    assert small.counterexample is None
+    _check_points_independently(small)
 
 
 # ----------------------------------------------------------------------------------- output formats

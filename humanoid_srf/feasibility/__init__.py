@@ -10,7 +10,8 @@ Public API::
     sweep(base_config, horizons, steps, step_durations, samplings, workers=...) -> list[SweepRow]
 
 See :mod:`.verify` (the method), :mod:`.exact` (complete vertex enumeration with a facet certificate),
-:mod:`.random_vertices` (the paper's randomised baseline), :mod:`.margin` (LP (8) with a margin),
+:mod:`.coupled` (the same for coupled, non-axis-aligned regions: an exact outer polytope, with
+:mod:`.exact_dd` its integer double description), :mod:`.random_vertices` (the paper's randomised baseline), :mod:`.margin` (LP (8) with a margin),
 :mod:`.polytope` (axis decoupling, boundedness, affine hull), :mod:`.certificate` (results, JSON, npz),
 :mod:`.robust` (robust SRF for a disturbance box, certified disturbance radius) and :mod:`.sweep`
 (parameter sweeps).

@@ -192,6 +192,8 @@ class TransitionCertificate:
                     "facets": b.n_facets,
                     "lps": b.lps,
                     "worst_margin": _json_float(float(np.max(b.margins)) if len(b.margins) else float("nan")),
+                    "outer_vertices": b.outer_vertices,
+                    "certified_margin": _json_float(b.outer_margin),
                 }
                 for b in self.blocks
             ],
@@ -319,7 +321,9 @@ def product_facet_arrays(cert: TransitionCertificate) -> tuple[np.ndarray, np.nd
     hull is two opposite rows, ``Q v <= r`` and ``-Q v <= -r``, with the max and -min of the affine-hull
     LPs.  ``lp_max[i]`` is the LP maximum of ``normals[i] @ v`` over W that confirmed the row: the
     certificate claims ``lp_max[i] <= offsets[i] + HULL_TOL`` (normals in units of the normalised
-    coordinates, see :mod:`~humanoid_srf.feasibility.exact`).  Empty when the set is not complete."""
+    coordinates, see :mod:`~humanoid_srf.feasibility.exact`; for a coupled block the offsets are
+    rigorous upper bounds of the LP maxima, ``lp_max <= offsets``, see
+    :mod:`~humanoid_srf.feasibility.coupled`).  Empty when the set is not complete."""
     n = STATE_DIM + len(cert.transition.kappa_idx)
     normals, offsets, lp_max = [np.zeros((0, n))], [np.zeros(0)], [np.zeros(0)]
     if not cert.complete:

@@ -170,7 +170,10 @@ def enumerate_coupled(
     try:
         polytope, members, lp_max = _outer_loop(oracle, member_tol, max_vertices)
     except VertexBudgetError as exc:
-        result.status, result.reason = "refused", f"outer polytope: {exc} (budget max_vertices)"
+        result.status, result.reason = (
+            "refused",
+            f"refused: the outer polytope has {exc} (budget max_vertices)",
+        )
     except CoupledStopError as stop:
         result.status, result.reason = stop.status, stop.reason
     else:
@@ -232,7 +235,7 @@ def _cut_until_members(
             return
         if not _apply_cuts(oracle, polytope, lp_max, cuts):
             raise CoupledStopError("error", "a cut from the membership LP did not cut off its vertex")
-    raise CoupledStopError("refused", f"more than {MAX_ROUNDS} rounds of cuts")
+    raise CoupledStopError("refused", f"refused: more than {MAX_ROUNDS} rounds of cuts")
 
 
 def _prune(polytope: ExactPolytope, lp_max: list[float]) -> tuple[list, list[float]]:

@@ -14,8 +14,24 @@ Method (incremental convex hull, "beneath-beyond" driven by LPs):
    vertices are exactly the vertices of W_kappa.  The facets with their LP maxima are the certificate:
    anyone can re-solve ``max a^T v`` over ``E x + F U <= d`` and compare with ``b``.
 
-Tolerance: a facet is confirmed when its LP maximum is at most ``b + tol`` in units of the normalised
-coordinates (unit bounding box), so W_kappa lies within ``tol`` box-units of conv(vertices).
+This is the axis-wise method (per-axis blocks of dimension 4-5, rectangular regions: fast, qhull is
+reliable there).  Coupled blocks (rotated or chamfered regions, dimension 8-10) go to
+:mod:`~humanoid_srf.feasibility.coupled`, which builds no hull of points.
+
+Tolerance chain (what can and cannot hide a violation):
+
+* Within the loop a facet is accepted when its LP maximum is at most ``b + tol`` (normalised units,
+  ``tol = HULL_TOL``); a facet tested in an earlier round is skipped by a rounded key, a speed-up only:
+  the *final* hull's facets are every one confirmed again by its own LP (:func:`_confirm_every_facet`)
+  and ``facet_lp_max`` is that LP's value.
+* The verdict does not rest on ``tol``: :func:`~humanoid_srf.feasibility.coupled.outer_vertices`
+  moves every final facet out to its LP maximum (``W_kappa`` is inside that *LP-proven outer
+  polytope*), enumerates the outer polytope's vertices exactly, and the verifier computes the margin
+  of (6) at each of them.  The margin is convex in v, so their maximum bounds the margin over
+  W_kappa from above; the transition holds only if that bound is ``<= --tol`` (else "refused": every
+  vertex found satisfies (6), the bound does not).
+* The margins themselves are the largest residual of the rows of t+1 at the U' found (never below
+  the LP value), so the LP solver's feasibility tolerance cannot lower them either.
 """
 
 from __future__ import annotations
@@ -39,7 +55,7 @@ from humanoid_srf.feasibility.polytope import (
 #: Default confirmation tolerance of a facet, in normalised (unit bounding box) coordinates.
 HULL_TOL = 1e-8
 #: Default budgets: beyond them the enumeration is refused, never answered partially.
-MAX_VERTICES = 20_000
+MAX_VERTICES = 200_000
 MAX_FACETS = 200_000
 #: A point is on a facet when its distance is below this (normalised coordinates).
 INCIDENCE_EPS = 1e-7

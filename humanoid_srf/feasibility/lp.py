@@ -148,11 +148,14 @@ class LinearProgram:
         """Replace the right-hand side ``upper`` of ``A z <= upper`` (the basis is kept)."""
         self._h.changeRowsBounds(self.n_row, self._all_rows, self._row_lower, np.asarray(upper, dtype=float))
 
-    def solve(self, cost: np.ndarray | None = None) -> LPResult:
-        """Solve (after setting ``cost`` if given); a non-optimal answer is returned, never raised."""
+    def solve(self, cost: np.ndarray | None = None, cold: bool = False) -> LPResult:
+        """Solve (after setting ``cost`` if given; ``cold``: from scratch, not from the last basis); a
+        non-optimal answer is returned, never raised."""
         if cost is not None:
             self.set_cost(cost)
         h = self._h
+        if cold:
+            h.clearSolver()
         h.run()
         self.solves += 1
         status = h.getModelStatus()

@@ -5,7 +5,9 @@ For a point ``v = (x, kappa)`` of W_kappa at time t the successor is ``x_next = 
     margin(v) = min_{U', s} s   s.t.   E' x_next + F' U' <= d' + s 1        (uniform relaxation)
 
 over all rows of time t+1 (equalities as two rows, so ``margin >= 0`` whenever there are equalities).
-``x_next in X_{t+1}`` (5) iff ``margin(v) <= 0``; a positive margin is the distance, in metres (the
+The value reported is the largest row residual at the U' found: an upper bound of the LP's minimum
+that the solver's feasibility tolerance cannot lower (re-solved cold when a hot start left it above
+the LP value).  ``x_next in X_{t+1}`` (5) iff ``margin(v) <= 0``; a positive margin is the distance, in metres (the
 unit of every row), by which the least-violated U' misses the constraints of t+1.  Unlike "(8) has a
 solution", the margin is a number that shows how close to failing a transition is.
 """
@@ -15,6 +17,10 @@ from __future__ import annotations
 import numpy as np
 
 from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPStatus
+
+#: The margin is the residual at the U' found; when it exceeds the LP value by more than this [m]
+#: (a hot-started basis infeasible beyond HiGHS's scaled tolerance) the LP is solved again cold.
+RESOLVE_GAP = 1e-10
 
 
 class MarginLP:
@@ -61,11 +67,21 @@ class MarginLP:
             return float("-inf"), np.zeros(self.n_u)
         if not res.optimal:
             raise LPFailedError(f"margin LP failed ({res.status.value})")
-        U_next = res.z[:-1]
-        # An upper bound that the solver's feasibility tolerance cannot lower: the largest residual of
-        # the rows of t+1 at the U' found (the LP value may sit up to 1e-9 below it).
-        residual = float(np.max(self.F_next @ U_next - rhs)) if len(rhs) else float("-inf")
-        return max(res.value, residual), U_next
+        if not len(rhs):
+            return res.value, res.z[:-1]
+        U_next, residual = self._residual(res.z[:-1], rhs)
+        if residual > res.value + RESOLVE_GAP:  # a hot start left a basis infeasible beyond tolerance
+            again = self._lp.solve(cold=True)
+            if again.optimal:
+                U_next, residual = min(
+                    (U_next, residual), self._residual(again.z[:-1], rhs), key=lambda p: p[1]
+                )
+        return residual, U_next
+
+    def _residual(self, U_next: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, float]:
+        """``U'`` and the largest residual of the rows of t+1 at it: a relaxation that U' attains, hence
+        an upper bound of the margin that the solver's tolerances cannot lower."""
+        return U_next, float(np.max(self.F_next @ U_next - rhs))
 
     def margins(self, V: np.ndarray) -> np.ndarray:
         """Margins at every row of ``V``."""

@@ -14,8 +14,12 @@
 
 When the rows split by axis (:func:`~humanoid_srf.feasibility.polytope.decompose`, rectangular regions)
 the exact method works per axis: W_kappa = W^x x W^y, the vertices are the pairs, and the margin of a
-pair is the larger per-axis margin.  Otherwise it works in the full dimension (with budgets; beyond
-them the transition is ``"refused"``, never answered wrongly).
+pair is the larger per-axis margin (:mod:`~humanoid_srf.feasibility.exact`).  Otherwise (rotated or
+chamfered regions) it works in the full dimension with the exact outer polytope of
+:mod:`~humanoid_srf.feasibility.coupled` (with budgets; beyond them the transition is ``"refused"``,
+never answered wrongly).  Either way the transition holds only when the margin at every vertex of an
+LP-proven outer polytope of W_kappa is ``<= tol`` (the certified bound, ``BlockResult.outer_margin``),
+and a bounded block without a vertex is an error.
 """
 
 from __future__ import annotations
