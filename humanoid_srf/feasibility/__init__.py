@@ -11,7 +11,8 @@ Public API::
 
 See :mod:`.verify` (the method), :mod:`.exact` (complete vertex enumeration with a facet certificate),
 :mod:`.coupled` (the same for coupled, non-axis-aligned regions: an exact outer polytope, with
-:mod:`.exact_dd` its integer double description), :mod:`.random_vertices` (the paper's randomised baseline), :mod:`.margin` (LP (8) with a margin),
+:mod:`.exact_dd` its integer double description), :mod:`.random_vertices` (the paper's randomised
+baseline), :mod:`.margin` (LP (8) with a margin),
 :mod:`.polytope` (axis decoupling, boundedness, affine hull), :mod:`.certificate` (results, JSON, npz),
 :mod:`.robust` (robust SRF for a disturbance box, certified disturbance radius) and :mod:`.sweep`
 (parameter sweeps).
