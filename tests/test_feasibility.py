@@ -341,7 +341,8 @@ def test_zero_disturbance_is_the_nominal_certificate():
     assert robust.robust_holds is True and robust.disturbance_radius == np.inf
     for a, b in zip(nominal.transitions, robust.transitions, strict=True):
         assert a.verdict == b.verdict and a.lps == b.lps
-        assert b.robust.worst_margin == pytest.approx(a.worst_margin, abs=1e-12)
+        # Both are the residuals at the U' their (differently hot-started) LPs found: equal to 1e-10.
+        assert b.robust.worst_margin == pytest.approx(a.worst_margin, abs=1e-10)
     assert nominal.to_json_dict()["robust_holds"] is None
     assert nominal.to_json_dict()["transitions"][0]["disturbance_radius"] is None
 
