@@ -6,9 +6,9 @@ For a point ``v = (x, kappa)`` of W_kappa at time t the successor is ``x_next = 
 
 over all rows of time t+1 (equalities as two rows, so ``margin >= 0`` whenever there are equalities).
 The value reported is the largest row residual at the U' found: an upper bound of the LP's minimum
-that the solver's feasibility tolerance cannot lower (re-solved cold when a hot start left it above
-the LP value).  ``x_next in X_{t+1}`` (5) iff ``margin(v) <= 0``; a positive margin is the distance,
-in metres (the unit of every row), by which the least-violated U' misses the constraints of t+1.
+that the solver's feasibility tolerance cannot lower (refined on its active rows, and re-solved
+cold, when it is above the LP value).  ``x_next in X_{t+1}`` (5) iff ``margin(v) <= 0``; a positive
+margin is the distance, in metres (the unit of every row), by which the least-violated U' misses the constraints of t+1.
 Unlike "(8) has a solution", the margin is a number that shows how close to failing a transition is.
 """
 
@@ -21,6 +21,8 @@ from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPStatus
 #: The margin is the residual at the U' found; when it exceeds the LP value by more than this [m]
 #: (a hot-started basis infeasible beyond HiGHS's scaled tolerance) the LP is solved again cold.
 RESOLVE_GAP = 1e-10
+#: Rows whose residual is within this [m] of the LP value count as active when a solution is refined.
+POLISH_BAND = 1e-8
 
 
 class MarginLP:
@@ -69,14 +71,26 @@ class MarginLP:
             raise LPFailedError(f"margin LP failed ({res.status.value})")
         if not len(rhs):
             return res.value, res.z[:-1]
-        U_next, residual = self._residual(res.z[:-1], rhs)
-        if residual > res.value + RESOLVE_GAP:  # a hot start left a basis infeasible beyond tolerance
+        U_next, residual = self._polished(res.z[:-1], res.value, rhs)
+        if residual > res.value + RESOLVE_GAP:  # a hot start left a poor basis: once more, cold
             again = self._lp.solve(cold=True)
             if again.optimal:
                 U_next, residual = min(
-                    (U_next, residual), self._residual(again.z[:-1], rhs), key=lambda p: p[1]
+                    (U_next, residual), self._polished(again.z[:-1], again.value, rhs), key=lambda p: p[1]
                 )
         return residual, U_next
+
+    def _polished(self, U_next: np.ndarray, value: float, rhs: np.ndarray) -> tuple[np.ndarray, float]:
+        """The better of U' and its iterative refinement, with its residual.  When the residual exceeds
+        the LP value by more than :data:`RESOLVE_GAP`, the rows active at U' (residual within
+        :data:`POLISH_BAND` of the value) are solved again as ``F' U' - s = rhs`` by least squares."""
+        U_next, residual = self._residual(U_next, rhs)
+        if residual <= value + RESOLVE_GAP:
+            return U_next, residual
+        active = self.F_next @ U_next - rhs >= value - POLISH_BAND
+        A = np.hstack([self.F_next[active], -np.ones((int(active.sum()), 1))])
+        sol, *_ = np.linalg.lstsq(A, rhs[active], rcond=None)
+        return min((U_next, residual), self._residual(sol[:-1], rhs), key=lambda p: p[1])
 
     def _residual(self, U_next: np.ndarray, rhs: np.ndarray) -> tuple[np.ndarray, float]:
         """``U'`` and the largest residual of the rows of t+1 at it: a relaxation that U' attains, hence
