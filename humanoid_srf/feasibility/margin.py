@@ -8,8 +8,9 @@ over all rows of time t+1 (equalities as two rows, so ``margin >= 0`` whenever t
 The value reported is the largest row residual at the U' found: an upper bound of the LP's minimum
 that the solver's feasibility tolerance cannot lower (refined on its active rows, and re-solved
 cold, when it is above the LP value).  ``x_next in X_{t+1}`` (5) iff ``margin(v) <= 0``; a positive
-margin is the distance, in metres (the unit of every row), by which the least-violated U' misses the constraints of t+1.
-Unlike "(8) has a solution", the margin is a number that shows how close to failing a transition is.
+margin is the distance, in metres (the unit of every row), by which the least-violated U' misses the
+constraints of t+1.  Unlike "(8) has a solution", the margin is a number that shows how close to
+failing a transition is.
 """
 
 from __future__ import annotations
