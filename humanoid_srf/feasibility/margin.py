@@ -22,6 +22,10 @@ from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPStatus
 #: The margin is the residual at the U' found; when it exceeds the LP value by more than this [m]
 #: (a hot-started basis infeasible beyond HiGHS's scaled tolerance) the LP is solved again cold.
 RESOLVE_GAP = 1e-10
+#: A margin above this [m] is solved once more from scratch (the least of the two is kept): a hot-started
+#: dual simplex can stop at a basis whose value is 1e-10 above the optimum (measured: 7.6e-10 against
+#: 5.9e-12 cold), too close to the verdict tolerance 1e-9.
+COLD_ABOVE = 1e-11
 #: Rows whose residual is within this [m] of the LP value count as active when a solution is refined.
 POLISH_BAND = 1e-8
 
@@ -73,7 +77,7 @@ class MarginLP:
         if not len(rhs):
             return res.value, res.z[:-1]
         U_next, residual = self._polished(res.z[:-1], res.value, rhs)
-        if residual > res.value + RESOLVE_GAP:  # a hot start left a poor basis: once more, cold
+        if residual > min(res.value + RESOLVE_GAP, COLD_ABOVE):  # a hot start may have stopped early
             again = self._lp.solve(cold=True)
             if again.optimal:
                 U_next, residual = min(

@@ -302,9 +302,15 @@ class _BlockVertices:
 
 
 def _exact_vertices(block: Block, hull_tol: float, max_vertices: int, max_facets: int) -> _BlockVertices:
-    """Exact method: the complete vertex set with its facet certificate
-    (:func:`~humanoid_srf.feasibility.exact.enumerate_vertices`), or every point found when incomplete."""
-    outer, outer_lps = None, 0
+    """Exact method: the complete vertex set with its facet certificate, or every point found when
+    incomplete.  Coupled blocks: :func:`~humanoid_srf.feasibility.coupled.enumerate_coupled`, whose
+    vertices are those of its LP-proven outer polytope.  Axis-wise blocks:
+    :func:`~humanoid_srf.feasibility.exact.enumerate_vertices`, then the vertices of the LP-proven
+    outer polytope (:func:`~humanoid_srf.feasibility.coupled.outer_vertices`) take the place of the
+    vertices found when each is one of them moved by less than :data:`PAIR_TOL` and its witness,
+    moved with it, still satisfies (2) within :data:`PAIR_WITNESS_TOL` (then the margins computed at
+    the vertices are the certified bound); otherwise both sets get margins."""
+    outer = None
     if block.name == "full":  # the axes do not decouple: the exact outer polytope (coupled.py)
         vs = enumerate_coupled(block, tol=hull_tol, max_vertices=max_vertices)
     else:
@@ -312,10 +318,39 @@ def _exact_vertices(block: Block, hull_tol: float, max_vertices: int, max_facets
         if vs.complete and vs.dim > 0:
             outer = outer_vertices(block, vs)
     V, Z = (vs.vertices, vs.witnesses) if vs.complete else (vs.points, vs.point_witnesses)
+    if outer is not None:
+        paired = _paired_outer(block, outer, V, Z, vs.chart.scale)
+        if paired is not None:
+            V, Z, outer = *paired, None
     facets = (vs.facet_normals, vs.facet_offsets, vs.facet_lp_max, vs.hull_Q, vs.hull_r)
-    found = _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps + outer_lps, hull_lp=vs.hull_lp)
+    found = _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps, hull_lp=vs.hull_lp)
     found.outer = outer
     return found
+
+
+#: An outer-polytope vertex replaces the vertex found nearest to it when they differ by less than this
+#: (unit-box units, max norm) ...
+PAIR_TOL = 1e-7
+#: ... and the witness moved with it satisfies (2) within this [m].
+PAIR_WITNESS_TOL = 1e-10
+
+
+def _paired_outer(
+    block: Block, outer: np.ndarray, V: np.ndarray, Z: np.ndarray, scale: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(outer, witnesses)`` when the outer vertices pair one-to-one with the vertices found (see
+    :func:`_exact_vertices`), else ``None``."""
+    if len(outer) != len(V) or not len(V):
+        return None
+    gaps = np.max(np.abs(outer[:, None, :] - V[None, :, :]) / scale, axis=2)
+    nearest = np.argmin(gaps, axis=1)
+    if len(set(nearest.tolist())) != len(V) or np.max(gaps[np.arange(len(V)), nearest]) > PAIR_TOL:
+        return None
+    W = Z[nearest].copy()
+    W[:, block.projection] = outer
+    if np.max(W @ np.hstack([block.E, block.F]).T - block.d) > PAIR_WITNESS_TOL:
+        return None
+    return outer, W
 
 
 def _random_vertices(
