@@ -115,7 +115,8 @@ def test_hrp2_table1_exact_verdicts(hrp2_cert):
     left = [t for t in cert.transitions if t.phase.support is Side.LEFT]
     for r, lt in zip(right, left, strict=True):
         assert r.n_vertices == lt.n_vertices
-        assert r.worst_margin == pytest.approx(lt.worst_margin, rel=1e-6, abs=1e-12)
+        # Margins are residuals at the U' found (upper bounds, accurate to ~1e-11 m near 0).
+        assert r.worst_margin == pytest.approx(lt.worst_margin, rel=1e-6, abs=1e-10)
     text = summary_table(cert)
     assert "new_step" in text and "DOES NOT HOLD" in text
 
