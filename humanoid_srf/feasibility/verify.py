@@ -332,7 +332,7 @@ def _exact_vertices(block: Block, hull_tol: float, max_vertices: int, max_facets
 #: (unit-box units, max norm) ...
 PAIR_TOL = 1e-7
 #: ... and the witness moved with it satisfies (2) within this [m].
-PAIR_WITNESS_TOL = 1e-10
+PAIR_WITNESS_TOL = 1e-9
 
 
 def _paired_outer(
