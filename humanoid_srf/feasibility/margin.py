@@ -6,28 +6,42 @@ For a point ``v = (x, kappa)`` of W_kappa at time t the successor is ``x_next = 
 
 over all rows of time t+1 (equalities as two rows, so ``margin >= 0`` whenever there are equalities).
 The value reported is the largest row residual at the U' found: an upper bound of the LP's minimum
-that the solver's feasibility tolerance cannot lower (refined on its active rows, and re-solved
-cold, when it is above the LP value).  ``x_next in X_{t+1}`` (5) iff ``margin(v) <= 0``; a positive
-margin is the distance, in metres (the unit of every row), by which the least-violated U' misses the
-constraints of t+1.  Unlike "(8) has a solution", the margin is a number that shows how close to
-failing a transition is.
+that the solver's feasibility tolerance cannot lower (refined on its active rows; above 1e-11 m
+solved again by the primal simplex, the least residual kept).  ``x_next in X_{t+1}`` (5) iff
+``margin(v) <= 0``; a positive margin is the distance, in metres (the unit of every row), by which
+the least-violated U' misses the constraints of t+1.  Unlike "(8) has a solution", the margin is a
+number that shows how close to failing a transition is.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPStatus
+from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPResult, LPStatus
 
 #: The margin is the residual at the U' found; when it exceeds the LP value by more than this [m]
 #: (a hot-started basis infeasible beyond HiGHS's scaled tolerance) the LP is solved again cold.
 RESOLVE_GAP = 1e-10
-#: A margin above this [m] is solved once more from scratch (the least of the two is kept): a hot-started
-#: dual simplex can stop at a basis whose value is 1e-10 above the optimum (measured: 7.6e-10 against
-#: 5.9e-12 cold), too close to the verdict tolerance 1e-9.
+#: A margin above this [m] is solved once more, by the primal simplex from scratch (the least residual
+#: of the two is kept): the dual simplex can stop at a basis whose value is far above the optimum
+#: (measured: 7.6e-10 and 2.0e-8 m where the optimum is ~1e-11 m), too close to or above the verdict
+#: tolerance 1e-9 m.
 COLD_ABOVE = 1e-11
 #: Rows whose residual is within this [m] of the LP value count as active when a solution is refined.
 POLISH_BAND = 1e-8
+
+
+class _PrimalFallback:
+    """The margin LP again, by the primal simplex from scratch: measured on a rotated-regions
+    transition, the hot- and cold-started dual simplex both stopped at 2.0e-8 m where the optimum is
+    2.3e-12 m (scipy agrees); the primal simplex found it."""
+
+    def __init__(self, A: np.ndarray, cost: np.ndarray) -> None:
+        self._lp = LinearProgram(A, np.zeros(A.shape[0]), cost=cost, strategy="primal")
+
+    def solve_from_scratch(self, rhs: np.ndarray) -> LPResult:
+        self._lp.set_row_upper(rhs)
+        return self._lp.solve(cold=True)
 
 
 class MarginLP:
@@ -50,6 +64,8 @@ class MarginLP:
         cost[-1] = 1.0
         self.n_u = n_u
         self._lp = LinearProgram(A, self.d_next.copy(), cost=cost, strategy="dual")
+        self._A, self._cost = A, cost
+        self._primal: _PrimalFallback | None = None
 
     @property
     def solves(self) -> int:
@@ -77,13 +93,18 @@ class MarginLP:
         if not len(rhs):
             return res.value, res.z[:-1]
         U_next, residual = self._polished(res.z[:-1], res.value, rhs)
-        if residual > min(res.value + RESOLVE_GAP, COLD_ABOVE):  # a hot start may have stopped early
-            again = self._lp.solve(cold=True)
+        if residual > min(res.value + RESOLVE_GAP, COLD_ABOVE):  # the dual simplex may have stalled
+            again = self._fallback().solve_from_scratch(rhs)
             if again.optimal:
                 U_next, residual = min(
                     (U_next, residual), self._polished(again.z[:-1], again.value, rhs), key=lambda p: p[1]
                 )
         return residual, U_next
+
+    def _fallback(self) -> _PrimalFallback:
+        if self._primal is None:
+            self._primal = _PrimalFallback(self._A, self._cost)
+        return self._primal
 
     def _polished(self, U_next: np.ndarray, value: float, rhs: np.ndarray) -> tuple[np.ndarray, float]:
         """The better of U' and its iterative refinement, with its residual.  When the residual exceeds
