@@ -115,7 +115,8 @@ def test_hrp2_table1_exact_verdicts(hrp2_cert):
     left = [t for t in cert.transitions if t.phase.support is Side.LEFT]
     for r, lt in zip(right, left, strict=True):
         assert r.n_vertices == lt.n_vertices
-        assert r.worst_margin == pytest.approx(lt.worst_margin, rel=1e-6, abs=1e-12)
+        # Margins are residuals at the U' found (upper bounds, accurate to ~1e-11 m near 0).
+        assert r.worst_margin == pytest.approx(lt.worst_margin, rel=1e-6, abs=1e-10)
     text = summary_table(cert)
     assert "new_step" in text and "DOES NOT HOLD" in text
 
@@ -255,7 +256,9 @@ def test_unbounded_w_kappa_detected():
 
 
 def test_coupled_case_is_never_answered_wrongly():
-    """A hexagonal sole couples the axes: full-dimensional enumeration, certified or refused."""
+    """A hexagonal sole couples the axes: full-dimensional exact enumeration (coupled.py), certified
+    (holds with a complete vertex set, or fails with a counterexample), never refused; a small budget
+    is refused with the reason, and no point found may violate (6) either way."""
     base = hrp2()
     sole = Polygon(
         A=((1.0, 0.0), (-1.0, 0.0), (1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)),
@@ -264,18 +267,17 @@ def test_coupled_case_is_never_answered_wrongly():
     config = WalkingConfig(dataclasses.replace(base.robot, sole=sole), base.mpc).validate()
     phase = cycle_phases(config.mpc)[0]
     assert [b.name for b in decompose(build_transition(config, phase))] == ["full"]
-    cert = certify_transition(config, phase, max_vertices=2000, max_facets=20_000)
-    assert cert.verdict in (Verdict.HOLDS, Verdict.FAILS, Verdict.REFUSED)
+    cert = certify_transition(config, phase)
+    assert cert.verdict in (Verdict.HOLDS, Verdict.FAILS), cert.reason
     if cert.verdict == Verdict.FAILS:
-        assert not cert.holds
         _check_counterexample_independently(cert)
     else:
-        # HOLDS must be a complete proof, REFUSED must say why; either way no point found may violate (6).
-        assert cert.complete == (cert.verdict == Verdict.HOLDS)
-        assert cert.holds == (cert.verdict == Verdict.HOLDS)
-        assert cert.counterexample is None
-        assert cert.verdict == Verdict.HOLDS or "refused" in cert.reason
+        assert cert.complete and cert.counterexample is None
         _check_points_independently(cert)
+    small = certify_transition(config, phase, max_vertices=300)
+    assert small.verdict == Verdict.REFUSED and "refused" in small.reason and not small.holds
+    assert small.counterexample is None
+    _check_points_independently(small)
 
 
 # ----------------------------------------------------------------------------------- output formats
@@ -340,7 +342,8 @@ def test_zero_disturbance_is_the_nominal_certificate():
     assert robust.robust_holds is True and robust.disturbance_radius == np.inf
     for a, b in zip(nominal.transitions, robust.transitions, strict=True):
         assert a.verdict == b.verdict and a.lps == b.lps
-        assert b.robust.worst_margin == pytest.approx(a.worst_margin, abs=1e-12)
+        # Both are the residuals at the U' their (differently hot-started) LPs found: equal to 1e-10.
+        assert b.robust.worst_margin == pytest.approx(a.worst_margin, abs=1e-10)
     assert nominal.to_json_dict()["robust_holds"] is None
     assert nominal.to_json_dict()["transitions"][0]["disturbance_radius"] is None
 

@@ -148,11 +148,14 @@ class LinearProgram:
         """Replace the right-hand side ``upper`` of ``A z <= upper`` (the basis is kept)."""
         self._h.changeRowsBounds(self.n_row, self._all_rows, self._row_lower, np.asarray(upper, dtype=float))
 
-    def solve(self, cost: np.ndarray | None = None) -> LPResult:
-        """Solve (after setting ``cost`` if given); a non-optimal answer is returned, never raised."""
+    def solve(self, cost: np.ndarray | None = None, cold: bool = False) -> LPResult:
+        """Solve (after setting ``cost`` if given; ``cold``: from scratch, not from the last basis); a
+        non-optimal answer is returned, never raised."""
         if cost is not None:
             self.set_cost(cost)
         h = self._h
+        if cold:
+            h.clearSolver()
         h.run()
         self.solves += 1
         status = h.getModelStatus()
@@ -169,6 +172,11 @@ class LinearProgram:
             return LPResult(kind, float("nan"), None)
         z = np.array(h.getSolution().col_value)
         return LPResult(kind, float(h.getInfo().objective_function_value), z)
+
+    def row_duals(self) -> np.ndarray:
+        """Row duals of the last optimal solve (HiGHS sign: ``<= 0`` on an active row of a
+        minimisation), for dual certificates (:mod:`~humanoid_srf.feasibility.coupled`)."""
+        return np.array(self._h.getSolution().row_dual)
 
     def _resolve_ambiguous(self) -> highspy.HighsModelStatus:
         """Tell "unbounded" from "infeasible" with a zero-cost feasibility solve."""

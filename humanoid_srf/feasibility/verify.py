@@ -14,8 +14,12 @@
 
 When the rows split by axis (:func:`~humanoid_srf.feasibility.polytope.decompose`, rectangular regions)
 the exact method works per axis: W_kappa = W^x x W^y, the vertices are the pairs, and the margin of a
-pair is the larger per-axis margin.  Otherwise it works in the full dimension (with budgets; beyond
-them the transition is ``"refused"``, never answered wrongly).
+pair is the larger per-axis margin (:mod:`~humanoid_srf.feasibility.exact`).  Otherwise (rotated or
+chamfered regions) it works in the full dimension with the exact outer polytope of
+:mod:`~humanoid_srf.feasibility.coupled` (with budgets; beyond them the transition is ``"refused"``,
+never answered wrongly).  Either way the transition holds only when the margin at every vertex of an
+LP-proven outer polytope of W_kappa is ``<= tol`` (the certified bound, ``BlockResult.outer_margin``),
+and a bounded block without a vertex is an error.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ from humanoid_srf.feasibility.certificate import (
     TransitionCertificate,
     Verdict,
 )
+from humanoid_srf.feasibility.coupled import enumerate_coupled, outer_vertices
 from humanoid_srf.feasibility.exact import HULL_TOL, MAX_FACETS, MAX_VERTICES, enumerate_vertices
 from humanoid_srf.feasibility.lp import LPFailedError
 from humanoid_srf.feasibility.margin import MarginLP
@@ -293,15 +298,60 @@ class _BlockVertices:
     lps: int
     curve: list[tuple[int, int]] = field(default_factory=list)
     hull_lp: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    outer: np.ndarray | None = None
+    """Vertices of the LP-proven outer polytope when they differ from ``V`` (axis-wise method)."""
 
 
 def _exact_vertices(block: Block, hull_tol: float, max_vertices: int, max_facets: int) -> _BlockVertices:
-    """Exact method: the complete vertex set with its facet certificate
-    (:func:`~humanoid_srf.feasibility.exact.enumerate_vertices`), or every point found when incomplete."""
-    vs = enumerate_vertices(block, tol=hull_tol, max_vertices=max_vertices, max_facets=max_facets)
+    """Exact method: the complete vertex set with its facet certificate, or every point found when
+    incomplete.  Coupled blocks: :func:`~humanoid_srf.feasibility.coupled.enumerate_coupled`, whose
+    vertices are those of its LP-proven outer polytope.  Axis-wise blocks:
+    :func:`~humanoid_srf.feasibility.exact.enumerate_vertices`, then the vertices of the LP-proven
+    outer polytope (:func:`~humanoid_srf.feasibility.coupled.outer_vertices`) take the place of the
+    vertices found when each is one of them moved by less than :data:`PAIR_TOL` and its witness,
+    moved with it, still satisfies (2) within :data:`PAIR_WITNESS_TOL` (then the margins computed at
+    the vertices are the certified bound); otherwise both sets get margins."""
+    outer = None
+    if block.name == "full":  # the axes do not decouple: the exact outer polytope (coupled.py)
+        vs = enumerate_coupled(block, tol=hull_tol, max_vertices=max_vertices)
+    else:
+        vs = enumerate_vertices(block, tol=hull_tol, max_vertices=max_vertices, max_facets=max_facets)
+        if vs.complete and vs.dim > 0:
+            outer = outer_vertices(block, vs)
     V, Z = (vs.vertices, vs.witnesses) if vs.complete else (vs.points, vs.point_witnesses)
+    if outer is not None:
+        paired = _paired_outer(block, outer, V, Z, vs.chart.scale)
+        if paired is not None:
+            V, Z, outer = *paired, None
     facets = (vs.facet_normals, vs.facet_offsets, vs.facet_lp_max, vs.hull_Q, vs.hull_r)
-    return _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps, hull_lp=vs.hull_lp)
+    found = _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps, hull_lp=vs.hull_lp)
+    found.outer = outer
+    return found
+
+
+#: An outer-polytope vertex replaces the vertex found nearest to it when they differ by less than this
+#: (unit-box units, max norm) ...
+PAIR_TOL = 1e-7
+#: ... and the witness moved with it satisfies (2) within this [m].
+PAIR_WITNESS_TOL = 1e-9
+
+
+def _paired_outer(
+    block: Block, outer: np.ndarray, V: np.ndarray, Z: np.ndarray, scale: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(outer, witnesses)`` when the outer vertices pair one-to-one with the vertices found (see
+    :func:`_exact_vertices`), else ``None``."""
+    if len(outer) != len(V) or not len(V):
+        return None
+    gaps = np.max(np.abs(outer[:, None, :] - V[None, :, :]) / scale, axis=2)
+    nearest = np.argmin(gaps, axis=1)
+    if len(set(nearest.tolist())) != len(V) or np.max(gaps[np.arange(len(V)), nearest]) > PAIR_TOL:
+        return None
+    W = Z[nearest].copy()
+    W[:, block.projection] = outer
+    if np.max(W @ np.hstack([block.E, block.F]).T - block.d) > PAIR_WITNESS_TOL:
+        return None
+    return outer, W
 
 
 def _random_vertices(
@@ -323,7 +373,12 @@ def _block_result(block: Block, found: _BlockVertices, margin_lp: MarginLP) -> B
     Z = found.Z.reshape(-1, block.n_z) if found.Z.size else np.zeros((0, block.n_z))
     margins = margin_lp.margins(V) if len(V) else np.zeros(0)
     block_lps = found.lps + len(V)
-    return BlockResult(
+    # The certified bound: the worst margin over the vertices of the LP-proven outer polytope (the
+    # vertices themselves for the coupled method, whose vertex set *is* that polytope's).
+    outer = found.outer if found.outer is not None else V
+    outer_margins = margins if found.outer is None else margin_lp.margins(outer)
+    block_lps += 0 if found.outer is None else len(outer)
+    result = BlockResult(
         block.name,
         found.status,
         found.dim,
@@ -336,6 +391,9 @@ def _block_result(block: Block, found: _BlockVertices, margin_lp: MarginLP) -> B
         found.reason,
         hull_lp=found.hull_lp,
     )
+    result.outer_vertices = len(outer)
+    result.outer_margin = float(np.max(outer_margins)) if len(outer_margins) else float("nan")
+    return result
 
 
 def _certify_blocks(
@@ -383,10 +441,20 @@ def _verdict(
         if r.status != SetStatus.BOUNDED:
             verdict, reason = _status_verdict(r.status), f"block {r.name}: {r.reason}"
             break
+        if not len(r.vertices):  # a bounded, non-empty set has a vertex: never a silent pass
+            verdict, reason = Verdict.ERROR, f"block {r.name}: bounded W_kappa but no vertex was found"
+            break
     counterexample = _worst_vertex_counterexample(transition, blocks, results, full_margin, tol)
     # A violation at a point of W_kappa refutes (6) whatever the completeness of the enumeration.
     if counterexample is not None and verdict in (Verdict.HOLDS, Verdict.REFUSED):
         verdict, reason = Verdict.FAILS, _failure_reason(counterexample, tol)
+    bound = max((r.outer_margin for r in results), default=float("nan"))
+    if verdict == Verdict.HOLDS and not bound <= tol:  # also NaN: no bound, no proof
+        verdict = Verdict.REFUSED
+        reason = (
+            f"refused: every vertex found satisfies (6), but the margin over the LP-proven outer polytope "
+            f"is {bound:.3e} m > tol {tol:g} (the tolerances of the enumeration could hide a violation)"
+        )
     return verdict, reason, counterexample
 
 
