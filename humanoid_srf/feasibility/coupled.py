@@ -63,6 +63,11 @@ BOX_SLACK = 1e-6
 PRUNE_TOL = 1e-9
 #: Vertex budget of the outer polytope (beyond it the transition is refused).
 MAX_OUTER_VERTICES = 200_000
+#: A vertex of P that no rigorous cut removes (its dual bound is looser than its distance to W_kappa)
+#: is kept when it lies at most this far outside W_kappa [m] (its membership residual): P still contains
+#: W_kappa, so the verdict on P's vertices stays sound; only such a vertex's witness is this inexact
+#: (reported as ``member_residuals``).  Seen on turned switch transitions, ~1e-9 m.
+STALL_TOL = 1e-7
 #: Most rounds of cuts before the enumeration is refused.
 MAX_ROUNDS = 200
 #: Relative float rounding allowed in the evaluation of a dual bound (a few ulps of the sums).
@@ -234,7 +239,12 @@ def _cut_until_members(
         if not cuts:
             return
         if not _apply_cuts(oracle, polytope, lp_max, cuts):
-            raise CoupledStopError("error", "a cut from the membership LP did not cut off its vertex")
+            worst = max(c[0] for c in cuts)
+            if worst <= STALL_TOL:
+                return  # P (still outside W_kappa: every cut is valid) is kept as the outer polytope
+            raise CoupledStopError(
+                "error", f"a cut from the membership LP did not cut off its vertex ({worst:.3g} m outside W)"
+            )
     raise CoupledStopError("refused", f"refused: more than {MAX_ROUNDS} rounds of cuts")
 
 
