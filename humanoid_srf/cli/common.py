@@ -32,6 +32,7 @@ from humanoid_srf.params import (
     ConfigError,
     LoadedConfig,
     WalkingConfig,
+    YawParameters,
     preset,
     read_config,
 )
@@ -322,6 +323,22 @@ class InterruptSignals:
 signals = InterruptSignals()
 
 
+def parse_levels(spec: str, flag: str) -> YawParameters:
+    """Theta from ``spec``: ``default`` (the walk's default Theta) or comma-separated yaw increments
+    [rad per step]; a bad list is a :class:`ConfigError` naming ``flag`` (exit 2)."""
+    if spec.strip() == "default":
+        return YawParameters().validate()
+    try:
+        levels = tuple(float(v) for v in spec.split(","))
+    except ValueError:
+        expected = "'default' or numbers like -0.2,0,0.2"
+        raise ConfigError(flag, f"expected {expected}, got {spec!r}") from None
+    try:
+        return YawParameters(levels=levels).validate()
+    except ConfigError as error:
+        raise ConfigError(flag, error.reason) from None
+
+
 __all__ = [
     "EXIT_BAD_INPUT",
     "EXIT_BROKEN_PIPE",
@@ -344,6 +361,7 @@ __all__ = [
     "is_stdout",
     "loaded_from_arguments",
     "overrides_from_arguments",
+    "parse_levels",
     "pending_output",
     "progress",
     "report_stream",

@@ -16,6 +16,7 @@ from humanoid_srf.cli.common import (
     check_output,
     check_output_dir,
     config_from_arguments,
+    parse_levels,
     progress,
     report_stream,
     write_output,
@@ -26,7 +27,7 @@ if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
     from humanoid_srf.feasibility import Certificate
     from humanoid_srf.feasibility.robust import DisturbanceBox
-    from humanoid_srf.params import WalkingConfig, YawParameters
+    from humanoid_srf.params import WalkingConfig
 
 
 #: Exit code of ``verify --method random`` when no violation was found: evidence, not a proof.
@@ -111,30 +112,12 @@ def cmd_verify(args: argparse.Namespace) -> int:
     return exit_code(certificate)
 
 
-def parse_levels(spec: str) -> YawParameters:
-    """``--turning``: ``default`` (the walk's Theta) or comma-separated increments [rad per step]; a bad
-    list is a :class:`ConfigError` naming the flag (exit 2)."""
-    from humanoid_srf.params import YawParameters
-
-    if spec.strip() == "default":
-        return YawParameters().validate()
-    try:
-        levels = tuple(float(v) for v in spec.split(","))
-    except ValueError:
-        expected = "'default' or numbers like -0.2,0,0.2"
-        raise ConfigError("--turning", f"expected {expected}, got {spec!r}") from None
-    try:
-        return YawParameters(levels=levels).validate()
-    except ConfigError as error:
-        raise ConfigError("--turning", error.reason) from None
-
-
 def verify_turning(config: WalkingConfig, args: argparse.Namespace) -> int:
     """``verify --turning``: the certificate of turning for Theta, through the walk gate's cache (so a
     later ``walk`` with a yaw command starts at once); exit 0 when it holds, 1 when not."""
     from humanoid_srf.walking.gate import default_cache_dir, turning_walk_certificate
 
-    yaw_parameters = parse_levels(args.turning)
+    yaw_parameters = parse_levels(args.turning, "--turning")
     cache_dir = None if args.no_cache else (args.cache_dir or default_cache_dir())
     verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, progress)
     print(verdict.summary)

@@ -22,6 +22,7 @@ from humanoid_srf.cli.common import (
     check_output,
     config_from_arguments,
     finish_recording,
+    parse_levels,
     pending_output,
     progress,
     report_stream,
@@ -165,6 +166,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
         speed=speed,
         lateral=args.lateral,
         yaw_rate=check_yaw_rate(args.yaw_rate, "--yaw-rate"),
+        yaw=parse_levels(args.yaw_levels, "--yaw-levels"),
         commands=commands,
         stop_at=args.stop_at,
         pushes=tuple(args.push),
@@ -235,6 +237,14 @@ def register(subparsers: Subparsers) -> None:
     p.add_argument("--summary", type=Path, help="write the walk summary (.json; '-': stdout)")
     p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
     p.add_argument("--no-cache", action="store_true", help="always re-certify")
+    p.add_argument(
+        "--yaw-levels",
+        metavar="LEVELS",
+        default="default",
+        help="Theta, the yaw increments per step the yaw command is quantised to (comma-separated [rad], "
+        "sorted, with 0; default 'default': 0,+-0.1,+-0.2,+-0.3); its certificate of turning must be "
+        "cached (`verify --turning=LEVELS`)",
+    )
     p.add_argument(
         "--uncertified-turning",
         action="store_true",
