@@ -125,7 +125,7 @@ def _turning_certificate(increments: list[float], certified: tuple[float, ...] |
         )
     return (
         f"not covered: steps turned by the yaw increments {turned} rad per step; the gate certified the "
-        "zero-yaw cycle only (walk through the gate with a yaw command to certify Theta)"
+        "zero-yaw cycle only (`humanoid-srf verify --turning=LEVELS` certifies Theta once)"
     )
 
 
