@@ -26,6 +26,7 @@ from __future__ import annotations
 import functools
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import proxsuite
@@ -580,18 +581,15 @@ class WalkingMPC:
     def _probe(
         cls,
         solver: proxsuite.proxqp.dense.QP,
-        guess: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
-        cs: ConstraintSet,
-        upper: np.ndarray,
-        b_eq: np.ndarray,
+        *problem: Any,
     ) -> tuple[np.ndarray, bool, int]:
-        """:meth:`_solve` with proxsuite's infeasibility detection on and the iterations capped
-        (:meth:`plan` with ``probe=True``); the solver's settings are restored afterwards."""
+        """:meth:`_solve` (``problem``: its other arguments) with proxsuite's infeasibility detection on
+        and the iterations capped (:meth:`plan` with ``probe=True``); the settings are restored after."""
         settings = solver.settings
         saved = settings.primal_infeasibility_solving, settings.max_iter
         settings.primal_infeasibility_solving, settings.max_iter = False, PROBE_MAX_ITER
         try:
-            return cls._solve(solver, guess, cs, upper, b_eq)
+            return cls._solve(solver, *problem)
         finally:
             settings.primal_infeasibility_solving, settings.max_iter = saved
 
