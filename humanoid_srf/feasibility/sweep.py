@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from humanoid_srf.atomic_io import atomic_open, atomic_write_text
-from humanoid_srf.executor import CaseFailure, RayEngine, run_cases
+from humanoid_srf.executor import CaseFailure, run_cases
 from humanoid_srf.feasibility.certificate import Verdict
 from humanoid_srf.feasibility.verify import TOL, certify
 from humanoid_srf.params import ConfigError, WalkingConfig
@@ -108,17 +108,13 @@ def _one(case: SweepCase) -> SweepRow:
     )
 
 
-#: Default number of local worker processes of :func:`sweep`: one per CPU.
-DEFAULT_WORKERS = os.cpu_count()
-
-
 def sweep(
     base_config: WalkingConfig,
     horizons: Iterable[int],
     steps: Iterable[int],
     step_durations: Iterable[float],
     samplings: Iterable[float],
-    workers: int | RayEngine | None = DEFAULT_WORKERS,
+    workers: int | None = os.cpu_count(),
     method: str = "exact",
     lps: int = 10_000,
     seed: int = 0,
