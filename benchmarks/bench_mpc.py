@@ -2,9 +2,10 @@
 
 Usage: python benchmarks/bench_mpc.py [--duration 20] [--repeats 3] [--walk-duration 10]
 
-1. The loop's path: what the walking loop does at every sample (:meth:`PlannerStep.solve`: the probe
-   solve from the measured state, and the projector only on the fault path), timed inside real Talos
-   walks in MuJoCo (the summary's ``mpc_ms_median``), with the number of fault samples.
+1. The loop's path: what the walking loop does at every sample (:meth:`PlannerStep.solve`), timed
+   inside real Talos walks in MuJoCo (the summary's ``mpc_ms_median``), both ways: the probe solve
+   from the measured state with the projector on faults only, and the projector on every sample (the
+   default, ``WalkSettings.project_every_sample``).
 2. The QP alone (constraint update + proxsuite solve) on the LIPM closed loop, per preset, warm versus
    cold start (the first visit of each phase, which builds its matrices and solver, is excluded: that
    is set-up, not a step).
@@ -48,16 +49,19 @@ def loop_path(walk_duration: float, repeats: int) -> None:
     from humanoid_srf.walking.loop import walk
     from humanoid_srf.walking.settings import WalkSettings
 
-    medians, faults = [], []
-    for _ in range(repeats):
-        summary = walk(preset("talos"), WalkSettings(duration=walk_duration, speed=0.3))
-        medians.append(summary.mpc_ms_median)
-        faults.append(summary.projections)
-    print(
-        f"loop path (talos, {walk_duration:g} s at 0.3 m/s, {repeats} walks): MPC step median "
-        f"{np.median(medians):.3f} ms (per walk {', '.join(f'{m:.3f}' for m in medians)}), "
-        f"fault-path samples {faults}"
-    )
+    for every_sample in (False, True):
+        medians, projected = [], []
+        for _ in range(repeats):
+            settings = WalkSettings(duration=walk_duration, speed=0.3, project_every_sample=every_sample)
+            summary = walk(preset("talos"), settings)
+            medians.append(summary.mpc_ms_median)
+            projected.append(summary.projections)
+        path = "projector every sample" if every_sample else "probe, projector on faults"
+        print(
+            f"loop path, {path} (talos, {walk_duration:g} s at 0.3 m/s, {repeats} walks): MPC step median "
+            f"{np.median(medians):.3f} ms (per walk {', '.join(f'{m:.3f}' for m in medians)}), "
+            f"projected samples {projected}"
+        )
 
 
 def main() -> None:

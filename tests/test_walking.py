@@ -69,24 +69,34 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: ~5e-7 m (floating-point non-determinism in the solvers), far inside these.  History: issue 8 split
 #: the loop (0.74054 m, CoP median 43.16 mm), then gave the velocity integral anti-windup (0.73550 m,
 #: 43.29 mm); the stabilizer alone gave 0.90547 m, 36.71 mm; with the MPC's acceleration partly from
-#: the measured CoP (measured_acceleration = 0.75), 0.92700 m, 28.66 mm; planning from the measured
-#: state itself, the projector only on the fault path (issue 10, item 4), these.  A change of the
-#: controller that moves these is a behaviour change: re-record them in the same commit and say so.
+#: the measured CoP (measured_acceleration = 0.75), these.  Planning from the measured state with the
+#: projector on the fault path only (WalkSettings.project_every_sample = False) gives 0.94145 m,
+#: 29.98 mm (test below).  A change of the controller that moves these is a behaviour change:
+#: re-record them in the same commit and say so.
 GOLDEN_4S = {
-    "distance_m": (0.9414538, 1e-3),
-    "lateral_m": (-0.0261585, 1e-3),
-    "cop_tracking_median_m": (0.0299763, 1e-4),
-    "cop_tracking_p95_m": (0.0721333, 1e-4),
-    "max_com_error_m": (0.0044427, 1e-4),
-    "final_com_speed_mps": (0.4202635, 1e-3),
+    "distance_m": (0.9270016, 1e-3),
+    "lateral_m": (-0.0292518, 1e-3),
+    "cop_tracking_median_m": (0.0286553, 1e-4),
+    "cop_tracking_p95_m": (0.0693992, 1e-4),
+    "max_com_error_m": (0.0045201, 1e-4),
+    "final_com_speed_mps": (0.4129960, 1e-3),
 }
 
 
 def test_short_walk_reproduces_the_golden_figures(short_walk) -> None:
     summary, _, _ = short_walk
-    assert summary.steps == 4 and summary.projected_states == 0 and summary.projections == 0
+    assert summary.steps == 4 and summary.projected_states == 0
     for key, (value, tolerance) in GOLDEN_4S.items():
         assert abs(getattr(summary, key) - value) <= tolerance, (key, getattr(summary, key), value)
+
+
+def test_the_fault_path_loop_plans_from_the_measured_state() -> None:
+    """``project_every_sample=False``: the same 4 s walk plans from every measured state itself (no
+    sample takes the projector) and reproduces its own recorded figures."""
+    summary = walk(talos(), WalkSettings(duration=4.0, project_every_sample=False))
+    assert not summary.fell and summary.projections == 0
+    assert abs(summary.distance_m - 0.9414538) <= 1e-3
+    assert abs(summary.cop_tracking_median_m - 0.0299763) <= 1e-4
 
 
 def test_the_stabilizer_reduces_the_cop_tracking_error(short_walk) -> None:

@@ -63,9 +63,8 @@ class WalkingController:
         self.q = plant.robot.q_ref.copy()
         self.base_start = plant.base_position()[:2]
         left, right = self.measurement.left_sole, self.measurement.right_sole
-        self.planner = PlannerStep(
-            config, GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy()), settings.yaw
-        )
+        gait = GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy())
+        self.planner = PlannerStep(config, gait, settings.yaw, settings.project_every_sample)
         self.tracker = Tracker(config, settings, left, right, envelope)
         timeline = settings.timeline()
         self.command_clipped = False

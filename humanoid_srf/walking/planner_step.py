@@ -70,8 +70,16 @@ class PlannerStep:
         x_plan: the state (world) the last plan was made from.
     """
 
-    def __init__(self, config: WalkingConfig, gait: GaitState, yaw: YawParameters | None = None) -> None:
+    def __init__(
+        self,
+        config: WalkingConfig,
+        gait: GaitState,
+        yaw: YawParameters | None = None,
+        project_every_sample: bool = False,
+    ) -> None:
         self.config = config
+        #: Plan from the projection of every measured state (True), or only on the fault path (False).
+        self.project_every_sample = project_every_sample
         self.yaw = YawParameters() if yaw is None else yaw
         #: Yaw increments of the m predicted steps (support frame) the next plan is made with.
         self.increments = zero_increments(config.mpc)
@@ -184,6 +192,15 @@ class PlannerStep:
             return self.x_plan.copy()
         return self._A @ self.x_plan + self._B @ self.plan.jerk
 
+    def _probe(self, state: np.ndarray, args: tuple) -> StateProjection | None:
+        """The normal path of :meth:`solve`: plan from ``state`` itself (the identity projection), or
+        None when the probe solve fails (the fault path)."""
+        try:
+            self.plan = self.mpc.plan(state, self.gait.support_foot, *args, probe=True)
+        except InfeasibleMPCError:
+            return None
+        return StateProjection(np.array(state, dtype=float), 0.0, 0.0, 0.0)
+
     def solve(self, state: np.ndarray, velocity_reference: np.ndarray) -> PlannerOutput:
         """Plan from ``state`` (world, 6,); only when the MPC cannot plan from it (the measured state
         left X, which the certificate then does not cover) plan from its projection onto X;
@@ -192,7 +209,8 @@ class PlannerStep:
         The normal path is one probe solve of the MPC (:meth:`~humanoid_srf.mpc.WalkingMPC.plan`,
         ``probe=True``); the projection it returns is the identity (zero shifts).  The fault path, the
         projector (:class:`~humanoid_srf.mpc.FeasibleStateProjector`) and a full solve, is counted by
-        the metrics with the shifts it made.
+        the metrics with the shifts it made.  With ``project_every_sample`` every sample takes the
+        projector's path (the loop of before the fault path; see ``WalkSettings.project_every_sample``).
 
         Raises:
             InfeasibleMPCError: when X is empty at this phase or the MPC has no solution.
@@ -205,10 +223,8 @@ class PlannerStep:
         # A turning walk visits new (phase, increments) pairs: a fresh projection solver starts from the
         # previous plan, shifted (taken before the probe, which forgets the plan when it fails).
         shifted = self.mpc.shifted_guess(gait.phase, increments) if any(increments) else None
-        try:
-            self.plan = self.mpc.plan(state, gait.support_foot, *args, probe=True)
-            projection = StateProjection(np.array(state, dtype=float), 0.0, 0.0, 0.0)
-        except InfeasibleMPCError:
+        projection = None if self.project_every_sample else self._probe(state, args)
+        if projection is None:  # the projector's path: every sample, or a fault
             guess = None if shifted is None or not self.mpc.warm_start else shifted[0]
             projection = self.projector.project(
                 state, gait.support_foot, gait.phase, gait.support_yaw, increments, guess

@@ -111,6 +111,12 @@ class WalkSettings:
             at 0.3 m/s: inf 5.41 m, 60 s 5.35 m, 30 s 5.31 m, 10 s 5.19 m walked.
         pushes: horizontal pushes on the pelvis (they may overlap: their forces add).
         stabilizer: gains of the ZMP stabilizer between plan and IK (:mod:`~humanoid_srf.walking.stabilizer`).
+        project_every_sample: plan from the projection of every measured state onto X (True, the
+            default), or from the measured state itself with the projector only on the fault path
+            (False; :meth:`~humanoid_srf.walking.planner_step.PlannerStep.solve`).  True because on 120
+            paired Monte Carlo cases (seed 0, model errors, 10 s) the fault path fell 20 times against
+            10 (12 cases fell only with it, 2 only without: a sign-test p of 0.013): the projection
+            0.1 mm inside X, with its pull on the unmeasured acceleration, acts as a filter.
         measured_acceleration: share [0, 1] of the CoP-implied CoM acceleration in the MPC's initial
             state (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.initial_state`); 0.75: 0 tracks
             the CoP worse (34 vs 28 mm median at 0.3 m/s), 1 falls at 0.45 m/s (README sensitivity).
@@ -144,6 +150,7 @@ class WalkSettings:
     velocity_integral_leak: float = 60.0
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
     measured_acceleration: float = 0.75
+    project_every_sample: bool = True
     acceleration_cop_margin: float = 0.01
     model_errors: ModelErrors | None = None
     yaw_rate: float = 0.0
