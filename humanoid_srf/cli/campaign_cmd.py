@@ -19,8 +19,10 @@ from humanoid_srf.cli.common import (
     EXIT_FAIL,
     EXIT_OK,
     CommandError,
+    add_cache_arguments,
     add_config_arguments,
     add_engine_arguments,
+    cache_from_arguments,
     check_output_dir,
     config_from_arguments,
     describe_engine,
@@ -67,7 +69,7 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     """Certify, run the cases not yet in ``--out``, write the summary; exit 0 when every case ran (falls
     included), 1 when the certificate is refused or a case failed (an error, not a fall)."""
     from humanoid_srf.campaigns import montecarlo as mc
-    from humanoid_srf.walking.gate import CertificateRefusedError, default_cache_dir, require_certificate
+    from humanoid_srf.walking.gate import CertificateRefusedError, require_certificate
 
     check_arguments(args)
     config = config_from_arguments(args)
@@ -82,7 +84,7 @@ def cmd_campaign(args: argparse.Namespace) -> int:
         "pushes": args.pushes,
     }
     mc.check_settings(out, settings, args.resume)
-    cache = None if args.no_cache else (args.cache_dir or default_cache_dir())
+    cache = cache_from_arguments(args)
     try:
         require_certificate(config, cache, progress)
     except CertificateRefusedError as refused:
@@ -134,6 +136,5 @@ def register(subparsers: Subparsers) -> None:
         help="directory of cases.jsonl and summary.json (default campaign)",
     )
     p.add_argument("--resume", action="store_true", help="skip the cases already finished in --out")
-    p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
-    p.add_argument("--no-cache", action="store_true", help="always re-certify")
+    add_cache_arguments(p)
     p.set_defaults(func=cmd_campaign)

@@ -74,6 +74,24 @@ def progress(message: str) -> None:
     print(f"  {message}", file=sys.stderr, flush=True)
 
 
+def add_cache_arguments(parser: argparse.ArgumentParser, scope: str = "") -> None:
+    """``--cache-dir D | --no-cache``: the walk gate's certificate cache (:func:`cache_from_arguments`);
+    ``scope`` prefixes the help (e.g. ``"--turning: "``)."""
+    parser.add_argument(
+        "--cache-dir", type=Path, help=f"{scope}certificate cache (default ~/.cache/humanoid_srf)"
+    )
+    parser.add_argument(
+        "--no-cache", action="store_true", help=f"{scope}neither read nor write the cache (always certify)"
+    )
+
+
+def cache_from_arguments(args: argparse.Namespace) -> Path | None:
+    """The cache directory of :func:`add_cache_arguments` (None with ``--no-cache``)."""
+    from humanoid_srf.walking.gate import default_cache_dir  # the gate loads the walking loop
+
+    return None if args.no_cache else (args.cache_dir or default_cache_dir())
+
+
 def add_engine_arguments(parser: argparse.ArgumentParser) -> None:
     """``--workers N | --ray auto|ADDRESS``: where the cases run (:func:`engine_from_arguments`)."""
     engine = parser.add_mutually_exclusive_group()
@@ -350,8 +368,10 @@ __all__ = [
     "CommandError",
     "InterruptSignals",
     "Interrupted",
+    "add_cache_arguments",
     "add_config_arguments",
     "add_engine_arguments",
+    "cache_from_arguments",
     "check_output",
     "check_output_dir",
     "config_from_arguments",

@@ -16,8 +16,10 @@ from humanoid_srf.cli.common import (
     EXIT_FAIL,
     EXIT_OK,
     CommandError,
+    add_cache_arguments,
     add_config_arguments,
     add_engine_arguments,
+    cache_from_arguments,
     config_from_arguments,
     describe_engine,
     engine_from_arguments,
@@ -98,7 +100,7 @@ def cmd_pushes(args: argparse.Namespace) -> int:
     """Certify, run the campaign, print the table, write the outputs; exit 0 when every case ran, 1
     when the certificate is refused or a case failed (an error, not a fall)."""
     from humanoid_srf.campaigns.pushes import CampaignError, PushCampaign, run_campaign, table
-    from humanoid_srf.walking.gate import CertificateRefusedError, default_cache_dir, require_certificate
+    from humanoid_srf.walking.gate import CertificateRefusedError, require_certificate
 
     check_arguments(args)
     config = config_from_arguments(args)
@@ -114,7 +116,7 @@ def cmd_pushes(args: argparse.Namespace) -> int:
         start_impulse=args.start_impulse,
         max_impulse=args.max_impulse,
     ).validate(config)
-    cache = None if args.no_cache else (args.cache_dir or default_cache_dir())
+    cache = cache_from_arguments(args)
     try:
         require_certificate(config, cache, progress)
     except CertificateRefusedError as refused:
@@ -161,6 +163,5 @@ def register(subparsers: Subparsers) -> None:
     )
     add_engine_arguments(p)
     p.add_argument("--out", type=Path, help="directory for pushes.json, pushes.csv and pushes.png")
-    p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
-    p.add_argument("--no-cache", action="store_true", help="always re-certify")
+    add_cache_arguments(p)
     p.set_defaults(func=cmd_pushes)

@@ -12,7 +12,9 @@ from typing import TYPE_CHECKING
 from humanoid_srf.cli.common import (
     EXIT_FAIL,
     EXIT_OK,
+    add_cache_arguments,
     add_config_arguments,
+    cache_from_arguments,
     check_output,
     check_output_dir,
     config_from_arguments,
@@ -115,10 +117,10 @@ def cmd_verify(args: argparse.Namespace) -> int:
 def verify_turning(config: WalkingConfig, args: argparse.Namespace) -> int:
     """``verify --turning``: the certificate of turning for Theta, through the walk gate's cache (so a
     later ``walk`` with a yaw command starts at once); exit 0 when it holds, 1 when not."""
-    from humanoid_srf.walking.gate import default_cache_dir, turning_walk_certificate
+    from humanoid_srf.walking.gate import turning_walk_certificate
 
     yaw_parameters = parse_levels(args.turning, "--turning")
-    cache_dir = None if args.no_cache else (args.cache_dir or default_cache_dir())
+    cache_dir = cache_from_arguments(args)
     verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, progress)
     print(verdict.summary)
     return EXIT_OK if verdict.holds else EXIT_FAIL
@@ -159,10 +161,7 @@ def register(subparsers: Subparsers) -> None:
         "with Theta = LEVELS (comma-separated yaw increments per step [rad], or 'default' for the walk's "
         "Theta); the verdict goes to the walk gate's certificate cache",
     )
-    p.add_argument(
-        "--cache-dir", type=Path, help="--turning: certificate cache (default ~/.cache/humanoid_srf)"
-    )
-    p.add_argument("--no-cache", action="store_true", help="--turning: neither read nor write the cache")
+    add_cache_arguments(p, "--turning: ")
     p.add_argument("--json", type=Path, help="write the whole certificate as JSON ('-': stdout)")
     p.add_argument(
         "--export",

@@ -18,7 +18,9 @@ from humanoid_srf.cli.common import (
     EXIT_INTERRUPTED,
     EXIT_OK,
     CommandError,
+    add_cache_arguments,
     add_config_arguments,
+    cache_from_arguments,
     check_output,
     config_from_arguments,
     finish_recording,
@@ -37,7 +39,6 @@ if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
     from humanoid_srf.params import WalkingConfig
     from humanoid_srf.walking.loop import WalkSummary
-    from humanoid_srf.walking.settings import WalkSettings
 
 
 #: Forward speed [m/s] commanded when neither --speed nor --lateral is given.
@@ -123,31 +124,15 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
     )
 
 
-def turning_gate(
-    config: WalkingConfig, settings: WalkSettings, cache: Path | None, uncertified: bool
-) -> tuple[float, ...] | None:
-    """Theta when the walk turns and its certificate of turning is cached and holds; ``None`` when it
-    walks straight, or turns with ``--uncertified-turning`` (said on stderr; the summary then says the
-    turned steps are not covered).  Raises :class:`CertificateRefusedError` otherwise."""
-    from humanoid_srf.walking.gate import TurningNotCertifiedError, require_turning_certificate
-
-    if not settings.turns():
-        return None
-    try:
-        require_turning_certificate(config, settings.yaw, cache, progress)
-    except TurningNotCertifiedError:
-        if not uncertified:
-            raise
-        progress("--uncertified-turning: walking with turned steps the certificate does not cover")
-        return None
-    return settings.yaw.levels
-
-
 def cmd_walk(args: argparse.Namespace) -> int:
     """Refuse (exit 1) unless the certificate holds, then walk; exit 1 if the robot fell, else 0."""
     from humanoid_srf.recording.mujoco_meshes import talos_recorder
     from humanoid_srf.robot.paths import RobotDataNotFoundError
-    from humanoid_srf.walking.gate import CertificateRefusedError, default_cache_dir, require_certificate
+    from humanoid_srf.walking.gate import (
+        CertificateRefusedError,
+        certified_turning,
+        require_certificate,
+    )
     from humanoid_srf.walking.loop import WalkSettings, walk
 
     config = config_from_arguments(args)
@@ -172,10 +157,10 @@ def cmd_walk(args: argparse.Namespace) -> int:
         pushes=tuple(args.push),
         model_errors=model_errors_from_arguments(args),
     ).validate(config)
-    cache = None if args.no_cache else (args.cache_dir or default_cache_dir())
+    cache = cache_from_arguments(args)
     try:
         verdict = require_certificate(config, cache, progress)
-        theta = turning_gate(config, settings, cache, args.uncertified_turning)
+        theta = certified_turning(config, settings, cache, progress, args.uncertified_turning)
     except CertificateRefusedError as refused:
         raise CommandError(str(refused), EXIT_FAIL) from None
     recorder, recording = None, pending_output(args.out)  # a temporary .rrd, renamed when closed
@@ -235,8 +220,7 @@ def register(subparsers: Subparsers) -> None:
     _add_model_error_arguments(p)
     p.add_argument("--out", type=Path, help="write a Rerun recording (.rrd)")
     p.add_argument("--summary", type=Path, help="write the walk summary (.json; '-': stdout)")
-    p.add_argument("--cache-dir", type=Path, help="certificate cache (default ~/.cache/humanoid_srf)")
-    p.add_argument("--no-cache", action="store_true", help="always re-certify")
+    add_cache_arguments(p)
     p.add_argument(
         "--yaw-levels",
         metavar="LEVELS",

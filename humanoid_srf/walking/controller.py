@@ -23,7 +23,7 @@ from humanoid_srf.params import WalkingConfig
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import StateEstimator
-from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary
+from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary, turning_covered
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.plant import TalosPlant
 from humanoid_srf.walking.settings import WalkSettings, pushes_force, pushes_wrench
@@ -215,9 +215,3 @@ class WalkingController:
             turning=(sorted(self.planner.increments_used), self.yaw_clipped),
             turning_certified=turning_certified,
         )
-
-
-def turning_covered(increments: set[float] | list[float], certified: tuple[float, ...] | None) -> bool:
-    """Every turned increment the walk took lies in the certified Theta (True when none turned)."""
-    turned = [v for v in increments if v != 0.0]
-    return not turned or (certified is not None and all(v in certified for v in turned))

@@ -212,6 +212,30 @@ def _write_cache(
             progress(f"could not cache the certificate in {path}: {error}")
 
 
+def _cache_entry(cache_dir: Path | None, name: str, create: bool = True) -> tuple[Path | None, bytes | None]:
+    """``(path, key)`` of the cache entry ``name`` (both None when the cache is off or its key is not
+    trusted; ``create``: make the key when missing, see :func:`cache_key`)."""
+    key = None if cache_dir is None else cache_key(Path(cache_dir), create)
+    return (None, None) if key is None else (Path(cache_dir) / name, key)
+
+
+def _cached_verdict(
+    path: Path | None,
+    key: bytes | None,
+    digest: str,
+    version: str,
+    progress: Callable[[str], None] | None,
+    what: str,
+) -> WalkingCertificate | None:
+    """The trusted verdict at ``path`` (None: no entry, or a cache miss of :func:`_read_cache`)."""
+    if path is None or not path.is_file():
+        return None
+    cached = _read_cache(path, digest, version, key)
+    if cached is not None and progress:
+        progress(f"{what} {digest[:12]} read from {path}")
+    return cached
+
+
 def walking_certificate(
     config: WalkingConfig,
     cache_dir: Path | None = None,
@@ -229,14 +253,10 @@ def walking_certificate(
     """
     digest = config.parameter_hash()
     version = code_fingerprint()
-    key = None if cache_dir is None else cache_key(Path(cache_dir))
-    path = None if cache_dir is None or key is None else Path(cache_dir) / f"{digest}.json"
-    if path is not None and path.is_file():
-        cached = _read_cache(path, digest, version, key)
-        if cached is not None:
-            if progress:
-                progress(f"certificate of {digest[:12]} read from {path}")
-            return cached
+    path, key = _cache_entry(cache_dir, f"{digest}.json")
+    cached = _cached_verdict(path, key, digest, version, progress, "certificate of")
+    if cached is not None:
+        return cached
     if progress:
         progress(f"certifying {config.robot.name} (parameter hash {digest[:12]}) with the exact method")
     box = None if config.disturbance.is_zero else config.disturbance
@@ -263,14 +283,8 @@ def cached_turning_certificate(
     """The cached certificate of turning for ``config`` and ``yaw_parameters`` (None: not computed,
     or not trusted: see :func:`_read_cache`)."""
     digest = turning_digest(config, yaw_parameters)
-    key = None if cache_dir is None else cache_key(Path(cache_dir), create=False)
-    path = None if cache_dir is None or key is None else Path(cache_dir) / f"turning-{digest}.json"
-    if path is None or not path.is_file():
-        return None
-    cached = _read_cache(path, digest, code_fingerprint(), key)
-    if cached is not None and progress:
-        progress(f"certificate of turning {digest[:12]} read from {path}")
-    return cached
+    path, key = _cache_entry(cache_dir, f"turning-{digest}.json", create=False)
+    return _cached_verdict(path, key, digest, code_fingerprint(), progress, "certificate of turning")
 
 
 def require_turning_certificate(
@@ -291,6 +305,30 @@ def require_turning_certificate(
     return verdict
 
 
+def certified_turning(
+    config: WalkingConfig,
+    settings: WalkSettings,
+    cache_dir: Path | None,
+    progress: Callable[[str], None] | None = None,
+    uncertified: bool = False,
+) -> tuple[float, ...] | None:
+    """Theta when the walk turns and its cached certificate of turning holds (what ``walk``'s
+    ``turning_certified`` takes); None when it walks straight, or turns with ``uncertified`` and no
+    certificate (said through ``progress``; the summary then says the turned steps are not covered).
+    Raises :class:`TurningNotCertifiedError` / :class:`CertificateRefusedError` otherwise."""
+    if not settings.turns():
+        return None
+    try:
+        require_turning_certificate(config, settings.yaw, cache_dir, progress)
+    except TurningNotCertifiedError:
+        if not uncertified:
+            raise
+        if progress:
+            progress("--uncertified-turning: walking with turned steps the certificate does not cover")
+        return None
+    return settings.yaw.levels
+
+
 def turning_walk_certificate(
     config: WalkingConfig,
     yaw_parameters: YawParameters,
@@ -300,12 +338,11 @@ def turning_walk_certificate(
     """Certify turning (every transition of Theta, walking and stopping,
     :func:`~humanoid_srf.feasibility.turning.certify_turning`), or reuse the cached verdict (same
     cache, key :func:`turning_digest`)."""
-    cached = cached_turning_certificate(config, yaw_parameters, cache_dir, progress)
+    digest, version = turning_digest(config, yaw_parameters), code_fingerprint()
+    path, key = _cache_entry(cache_dir, f"turning-{digest}.json")
+    cached = _cached_verdict(path, key, digest, version, progress, "certificate of turning")
     if cached is not None:
         return cached
-    digest, version = turning_digest(config, yaw_parameters), code_fingerprint()
-    key = None if cache_dir is None else cache_key(Path(cache_dir))
-    path = None if cache_dir is None or key is None else Path(cache_dir) / f"turning-{digest}.json"
     if progress:
         progress(
             f"certifying turning for {config.robot.name}, Theta = {list(yaw_parameters.levels)} rad per step "
@@ -347,10 +384,7 @@ def certified_walk(
     turning for its Theta (:func:`require_turning_certificate`)."""
     settings.validate(config)
     verdict = require_certificate(config, cache_dir, progress)
-    theta = None
-    if settings.turns():
-        require_turning_certificate(config, settings.yaw, cache_dir, progress)
-        theta = settings.yaw.levels
+    theta = certified_turning(config, settings, cache_dir, progress)
     summary = walk(
         config, settings, sink=sink, progress=progress, certificate=verdict, turning_certified=theta
     )

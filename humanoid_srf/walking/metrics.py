@@ -112,13 +112,19 @@ def _per_axis(errors: list[np.ndarray], statistic: Callable[..., np.ndarray]) ->
     return {"x": [float(v) for v in values[:3]], "y": [float(v) for v in values[3:]]}
 
 
+def turning_covered(increments: set[float] | list[float], certified: tuple[float, ...] | None) -> bool:
+    """Every turned increment the walk took lies in the certified Theta (True when none turned)."""
+    turned = [v for v in increments if v != 0.0]
+    return not turned or (certified is not None and all(v in certified for v in turned))
+
+
 def _turning_certificate(increments: list[float], certified: tuple[float, ...] | None) -> str:
     """What the certificate says about the turning steps (see :class:`WalkSummary`): ``certified`` is
     Theta when the gate certified turning for it (:mod:`humanoid_srf.feasibility.turning`)."""
     turned = sorted(v for v in increments if v != 0.0)
     if not turned:
         return ""
-    if certified is not None and all(v in certified for v in turned):
+    if turning_covered(turned, certified):
         return (
             f"certified: steps turned by the yaw increments {turned} rad per step, every transition of "
             f"Theta = {list(certified)} (walking and stopping) certified by the gate"
