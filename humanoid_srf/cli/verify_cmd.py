@@ -14,10 +14,12 @@ from humanoid_srf.cli.common import (
     EXIT_OK,
     add_cache_arguments,
     add_config_arguments,
+    add_engine_arguments,
     cache_from_arguments,
     check_output,
     check_output_dir,
     config_from_arguments,
+    engine_from_arguments,
     parse_levels,
     progress,
     report_stream,
@@ -121,7 +123,8 @@ def verify_turning(config: WalkingConfig, args: argparse.Namespace) -> int:
 
     yaw_parameters = parse_levels(args.turning, "--turning")
     cache_dir = cache_from_arguments(args)
-    verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, progress)
+    engine = engine_from_arguments(args)
+    verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, progress, workers=engine)
     print(verdict.summary)
     return EXIT_OK if verdict.holds else EXIT_FAIL
 
@@ -162,6 +165,7 @@ def register(subparsers: Subparsers) -> None:
         "Theta); the verdict goes to the walk gate's certificate cache",
     )
     add_cache_arguments(p, "--turning: ")
+    add_engine_arguments(p)  # --turning only: its transitions run through the one executor
     p.add_argument("--json", type=Path, help="write the whole certificate as JSON ('-': stdout)")
     p.add_argument(
         "--export",

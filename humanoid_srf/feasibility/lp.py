@@ -103,6 +103,7 @@ class LinearProgram:
         col_lower: np.ndarray | None = None,
         col_upper: np.ndarray | None = None,
         strategy: str = "primal",
+        tolerance: float = SOLVER_TOLERANCE,
     ) -> None:
         A = np.asarray(A, dtype=float)
         n_row, n_col = A.shape
@@ -114,8 +115,8 @@ class LinearProgram:
         if strategy not in _STRATEGY:
             raise ValueError(f"strategy must be one of {sorted(_STRATEGY)}, got {strategy!r}")
         h.setOptionValue("simplex_strategy", _STRATEGY[strategy])
-        h.setOptionValue("primal_feasibility_tolerance", SOLVER_TOLERANCE)
-        h.setOptionValue("dual_feasibility_tolerance", SOLVER_TOLERANCE)
+        h.setOptionValue("primal_feasibility_tolerance", tolerance)
+        h.setOptionValue("dual_feasibility_tolerance", tolerance)
         lp = highspy.HighsLp()
         lp.num_col_ = n_col
         lp.num_row_ = n_row
@@ -177,6 +178,15 @@ class LinearProgram:
         """Row duals of the last optimal solve (HiGHS sign: ``<= 0`` on an active row of a
         minimisation), for dual certificates (:mod:`~humanoid_srf.feasibility.coupled`)."""
         return np.array(self._h.getSolution().row_dual)
+
+    def basis(self) -> tuple[np.ndarray, np.ndarray]:
+        """The last solve's basis: indices of the rows and of the columns that are non-basic (at a
+        bound), for an exact re-solve (:mod:`~humanoid_srf.feasibility.exact_lp`)."""
+        basis = self._h.getBasis()
+        basic = highspy.HighsBasisStatus.kBasic
+        rows = np.array([i for i, s in enumerate(basis.row_status) if s != basic], dtype=int)
+        cols = np.array([j for j, s in enumerate(basis.col_status) if s != basic], dtype=int)
+        return rows, cols
 
     def _resolve_ambiguous(self) -> highspy.HighsModelStatus:
         """Tell "unbounded" from "infeasible" with a zero-cost feasibility solve."""

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from humanoid_srf.feasibility.exact_lp import ExactMargin, exact_margin
 from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPResult, LPStatus
 
 #: The margin is the residual at the U' found; when it exceeds the LP value by more than this [m]
@@ -29,6 +30,16 @@ RESOLVE_GAP = 1e-10
 COLD_ABOVE = 1e-11
 #: Rows whose residual is within this [m] of the LP value count as active when a solution is refined.
 POLISH_BAND = 1e-8
+#: Margins within this [m] above the verdict tolerance are decided exactly (:meth:`MarginLP.exact`):
+#: the floating-point residual can sit above the optimum by the solver's tolerance (1e-9) and, after a
+#: stalled simplex, by 2e-8 m (measured); a margin above ``tol + EXACT_BAND`` is a violation whatever
+#: the rounding, and its counterexample is re-checked on the full rows anyway.
+EXACT_BAND = 1e-6
+#: HiGHS's feasibility tolerances for the last basis tried by :meth:`MarginLP.exact`: at the default
+#: 1e-9 neither simplex always stops at an exactly optimal basis of a margin LP with no slack (measured:
+#: 1.43e-9 m where the optimum is 9.74e-10 m); at 1e-10 it did, on every case tried; tighter (1e-11)
+#: HiGHS returned primal-infeasible bases.
+STRICT_TOLERANCE = 1e-10
 
 
 class _PrimalFallback:
@@ -66,6 +77,7 @@ class MarginLP:
         self._lp = LinearProgram(A, self.d_next.copy(), cost=cost, strategy="dual")
         self._A, self._cost = A, cost
         self._primal: _PrimalFallback | None = None
+        self._strict_lp: LinearProgram | None = None
 
     @property
     def solves(self) -> int:
@@ -123,6 +135,41 @@ class MarginLP:
         an upper bound of the margin that the solver's tolerances cannot lower."""
         return U_next, float(np.max(self.F_next @ U_next - rhs))
 
-    def margins(self, V: np.ndarray) -> np.ndarray:
-        """Margins at every row of ``V``."""
-        return np.array([self.solve(v)[0] for v in V])
+    def exact(self, v: np.ndarray) -> ExactMargin | None:
+        """Exact bounds of the margin at ``v`` (:mod:`~humanoid_srf.feasibility.exact_lp`), at the
+        optimal bases of the hot-started dual simplex, the primal simplex from scratch and, if neither
+        basis is exactly optimal, the dual simplex from scratch at :data:`STRICT_TOLERANCE` (the
+        tightest of each bound kept); None when no solve gives a basis."""
+        rhs = self.d_next - self.E_next @ self.successor(v)
+        upper, lower, found = float("inf"), float("-inf"), False
+        for lp, cold in ((self._lp, False), (self._fallback()._lp, True), (self._strict(), True)):
+            lp.set_row_upper(rhs)
+            if not lp.solve(cold=cold).optimal:
+                continue
+            bound = exact_margin(self.E_next, self.F_next, self.d_next, self.M, self.c, v, *lp.basis())
+            if bound is not None:
+                found, upper, lower = True, min(upper, bound.upper), max(lower, bound.lower)
+                if ExactMargin(upper, lower).exact:
+                    break
+        return ExactMargin(upper, lower) if found else None
+
+    def _strict(self) -> LinearProgram:
+        if self._strict_lp is None:
+            self._strict_lp = LinearProgram(
+                self._A, self.d_next, cost=self._cost, strategy="dual", tolerance=STRICT_TOLERANCE
+            )
+        return self._strict_lp
+
+    def margins(self, V: np.ndarray, exact_above: float | None = None) -> np.ndarray:
+        """Margins at every row of ``V``; a margin above ``exact_above`` [m] (the verdict tolerance) is
+        replaced by its exact upper bound (:meth:`exact`) when that is lower, if it is within
+        :data:`EXACT_BAND` of it: near the tolerance the floating-point residual cannot tell a violation
+        from the solver's rounding."""
+        margins = np.array([self.solve(v)[0] for v in V])
+        if exact_above is None:
+            return margins
+        for i in np.flatnonzero((margins > exact_above) & (margins <= exact_above + EXACT_BAND)):
+            bound = self.exact(V[i])
+            if bound is not None:
+                margins[i] = min(margins[i], bound.upper)
+        return margins

@@ -24,6 +24,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+from humanoid_srf.errors import HumanoidSRFError
+from humanoid_srf.executor import CaseFailure, Engine, run_cases
 from humanoid_srf.feasibility.certificate import TransitionCertificate, Verdict
 from humanoid_srf.feasibility.verify import certify_transition
 from humanoid_srf.params import WalkingConfig, YawParameters
@@ -128,25 +130,52 @@ class TurningCertificate:
         }
 
 
+@dataclass(frozen=True)
+class _TurningJob:
+    """One :class:`TurningCase` as a case of the executor (:func:`~humanoid_srf.executor.run_cases`)."""
+
+    config: WalkingConfig
+    case: TurningCase
+    index: int
+
+    @property
+    def case_id(self) -> str:
+        return f"{self.index:05d}"
+
+
+def _certify_job(job: _TurningJob) -> TransitionCertificate:
+    case = job.case
+    return certify_transition(
+        job.config, case.phase, walking=case.walking, increments=case.increments, entering=case.entering
+    )
+
+
 def certify_turning(
     config: WalkingConfig,
     yaw: YawParameters,
     stopping: bool = True,
     progress: Callable[[str], None] | None = None,
+    workers: Engine = 1,
 ) -> TurningCertificate:
-    """Certify every transition of :func:`turning_schedule` with the exact method (module docstring);
-    ``progress`` gets one line every 25 transitions and one per failure."""
+    """Certify every transition of :func:`turning_schedule` with the exact method (module docstring),
+    on ``workers`` local processes or a Ray cluster (the one executor; the verdict does not depend on
+    it); ``progress`` gets one line every 25 transitions and one per failure.
+
+    Raises:
+        HumanoidSRFError: a transition's computation crashed (a worker died, or a bug): no verdict.
+    """
     start = time.perf_counter()
     cases = turning_schedule(config, yaw, stopping)
-    certificates = []
-    for index, case in enumerate(cases, 1):
-        cert = certify_transition(
-            config, case.phase, walking=case.walking, increments=case.increments, entering=case.entering
-        )
-        certificates.append(cert)
-        if progress is not None and (index % 25 == 0 or cert.verdict != Verdict.HOLDS or index == len(cases)):
+    jobs = [_TurningJob(config, case, index) for index, case in enumerate(cases)]
+    certificates: list[TransitionCertificate | None] = [None] * len(cases)
+    for done, (job, cert) in enumerate(run_cases(_certify_job, jobs, workers), 1):
+        if isinstance(cert, CaseFailure):
+            raise HumanoidSRFError(f"turning transition {job.case.label()} crashed: {cert}")
+        certificates[job.index] = cert
+        if progress is not None and (done % 25 == 0 or cert.verdict != Verdict.HOLDS or done == len(cases)):
             progress(
-                f"turning [{index}/{len(cases)}] {case.label()}: {cert.verdict}, {cert.n_vertices} vertices, "
-                f"{time.perf_counter() - start:.1f} s"
+                f"turning [{done}/{len(cases)}] {job.case.label()}: {cert.verdict}, "
+                f"{cert.n_vertices} vertices, {time.perf_counter() - start:.1f} s"
             )
-    return TurningCertificate(yaw.levels, cases, certificates, time.perf_counter() - start, stopping)
+    finished = [c for c in certificates if c is not None]
+    return TurningCertificate(yaw.levels, cases, finished, time.perf_counter() - start, stopping)

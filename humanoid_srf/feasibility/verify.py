@@ -154,7 +154,7 @@ def certify_transition(
     rng = rng if rng is not None else np.random.default_rng(seed)
     try:
         results, curve = _certify_blocks(
-            blocks, phase, method, lps, rng, progress, hull_tol, max_vertices, max_facets
+            blocks, phase, method, lps, rng, progress, hull_tol, max_vertices, max_facets, tol
         )
         verdict, reason, counterexample = _verdict(transition, blocks, results, full_margin, tol)
     except LPFailedError as failure:  # the verifier cannot decide this transition: say so, never crash
@@ -367,16 +367,17 @@ def _random_vertices(
     )
 
 
-def _block_result(block: Block, found: _BlockVertices, margin_lp: MarginLP) -> BlockResult:
-    """The margin LP at every vertex of one block (its rows of t+1 only); its LPs are counted."""
+def _block_result(block: Block, found: _BlockVertices, margin_lp: MarginLP, tol: float) -> BlockResult:
+    """The margin LP at every vertex of one block (its rows of t+1 only), decided exactly near ``tol``
+    (:meth:`~humanoid_srf.feasibility.margin.MarginLP.margins`); its LPs are counted."""
     V = found.V.reshape(-1, block.dim_v) if found.V.size else np.zeros((0, block.dim_v))
     Z = found.Z.reshape(-1, block.n_z) if found.Z.size else np.zeros((0, block.n_z))
-    margins = margin_lp.margins(V) if len(V) else np.zeros(0)
+    margins = margin_lp.margins(V, exact_above=tol) if len(V) else np.zeros(0)
     block_lps = found.lps + len(V)
     # The certified bound: the worst margin over the vertices of the LP-proven outer polytope (the
     # vertices themselves for the coupled method, whose vertex set *is* that polytope's).
     outer = found.outer if found.outer is not None else V
-    outer_margins = margins if found.outer is None else margin_lp.margins(outer)
+    outer_margins = margins if found.outer is None else margin_lp.margins(outer, exact_above=tol)
     block_lps += 0 if found.outer is None else len(outer)
     result = BlockResult(
         block.name,
@@ -406,6 +407,7 @@ def _certify_blocks(
     hull_tol: float,
     max_vertices: int,
     max_facets: int,
+    tol: float,
 ) -> tuple[list[BlockResult], list[tuple[int, int]]]:
     """Vertices and margins of every block; also the first non-empty random-method curve."""
     results: list[BlockResult] = []
@@ -417,7 +419,7 @@ def _certify_blocks(
         else:
             found = _random_vertices(block, lps, rng, progress)
             curve = curve or found.curve
-        result = _block_result(block, found, margin_lp)
+        result = _block_result(block, found, margin_lp, tol)
         results.append(result)
         if progress is not None:
             progress(f"{phase.label()} block {block.name}: {result.status}, {len(result.vertices)} vertices")

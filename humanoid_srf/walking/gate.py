@@ -29,9 +29,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from humanoid_srf import constraints, lipm, params, schedule, yaw
+from humanoid_srf import constraints, disturbance, lipm, params, schedule, tightening, yaw
 from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
+from humanoid_srf.executor import Engine
 from humanoid_srf.feasibility import certify, summary_table
 from humanoid_srf.feasibility.turning import certify_turning, turning_schedule
 from humanoid_srf.params import WalkingConfig, YawParameters
@@ -88,19 +89,19 @@ class WalkingCertificate:
 
 
 #: Packages whose versions decide the verdict (the LP solver and the arrays around it, the QP solver).
-SOLVER_PACKAGES = ("numpy", "scipy", "highspy", "proxsuite")
+SOLVER_PACKAGES = ("numpy", "scipy", "highspy", "proxsuite", "python-flint")
 #: Name of the per-user HMAC key inside the cache directory.
 KEY_NAME = ".key"
 KEY_BYTES = 32
 
 
 def code_fingerprint() -> str:
-    """SHA-256 of the sources of this gate, the parameters, LIPM, schedule, yaw schedule, constraint
-    builder and verifier, and of the solver versions (:data:`SOLVER_PACKAGES`): a cached verdict is
-    stale as soon as any of them changes."""
+    """SHA-256 of the sources of this gate, the parameters, LIPM, schedule, yaw schedule, disturbance
+    box, constraint tightening, constraint builder and verifier, and of the solver versions
+    (:data:`SOLVER_PACKAGES`): a cached verdict is stale as soon as any of them changes."""
     digest = hashlib.sha256()
     feasibility = Path(__file__).resolve().parent.parent / "feasibility"
-    modules = (params, lipm, schedule, yaw, constraints)
+    modules = (params, lipm, schedule, yaw, disturbance, tightening, constraints)
     files = [Path(__file__).resolve(), *(Path(m.__file__) for m in modules)]
     for path in [*files, *sorted(feasibility.glob("*.py"))]:
         digest.update(path.name.encode())
@@ -334,10 +335,11 @@ def turning_walk_certificate(
     yaw_parameters: YawParameters,
     cache_dir: Path | None = None,
     progress: Callable[[str], None] | None = None,
+    workers: Engine = 1,
 ) -> WalkingCertificate:
     """Certify turning (every transition of Theta, walking and stopping,
-    :func:`~humanoid_srf.feasibility.turning.certify_turning`), or reuse the cached verdict (same
-    cache, key :func:`turning_digest`)."""
+    :func:`~humanoid_srf.feasibility.turning.certify_turning`, on ``workers``), or reuse the cached
+    verdict (same cache, key :func:`turning_digest`)."""
     digest, version = turning_digest(config, yaw_parameters), code_fingerprint()
     path, key = _cache_entry(cache_dir, f"turning-{digest}.json")
     cached = _cached_verdict(path, key, digest, version, progress, "certificate of turning")
@@ -348,7 +350,7 @@ def turning_walk_certificate(
             f"certifying turning for {config.robot.name}, Theta = {list(yaw_parameters.levels)} rad per step "
             "(every transition of the cycle and of a stop; cached once computed)"
         )
-    certificate = certify_turning(config, yaw_parameters, stopping=True, progress=progress)
+    certificate = certify_turning(config, yaw_parameters, stopping=True, progress=progress, workers=workers)
     verdict = WalkingCertificate(config.robot.name, digest, certificate.holds, certificate.table(), version)
     if progress:
         state = "holds" if verdict.holds else "DOES NOT HOLD"
