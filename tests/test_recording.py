@@ -103,6 +103,7 @@ def synthetic_frame(k: int, *, optional: bool = True, **overrides: object) -> Fr
         support_polygon=support[: 3 + k % 2],  # the polygon size changes between frames
         left_foot=positions[2],
         right_foot=positions[3],
+        right_foot_yaw=RIGHT_SOLE_YAW,
         com_velocity=[0.2, 0.0],
         velocity_command=[0.2, 0.0],
         cop_bounds=[[x - 0.11, x + 0.11], [-0.17, 0.17]],
@@ -110,6 +111,10 @@ def synthetic_frame(k: int, *, optional: bool = True, **overrides: object) -> Fr
         ik_ms=0.2,
         **{**extras, **overrides},
     )
+
+
+#: Measured yaw of the right sole in the synthetic frames [rad] (the left one stays 0).
+RIGHT_SOLE_YAW = 0.3
 
 
 def synthetic_plan(i: int) -> PlanRecord:
@@ -278,6 +283,22 @@ def test_top_view(recording: Path) -> None:
     assert soles.shape == (2, 5, 2)
     assert np.allclose(soles[0, :4].mean(axis=0), [0.2 * 10 / RATE_HZ, -0.1])  # left sole at y = +0.1
     assert np.allclose(np.ptp(soles[0], axis=0), [SCENE.sole_length, SCENE.sole_width])
+
+
+def test_measured_soles_in_3d_are_turned_outlines(recording: Path) -> None:
+    """The 3-D scene draws each measured sole as its outline at the sole's height, turned by its yaw."""
+    soles = np.array(_rows(recording, "world/feet", "LineStrips3D:strips")[10])
+    frame = synthetic_frame(10)
+    assert soles.shape == (2, 5, 3)
+    for sole, center, yaw in (
+        (soles[0], frame.left_foot, frame.left_foot_yaw),
+        (soles[1], frame.right_foot, frame.right_foot_yaw),
+    ):
+        assert np.allclose(sole[:4].mean(axis=0), center, atol=1e-6)
+        edge = sole[0, :2] - sole[1, :2]  # first edge, reversed: along +x of the sole frame
+        assert np.isclose(np.linalg.norm(edge), SCENE.sole_length, atol=1e-6)
+        assert np.isclose(np.arctan2(edge[1], edge[0]), yaw, atol=1e-6)
+    assert frame.right_foot_yaw == RIGHT_SOLE_YAW != 0.0
 
 
 def test_pushes_drawn_while_they_act(recording: Path) -> None:

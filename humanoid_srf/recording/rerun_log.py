@@ -67,7 +67,7 @@ def log_certificate(rec: rr.RecordingStream, text: str) -> None:
 
 def send_frames(rec: rr.RecordingStream, frames: Sequence[FrameRecord], scene: SceneConfig) -> None:
     """All per-frame time series: 3-D scene, top view, plots (nothing when there are no frames)."""
-    send_frames_3d(rec, frames)
+    send_frames_3d(rec, frames, scene)
     send_frames_topdown(rec, frames, scene)
     send_scalars(rec, frames)
 

@@ -6,8 +6,9 @@ Entities (timeline ``sim_time``):
 * ``world`` -- static view coordinates (right-handed, z up); ``world/floor`` -- static flat box;
 * ``world/robot/<body>/<mesh>`` -- static ``Mesh3D`` per visual mesh (its local pose baked into the
   vertices); ``world/robot/<body>`` -- the body pose, a ``Transform3D`` time series;
-* ``world/com``, ``world/com_reference``, ``world/cop``, ``world/capture_point``, ``world/feet`` --
-  ``Points3D``; ``world/support_polygon`` -- closed ``LineStrips3D``;
+* ``world/com``, ``world/com_reference``, ``world/cop``, ``world/capture_point`` -- ``Points3D``;
+  ``world/feet`` -- both measured soles, closed ``LineStrips3D`` turned by their measured yaws;
+  ``world/support_polygon`` -- closed ``LineStrips3D``;
 * ``world/plan/footsteps`` (support foot plus planned steps as rectangles), ``world/plan/com``,
   ``world/plan/cop`` -- ``LineStrips3D`` at the plan times;
 * ``world/push`` -- ``Arrows3D``, the force on the pelvis while a push acts, labelled with its size:
@@ -124,7 +125,7 @@ def _points_style(rec: rr.RecordingStream, path: str, name: str) -> None:
 
 
 def send_points(rec: rr.RecordingStream, frames: Sequence[FrameRecord]) -> None:
-    """CoM, reference CoM, measured CoP (frames that have one), capture point and both feet."""
+    """CoM, reference CoM, measured CoP (frames that have one) and capture point."""
     index = time_index(frame_times(frames))
     for name in ("com", "com_reference", "capture_point"):
         _points_style(rec, f"world/{name}", name)
@@ -137,12 +138,23 @@ def send_points(rec: rr.RecordingStream, frames: Sequence[FrameRecord]) -> None:
         rec.send_columns(
             "world/cop", indexes=time_index(cop.times), columns=rr.Points3D.columns(positions=cop.values)
         )
-    feet = np.stack([stacked(frames, "left_foot"), stacked(frames, "right_foot")], axis=1).reshape(-1, 3)
-    _points_style(rec, "world/feet", "feet")
+
+
+def send_measured_soles(rec: rr.RecordingStream, frames: Sequence[FrameRecord], scene: SceneConfig) -> None:
+    """Both measured soles of each frame as closed outlines at their height, turned by their measured
+    yaws (two strips per frame, drawn like the planned footsteps)."""
+    centers = np.stack([stacked(frames, "left_foot"), stacked(frames, "right_foot")], axis=1).reshape(-1, 3)
+    yaws = np.array([(f.left_foot_yaw, f.right_foot_yaw) for f in frames]).reshape(-1)
+    outlines = footprints_xy(centers[:, :2], yaws, scene.sole_length, scene.sole_width)
+    heights = np.repeat(centers[:, 2], outlines.shape[1])[:, None]
+    vertices = np.hstack([outlines.reshape(-1, 2), heights])
+    rec.log("world/feet", rr.LineStrips3D.from_fields(radii=LINE_RADIUS, colors=COLORS["feet"]), static=True)
     rec.send_columns(
         "world/feet",
-        indexes=index,
-        columns=rr.Points3D.columns(positions=feet).partition(np.full(len(frames), 2)),
+        indexes=time_index(frame_times(frames)),
+        columns=rr.LineStrips3D.columns(
+            strips=strips(vertices, np.full(len(centers), outlines.shape[1]), 3)
+        ).partition(np.full(len(frames), 2)),
     )
 
 
@@ -197,12 +209,13 @@ def send_follow_target(rec: rr.RecordingStream, frames: Sequence[FrameRecord]) -
     )
 
 
-def send_frames_3d(rec: rr.RecordingStream, frames: Sequence[FrameRecord]) -> None:
+def send_frames_3d(rec: rr.RecordingStream, frames: Sequence[FrameRecord], scene: SceneConfig) -> None:
     """Every per-frame time series of the 3-D scene (nothing when there are no frames)."""
     if not frames:
         return
     send_body_poses(rec, frames)
     send_points(rec, frames)
+    send_measured_soles(rec, frames, scene)
     send_support_polygons(rec, frames)
     send_pushes(rec, frames)
     send_follow_target(rec, frames)
