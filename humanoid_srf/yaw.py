@@ -197,17 +197,20 @@ def advance_increments(
 ) -> tuple[float, ...]:
     """The increments at the phase after ``phase``, given those at ``phase`` (m of them).
 
-    At a foot switch step 1 becomes the support foot: the others move down by one (the last is
-    repeated).  When a step enters the horizon (:func:`entering_step`) and ``entering`` is given, that
-    step (and the steps beyond it, which carry no sample yet) takes the increment ``entering``; the
-    steps already in the horizon keep theirs.
+    At a foot switch step 1 becomes the support foot: the others move down by one, and the new last
+    step, until it enters the horizon at the next sample, holds the increment of the step two before
+    it (the same foot's side, and a neighbour of the step before it: a tuple :func:`turning_cases`
+    covers; repeating the last one would give that foot the other foot's increment, which its side's
+    limit may not allow; 0 when m = 1).  When a step enters the horizon (:func:`entering_step`) and
+    ``entering`` is given, that step (and the steps beyond it, which carry no sample yet) takes the
+    increment ``entering``; the steps already in the horizon keep theirs.
     """
     if len(increments) != mpc.steps:
         raise ValueError(f"increments must hold m = {mpc.steps} values, got {len(increments)}")
     result = list(increments)
     following = next_phase(phase, mpc, walking)
     if is_switch(phase, following):
-        result = result[1:] + result[-1:]
+        result = result[1:] + ([result[-2]] if len(result) >= 2 else [0.0])
     j = entering_step(phase, mpc, walking)
     if entering is not None and j >= 1:
         result[j - 1 :] = [float(entering)] * (mpc.steps - j + 1)

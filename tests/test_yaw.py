@@ -39,6 +39,8 @@ from humanoid_srf.yaw import (
 
 CONFIG = talos()
 YAW = YawParameters()
+#: The schedule's mechanics with both feet allowed +-0.3 (the default limits turning outward to 0.1).
+WIDE = YawParameters(outward_limit=0.6)
 
 
 # ------------------------------------------------------------------------------------ the schedule
@@ -55,25 +57,28 @@ def test_the_inward_limit_removes_levels_of_one_sign_per_side() -> None:
 
 
 def test_an_increment_moves_one_level_at_most_and_respects_the_limits() -> None:
-    assert next_increment(0.3, 0.0, Side.LEFT, YAW) == 0.1  # rate limit: one level per step
-    assert next_increment(0.3, 0.1, Side.LEFT, YAW) == 0.2
-    assert next_increment(0.04, 0.0, Side.LEFT, YAW) == 0.0
-    assert next_increment(-1.0, -0.3, Side.RIGHT, YAW) == -0.3  # Theta's end
-    tight = YawParameters(inward_limit=0.1)
+    assert next_increment(0.3, 0.0, Side.LEFT, WIDE) == 0.1  # rate limit: one level per step
+    assert next_increment(0.3, 0.1, Side.LEFT, WIDE) == 0.2
+    assert next_increment(0.04, 0.0, Side.LEFT, WIDE) == 0.0
+    assert next_increment(-1.0, -0.3, Side.RIGHT, WIDE) == -0.3  # Theta's end
+    tight = YawParameters(inward_limit=0.1, outward_limit=0.6)
     # A right foot turning counter-clockwise turns inward: at most 0.1, even from 0.3.
     assert next_increment(0.3, 0.3, Side.RIGHT, tight) == 0.1
     assert next_increment(0.3, 0.3, Side.LEFT, tight) == 0.3
+    # The default limits turning outward (a left foot counter-clockwise) to 0.1, inward to 0.349.
+    assert next_increment(0.3, 0.2, Side.LEFT, YAW) == 0.1
+    assert next_increment(0.3, 0.1, Side.RIGHT, YAW) == 0.2
 
 
 def test_a_constant_command_without_dither_settles_on_the_nearest_level() -> None:
-    plain = YawParameters(dither=False)
+    plain = YawParameters(dither=False, outward_limit=0.6)
     increments = yaw_schedule([0.3] * 6, Side.LEFT, 0.8, plain)  # 0.24 rad per step
     assert increments == [0.1, 0.2, 0.2, 0.2, 0.2, 0.2]
 
 
 def test_dither_follows_the_mean_rate_between_levels() -> None:
-    increments = yaw_schedule([0.3] * 40, Side.LEFT, 0.8, YAW)
-    assert set(increments) <= set(YAW.levels)
+    increments = yaw_schedule([0.3] * 40, Side.LEFT, 0.8, WIDE)
+    assert set(increments) <= set(WIDE.levels)
     assert np.all(np.abs(np.diff(increments)) <= 0.1 + 1e-12)
     # The heading lost while ramping up one level per step is caught up: the total follows 40 x 0.24.
     assert abs(sum(increments) - 40 * 0.24) <= 0.3 + 1e-9
@@ -81,7 +86,7 @@ def test_dither_follows_the_mean_rate_between_levels() -> None:
 
 
 def test_a_command_beyond_theta_does_not_wind_up() -> None:
-    increments = yaw_schedule([2.0] * 10 + [0.0] * 6, Side.LEFT, 0.8, YAW)
+    increments = yaw_schedule([2.0] * 10 + [0.0] * 6, Side.LEFT, 0.8, WIDE)
     assert increments[9] == 0.3
     assert increments[-1] == 0.0  # back to straight within a few steps after the command stops
 
@@ -99,7 +104,8 @@ def test_increments_shift_at_a_switch_and_change_only_for_the_entering_step() ->
     assert advance_increments((0.1, 0.2), Phase(0, Side.RIGHT, 2), mpc, entering=0.3) == (0.1, 0.3)
     assert entering_step(Phase(3, Side.RIGHT, 2), mpc) == 0
     assert advance_increments((0.1, 0.2), Phase(3, Side.RIGHT, 2), mpc, entering=0.3) == (0.1, 0.2)
-    assert advance_increments((0.1, 0.2), Phase(P - 1, Side.RIGHT, 2), mpc) == (0.2, 0.2)
+    # At a switch the new last step holds the increment of its own side's step (two before it).
+    assert advance_increments((0.1, 0.2), Phase(P - 1, Side.RIGHT, 2), mpc) == (0.2, 0.1)
 
 
 def test_yaw_parameters_are_validated() -> None:
@@ -113,7 +119,10 @@ def test_yaw_parameters_are_validated() -> None:
         with pytest.raises(ConfigError) as error:
             bad.validate()
         assert error.value.field == field
-    assert YAW.max_rate(0.8) == pytest.approx(0.3 / 0.8)
+    assert WIDE.max_rate(0.8) == pytest.approx(0.3 / 0.8)
+    # Default: outward at most 0.1, so the inward steps at most 0.2 (one level away): 0.15 per step.
+    assert YAW.max_rate(0.8) == pytest.approx(0.15 / 0.8)
+    assert YawParameters(outward_limit=0.0).max_rate(0.8) == pytest.approx(0.05 / 0.8)
 
 
 def test_the_hip_yaw_limits_are_those_of_the_talos_model() -> None:

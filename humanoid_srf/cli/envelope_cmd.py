@@ -86,12 +86,13 @@ def yaw_rate_lines(config: WalkingConfig) -> list[str]:
     t_s = config.mpc.step_duration
     levels = ", ".join(f"{v:+g}" for v in yaw.levels)
     return [
-        f"  yaw rate: at most {yaw.max_rate(t_s):.4f} rad/s sustained (the largest yaw increment allowed "
-        f"inward and outward, {yaw.max_rate(t_s) * t_s:g} rad per step of {t_s:g} s); a larger command is "
-        "limited to it (reported by walk)",
-        f"  yaw increments per step Theta = {{{levels}}} rad, inward <= {yaw.inward_limit:.3f} rad, "
-        f"outward <= {yaw.outward_limit:.3f} rad (Talos hip yaw), one level of Theta per step at most;",
-        "  the (vx, vy) envelope above is that of straight walking (a turning certificate is pending)",
+        f"  yaw rate: at most {yaw.max_rate(t_s):.4f} rad/s sustained (the feet alternate outward and "
+        f"inward steps: {yaw.max_rate(t_s) * t_s:g} rad per step of {t_s:g} s on average); a larger "
+        "command is limited to it (reported by walk)",
+        f"  yaw increments per step Theta = {{{levels}}} rad, inward <= {yaw.inward_limit:.3f} rad "
+        f"(Talos hip yaw), outward <= {yaw.outward_limit:.3f} rad (what the certificate of turning "
+        "covers), one level of Theta per step at most;",
+        "  the (vx, vy) envelope above is that of straight walking",
     ]
 
 
