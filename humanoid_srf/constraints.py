@@ -33,9 +33,10 @@ Turning (:mod:`humanoid_srf.yaw`)
     * (11) of sample k, rotated with the support foot of that sample: ``A_C R_j^T (c_k - s_j) <= b_C``;
     * (12), rotated with the previous foot: ``A_S R_{j-1}^T (s_j - s_{j-1}) <= b_S - t(delta_j)``, where
       ``t_r(delta) = max(0, h_{R(delta) P}(a_r) - h_P(a_r))`` (``h`` the support function, ``a_r`` row r
-      of ``A_S``) shrinks S by how much farther the turned sole reaches than the straight one along
-      each edge normal: the no-crossing bound of S was drawn for parallel feet, so a turned foot
-      (whose corners swing towards the other foot, toe or heel) keeps the same clearance.
+      of ``A_S``) on the no-crossing edges of S (0 on the others) shrinks S by how much farther the
+      turned sole reaches towards the stance foot than the straight one: the no-crossing bound of S
+      was drawn for parallel feet, so a turned foot (whose corners swing towards the other foot, toe or
+      heel) keeps the same clearance.  The reach edges of S bound the foot centre and do not move.
     * at a switch the successor is re-expressed in the new foot's frame (:func:`successor_map`): the
       positions translated by ``-s_1``, then positions, velocities and accelerations rotated by
       ``-delta_1``, so ``M`` couples x and y.
@@ -316,9 +317,12 @@ def _checked_increments(config: WalkingConfig, increments: tuple[float, ...] | N
 @functools.lru_cache(maxsize=1024)
 def turned_step_region(config: WalkingConfig, from_side: Side, increment: float) -> Polygon:
     """S_j of (12) for a step turned by ``increment`` [rad] relative to the foot of side ``from_side``:
-    each edge ``a_r p <= b_r`` moved in by ``max(0, h_{R P}(a_r) - h_P(a_r))`` (``P`` the sole of the
-    new foot, ``h`` its support function), the extra reach of the turned sole along that normal.
-    ``increment == 0`` is :func:`step_region` itself."""
+    each no-crossing edge ``a_r p <= b_r`` (:func:`no_crossing_edges`) moved in by
+    ``max(0, h_{R P}(a_r) - h_P(a_r))`` (``P`` the sole of the new foot, ``h`` its support function),
+    the extra reach of the turned sole towards the stance foot along that normal.  The other edges
+    bound the reach of the leg, i.e. where the foot *centre* may go, which turning the sole about that
+    centre does not change: they stay (moving them in as well breaks (6) at the new-step transitions
+    of an outward first step, issue 11).  ``increment == 0`` is :func:`step_region` itself."""
     region = step_region(config, from_side)
     if increment == 0.0:
         return region
@@ -326,8 +330,15 @@ def turned_step_region(config: WalkingConfig, from_side: Side, increment: float)
     A = region.A_array
     straight = (A @ sole.T).max(axis=1)
     turned = (A @ (sole @ rotation(increment).T).T).max(axis=1)
-    b = region.b_array - np.maximum(0.0, turned - straight)
-    return Polygon(A=region.A, b=tuple(float(v) for v in b))
+    shrink = np.where(no_crossing_edges(region), np.maximum(0.0, turned - straight), 0.0)
+    return Polygon(A=region.A, b=tuple(float(v) for v in region.b_array - shrink))
+
+
+def no_crossing_edges(region: Polygon) -> np.ndarray:
+    """Which edges of a step region S (relative to the stance foot) are no-crossing bounds: those the
+    stance foot's own centre violates (``b_r < 0``), i.e. the edges between the new foot and the stance
+    foot (for the rectangles of the presets, the inner lateral edge ``y >= width + gap``)."""
+    return region.b_array < 0.0
 
 
 def terminal_rows(

@@ -11,9 +11,12 @@ from humanoid_srf.constraints import (
     build_constraints,
     build_transition,
     state_rotation,
+    step_region,
     successor_map,
     turned_step_region,
 )
+from humanoid_srf.feasibility import Verdict
+from humanoid_srf.feasibility.verify import certify_transition
 from humanoid_srf.mpc import WalkingMPC, support_frame_state, world_frame_state
 from humanoid_srf.params import (
     TALOS_HIP_YAW_INWARD,
@@ -214,6 +217,25 @@ def test_the_turned_step_region_keeps_the_turned_sole_clear_of_the_stance_foot()
     L, W = 0.2208, 0.1344
     assert y_min - y0 == pytest.approx(L / 2 * math.sin(d) + W / 2 * math.cos(d) - W / 2)
     assert turned_step_region(CONFIG, Side.RIGHT, 0.0) == CONFIG.robot.step_region
+
+
+@pytest.mark.parametrize("side", [Side.RIGHT, Side.LEFT])
+@pytest.mark.parametrize("d", [0.3, -0.3])
+def test_the_turned_step_region_keeps_the_reach_of_the_foot_centre(side, d) -> None:
+    """Only the no-crossing edge moves: the front, back and outer edges of S bound where the foot
+    centre may go (the leg's reach), which turning the sole about its centre does not change."""
+    straight = step_region(CONFIG, side)
+    turned = turned_step_region(CONFIG, side, d)
+    moved = np.flatnonzero(turned.b_array != straight.b_array)
+    assert moved.tolist() == [3]  # the rectangle's inner lateral edge, b < 0
+    assert straight.A[3][1] == side.sign and straight.b[3] < 0.0
+
+
+def test_an_outward_first_step_of_0_2_rad_is_strongly_recursively_feasible_at_the_new_step() -> None:
+    """Issue 11: with every edge of S moved in, (6) failed here by 1.25 mm (the successor needs the
+    first step's centre 2 cm beyond the shrunk outer edge); with the reach edges kept it holds."""
+    cert = certify_transition(CONFIG, Phase(0, Side.RIGHT, 2), increments=(0.2, 0.2), entering=0.2)
+    assert cert.verdict == Verdict.HOLDS, cert.reason
 
 
 def test_the_switch_re_expresses_the_state_in_the_turned_frame() -> None:
