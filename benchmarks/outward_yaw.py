@@ -30,6 +30,7 @@ from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.yaw import is_inward, rotation
 
 CONFIG = preset("talos")
+FIXED = constraints.turned_step_region
 WIDE = YawParameters(outward_limit=0.6)
 
 
@@ -121,6 +122,41 @@ def farkas(cert) -> None:
             print(f"  dual {dual[i]:.3f}  {groups[i]:8s} sample/step {samples[i]:2d}  row {i}")
 
 
+def s1_lateral_range(cs, x: np.ndarray, fixed=None) -> list:
+    """The range of step 1's lateral position over the plans of ``cs`` feasible at state ``x``
+    (``fixed``: columns and values of U held, kappa at t)."""
+    E, F, d = cs.as_inequalities()
+    column, bounds = cs.layout.step_columns(1)[1], []
+    A_eq = b_eq = None
+    if fixed is not None:
+        A_eq = np.zeros((len(fixed[0]), F.shape[1]))
+        A_eq[range(len(fixed[0])), fixed[0]] = 1.0
+        b_eq = fixed[1]
+    for sign in (1.0, -1.0):
+        c = np.zeros(F.shape[1])
+        c[column] = sign
+        res = linprog(c, A_ub=F, b_ub=d - E @ x, A_eq=A_eq, b_eq=b_eq, bounds=[(None, None)] * len(c))
+        bounds.append(round(sign * res.fun, 5) if res.status == 0 else None)
+    return sorted(bounds, key=lambda v: -1 if v is None else v) if None not in bounds else bounds
+
+
+def centre_needed(cert) -> None:
+    """Where step 1's centre is at t, and where the successor needs it with S_1's outer edge unshrunk."""
+    ce, phase = cert.counterexample, cert.phase
+    tr = cert.transition
+    print(
+        f"  s1_y over the plans at t: {s1_lateral_range(tr.current, ce.x, (tr.kappa_idx, ce.kappa))}, "
+        f"outer edge of the shrunk S_1 at {tr.current.d[tr.current.groups.index('step') + 2]:.5f}"
+    )
+    constraints.turned_step_region = old_shrink([0, 1, 3])
+    constraints._phase_blocks.cache_clear()
+    relaxed = constraints.build_transition(CONFIG, phase, True, tr.current.increments, 0.2)
+    print(
+        f"  s1_y over the plans at t+1 with that edge at the straight 0.30: "
+        f"{s1_lateral_range(relaxed.following, tr.successor(ce.x, ce.kappa))}"
+    )
+
+
 def analyse() -> None:
     phase = Phase(0, Side.RIGHT, 2)
     for rows in ([0, 1, 2, 3], [3], [0, 1, 3], [2], [2, 3]):
@@ -135,6 +171,17 @@ def analyse() -> None:
             )
             if rows == [0, 1, 2, 3] and cert.counterexample is not None:
                 farkas(cert)
+                centre_needed(cert)
+                constraints.turned_step_region = old_shrink(rows)
+                constraints._phase_blocks.cache_clear()
+    # 0.3 rad outward still fails with the fix; without any shrink it nearly holds.
+    for name, region in (("fixed", FIXED), ("no shrink at all", old_shrink([]))):
+        constraints.turned_step_region = region
+        constraints._phase_blocks.cache_clear()
+        cert = certify_transition(CONFIG, phase, increments=(0.3, 0.3), entering=0.3)
+        print(f"{name}: (0.3, 0.3) -> 0.3: {cert.verdict!s} {cert.worst_margin:+.3e}", flush=True)
+        if name == "fixed" and cert.counterexample is not None:
+            farkas(cert)
 
 
 if __name__ == "__main__":
