@@ -395,12 +395,12 @@ class YawParameters:
             stance foot.  Default :data:`TALOS_HIP_YAW_INWARD`: with the pelvis at the mean heading of the
             feet each hip carries about half of the feet's relative yaw, so this keeps a factor 2 on
             the hip yaw joint limit (for the pelvis lagging the feet and the swing).
-        outward_limit: the same for the toe turning away [rad per step].  Default 0.1 rad, set by the
+        outward_limit: the same for the toe turning away [rad per step].  Default 0.2 rad, set by the
             certificate, not the joint (the outward hip range is four times the inward one): with
-            0.2 rad outward the exact verifier finds strong recursive feasibility failing at the
-            ``new_step`` transitions (``right:0/2`` with the left foot turning +0.2, ``left:0/2``
-            mirrored) by 1.25 mm (0.3 rad: 1.66 mm), real counterexamples, while 0.1 rad outward and
-            every inward level up to 0.3 hold there.  Sensitivity: 0.1 certified; 0.2 fails by 1.25 mm.
+            0.3 rad outward the exact verifier finds strong recursive feasibility failing at the
+            ``new_step`` transitions (``right:0/2`` with the left foot turning +0.3, ``left:0/2``
+            mirrored) by 0.49-0.58 mm, real counterexamples: step 2's region turns with step 1 and
+            its back-inner corner swings forward.  Sensitivity: 0.2 holds there; 0.3 fails by 0.49 mm.
         dither: carry the quantisation error of each step over to the next (a sigma-delta quantiser):
             the mean yaw rate then follows the command between two levels of Theta; False keeps one
             constant level for a constant command (the time-invariant cycle).
@@ -408,7 +408,7 @@ class YawParameters:
 
     levels: tuple[float, ...] = YAW_LEVELS
     inward_limit: float = TALOS_HIP_YAW_INWARD
-    outward_limit: float = 0.1
+    outward_limit: float = 0.2
     dither: bool = True
 
     def validate(self) -> YawParameters:
@@ -433,7 +433,7 @@ class YawParameters:
         """The largest sustained yaw rate [rad/s] both ways: the feet alternate, so every other step
         turns outward and the others inward; the best pair of levels (outward ``a``, inward ``b``, of
         one sign, at most one level apart) turns ``(a + b) / 2`` per step of ``step_duration`` [s].
-        Default talos: 0.1 outward and 0.2 inward, 0.15 rad per 0.8 s step, 0.1875 rad/s."""
+        Default talos: 0.2 outward and 0.3 inward, 0.25 rad per 0.8 s step, 0.3125 rad/s."""
         levels = self.levels
 
         def best(sign: float) -> float:

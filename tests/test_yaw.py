@@ -42,7 +42,7 @@ from humanoid_srf.yaw import (
 
 CONFIG = talos()
 YAW = YawParameters()
-#: The schedule's mechanics with both feet allowed +-0.3 (the default limits turning outward to 0.1).
+#: The schedule's mechanics with both feet allowed +-0.3 (the default limits turning outward to 0.2).
 WIDE = YawParameters(outward_limit=0.6)
 
 
@@ -68,9 +68,9 @@ def test_an_increment_moves_one_level_at_most_and_respects_the_limits() -> None:
     # A right foot turning counter-clockwise turns inward: at most 0.1, even from 0.3.
     assert next_increment(0.3, 0.3, Side.RIGHT, tight) == 0.1
     assert next_increment(0.3, 0.3, Side.LEFT, tight) == 0.3
-    # The default limits turning outward (a left foot counter-clockwise) to 0.1, inward to 0.349.
-    assert next_increment(0.3, 0.2, Side.LEFT, YAW) == 0.1
-    assert next_increment(0.3, 0.1, Side.RIGHT, YAW) == 0.2
+    # The default limits turning outward (a left foot counter-clockwise) to 0.2, inward to 0.349.
+    assert next_increment(0.3, 0.3, Side.LEFT, YAW) == 0.2
+    assert next_increment(0.3, 0.2, Side.RIGHT, YAW) == 0.3
 
 
 def test_a_constant_command_without_dither_settles_on_the_nearest_level() -> None:
@@ -123,8 +123,8 @@ def test_yaw_parameters_are_validated() -> None:
             bad.validate()
         assert error.value.field == field
     assert WIDE.max_rate(0.8) == pytest.approx(0.3 / 0.8)
-    # Default: outward at most 0.1, so the inward steps at most 0.2 (one level away): 0.15 per step.
-    assert YAW.max_rate(0.8) == pytest.approx(0.15 / 0.8)
+    # Default: outward at most 0.2, the inward steps 0.3 (one level away): 0.25 per step.
+    assert YAW.max_rate(0.8) == pytest.approx(0.25 / 0.8)
     assert YawParameters(outward_limit=0.0).max_rate(0.8) == pytest.approx(0.05 / 0.8)
 
 
