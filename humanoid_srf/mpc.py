@@ -17,8 +17,11 @@ that frame, rotated at each sample with the foot carrying it (``R_j(k) v_ref``),
 ``n_j`` is rotated by the mean of the rotations of feet j-1 and j (``(R_{j-1} + R_j) / 2 n_j``: the chord
 of a turn about the midpoint between the feet).  Zero increments give exactly the straight cost.
 
-The QP is solved with proxsuite (dense), one solver object per phase of the cycle (its Hessian and
-constraint matrix depend only on the phase), warm-started from the previous plan shifted by a sample.
+The QP is solved by DAQP (:class:`~humanoid_srf.dense_qp.DenseQP`, a dual active-set method), one
+workspace per (phase, yaw increments): its Hessian and constraint rows depend only on those, the state
+enters the vectors, so each sample updates the vectors and starts from the working set of the last
+solve of that phase.  A solve DAQP does not accept is retried with proxsuite, cold, before it is
+declared infeasible (and diagnosed).
 """
 
 from __future__ import annotations
@@ -26,13 +29,13 @@ from __future__ import annotations
 import functools
 import time
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 import proxsuite
 from scipy.optimize import linprog
 
 from humanoid_srf.constraints import GROUPS, ConstraintSet, ULayout, build_constraints
+from humanoid_srf.dense_qp import DenseQP
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.lipm import STATE_DIM, cop_row, state_cop, state_prediction
 from humanoid_srf.params import Polygon, WalkingConfig
@@ -45,9 +48,6 @@ _INF = 1e20
 NOMINAL_STEP_MARGIN = 0.01
 #: Largest constraint violation [m] accepted in a returned plan.
 FEASIBILITY_TOL = 1e-6
-#: Iteration cap of a probe solve (:meth:`WalkingMPC.plan` with ``probe=True``): the walk's warm-started
-#: plans take 12-20 iterations; 100 leaves 5x that before a state is handed to the fault path.
-PROBE_MAX_ITER = 100
 _POSITION_ROWS = (0, 3)
 _ACCEPTED = (
     proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED,
@@ -209,12 +209,37 @@ class _PhaseQP:
     G_v: np.ndarray
     g_0: np.ndarray
     G_s: np.ndarray
-    solver: proxsuite.proxqp.dense.QP
+    qp: DenseQP
+    #: Foot index of each sample 0..N (:func:`~humanoid_srf.schedule.foot_indices`).
+    feet: np.ndarray
+    #: Yaws of the m predicted steps in the support frame (:func:`~humanoid_srf.yaw.relative_yaws`).
+    thetas: tuple[float, ...]
 
 
 #: Default weights of the state projection on (c, c', c'') per axis: a metre of position error costs as
 #: much as 3 m/s of velocity error and 30 m/s^2 of acceleration error.
 PROJECTION_WEIGHTS = (1.0, 0.1, 1e-3)
+#: Weight of ``||U||^2`` in the projection (a regularisation that makes its QP strictly convex; small
+#: against the state weights, it still moves states inside X a little: tests/test_projector.py).
+PROJECTION_U_WEIGHT = 1e-6
+
+
+@dataclass(frozen=True)
+class _ProjectionQP:
+    """The projection QP of one (phase, increments): the builder's rows, the DAQP workspace, the
+    tightened right-hand side ``d - margin`` and the zero gradient of the U columns."""
+
+    constraints: ConstraintSet
+    qp: DenseQP
+    upper: np.ndarray
+    zeros: np.ndarray
+
+    def meets(self, z: np.ndarray) -> bool:
+        """Whether ``z = (x, U)`` is finite and meets the constraints (untightened) to
+        :data:`FEASIBILITY_TOL`."""
+        if not np.all(np.isfinite(z)):
+            return False
+        return self.qp.violation(z, self.constraints.d_eq, self.constraints.d) <= FEASIBILITY_TOL
 
 
 @dataclass(frozen=True)
@@ -238,10 +263,10 @@ class FeasibleStateProjector:
     """Closest point of X(phase) (5), the states from which the MPC of ``config`` is feasible.
 
     ``min ||W (x - x_measured)||^2 + eps ||U||^2  s.t.  E x + F U <= d, E_eq x + F_eq U = d_eq``, one
-    proxsuite QP per phase (and per set of yaw increments when turning) over ``(x, U)``, on the very
-    matrices of the MPC.  A robot tracking the plan
-    imperfectly may measure a state just outside X (model mismatch); planning from its projection keeps
-    every plan inside the certified set, and the distance says how far reality was from it.
+    QP (:class:`~humanoid_srf.dense_qp.DenseQP`) per phase (and per set of yaw increments when turning)
+    over ``(x, U)``, on the very matrices of the MPC.  A robot tracking the plan imperfectly may
+    measure a state just outside X (model mismatch); planning from its projection keeps every plan
+    inside the certified set, and the distance says how far reality was from it.
 
     The inequality rows are tightened by ``margin`` [m] in the projection, so that a projected state is
     strictly inside X: on the boundary the MPC's feasible set is thin and its QP converges slowly.
@@ -260,32 +285,18 @@ class FeasibleStateProjector:
         self.margin = margin
         self.config = config
         self._w = np.tile(np.asarray(weights, dtype=float), 2)
-        self._qps: dict[tuple[Phase, tuple[float, ...]], tuple[ConstraintSet, proxsuite.proxqp.dense.QP]] = {}
+        self._qps: dict[tuple[Phase, tuple[float, ...]], _ProjectionQP] = {}
 
-    def _qp(
-        self, phase: Phase, increments: tuple[float, ...] | None = None
-    ) -> tuple[ConstraintSet, proxsuite.proxqp.dense.QP]:
-        """The projection QP of ``phase`` and the yaw ``increments``, one solver each (updating the rows
-        of a warm solver to other increments can take proxsuite thousands of iterations)."""
+    def _qp(self, phase: Phase, increments: tuple[float, ...] | None = None) -> _ProjectionQP:
+        """The projection QP of ``phase`` and the yaw ``increments``, one DAQP workspace each (its
+        matrices: the builder's rows next to the state columns)."""
         key = (phase, _increments(self.config, increments))
-        increments = key[1]
         if key not in self._qps:
-            cs = _constraints(self.config, phase, increments)
-            n_x, n_u = STATE_DIM, cs.layout.size
-            H = np.zeros((n_x + n_u, n_x + n_u))
-            H[:n_x, :n_x] = np.diag(self._w)
-            H[n_x:, n_x:] = 1e-6 * np.eye(n_u)
-            solver = _new_solver(n_x + n_u, len(cs.d_eq), len(cs.d))
-            solver.init(
-                H,
-                np.zeros(n_x + n_u),
-                np.hstack([cs.E_eq, cs.F_eq]),
-                cs.d_eq,
-                np.hstack([cs.E, cs.F]),
-                np.full(len(cs.d), -_INF),
-                cs.d - self.margin,
-            )
-            self._qps[key] = (cs, solver)
+            cs = _constraints(self.config, phase, key[1])
+            n_u = cs.layout.size
+            H = np.diag(np.r_[self._w, np.full(n_u, PROJECTION_U_WEIGHT)])
+            qp = DenseQP(H, np.hstack([cs.E_eq, cs.F_eq]), np.hstack([cs.E, cs.F]))
+            self._qps[key] = _ProjectionQP(cs, qp, cs.d - self.margin, np.zeros(n_u))
         return self._qps[key]
 
     def project(
@@ -295,28 +306,27 @@ class FeasibleStateProjector:
         phase: Phase,
         yaw: float = 0.0,
         increments: tuple[float, ...] | None = None,
-        guess: np.ndarray | None = None,
     ) -> StateProjection:
         """The state of X(phase) closest to ``x_world`` (world frame, support foot at ``support_foot``
         turned by ``yaw``, the predicted steps by the yaw ``increments``; None: straight).
 
-        ``guess``: a U (support frame) to start a fresh solver from (with the measured state), e.g. the
-        MPC's previous plan shifted; without it a fresh solver starts cold.  A solver that has solved
-        before starts from its previous result.
+        A solve whose result does not meet the constraints is retried once in a fresh workspace
+        (cold) and never returned.
 
         Raises:
             InfeasibleMPCError: when X(phase) is empty (no state at all admits a plan).
         """
         support_foot = np.asarray(support_foot, dtype=float)
         x_meas = support_frame_state(x_world, support_foot, yaw)
-        cs, solver = self._qp(phase, increments)
-        z = self._solve(cs, solver, x_meas) if guess is None else self._solve(cs, solver, x_meas, guess)
-        if not _meets(cs, z):
-            # A failed solve must not seed the next ones (they warm start from it): start afresh, cold.
+        entry = self._qp(phase, increments)
+        cs = entry.constraints
+        z = self._solve(cs, entry, x_meas)
+        if not entry.meets(z):
+            # A failed solve must not seed the next ones (they start from its working set): start afresh.
             del self._qps[(phase, cs.increments)]
-            cs, solver = self._qp(phase, increments)
-            z = self._solve(cs, solver, x_meas)
-        if not _meets(cs, z):
+            entry = self._qp(phase, increments)
+            z = self._solve(cs, entry, x_meas)
+        if not entry.meets(z):
             raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x_meas))
         x = z[:STATE_DIM]
         delta = x - x_meas
@@ -327,26 +337,15 @@ class FeasibleStateProjector:
             velocity_shift=float(np.hypot(delta[1], delta[4])),
         )
 
-    def _solve(
-        self,
-        cs: ConstraintSet,
-        solver: proxsuite.proxqp.dense.QP,
-        x_meas: np.ndarray,
-        guess: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """One solve of the projection QP towards ``x_meas`` (support frame): ``z = (x, U)``, a fresh
-        solver started from ``(x_meas, guess)`` when a guess is given."""
-        solver.update(g=np.r_[-self._w * x_meas, np.zeros(cs.layout.size)], update_preconditioner=False)
-        fresh = solver.settings.initial_guess != proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-        if fresh and guess is not None:
-            solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
-            solver.solve(np.r_[x_meas, guess], np.zeros(len(cs.d_eq)), np.zeros(len(cs.d)))
-        else:
-            solver.solve()
-        # Later solves of this phase start from this one (set only after a first solve: proxsuite 0.8
-        # crashes when it warm starts from no result).
-        solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-        return np.array(solver.results.x)
+    def _solve(self, cs: ConstraintSet, entry: _ProjectionQP, x_meas: np.ndarray) -> np.ndarray:
+        """One solve of the projection QP ``entry`` towards ``x_meas`` (support frame): ``z = (x, U)``."""
+        return entry.qp.solve(np.r_[-self._w * x_meas, entry.zeros], cs.d_eq, entry.upper).x
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    """``array``, no longer writeable (it is shared by every plan of its phase)."""
+    array.setflags(write=False)
+    return array
 
 
 def _increments(config: WalkingConfig, increments: tuple[float, ...] | None) -> tuple[float, ...]:
@@ -356,11 +355,10 @@ def _increments(config: WalkingConfig, increments: tuple[float, ...] | None) -> 
     return tuple(float(v) for v in increments)
 
 
-def _meets(cs: ConstraintSet, z: np.ndarray) -> bool:
-    """Whether ``z = (x, U)`` is finite and meets the constraints to :data:`FEASIBILITY_TOL`."""
-    if not np.all(np.isfinite(z)):
-        return False
-    return max(cs.violation(z[:STATE_DIM], z[STATE_DIM:]).values()) <= FEASIBILITY_TOL
+def _violation(cs: ConstraintSet, U: np.ndarray, upper: np.ndarray, b_eq: np.ndarray) -> float:
+    """Largest violation [m] of ``F U <= upper`` and ``F_eq U = b_eq`` (the rows at a given state)."""
+    inequality = float(np.max(cs.F @ U - upper, initial=-np.inf))
+    return max(inequality, float(np.max(np.abs(cs.F_eq @ U - b_eq), initial=-np.inf)))
 
 
 @dataclass
@@ -386,23 +384,29 @@ class WalkingMPC:
 
     Args:
         config: validated walking configuration.
-        warm_start: start each solve from the previous plan shifted by one sample.
+        warm_start: start each solve of a phase from the working set of its previous solve (a hot
+            start); False: every solve starts cold, in a fresh workspace.
     """
 
     def __init__(self, config: WalkingConfig, warm_start: bool = True) -> None:
         self.config = config
         self.warm_start = warm_start
         self._phases: dict[tuple[Phase, tuple[float, ...]], _PhaseQP] = {}
-        self._solvers: dict[Phase, proxsuite.proxqp.dense.QP] = {}
-        #: The yaw increments whose constraint rows each phase's solver holds (absent: not initialised).
-        self._loaded: dict[Phase, tuple[float, ...]] = {}
-        self._previous: tuple[Phase, np.ndarray, np.ndarray, np.ndarray] | None = None
-        #: The yaw increments of the previous plan (its first one turns the frame at a switch).
-        self._previous_increments: tuple[float, ...] = (0.0,) * config.mpc.steps
-        #: Number of solves that needed a fresh solver set-up (diagnostics).
+        #: Number of solves DAQP did not accept, retried with proxsuite (diagnostics).
         self.fallbacks = 0
         N = config.mpc.horizon
         self._Phi, self._Gamma = state_prediction(config.mpc.sampling_time, N)
+        layout = ULayout(N, config.mpc.steps)
+        #: The predicted states (samples 0..N, support frame, flattened) are ``P_x x + P_U U``.
+        self._P_x, self._P_U = np.zeros((N + 1, 6, 6)), np.zeros((N + 1, 6, layout.size))
+        for axis in range(2):
+            rows = slice(3 * axis, 3 * axis + 3)
+            self._P_x[:, rows, rows] = self._Phi
+            self._P_U[:, rows, layout.jerk(axis)] = self._Gamma
+        self._P_x, self._P_U = self._P_x.reshape(-1, 6), self._P_U.reshape(-1, layout.size)
+        #: Columns of U: the applied jerks, and the footsteps as (m, 2) (x, y).
+        self._kappa = layout.kappa(switch=False)
+        self._step_columns = np.stack([np.arange(layout.size)[layout.step(a)] for a in range(2)], axis=1)
 
     # ------------------------------------------------------------------------------------ QP data
     def _phase_qp(self, phase: Phase, increments: tuple[float, ...] | None = None) -> _PhaseQP:
@@ -414,7 +418,6 @@ class WalkingMPC:
     def _build_phase_qp(self, phase: Phase, increments: tuple[float, ...]) -> _PhaseQP:
         cfg = self.config
         constraints = _constraints(cfg, phase, increments)
-        nU = constraints.layout.size
         thetas = (0.0, *relative_yaws(increments))
         # Residual blocks r = Q U + R x + Rv v + r0, stacked with their weights.
         terms = _CostTerms()
@@ -423,9 +426,6 @@ class WalkingMPC:
         Qm, Rm, Rvm = np.array(terms.Q), np.array(terms.R), np.array(terms.Rv)
         W = np.array(terms.weight)
         H = Qm.T @ (W[:, None] * Qm)
-        # One solver per phase: other yaw increments only turn the constraint rows (H is the same).
-        solver = self._solvers.get(phase) or _new_solver(nU, len(constraints.d_eq), len(constraints.d))
-        self._solvers[phase] = solver
         delta = cfg.robot.feet_separation
         return _PhaseQP(
             constraints=constraints,
@@ -434,7 +434,9 @@ class WalkingMPC:
             G_v=Qm.T @ (W[:, None] * Rvm),
             g_0=Qm.T @ (W * np.array(terms.r0)),
             G_s=Qm.T @ (W * np.array(terms.r0)) / delta,
-            solver=solver,
+            qp=DenseQP(H, constraints.F_eq, constraints.F),
+            feet=_read_only(foot_indices(phase, cfg.mpc)),
+            thetas=thetas[1:],
         )
 
     def _tracking_terms(
@@ -496,8 +498,9 @@ class WalkingMPC:
 
     # ------------------------------------------------------------------------------------- solve
     def reset(self) -> None:
-        """Forget the previous plan (next solve is a cold start)."""
-        self._previous = None
+        """Forget the working sets of the previous solves (the next solve of each phase starts cold)."""
+        for data in self._phases.values():
+            data.qp.reset()
 
     def nominal_separation(self, lateral_velocity: float) -> float:
         """:func:`nominal_separation` of this MPC's configuration."""
@@ -521,12 +524,11 @@ class WalkingMPC:
         [rad], ``velocity`` is in its frame, and the predicted steps turn by the yaw ``increments``
         (:mod:`humanoid_srf.yaw`; None: straight).
 
-        ``probe=True`` is the walking loop's normal path: one solve with proxsuite's own infeasibility
-        detection and at most :data:`PROBE_MAX_ITER` iterations, and no fallback and no diagnosis when
-        it does not solve (the error's ``groups`` are then empty): a state outside X costs a few
-        milliseconds, not the closest-feasible iterations that a far infeasible state can drag to
-        seconds.  A probe that fails on a feasible state (proxsuite's detection misfires on thin sets)
-        only sends the caller to its fault path.
+        One DAQP solve (:class:`~humanoid_srf.dense_qp.DenseQP`), which detects an infeasible QP
+        exactly.  ``probe=True`` is the walking loop's normal path: no fallback and no diagnosis when
+        that solve is not accepted (the error's ``groups`` are then empty; the caller takes its fault
+        path).  Otherwise a solve not accepted is retried with proxsuite, cold, to the acceptance
+        tolerance, and an infeasible QP is diagnosed by an LP (:func:`infeasible_groups`).
 
         Raises:
             InfeasibleMPCError: when no U satisfies (10)-(13) from this state.
@@ -542,56 +544,22 @@ class WalkingMPC:
         g = data.G_x @ x + data.G_v @ np.asarray(velocity, dtype=float) + offset
         upper = cs.d - cs.E @ x
         b_eq = cs.d_eq - cs.E_eq @ x
-        solver = data.solver
-        lower = np.full_like(upper, -_INF)
-        loaded = self._loaded.get(phase)
-        if loaded is None:
-            solver.init(data.H, g, cs.F_eq, b_eq, cs.F, lower, upper)
-        elif loaded != cs.increments:  # the same QP with turned rows
-            solver.update(g=g, b=b_eq, C=cs.F, u=upper, update_preconditioner=False)
-        else:
-            solver.update(g=g, b=b_eq, u=upper)
-        self._loaded[phase] = cs.increments
-        guess = self.shifted_guess(phase, cs.increments) if self.warm_start else None
-        if probe:
-            U, solved, iterations = self._probe(solver, guess, cs, upper, b_eq)
-            if not solved:
-                self._previous = None
-                raise InfeasibleMPCError(x_world, support_foot, phase, {})
-        else:
-            U, solved, iterations = self._solve(solver, guess, cs, upper, b_eq)
+        solution = data.qp.solve(g, b_eq, upper, warm=self.warm_start)
+        U, iterations = solution.x, solution.iterations
+        solved = solution.solved and data.qp.violation(U, b_eq, upper) <= FEASIBILITY_TOL
+        if not solved and probe:
+            raise InfeasibleMPCError(x_world, support_foot, phase, {})
         if not solved:
-            # On a thin feasible set (a state on the boundary of X) the tight tolerance may not be
-            # reached: solve afresh, cold, to the acceptance tolerance before declaring infeasibility.
+            # A numerical failure of the active set (or a thin feasible set on the boundary of X): solve
+            # afresh with proxsuite, to the acceptance tolerance, before declaring infeasibility.
             self.fallbacks += 1
             fallback = _new_solver(data.H.shape[0], len(b_eq), len(upper), eps_abs=FEASIBILITY_TOL / 10)
-            fallback.init(data.H, g, cs.F_eq, b_eq, cs.F, lower, upper)
+            fallback.init(data.H, g, cs.F_eq, b_eq, cs.F, np.full_like(upper, -_INF), upper)
             U, solved, iterations = self._solve(fallback, None, cs, upper, b_eq)
-            solver = fallback  # the warm start below takes the duals of the solver that produced U
         if not solved:
-            self._previous = None
             raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x))
-        result = solver.results
         elapsed = time.perf_counter() - start
-        self._previous = (phase, U, np.array(result.y), np.array(result.z))
-        self._previous_increments = cs.increments
         return self._make_plan(data, support_foot, support_yaw, x, U, elapsed, iterations)
-
-    @classmethod
-    def _probe(
-        cls,
-        solver: proxsuite.proxqp.dense.QP,
-        *problem: Any,
-    ) -> tuple[np.ndarray, bool, int]:
-        """:meth:`_solve` (``problem``: its other arguments) with proxsuite's infeasibility detection on
-        and the iterations capped (:meth:`plan` with ``probe=True``); the settings are restored after."""
-        settings = solver.settings
-        saved = settings.primal_infeasibility_solving, settings.max_iter
-        settings.primal_infeasibility_solving, settings.max_iter = False, PROBE_MAX_ITER
-        try:
-            return cls._solve(solver, *problem)
-        finally:
-            settings.primal_infeasibility_solving, settings.max_iter = saved
 
     @staticmethod
     def _solve(
@@ -610,39 +578,8 @@ class WalkingMPC:
             solver.solve()
         result = solver.results
         U = np.array(result.x)
-        violation = max(
-            float(np.max(cs.F @ U - upper, initial=-np.inf)), float(np.max(np.abs(cs.F_eq @ U - b_eq)))
-        )
-        solved = result.info.status in _ACCEPTED and violation <= FEASIBILITY_TOL
+        solved = result.info.status in _ACCEPTED and _violation(cs, U, upper, b_eq) <= FEASIBILITY_TOL
         return U, solved, int(result.info.iter)
-
-    def shifted_guess(
-        self, phase: Phase, increments: tuple[float, ...] | None = None
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
-        """The previous solution shifted by one sample, re-expressed after a foot switch (translated,
-        and rotated by the yaw of the new support foot)."""
-        if self._previous is None:
-            return None
-        previous_phase, U, y, z = self._previous
-        previous_increments = self._previous_increments
-        layout = ULayout(self.config.mpc.horizon, self.config.mpc.steps)
-        shifted = U.copy()
-        switch = phase.support != previous_phase.support
-        for axis in range(2):
-            jerks = U[layout.jerk(axis)]
-            shifted[layout.jerk(axis)] = np.r_[jerks[1:], jerks[-1]]
-            if switch:
-                steps = U[layout.step(axis)]
-                rel = steps - steps[0]
-                shifted[layout.step(axis)] = np.r_[rel[1:], 2 * rel[-1] - (rel[-2] if len(rel) > 1 else 0.0)]
-        turn = previous_increments[0] if switch else 0.0
-        if turn != 0.0:
-            R = rotation(-turn)
-            for cols in ((layout.jerk(0), layout.jerk(1)), (layout.step(0), layout.step(1))):
-                pair = np.stack([shifted[cols[0]], shifted[cols[1]]])
-                rotated = R @ pair
-                shifted[cols[0]], shifted[cols[1]] = rotated[0], rotated[1]
-        return shifted, y, z
 
     def _make_plan(
         self,
@@ -655,31 +592,25 @@ class WalkingMPC:
         iters: int,
     ) -> MPCPlan:
         cs = data.constraints
-        layout, phase = cs.layout, cs.phase
-        states = np.empty((self.config.mpc.horizon + 1, 6))
-        for axis in range(2):
-            states[:, 3 * axis : 3 * axis + 3] = (
-                self._Phi @ x[3 * axis : 3 * axis + 3] + self._Gamma @ U[layout.jerk(axis)]
-            )
+        states = (self._P_x @ x + self._P_U @ U).reshape(-1, 6)
         cop = state_cop(states, self.config.robot.omega)
-        steps = np.stack([U[layout.step(0)], U[layout.step(1)]], axis=1)
-        jerk = U[layout.kappa(switch=False)]
+        steps = U[self._step_columns]
+        jerk = U[self._kappa]
         if support_yaw != 0.0:
             R = rotation(support_yaw)
             cop, steps, jerk = cop @ R.T, steps @ R.T, R @ jerk
-        thetas = relative_yaws(cs.increments)
         return MPCPlan(
-            phase=phase,
+            phase=cs.phase,
             support_foot=support_foot,
             jerk=jerk,
             U=U,
             states=world_frame_state(states, support_foot, support_yaw),
             cop=cop + support_foot,
             footsteps=steps + support_foot,
-            foot_of_sample=foot_indices(phase, self.config.mpc),
+            foot_of_sample=data.feet,
             solve_seconds=seconds,
             iterations=iters,
             support_yaw=support_yaw,
-            footstep_yaws=np.array([support_yaw + t for t in thetas]),
+            footstep_yaws=support_yaw + np.array(data.thetas),
             increments=cs.increments,
         )

@@ -1,5 +1,6 @@
 """The walking MPC in closed loop on the LIPM: constraints at every sample, tracking, stopping, errors."""
 
+import dataclasses
 import itertools
 
 import numpy as np
@@ -120,36 +121,31 @@ def test_cop_outside_the_foot_names_the_cop_group():
     assert "cop" in error.value.groups
 
 
-# ------------------------------------------------------------------------------ fallback warm start
+# -------------------------------------------------------------------------------------- fallback
 
 
-def test_fallback_solve_warm_starts_the_next_plan_with_its_own_duals():
-    """When the warm solve is not accepted, the plan comes from a fresh solver; the warm start of the
-    next plan (``_previous``) must hold that solver's U and duals, not those of the solver that failed."""
-    seen = []
-
-    class FailingFirstSolve(WalkingMPC):
-        @staticmethod
-        def _solve(solver, guess, cs, upper, b_eq):
-            seen.append(solver)
-            if len(seen) == 1:  # the warm solver "fails" without solving: its duals stay at zero
-                return np.zeros(cs.F.shape[1]), False, 0
-            return WalkingMPC._solve(solver, guess, cs, upper, b_eq)
-
-    mpc = FailingFirstSolve(CONFIG)
+def test_a_solve_the_active_set_does_not_accept_is_retried_with_proxsuite():
+    """When the DAQP solve is not accepted (here: made to report a failure), the plan comes from the
+    proxsuite fallback, counted in ``fallbacks``: the same QP, so the same plan to proxsuite's
+    tolerance.  A probe does not fall back: it raises with no diagnosis (the caller's fault path)."""
     phase = Phase(0, Side.RIGHT, CONFIG.mpc.steps)
-    plan = mpc.plan(np.zeros(6), np.zeros(2), phase, np.array([0.3, 0.0]))
-    assert mpc.fallbacks == 1 and len(seen) == 2
-    primary, fallback = seen
-    assert fallback is not primary
-    stored_phase, U, y, z = mpc._previous
-    assert stored_phase == phase
-    np.testing.assert_array_equal(U, plan.U)
-    np.testing.assert_array_equal(U, np.array(fallback.results.x))
-    np.testing.assert_array_equal(y, np.array(fallback.results.y))
-    np.testing.assert_array_equal(z, np.array(fallback.results.z))
-    assert np.abs(z).max() > 1e-6  # active rows: the fallback's duals are not the primary's zeros
-    assert not np.array_equal(z, np.array(primary.results.z))
+    x, v = np.array([0.0, 0.1, 0.0, 0.0, 0.0, 0.0]), np.array([0.3, 0.0])
+    reference = WalkingMPC(CONFIG).plan(x, np.zeros(2), phase, v)
+    mpc = WalkingMPC(CONFIG)
+    qp = mpc._phase_qp(phase).qp
+    solve = qp.solve
+
+    def failing(*args, **kwargs):
+        return dataclasses.replace(solve(*args, **kwargs), solved=False, exit_flag=-4)
+
+    qp.solve = failing
+    plan = mpc.plan(x, np.zeros(2), phase, v)
+    assert mpc.fallbacks == 1
+    np.testing.assert_allclose(plan.footsteps, reference.footsteps, atol=1e-5)
+    np.testing.assert_allclose(plan.states, reference.states, atol=1e-5)
+    with pytest.raises(InfeasibleMPCError) as error:
+        mpc.plan(x, np.zeros(2), phase, v, probe=True)
+    assert error.value.groups == {} and mpc.fallbacks == 1
 
 
 # ---------------------------------------------------------------------------------- cost of the QP

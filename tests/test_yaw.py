@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from humanoid_srf.constraints import (
+    ULayout,
     build_constraints,
     build_transition,
     state_rotation,
@@ -171,6 +172,27 @@ def _rows(cs, group: str, index: int) -> list[int]:
     return [r for r, key in enumerate(zip(cs.groups, cs.samples, strict=True)) if key == (group, index)]
 
 
+def _shifted_over_a_switch(U: np.ndarray, turn: float) -> np.ndarray:
+    """The plan U one sample later, across a foot switch onto step 1 turned by ``turn``: the jerks
+    shifted by a sample (the last one repeated), the footsteps relative to step 1 (the new support) and
+    shifted by a step (the last one extrapolated), then all rotated by ``-turn`` into its frame."""
+    layout = ULayout(CONFIG.mpc.horizon, CONFIG.mpc.steps)
+    jerks, steps = [], []
+    for axis in range(2):
+        u = U[layout.jerk(axis)]
+        rel = U[layout.step(axis)] - U[layout.step(axis)][0]
+        jerks.append(np.r_[u[1:], u[-1]])
+        steps.append(np.r_[rel[1:], 2 * rel[-1] - (rel[-2] if len(rel) > 1 else 0.0)])
+    R = rotation(-turn)
+    shifted = np.empty_like(U)
+    for (x_cols, y_cols), pair in (
+        ((layout.jerk(0), layout.jerk(1)), jerks),
+        ((layout.step(0), layout.step(1)), steps),
+    ):
+        shifted[x_cols], shifted[y_cols] = R @ np.stack(pair)
+    return shifted
+
+
 def test_the_com_region_turns_with_the_foot_of_its_sample_and_step_region_with_the_previous() -> None:
     phase = Phase(0, Side.RIGHT, 2)
     d1, d2 = 0.2, -0.1
@@ -279,9 +301,7 @@ def test_the_successor_sees_the_same_constraints_after_a_turned_switch(increment
     plan = mpc.plan(x, np.zeros(2), phase, np.array([0.1, 0.0]), None, 0.0, increments)
     U = plan.U
     x_next = transition.successor(x, U[transition.kappa_idx])
-    shifted = mpc.shifted_guess(transition.following.phase, transition.following.increments)
-    assert shifted is not None
-    U_next = shifted[0]
+    U_next = _shifted_over_a_switch(U, increments[0])
     now, later = transition.current, transition.following
     for group in ("cop", "com"):
         for k in range(CONFIG.mpc.horizon):

@@ -220,14 +220,10 @@ class PlannerStep:
         increments = self.increments
         separation = self.mpc.nominal_separation(velocity_reference[1])
         args = (gait.phase, velocity_reference, separation, gait.support_yaw, increments)
-        # A turning walk visits new (phase, increments) pairs: a fresh projection solver starts from the
-        # previous plan, shifted (taken before the probe, which forgets the plan when it fails).
-        shifted = self.mpc.shifted_guess(gait.phase, increments) if any(increments) else None
         projection = None if self.project_every_sample else self._probe(state, args)
         if projection is None:  # the projector's path: every sample, or a fault
-            guess = None if shifted is None or not self.mpc.warm_start else shifted[0]
             projection = self.projector.project(
-                state, gait.support_foot, gait.phase, gait.support_yaw, increments, guess
+                state, gait.support_foot, gait.phase, gait.support_yaw, increments
             )
             self.plan = self.mpc.plan(projection.state, gait.support_foot, *args)
         self.x_plan = projection.state
