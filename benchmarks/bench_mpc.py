@@ -6,9 +6,10 @@ Usage: python benchmarks/bench_mpc.py [--duration 20] [--repeats 3] [--walk-dura
    inside real Talos walks in MuJoCo (the summary's ``mpc_ms_median``), both ways: the probe solve
    from the measured state with the projector on faults only, and the projector on every sample (the
    default, ``WalkSettings.project_every_sample``).
-2. The QP alone (constraint update + proxsuite solve) on the LIPM closed loop, per preset, warm versus
-   cold start (the first visit of each phase, which builds its matrices and solver, is excluded: that
-   is set-up, not a step).
+2. The QP alone (vector update + DAQP solve, :class:`~humanoid_srf.dense_qp.DenseQP`) on the LIPM
+   closed loop, per preset, warm (from the phase's last working set) versus cold (a fresh workspace)
+   start (the first visit of each phase, which builds its matrices and workspace, is excluded: that is
+   set-up, not a step).
 """
 
 from __future__ import annotations

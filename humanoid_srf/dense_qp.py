@@ -36,12 +36,14 @@ _OPTIMAL = 1
 @dataclass(frozen=True)
 class QPSolution:
     """One solve: the minimiser ``x``, whether DAQP found it optimal (``solved``; False for an
-    infeasible QP or a numerical failure), its exit flag and active-set iterations."""
+    infeasible QP or a numerical failure), its exit flag, active-set iterations, and the largest
+    violation of the rows by ``x`` (:meth:`DenseQP.violation`)."""
 
     x: np.ndarray
     solved: bool
     exit_flag: int
     iterations: int
+    violation: float = float("nan")
 
 
 class DenseQP:
@@ -79,16 +81,27 @@ class DenseQP:
         else:
             self._model.update(f=g, bupper=upper, blower=lower)
         x, _, flag, info = self._model.solve()
-        return QPSolution(np.array(x), flag == _OPTIMAL, int(flag), int(info["iterations"]))
+        x = np.array(x)
+        violation = self.violation(x, upper)
+        return QPSolution(x, flag == _OPTIMAL, int(flag), int(info["iterations"]), violation)
+
+    @property
+    def rows(self) -> np.ndarray:
+        """The constraint rows ``(A; C)`` the workspace holds (a copy)."""
+        return self._rows.copy()
+
+    @property
+    def hessian(self) -> np.ndarray:
+        """``H`` (a copy)."""
+        return self._H.copy()
 
     def reset(self) -> None:
         """Forget the workspace: the next solve starts cold."""
         self._model = None
 
-    def violation(self, z: np.ndarray, b: np.ndarray, u: np.ndarray) -> float:
-        """Largest violation of ``A z = b`` and ``C z <= u`` by ``z`` (in the rows' units; an inequality
-        met with room counts negative)."""
-        residual = self._rows @ z
-        n_eq = self._n_eq
-        inequality = float(np.max(residual[n_eq:] - u, initial=-np.inf))
-        return max(inequality, float(np.max(np.abs(residual[:n_eq] - b), initial=-np.inf)))
+    def violation(self, z: np.ndarray, bounds: np.ndarray) -> float:
+        """Largest violation of ``A z = b`` and ``C z <= u`` by ``z``, ``bounds = (b, u)`` concatenated
+        (in the rows' units; inequalities met with room count negative; NaN for a non-finite z)."""
+        residual = self._rows @ z - bounds
+        residual[: self._n_eq] = np.abs(residual[: self._n_eq])
+        return float(residual.max()) if residual.size else 0.0

@@ -227,19 +227,21 @@ PROJECTION_U_WEIGHT = 1e-6
 @dataclass(frozen=True)
 class _ProjectionQP:
     """The projection QP of one (phase, increments): the builder's rows, the DAQP workspace, the
-    tightened right-hand side ``d - margin`` and the zero gradient of the U columns."""
+    tightened right-hand side ``d - margin``, the zero gradient of the U columns and the bounds."""
 
     constraints: ConstraintSet
     qp: DenseQP
     upper: np.ndarray
     zeros: np.ndarray
+    #: ``(d_eq, d)``, the rows' untightened bounds (:meth:`meets`).
+    bounds: np.ndarray
 
     def meets(self, z: np.ndarray) -> bool:
         """Whether ``z = (x, U)`` is finite and meets the constraints (untightened) to
         :data:`FEASIBILITY_TOL`."""
         if not np.all(np.isfinite(z)):
             return False
-        return self.qp.violation(z, self.constraints.d_eq, self.constraints.d) <= FEASIBILITY_TOL
+        return self.qp.violation(z, self.bounds) <= FEASIBILITY_TOL
 
 
 @dataclass(frozen=True)
@@ -296,7 +298,7 @@ class FeasibleStateProjector:
             n_u = cs.layout.size
             H = np.diag(np.r_[self._w, np.full(n_u, PROJECTION_U_WEIGHT)])
             qp = DenseQP(H, np.hstack([cs.E_eq, cs.F_eq]), np.hstack([cs.E, cs.F]))
-            self._qps[key] = _ProjectionQP(cs, qp, cs.d - self.margin, np.zeros(n_u))
+            self._qps[key] = _ProjectionQP(cs, qp, cs.d - self.margin, np.zeros(n_u), np.r_[cs.d_eq, cs.d])
         return self._qps[key]
 
     def project(
@@ -361,22 +363,40 @@ def _violation(cs: ConstraintSet, U: np.ndarray, upper: np.ndarray, b_eq: np.nda
     return max(inequality, float(np.max(np.abs(cs.F_eq @ U - b_eq), initial=-np.inf)))
 
 
-@dataclass
-class _CostTerms:
-    """Residual blocks ``r = Q U + R x + Rv v + r0`` of the cost, with their weights."""
+@dataclass(frozen=True)
+class _PhaseCost:
+    """The cost (module docstring) at one phase, as the yaw increments enter it: ``H`` and ``G_x`` do
+    not depend on them, and ``G_v`` and ``G_s`` are sums of fixed blocks turned by the feet's rotations.
 
-    Q: list[np.ndarray] = field(default_factory=list)
-    R: list[np.ndarray] = field(default_factory=list)
-    Rv: list[np.ndarray] = field(default_factory=list)
-    r0: list[float] = field(default_factory=list)
-    weight: list[float] = field(default_factory=list)
+    Attributes:
+        H: the Hessian (n_U, n_U).
+        G_x: the gradient's state part (n_U, 6).
+        velocity: (m + 1, n_U, 2), column a of block j: the weighted residual rows ``w q`` of the
+            velocity terms of axis a on foot j, summed (``c'_k - R_j v_ref``: ``G_v`` gets
+            ``-velocity_j R_j``).
+        steps: (m, n_U, 2), column a of block j: the weighted residual row of the pull of step j
+            towards ``n_j`` along axis a (``s_j - s_{j-1} - Rbar_j n_j``, ``Rbar_j`` the mean rotation of
+            feet j-1 and j).
+        signs: (m,) the lateral side (+-1) of step j (``n_j = (v_x t_s, +-s + v_y t_s)``).
+    """
 
-    def add(self, q: np.ndarray, r: np.ndarray, rv: np.ndarray, c0: float, wt: float) -> None:
-        self.Q.append(q)
-        self.R.append(r)
-        self.Rv.append(rv)
-        self.r0.append(c0)
-        self.weight.append(wt)
+    H: np.ndarray
+    G_x: np.ndarray
+    velocity: np.ndarray
+    steps: np.ndarray
+    signs: np.ndarray
+
+    def gradients(self, thetas: tuple[float, ...], step_duration: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(G_v, G_s)`` of the gradient ``g = G_x x + G_v v + G_s s`` for the yaws ``thetas`` of the m
+        predicted steps (support frame; zeros: exactly the unturned matrices, ``R = I``)."""
+        R = [rotation(t) for t in (0.0, *thetas)]
+        G_v = -sum(block @ R[j] for j, block in enumerate(self.velocity))
+        G_s = np.zeros(self.H.shape[0])
+        for j, (block, sign) in enumerate(zip(self.steps, self.signs, strict=True), start=1):
+            mean = (R[j - 1] + R[j]) / 2
+            G_v = G_v - step_duration * block @ mean
+            G_s = G_s - sign * block @ mean[:, 1]
+        return G_v, G_s
 
 
 class WalkingMPC:
@@ -392,6 +412,8 @@ class WalkingMPC:
         self.config = config
         self.warm_start = warm_start
         self._phases: dict[tuple[Phase, tuple[float, ...]], _PhaseQP] = {}
+        #: The part of each phase's cost the yaw increments do not change.
+        self._costs: dict[Phase, _PhaseCost] = {}
         #: Number of solves DAQP did not accept, retried with proxsuite (diagnostics).
         self.fallbacks = 0
         N = config.mpc.horizon
@@ -418,83 +440,61 @@ class WalkingMPC:
     def _build_phase_qp(self, phase: Phase, increments: tuple[float, ...]) -> _PhaseQP:
         cfg = self.config
         constraints = _constraints(cfg, phase, increments)
-        thetas = (0.0, *relative_yaws(increments))
-        # Residual blocks r = Q U + R x + Rv v + r0, stacked with their weights.
-        terms = _CostTerms()
-        self._tracking_terms(terms, phase, constraints.layout, thetas)
-        self._footstep_terms(terms, phase, constraints.layout, thetas)
-        Qm, Rm, Rvm = np.array(terms.Q), np.array(terms.R), np.array(terms.Rv)
-        W = np.array(terms.weight)
-        H = Qm.T @ (W[:, None] * Qm)
-        delta = cfg.robot.feet_separation
+        if phase not in self._costs:
+            self._costs[phase] = self._phase_cost(phase)
+        cost = self._costs[phase]
+        thetas = relative_yaws(increments)
+        G_v, G_s = cost.gradients(thetas, cfg.mpc.step_duration)
         return _PhaseQP(
             constraints=constraints,
-            H=H,
-            G_x=Qm.T @ (W[:, None] * Rm),
-            G_v=Qm.T @ (W[:, None] * Rvm),
-            g_0=Qm.T @ (W * np.array(terms.r0)),
-            G_s=Qm.T @ (W * np.array(terms.r0)) / delta,
-            qp=DenseQP(H, constraints.F_eq, constraints.F),
+            H=cost.H,
+            G_x=cost.G_x,
+            G_v=G_v,
+            g_0=G_s * cfg.robot.feet_separation,
+            G_s=G_s,
+            qp=DenseQP(cost.H, constraints.F_eq, constraints.F),
             feet=_read_only(foot_indices(phase, cfg.mpc)),
-            thetas=thetas[1:],
+            thetas=thetas,
         )
 
-    def _tracking_terms(
-        self, terms: _CostTerms, phase: Phase, layout: ULayout, thetas: tuple[float, ...]
-    ) -> None:
-        """Velocity (rotated with the foot of each sample), CoP and jerk terms, per axis."""
+    def _phase_cost(self, phase: Phase) -> _PhaseCost:
+        """The residual rows ``r = Q U + R x (+ the reference)`` of the cost at ``phase``, weighted and
+        summed into :class:`_PhaseCost`: velocity, CoP (relative to its foot) and jerk per axis and
+        sample, then the pull of each step towards its nominal step."""
         cfg = self.config
-        N, nU, w = cfg.mpc.horizon, layout.size, cfg.mpc.weights
-        feet = foot_indices(phase, cfg.mpc)
-        Phi, Gamma = self._Phi, self._Gamma
+        N, m, w = cfg.mpc.horizon, cfg.mpc.steps, cfg.mpc.weights
+        layout = ULayout(N, m)
+        feet = foot_indices(phase, cfg.mpc)[1:]  # the foot of each sample k = 1..N
         cop = cop_row(cfg.robot.omega)[0]  # the CoP (9) as a row on the axis state
+        Q, R, W = [], [], []
+        velocity, steps = np.zeros((m + 1, layout.size, 2)), np.zeros((m, layout.size, 2))
         for axis in range(2):
             cols, xs = layout.jerk(axis), slice(3 * axis, 3 * axis + 3)
-            for k in range(1, N + 1):
-                for row, wt, vel in (
-                    (np.array([0.0, 1.0, 0.0]), w.velocity, 1.0),
-                    (cop, w.cop, 0.0),
-                ):
-                    q, r, rv = np.zeros(nU), np.zeros(6), np.zeros(2)
-                    q[cols] = row @ Gamma[k]
-                    r[xs] = row @ Phi[k]
-                    theta = thetas[int(feet[k])]
-                    if theta == 0.0 or vel == 0.0:
-                        rv[axis] = -vel
-                    else:  # c'_k - R_j(k) v_ref
-                        rv[:] = -vel * rotation(theta)[axis]
-                    if vel == 0.0 and feet[k] >= 1:  # CoP relative to its foot
-                        q[layout.step_columns(int(feet[k]))[axis]] -= 1.0
-                    terms.add(q, r, rv, 0.0, wt)
-            for k in range(N):
-                q = np.zeros(nU)
-                q[cols.start + k] = 1.0
-                terms.add(q, np.zeros(6), np.zeros(2), 0.0, w.jerk)
-
-    def _footstep_terms(
-        self, terms: _CostTerms, phase: Phase, layout: ULayout, thetas: tuple[float, ...]
-    ) -> None:
-        """The pull of each step towards its nominal step ``n_j`` (rotated, see the module docstring)."""
-        cfg = self.config
-        m, nU = cfg.mpc.steps, layout.size
-        sides = foot_sides(phase, m + 1)
-        t_s, delta = cfg.mpc.step_duration, cfg.robot.feet_separation
-        for j in range(1, m + 1):
-            turned = thetas[j - 1] != 0.0 or thetas[j] != 0.0
-            R = (rotation(thetas[j - 1]) + rotation(thetas[j])) / 2 if turned else np.eye(2)
-            for axis in range(2):
-                q = np.zeros(nU)
-                q[layout.step_columns(j)[axis]] = 1.0
+            q_vel, q_cop, q_jerk = (np.zeros((N, layout.size)) for _ in range(3))
+            r_vel, r_cop = np.zeros((N, 6)), np.zeros((N, 6))
+            q_vel[:, cols], r_vel[:, xs] = self._Gamma[1:, 1, :], self._Phi[1:, 1, :]
+            q_cop[:, cols], r_cop[:, xs] = cop @ self._Gamma[1:], cop @ self._Phi[1:]
+            on_step = np.nonzero(feet >= 1)[0]
+            q_cop[on_step, [layout.step_columns(int(feet[k]))[axis] for k in on_step]] -= 1.0
+            q_jerk[:, cols] = np.eye(N)
+            Q += [q_vel, q_cop, q_jerk]
+            R += [r_vel, r_cop, np.zeros((N, 6))]
+            W += [np.full(N, w.velocity), np.full(N, w.cop), np.full(N, w.jerk)]
+            for j in range(m + 1):
+                velocity[j, :, axis] = w.velocity * q_vel[feet == j].sum(axis=0)
+            for j in range(1, m + 1):
+                q = np.zeros((1, layout.size))
+                q[0, layout.step_columns(j)[axis]] = 1.0
                 if j >= 2:
-                    q[layout.step_columns(j - 1)[axis]] = -1.0
-                rv = np.zeros(2)
-                if turned:
-                    rv[:] = -t_s * R[axis]
-                    offset = -sides[j].sign * delta * R[axis, 1]
-                else:
-                    rv[axis] = -t_s
-                    offset = -sides[j].sign * delta if axis == 1 else 0.0
-                terms.add(q, np.zeros(6), rv, offset, cfg.mpc.weights.footstep)
+                    q[0, layout.step_columns(j - 1)[axis]] = -1.0
+                Q.append(q)
+                R.append(np.zeros((1, 6)))
+                W.append(np.array([w.footstep]))
+                steps[j - 1, :, axis] = w.footstep * q[0]
+        Qm, Rm, Wv = np.vstack(Q), np.vstack(R), np.concatenate(W)
+        signs = np.array([side.sign for side in foot_sides(phase, m + 1)[1:]], dtype=float)
+        H = Qm.T @ (Wv[:, None] * Qm)
+        return _PhaseCost(H=H, G_x=Qm.T @ (Wv[:, None] * Rm), velocity=velocity, steps=steps, signs=signs)
 
     # ------------------------------------------------------------------------------------- solve
     def reset(self) -> None:
@@ -546,7 +546,7 @@ class WalkingMPC:
         b_eq = cs.d_eq - cs.E_eq @ x
         solution = data.qp.solve(g, b_eq, upper, warm=self.warm_start)
         U, iterations = solution.x, solution.iterations
-        solved = solution.solved and data.qp.violation(U, b_eq, upper) <= FEASIBILITY_TOL
+        solved = solution.solved and solution.violation <= FEASIBILITY_TOL
         if not solved and probe:
             raise InfeasibleMPCError(x_world, support_foot, phase, {})
         if not solved:

@@ -8,7 +8,7 @@ import pytest
 
 from humanoid_srf.constraints import build_constraints, com_region, sole_region, step_region
 from humanoid_srf.lipm import capture_point_row, cop_row, simulate
-from humanoid_srf.mpc import InfeasibleMPCError, WalkingMPC
+from humanoid_srf.mpc import FeasibleStateProjector, InfeasibleMPCError, WalkingMPC
 from humanoid_srf.params import hrp2, talos
 from humanoid_srf.schedule import Phase, Side, foot_indices
 from humanoid_srf.simulation import VelocityCommand, simulate_lipm
@@ -230,3 +230,41 @@ def test_the_separation_enters_the_gradient_linearly() -> None:
     mpc.reset()
     wide = mpc.plan(x, np.zeros(2), phase, np.array([0.1, 0.0]), separation=0.24)
     assert abs(wide.footsteps[0, 1]) > abs(default.footsteps[0, 1]) + 5e-3  # pulled further out
+
+
+# --------------------------------------------------------------------- what is solved is what is certified
+
+
+def test_the_solved_rows_are_the_builders_bit_for_bit() -> None:
+    """The MPC's and the projector's QPs are cached per (phase, yaw increments) and their workspaces
+    reused; through a walk of keys crossing a foot switch and changes of the increments (each solved
+    from a state), the rows they hold and the bounds they solve with equal a fresh
+    ``build_constraints`` exactly, and each plan meets the fresh rows."""
+    config = talos()
+    P = config.mpc.samples_per_step
+    keys = [
+        (Phase(P - 2, Side.RIGHT, 2), (0.0, 0.0)),
+        (Phase(P - 1, Side.RIGHT, 2), (0.1, 0.2)),
+        (Phase(0, Side.LEFT, 2), (0.2, 0.1)),  # the switch, turned
+        (Phase(0, Side.LEFT, 2), (0.2, 0.3)),  # the same phase, the increments changed
+        (Phase(1, Side.LEFT, 2), (-0.1, 0.0)),
+        (Phase(P - 2, Side.RIGHT, 2), (0.0, 0.0)),  # back to the first key (its workspace reused)
+    ]
+    mpc, projector = WalkingMPC(config), FeasibleStateProjector(config)
+    x = np.array([0.0, 0.1, 0.0, 0.0, 0.05, 0.0])
+    for phase, increments in keys * 2:
+        fresh = build_constraints(config, phase, increments)
+        projection = projector.project(x, np.zeros(2), phase, 0.0, increments)
+        plan = mpc.plan(projection.state, np.zeros(2), phase, np.array([0.2, 0.0]), None, 0.0, increments)
+        data = mpc._phase_qp(phase, increments)
+        for name in ("E", "F", "d", "E_eq", "F_eq", "d_eq"):
+            assert np.array_equal(getattr(data.constraints, name), getattr(fresh, name)), name
+        assert data.constraints.increments == increments
+        assert np.array_equal(data.qp.rows, np.vstack([fresh.F_eq, fresh.F]))
+        entry = projector._qp(phase, increments)
+        assert np.array_equal(
+            entry.qp.rows, np.vstack([np.hstack([fresh.E_eq, fresh.F_eq]), np.hstack([fresh.E, fresh.F])])
+        )
+        assert np.array_equal(entry.upper, fresh.d - projector.margin)
+        assert np.array_equal(entry.bounds, np.r_[fresh.d_eq, fresh.d])
+        assert max(fresh.violation(projection.state, plan.U).values()) <= 1e-6
