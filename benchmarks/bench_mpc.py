@@ -3,9 +3,9 @@
 Usage: python benchmarks/bench_mpc.py [--duration 20] [--repeats 3] [--walk-duration 10]
 
 1. The loop's path: what the walking loop does at every sample (:meth:`PlannerStep.solve`), timed
-   inside real Talos walks in MuJoCo (the summary's ``mpc_ms_median``), both ways: the probe solve
-   from the measured state with the projector on faults only, and the projector on every sample (the
-   default, ``WalkSettings.project_every_sample``).
+   inside real Talos walks in MuJoCo (the summary's ``mpc_ms_median``), straight and turning in place,
+   both ways: the probe solve from the measured state with the projector on faults only, and the
+   projector on every sample (the default, ``WalkSettings.project_every_sample``).
 2. The QP alone (vector update + DAQP solve, :class:`~humanoid_srf.dense_qp.DenseQP`) on the LIPM
    closed loop, per preset, warm (from the phase's last working set) versus cold (a fresh workspace)
    start (the first visit of each phase, which builds its matrices and workspace, is excluded: that is
@@ -45,24 +45,31 @@ def solve_times(name: str, warm: bool, duration: float) -> tuple[np.ndarray, int
     return np.array(times), mpc.fallbacks
 
 
+#: The walks of part 1: (speed [m/s], yaw rate [rad/s]).
+WALKS = {"0.3 m/s": (0.3, 0.0), "turning in place 0.3 rad/s": (0.0, 0.3)}
+
+
 def loop_path(walk_duration: float, repeats: int) -> None:
     """Part 1 of the module docstring: median over ``repeats`` walks of the per-walk median."""
     from humanoid_srf.walking.loop import walk
     from humanoid_srf.walking.settings import WalkSettings
 
     for every_sample in (False, True):
-        medians, projected = [], []
-        for _ in range(repeats):
-            settings = WalkSettings(duration=walk_duration, speed=0.3, project_every_sample=every_sample)
-            summary = walk(preset("talos"), settings)
-            medians.append(summary.mpc_ms_median)
-            projected.append(summary.projections)
-        path = "projector every sample" if every_sample else "probe, projector on faults"
-        print(
-            f"loop path, {path} (talos, {walk_duration:g} s at 0.3 m/s, {repeats} walks): MPC step median "
-            f"{np.median(medians):.3f} ms (per walk {', '.join(f'{m:.3f}' for m in medians)}), "
-            f"projected samples {projected}"
-        )
+        for name, (speed, yaw_rate) in WALKS.items():
+            medians, projected = [], []
+            for _ in range(repeats):
+                settings = WalkSettings(
+                    duration=walk_duration, speed=speed, yaw_rate=yaw_rate, project_every_sample=every_sample
+                )
+                summary = walk(preset("talos"), settings)
+                medians.append(summary.mpc_ms_median)
+                projected.append(summary.projections)
+            path = "projector every sample" if every_sample else "probe, projector on faults"
+            print(
+                f"loop path, {path} (talos, {walk_duration:g} s, {name}, {repeats} walks): MPC step "
+                f"median {np.median(medians):.3f} ms (per walk {', '.join(f'{m:.3f}' for m in medians)}), "
+                f"projected samples {projected}"
+            )
 
 
 def main() -> None:

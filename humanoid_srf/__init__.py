@@ -9,7 +9,7 @@ The names a user needs, in one place::
     summary, verdict = hs.certified_walk(config, hs.WalkSettings(duration=8.0))
 
 ``import humanoid_srf`` stays light: the parameters and the constraint builder (NumPy only) are
-imported with it; the MPC (proxsuite), the verifier (SciPy, HiGHS) and everything that needs MuJoCo or
+imported with it; the MPC (DAQP, proxsuite), the verifier (SciPy, HiGHS) and everything that needs MuJoCo or
 Pinocchio (:mod:`humanoid_srf.walking`, :mod:`humanoid_srf.robot`) are imported on first use of one of
 their names.  The layers themselves (``humanoid_srf.params``, ``humanoid_srf.feasibility``, ...) stay
 importable as before.
@@ -46,7 +46,7 @@ if TYPE_CHECKING:
     from humanoid_srf.walking.loop import WalkSettings, walk
 
 
-#: Names imported on first access (their modules pull in proxsuite, SciPy, MuJoCo or Pinocchio).
+#: Names imported on first access (their modules pull in DAQP, proxsuite, SciPy, MuJoCo or Pinocchio).
 _LAZY = {
     "WalkingMPC": "humanoid_srf.mpc",
     "InfeasibleMPCError": "humanoid_srf.mpc",

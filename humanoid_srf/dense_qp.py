@@ -102,6 +102,8 @@ class DenseQP:
     def violation(self, z: np.ndarray, bounds: np.ndarray) -> float:
         """Largest violation of ``A z = b`` and ``C z <= u`` by ``z``, ``bounds = (b, u)`` concatenated
         (in the rows' units; inequalities met with room count negative; NaN for a non-finite z)."""
-        residual = self._rows @ z - bounds
-        residual[: self._n_eq] = np.abs(residual[: self._n_eq])
+        residual = self._rows @ z
+        residual -= bounds
+        equalities = residual[: self._n_eq]
+        np.abs(equalities, out=equalities)
         return float(residual.max()) if residual.size else 0.0

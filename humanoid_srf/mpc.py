@@ -162,7 +162,7 @@ class MPCPlan:
         footsteps: the m predicted footsteps, shape (m, 2).
         foot_of_sample: foot index (0 current, j step j) of each sample 0..N.
         solve_seconds: wall time of the constraint update and the solve.
-        iterations: proxsuite iterations.
+        iterations: the solver's iterations (DAQP's active-set iterations; proxsuite's in a fallback).
         support_yaw: world yaw of the current support foot [rad].
         footstep_yaws: world yaws of the m predicted footsteps [rad].
         increments: the yaw increments (support frame) the plan was made with.
@@ -341,7 +341,7 @@ class FeasibleStateProjector:
 
     def _solve(self, cs: ConstraintSet, entry: _ProjectionQP, x_meas: np.ndarray) -> np.ndarray:
         """One solve of the projection QP ``entry`` towards ``x_meas`` (support frame): ``z = (x, U)``."""
-        return entry.qp.solve(np.r_[-self._w * x_meas, entry.zeros], cs.d_eq, entry.upper).x
+        return entry.qp.solve(np.concatenate((-self._w * x_meas, entry.zeros)), cs.d_eq, entry.upper).x
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
@@ -555,7 +555,7 @@ class WalkingMPC:
             self.fallbacks += 1
             fallback = _new_solver(data.H.shape[0], len(b_eq), len(upper), eps_abs=FEASIBILITY_TOL / 10)
             fallback.init(data.H, g, cs.F_eq, b_eq, cs.F, np.full_like(upper, -_INF), upper)
-            U, solved, iterations = self._solve(fallback, None, cs, upper, b_eq)
+            U, solved, iterations = self._solve(fallback, cs, upper, b_eq)
         if not solved:
             raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x))
         elapsed = time.perf_counter() - start
@@ -563,19 +563,12 @@ class WalkingMPC:
 
     @staticmethod
     def _solve(
-        solver: proxsuite.proxqp.dense.QP,
-        guess: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
-        cs: ConstraintSet,
-        upper: np.ndarray,
-        b_eq: np.ndarray,
+        solver: proxsuite.proxqp.dense.QP, cs: ConstraintSet, upper: np.ndarray, b_eq: np.ndarray
     ) -> tuple[np.ndarray, bool, int]:
-        """One proxsuite solve: ``(U, solved, iterations)``; ``solved`` requires U to meet the constraints."""
-        if guess is not None:
-            solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START
-            solver.solve(*guess)
-        else:
-            solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.NO_INITIAL_GUESS
-            solver.solve()
+        """One cold proxsuite solve: ``(U, solved, iterations)``; ``solved`` requires U to meet the
+        constraints."""
+        solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.NO_INITIAL_GUESS
+        solver.solve()
         result = solver.results
         U = np.array(result.x)
         solved = result.info.status in _ACCEPTED and _violation(cs, U, upper, b_eq) <= FEASIBILITY_TOL
