@@ -13,8 +13,6 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from humanoid_srf.envelope import CommandEnvelope
@@ -30,7 +28,7 @@ from humanoid_srf.walking.settings import WalkSettings, pushes_force, pushes_wre
 from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerOutput
 from humanoid_srf.walking.supervisor import Supervisor, WalkMode, fall_reason
 from humanoid_srf.walking.telemetry import Sink, frame_record, plan_record
-from humanoid_srf.walking.tracker import Tracker, TrackingReference, ik_sole_centre
+from humanoid_srf.walking.tracker import Tracker, TrackingReference, ik_sole_centre, stabilized_targets
 
 #: The modes in which the stabilizer acts (standing after a stop follows a double-support settle path).
 _STABILIZED = (WalkMode.WALKING, WalkMode.STOPPING)
@@ -112,15 +110,10 @@ class WalkingController:
             self.measurement,
             self.measurement.support_polygon(),
             active=self.supervisor.mode in _STABILIZED,
+            planned_contacts=(reference.targets.left_contact, reference.targets.right_contact),
         )
         self.last_stabilizer = stabilized
-        targets = dataclasses.replace(
-            reference.targets, com=reference.targets.com + np.r_[stabilized.com_offset, 0.0]
-        )
-        if targets.left_contact and targets.right_contact:  # double support in the plan
-            targets.left_foot.translation[2] += stabilized.foot_heights[0]
-            targets.right_foot.translation[2] += stabilized.foot_heights[1]
-        self._actuate(targets)
+        self._actuate(stabilized_targets(reference.targets, stabilized))
         self.time = t + self.ik_dt
         self._observe(index, reference, command)
         return self.fall

@@ -184,15 +184,17 @@ class WalkSettings:
             "max_offset",
             "polygon_margin",
             "force_difference_admittance",
+            "cop_admittance",
+            "cop_compliance",
+            "max_foot_tilt",
         ):
             value = getattr(self.stabilizer, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ConfigError(f"walk.stabilizer.{name}", f"must be a finite number >= 0, got {value}")
-        if not self.stabilizer.force_difference_leak > 0.0:
-            raise ConfigError(
-                "walk.stabilizer.force_difference_leak",
-                f"must be > 0 s, got {self.stabilizer.force_difference_leak}",
-            )
+        for name in ("force_difference_leak", "cop_leak"):
+            value = getattr(self.stabilizer, name)
+            if not value > 0.0:  # inf is allowed (no leak); nan is not
+                raise ConfigError(f"walk.stabilizer.{name}", f"must be > 0 s, got {value}")
         if not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"

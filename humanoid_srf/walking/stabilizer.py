@@ -17,8 +17,21 @@ al. 2010, Caron et al. 2019):
    offset to zero, so that it corrects the tracking without drifting from the plan.  The measured ZMP
    is low-passed (``zmp_filter``): the contact forces of a stiff simulation ring at touch-down.
 
+3. **Wrench distribution** (double support): the desired net ZMP ``z_d`` is split between the soles
+   (:func:`~humanoid_srf.walking.distribution.distribute_wrench`: forces and a CoP per sole); in single
+   support the stance sole carries it all (``z_d`` clamped into that sole).
+4. **Foot-CoP admittance** (foot damping control, Kajita et al. 2010; the CoP admittance of Caron et
+   al. 2019): each loaded sole's roll/pitch target offset ``theta`` (sole frame) obeys
+   ``theta' = A_cop (tau_measured - tau_desired) - theta / leak``, with ``tau`` the contact torque about
+   the sole centre (``tau_x = f (p - c)_y``, ``tau_y = -f (p - c)_x`` in the sole frame) from the
+   measured and the desired force and CoP: the sole gives way to an excess torque, so that a CoP ahead
+   of the desired one lifts the toes (the ankle servo then presses the heel) and the measured CoP
+   follows the desired one.  A foot in the air restarts from a flat sole.
+5. **Foot force difference control** (double support, Kajita et al. 2010): the feet's height
+   difference follows the error of ``f_L - f_R`` against the distribution's.
+
 All quantities are world-frame (x, y); the MPC's plan and its certificate are untouched: only the IK
-target moves.
+targets move (:func:`~humanoid_srf.walking.tracker.stabilized_targets` applies the offsets).
 """
 
 from __future__ import annotations
@@ -29,7 +42,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from humanoid_srf.lipm import capture_point, state_capture_point, state_cop
-from humanoid_srf.walking.geometry import clamp_to_polygon
+from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
+from humanoid_srf.walking.distribution import distribute_wrench, pressure_ratio
+from humanoid_srf.walking.geometry import clamp_to_polygon, sole_rectangle
 
 if TYPE_CHECKING:  # the estimator imports MuJoCo; the settings (and the CLI) import these gains
     from humanoid_srf.walking.estimator import Measurement
@@ -52,6 +67,14 @@ class StabilizerGains:
         force_difference_admittance: foot force difference control in double support [m/(N s)]: the
             feet's height difference moves at this rate per newton of error of ``f_L - f_R`` (0: off).
         force_difference_leak: time constant [s] with which that height difference returns to zero.
+        cop_admittance: ``A_cop`` [rad/(N m s)] of the foot-CoP admittance: roll/pitch rate of a loaded
+            sole's target per N m of torque error (0: off).
+        cop_leak: time constant [s] with which a sole's tilt returns to flat.
+        max_foot_tilt: bound [rad] on each of a sole's roll and pitch offsets.
+        wrench_distribution: in double support, the desired force and CoP of each sole come from
+            :func:`~humanoid_srf.walking.distribution.distribute_wrench` (the force difference control
+            uses its forces, the CoP admittance its CoPs); False: the point-foot pressure ratio
+            (:func:`desired_force_difference`) and no CoP admittance in double support.
     """
 
     enabled: bool = True
@@ -64,6 +87,11 @@ class StabilizerGains:
     reset_at_sample: bool = True
     force_difference_admittance: float = 0.0
     force_difference_leak: float = 0.1
+    cop_admittance: float = 0.0
+    cop_compliance: float = 0.0
+    cop_leak: float = 0.5
+    max_foot_tilt: float = 0.05
+    wrench_distribution: bool = True
 
 
 def desired_force_difference(
@@ -71,9 +99,7 @@ def desired_force_difference(
 ) -> float:
     """``f_L - f_R`` [N] that puts the net ZMP of two point-like feet at ``zmp``'s projection on the
     segment between the sole centres ``left`` and ``right`` (both feet loaded by ``total_force``)."""
-    axis = left - right
-    share = float(np.clip((zmp - right) @ axis / (axis @ axis), 0.0, 1.0))  # of the load on the left foot
-    return (2.0 * share - 1.0) * total_force
+    return (2.0 * pressure_ratio(zmp, left, right) - 1.0) * total_force
 
 
 @dataclass(frozen=True)
@@ -87,6 +113,9 @@ class StabilizerOutput:
         dcm_reference, dcm_measured: capture points (14) of the reference and of the measured state [m].
         foot_heights: height offsets (left, right) of the feet's IK targets [m] (foot force difference
             control in double support).
+        foot_tilts: (roll, pitch) offsets (2,) of the (left, right) soles' IK targets, about the sole's
+            own x and y axes [rad] (foot-CoP admittance).
+        foot_cops: the desired CoPs (2, 2) of the (left, right) soles [m] (NaN: not loaded).
     """
 
     com_offset: np.ndarray
@@ -95,6 +124,21 @@ class StabilizerOutput:
     dcm_reference: np.ndarray
     dcm_measured: np.ndarray
     foot_heights: tuple[float, float] = (0.0, 0.0)
+    foot_tilts: tuple[np.ndarray, np.ndarray] = (np.zeros(2), np.zeros(2))
+    foot_cops: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))
+
+
+#: A sole carrying less than this normal force [N] is not loaded: its CoP says nothing.
+MIN_FOOT_FORCE = 20.0
+
+
+def sole_torque(force: float, cop: np.ndarray, centre: np.ndarray, yaw: float) -> np.ndarray:
+    """Contact torque (2,) [N m] about the sole centre ``centre``, in the frame of a sole turned by
+    ``yaw`` [rad], of a normal force ``force`` [N] at ``cop`` (world): ``(f d_y, -f d_x)``, ``d`` the
+    CoP's offset from the centre in the sole frame."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    d = np.array([[c, s], [-s, c]]) @ (np.asarray(cop) - centre)
+    return force * np.array([d[1], -d[0]])
 
 
 @dataclass
@@ -108,13 +152,23 @@ class Stabilizer:
     rate: np.ndarray = field(default_factory=lambda: np.zeros(2))
     zmp_filtered: np.ndarray | None = None
     height_difference: float = 0.0
+    tilts: np.ndarray = field(default_factory=lambda: np.zeros((2, 2)))
+    """(roll, pitch) [rad] of the (left, right) soles (foot-CoP admittance)."""
+    torques_filtered: np.ndarray = field(default_factory=lambda: np.zeros((2, 2)))
+    """Low-passed measured torque (2,) [N m] of each sole about its centre, in its frame."""
 
     def update(
-        self, reference_state: np.ndarray, measurement: Measurement, polygon: np.ndarray, active: bool = True
+        self,
+        reference_state: np.ndarray,
+        measurement: Measurement,
+        polygon: np.ndarray,
+        active: bool = True,
+        planned_contacts: tuple[bool, bool] = (True, True),
     ) -> StabilizerOutput:
         """One control tick: ``reference_state`` (6,) is the plan's state now (world), ``measurement``
-        the last one, ``polygon`` its support polygon; ``active=False`` (standing, weight shift) only lets
-        the offset return to zero."""
+        the last one, ``polygon`` its support polygon, ``planned_contacts`` the (left, right) soles the
+        IK holds on the ground; ``active=False`` (standing, weight shift) only lets the offsets return
+        to zero."""
         omega = self.omega
         zmp_reference = state_cop(reference_state, omega)
         dcm_reference = state_capture_point(reference_state, omega)
@@ -133,24 +187,102 @@ class Stabilizer:
         acceleration = acceleration - 2.0 * w_n * self.rate - w_n**2 * self.offset
         self.rate = self.rate + self.dt * acceleration
         self.offset = np.clip(self.offset + self.dt * self.rate, -g.max_offset, g.max_offset)
-        heights = self._force_difference(measurement, zmp_desired, active)
+        loaded = self._loaded(measurement, planned_contacts)
+        forces, cops = self._foot_wrenches(measurement, zmp_desired, loaded)
+        heights = self._force_difference(measurement, forces, active and all(loaded))
+        tilts = self._cop_admittance(measurement, forces, cops, loaded, planned_contacts, active)
         return StabilizerOutput(
-            self.offset.copy(), zmp_reference, zmp_desired, dcm_reference, dcm_measured, heights
+            self.offset.copy(),
+            zmp_reference,
+            zmp_desired,
+            dcm_reference,
+            dcm_measured,
+            heights,
+            tilts,
+            cops,
         )
 
+    @staticmethod
+    def _loaded(measurement: Measurement, planned: tuple[bool, bool]) -> tuple[bool, bool]:
+        """The soles that are held on the ground by the IK and carry at least :data:`MIN_FOOT_FORCE`."""
+        feet = (measurement.contacts.left_foot, measurement.contacts.right_foot)
+        return tuple(  # type: ignore[return-value]
+            p and foot.cop is not None and foot.normal_force >= MIN_FOOT_FORCE
+            for p, foot in zip(planned, feet, strict=True)
+        )
+
+    def _foot_wrenches(
+        self, measurement: Measurement, zmp_desired: np.ndarray, loaded: tuple[bool, bool]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The desired normal force (2,) [N] and CoP (2, 2) of each sole (NaN where not loaded): in
+        double support the wrench distribution of ``z_d`` (or the point-foot ratio, CoPs NaN, without
+        ``wrench_distribution``), in single support all of it on the stance sole, ``z_d`` in that sole."""
+        feet = (measurement.contacts.left_foot, measurement.contacts.right_foot)
+        forces = np.array([foot.normal_force if on else 0.0 for foot, on in zip(feet, loaded, strict=True)])
+        cops = np.full((2, 2), np.nan)
+        centres = (measurement.left_sole, measurement.right_sole)
+        yaws = (measurement.left_yaw, measurement.right_yaw)
+        if all(loaded):
+            total = float(forces.sum())
+            if self.gains.wrench_distribution:
+                split = distribute_wrench(
+                    zmp_desired, total, centres, yaws, (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
+                )
+                return split.forces, split.cops
+            difference = desired_force_difference(zmp_desired, *centres, total)
+            return np.array([total + difference, total - difference]) / 2.0, cops
+        for foot in range(2):
+            if loaded[foot]:
+                sole = sole_rectangle(centres[foot], SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, yaws[foot])
+                cops[foot] = clamp_to_polygon(zmp_desired, sole, self.gains.polygon_margin)
+        return forces, cops
+
+    def _cop_admittance(
+        self,
+        measurement: Measurement,
+        forces: np.ndarray,
+        cops: np.ndarray,
+        loaded: tuple[bool, bool],
+        planned: tuple[bool, bool],
+        active: bool,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Foot-CoP admittance (see the module docstring, item 4): the (roll, pitch) of each sole."""
+        g = self.gains
+        feet = (measurement.contacts.left_foot, measurement.contacts.right_foot)
+        centres = (measurement.left_sole, measurement.right_sole)
+        yaws = (measurement.left_yaw, measurement.right_yaw)
+        blend = self.dt / (g.zmp_filter + self.dt) if g.zmp_filter > 0.0 else 1.0
+        compliance = np.zeros((2, 2))
+        for i, foot in enumerate(feet):
+            if not planned[i]:  # in the air: the swing lands a flat sole
+                self.tilts[i] = 0.0
+                continue
+            rate = -self.tilts[i] / g.cop_leak
+            if loaded[i] and foot.cop is not None:
+                measured = sole_torque(foot.normal_force, foot.cop, centres[i], yaws[i])
+                self.torques_filtered[i] += blend * (measured - self.torques_filtered[i])
+                if active and not np.isnan(cops[i]).any():
+                    error = self.torques_filtered[i] - sole_torque(forces[i], cops[i], centres[i], yaws[i])
+                    rate = rate + g.cop_admittance * error
+                    compliance[i] = g.cop_compliance * error
+            else:
+                self.torques_filtered[i] = 0.0
+            self.tilts[i] = np.clip(self.tilts[i] + self.dt * rate, -g.max_foot_tilt, g.max_foot_tilt)
+        tilts = np.clip(self.tilts + compliance, -g.max_foot_tilt, g.max_foot_tilt)
+        return tilts[0], tilts[1]
+
     def _force_difference(
-        self, measurement: Measurement, zmp_desired: np.ndarray, active: bool
+        self, measurement: Measurement, forces: np.ndarray, act: bool
     ) -> tuple[float, float]:
         """Foot force difference control (Kajita et al. 2010): in double support the difference of the
         feet's heights ``dz = z_L - z_R`` obeys ``dz' = -A (dF_desired - dF_measured) - dz / leak``,
-        ``dF = f_L - f_R``: lowering a foot loads it.  Returns the (left, right) offsets ``(dz/2, -dz/2)``."""
+        ``dF = f_L - f_R`` (the desired forces: :meth:`_foot_wrenches`): lowering a foot loads it.
+        Returns the (left, right) offsets ``(dz/2, -dz/2)``."""
         g, contacts = self.gains, measurement.contacts
         rate = -self.height_difference / g.force_difference_leak
-        if active and g.force_difference_admittance > 0.0 and contacts.left and contacts.right:
+        if act and g.force_difference_admittance > 0.0:
             f_left, f_right = contacts.left_foot.normal_force, contacts.right_foot.normal_force
-            desired = desired_force_difference(
-                zmp_desired, measurement.left_sole, measurement.right_sole, f_left + f_right
-            )
+            desired = forces[0] - forces[1]
             rate -= g.force_difference_admittance * (desired - (f_left - f_right))
         self.height_difference += self.dt * rate
         return 0.5 * self.height_difference, -0.5 * self.height_difference

@@ -21,6 +21,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -39,6 +40,7 @@ from humanoid_srf.robot.swing import minimum_jerk, pose_from_xy_yaw, swing_foot_
 from humanoid_srf.schedule import Side
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.settings import WalkSettings
+from humanoid_srf.walking.stabilizer import StabilizerOutput
 
 #: The weight shift reaches the CoM goal at this fraction of its duration, then holds it.
 WEIGHT_SHIFT_MOTION = 0.8
@@ -74,6 +76,25 @@ def settle_path(
     position = start + vT * s + a3 * s**3 + a4 * s**4 + a5 * s**5
     rate = vT + 3 * a3 * s**2 + 4 * a4 * s**3 + 5 * a5 * s**4
     return position, (rate / duration if s < 1.0 else np.zeros(2))
+
+
+def stabilized_targets(targets: IKTargets, stabilized: StabilizerOutput) -> IKTargets:
+    """The IK targets moved by the stabilizer's offsets: the CoM target, and the soles the IK holds on
+    the ground (their height difference in double support, their roll and pitch about their own axes);
+    a swing foot is left as the swing trajectory has it."""
+    com = targets.com + np.r_[stabilized.com_offset, 0.0]
+    feet = [targets.left_foot, targets.right_foot]
+    contacts = (targets.left_contact, targets.right_contact)
+    for i, (held, tilt) in enumerate(zip(contacts, stabilized.foot_tilts, strict=True)):
+        if not held:
+            continue
+        pose = feet[i].copy()
+        if all(contacts):
+            pose.translation[2] += stabilized.foot_heights[i]
+        if tilt[0] != 0.0 or tilt[1] != 0.0:
+            pose.rotation = pose.rotation @ pin.rpy.rpyToMatrix(float(tilt[0]), float(tilt[1]), 0.0)
+        feet[i] = pose
+    return dataclasses.replace(targets, com=com, left_foot=feet[0], right_foot=feet[1])
 
 
 @dataclass
