@@ -114,11 +114,8 @@ def test_desired_force_difference_puts_the_zmp_between_the_feet() -> None:
     assert desired_force_difference(np.array([0.0, -0.3]), left, right, 900.0) == pytest.approx(-900.0)
 
 
-def test_force_difference_control_lowers_the_foot_that_needs_more_load() -> None:
-    """Double support, desired ZMP on the left foot, measured load shared evenly: the left foot target
-    goes down (and the right one up) until the leak balances the error."""
-    gains = StabilizerGains(force_difference_admittance=1e-5, force_difference_leak=0.1, dcm_gain=0.0)
-    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+def _double_support(com=(0.0, 0.0)) -> Measurement:
+    """Both soles side by side at y = +-0.1 m, each carrying 450 N with its CoP at its centre."""
     feet = (np.array([0.0, 0.1]), np.array([0.0, -0.1]))
     contacts = ContactState(
         np.zeros(2),
@@ -126,10 +123,18 @@ def test_force_difference_control_lowers_the_foot_that_needs_more_load() -> None
         True,
         True,
         (),
-        FootContact(np.array([0.0, 0.0, 450.0]), np.array([0.0, 0.1])),
-        FootContact(np.array([0.0, 0.0, 450.0]), np.array([0.0, -0.1])),
+        FootContact(np.array([0.0, 0.0, 450.0]), feet[0].copy()),
+        FootContact(np.array([0.0, 0.0, 450.0]), feet[1].copy()),
     )
-    m = Measurement(np.r_[0.0, 0.1, 0.85], np.zeros(3), *feet, contacts, 0.95, 0.0)
+    return Measurement(np.r_[com, 0.85], np.zeros(3), *feet, contacts, 0.95, 0.0)
+
+
+def test_force_difference_control_lowers_the_foot_that_needs_more_load() -> None:
+    """Double support, desired ZMP on the left foot, measured load shared evenly: the left foot target
+    goes down (and the right one up) until the leak balances the error."""
+    gains = StabilizerGains(force_difference_admittance=1e-5, force_difference_leak=0.1, dcm_gain=0.0)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    m = _double_support(com=(0.0, 0.1))
     x_ref = _reference(c=(0.0, 0.1))  # the plan's ZMP on the left sole
     polygon = np.array([[0.1, -0.17], [0.1, 0.17], [-0.1, 0.17], [-0.1, -0.17]])
     for _ in range(200):
@@ -137,3 +142,81 @@ def test_force_difference_control_lowers_the_foot_that_needs_more_load() -> None
     # dz' = -A (900 - 0) - dz / 0.1 -> dz = -A 900 0.1 = -9e-4 m at equilibrium.
     assert out.foot_heights[0] == pytest.approx(-4.5e-4, rel=1e-3)
     assert out.foot_heights[1] == pytest.approx(4.5e-4, rel=1e-3)
+
+
+def _stance(cop: tuple[float, float], force: float = 900.0) -> Measurement:
+    """Single support on the left sole (centred at the origin, not turned), its CoP at ``cop``."""
+    left = FootContact(np.array([0.0, 0.0, force]), np.array(cop, dtype=float))
+    contacts = ContactState(np.array(cop, dtype=float), force, True, False, (), left)
+    return Measurement(
+        np.r_[0.0, 0.0, 0.85], np.zeros(3), np.zeros(2), np.array([0.0, -0.2]), contacts, 0.95, 0.0
+    )
+
+
+#: Only the damping of the foot-CoP admittance: the desired ZMP is the plan's (at the sole centre), no
+#: CoM offset, no compliance.
+ADMITTANCE = StabilizerGains(
+    dcm_gain=0.0, zmp_admittance=0.0, zmp_filter=0.0, cop_admittance=0.002, cop_compliance=0.0, cop_leak=0.5
+)
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_a_cop_ahead_of_the_desired_one_lifts_the_toes(sign: float) -> None:
+    """CoP 2 cm ahead of (behind) the desired one under 900 N: the measured torque about y is 18 N m
+    below (above) the desired one, so the sole's pitch goes negative (positive), toes up (down), which
+    moves the CoP back (forward); the roll stays; the rate is A (tau_m - tau_d) on the first tick."""
+    stabilizer = Stabilizer(ADMITTANCE, OMEGA, 0.01)
+    out = stabilizer.update(_reference(), _stance((sign * 0.02, 0.0)), SOLE, planned_contacts=(True, False))
+    roll, pitch = out.foot_tilts[0]
+    assert roll == 0.0
+    assert pitch == pytest.approx(-sign * 0.01 * 0.002 * 900.0 * 0.02)
+    np.testing.assert_array_equal(out.foot_tilts[1], np.zeros(2))  # the swing foot stays flat
+    np.testing.assert_allclose(out.foot_cops[0], [0.0, 0.0])  # the desired CoP of the stance sole
+    for _ in range(20):
+        out = stabilizer.update(
+            _reference(), _stance((sign * 0.02, 0.0)), SOLE, planned_contacts=(True, False)
+        )
+    assert -sign * out.foot_tilts[0][1] > 10 * abs(pitch)  # it integrates while the error stays
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_a_cop_left_of_the_desired_one_lifts_the_left_edge(sign: float) -> None:
+    """CoP 1 cm to the left (right) of the desired one: roll positive (negative) lifts the left (right)
+    edge of the sole; with the compliance term the tilt answers on the same tick by C (tau_m - tau_d)."""
+    gains = StabilizerGains(**{**ADMITTANCE.__dict__, "cop_admittance": 0.0, "cop_compliance": 1e-4})
+    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    out = stabilizer.update(_reference(), _stance((0.0, sign * 0.01)), SOLE, planned_contacts=(True, False))
+    roll, pitch = out.foot_tilts[0]
+    assert roll == pytest.approx(sign * 1e-4 * 900.0 * 0.01)
+    assert pitch == 0.0
+
+
+def test_the_tilt_is_bounded_leaks_back_and_restarts_flat_in_the_air() -> None:
+    gains = StabilizerGains(**{**ADMITTANCE.__dict__, "cop_admittance": 1.0, "max_foot_tilt": 0.01})
+    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    ahead = _stance((0.05, 0.0))
+    for _ in range(5):
+        out = stabilizer.update(_reference(), ahead, SOLE, planned_contacts=(True, False))
+    assert out.foot_tilts[0][1] == pytest.approx(-0.01)  # saturated
+    for _ in range(300):  # not stabilizing (standing): the tilt leaks back with 0.5 s
+        out = stabilizer.update(_reference(), ahead, SOLE, active=False, planned_contacts=(True, False))
+    assert abs(out.foot_tilts[0][1]) < 1e-4
+    stabilizer.update(_reference(), ahead, SOLE, planned_contacts=(True, False))
+    out = stabilizer.update(_reference(), ahead, SOLE, planned_contacts=(False, True))  # lifted off
+    np.testing.assert_array_equal(out.foot_tilts[0], np.zeros(2))
+
+
+def test_in_double_support_each_sole_follows_its_share_of_the_desired_zmp() -> None:
+    """Feet side by side, desired ZMP on the left sole centre, the load measured evenly with each CoP
+    at its sole centre: the distribution asks for no torque at either sole (all the load left, whose
+    CoP is where it should be), so no sole tilts; with the desired ZMP 3 cm ahead of the midpoint, each
+    sole is asked for a CoP 3 cm ahead of its centre, and both pitch forward (toes down)."""
+    polygon = np.array([[0.11, -0.17], [0.11, 0.17], [-0.11, 0.17], [-0.11, -0.17]])
+    m = _double_support()
+    out = Stabilizer(ADMITTANCE, OMEGA, 0.01).update(_reference(c=(0.0, 0.1)), m, polygon)
+    np.testing.assert_allclose(out.foot_tilts, np.zeros((2, 2)), atol=1e-9)
+    out = Stabilizer(ADMITTANCE, OMEGA, 0.01).update(_reference(c=(0.03, 0.0)), m, polygon)
+    np.testing.assert_allclose(out.foot_cops, [[0.03, 0.1], [0.03, -0.1]], atol=1e-6)
+    for roll, pitch in out.foot_tilts:
+        assert roll == pytest.approx(0.0, abs=1e-9)
+        assert pitch == pytest.approx(0.01 * 0.002 * 450.0 * 0.03, rel=1e-4)

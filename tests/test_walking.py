@@ -71,15 +71,18 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: 43.29 mm); the stabilizer alone gave 0.90547 m, 36.71 mm; with the MPC's acceleration partly from
 #: the measured CoP (measured_acceleration = 0.75), these.  Planning from the measured state with the
 #: projector on the fault path only (WalkSettings.project_every_sample = False) gives 0.94145 m,
-#: 29.98 mm (test below).  A change of the controller that moves these is a behaviour change:
+#: 29.98 mm.  The foot-CoP admittance and the wrench distribution (with dcm_gain 2.0 -> 1.5) moved
+#: them from 0.92700 m, CoP 28.66/69.40 mm, max CoM error 4.52 mm, final speed 0.41300 m/s to these
+#: (+86 mm walked, the CoP error halved), the fault path from 0.94145 m, 29.98 mm to 1.02385 m,
+#: 14.91 mm (test below).  A change of the controller that moves these is a behaviour change:
 #: re-record them in the same commit and say so.
 GOLDEN_4S = {
-    "distance_m": (0.9270016, 1e-3),
-    "lateral_m": (-0.0292518, 1e-3),
-    "cop_tracking_median_m": (0.0286553, 1e-4),
-    "cop_tracking_p95_m": (0.0693992, 1e-4),
-    "max_com_error_m": (0.0045201, 1e-4),
-    "final_com_speed_mps": (0.4129960, 1e-3),
+    "distance_m": (1.0130529, 1e-3),
+    "lateral_m": (-0.0276260, 1e-3),
+    "cop_tracking_median_m": (0.0144920, 1e-4),
+    "cop_tracking_p95_m": (0.0310144, 1e-4),
+    "max_com_error_m": (0.0027756, 1e-4),
+    "final_com_speed_mps": (0.4155669, 1e-3),
 }
 
 
@@ -95,8 +98,8 @@ def test_the_fault_path_loop_plans_from_the_measured_state() -> None:
     sample takes the projector) and reproduces its own recorded figures."""
     summary = walk(talos(), WalkSettings(duration=4.0, project_every_sample=False))
     assert not summary.fell and summary.projections == 0
-    assert abs(summary.distance_m - 0.9414538) <= 1e-3
-    assert abs(summary.cop_tracking_median_m - 0.0299763) <= 1e-4
+    assert abs(summary.distance_m - 1.0238486) <= 1e-3
+    assert abs(summary.cop_tracking_median_m - 0.0149068) <= 1e-4
 
 
 def test_the_stabilizer_reduces_the_cop_tracking_error(short_walk) -> None:
@@ -107,6 +110,19 @@ def test_the_stabilizer_reduces_the_cop_tracking_error(short_walk) -> None:
     assert stabilized.cop_tracking_median_m < 0.9 * off.cop_tracking_median_m
     assert stabilized.cop_tracking_p95_m < 0.8 * off.cop_tracking_p95_m
     assert stabilized.dcm_tracking_median_m < off.dcm_tracking_median_m
+
+
+def test_the_foot_cop_admittance_reduces_the_cop_tracking_error(short_walk) -> None:
+    """Same 4 s walk without the foot-CoP admittance (damping and compliance off, the rest of the
+    stabilizer on): the CoP misses the plan's by more (recorded: 28.4 against 14.5 mm median, 71.7
+    against 31.0 mm p95), and so does the DCM."""
+    stabilized, _, _ = short_walk
+    gains = StabilizerGains(cop_admittance=0.0, cop_compliance=0.0)
+    without = walk(talos(), WalkSettings(duration=4.0, stabilizer=gains))
+    assert not without.fell
+    assert stabilized.cop_tracking_median_m < 0.7 * without.cop_tracking_median_m
+    assert stabilized.cop_tracking_p95_m < 0.7 * without.cop_tracking_p95_m
+    assert stabilized.dcm_tracking_median_m < without.dcm_tracking_median_m
 
 
 def test_open_loop_plans_from_its_own_prediction() -> None:
@@ -214,6 +230,9 @@ def test_fall_is_detected() -> None:
         ({"double_support": 0.5}, "walk.double_support"),
         ({"speed": float("nan")}, "walk.speed"),
         ({"stabilizer": StabilizerGains(dcm_gain=-1.0)}, "walk.stabilizer.dcm_gain"),
+        ({"stabilizer": StabilizerGains(cop_admittance=float("nan"))}, "walk.stabilizer.cop_admittance"),
+        ({"stabilizer": StabilizerGains(cop_compliance=-1e-4)}, "walk.stabilizer.cop_compliance"),
+        ({"stabilizer": StabilizerGains(cop_leak=0.0)}, "walk.stabilizer.cop_leak"),
         ({"measured_acceleration": 1.5}, "walk.measured_acceleration"),
     ],
 )

@@ -4,20 +4,30 @@ planner step, metrics, settle path."""
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from humanoid_srf.gait import GaitState
 from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
 from humanoid_srf.mpc import InfeasibleMPCError, StateProjection, WalkingMPC
 from humanoid_srf.params import talos
+from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import Measurement, lipm_state
 from humanoid_srf.walking.metrics import WalkMetrics
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.sensing import ContactState
 from humanoid_srf.walking.settings import WalkSettings
+from humanoid_srf.walking.stabilizer import StabilizerOutput
 from humanoid_srf.walking.supervisor import FallLimits, Supervisor, WalkMode, fall_reason
-from humanoid_srf.walking.tracker import Tracker, TrackingReference, VelocityIntegral, settle_path
+from humanoid_srf.walking.tracker import (
+    Tracker,
+    TrackingReference,
+    VelocityIntegral,
+    settle_path,
+    sole_pose,
+    stabilized_targets,
+)
 
 LEFT, RIGHT = np.array([0.0, 0.1]), np.array([0.0, -0.1])
 
@@ -286,6 +296,30 @@ def test_tracker_lifts_the_swing_foot_mid_step() -> None:
     assert reference.targets.right_contact and not reference.targets.left_contact
     assert reference.targets.left_foot.translation[2] > 0.5 * settings.swing_height
     assert reference.targets.left_foot_velocity is not None
+
+
+def test_stabilized_targets_move_the_com_and_tilt_only_the_held_soles() -> None:
+    """The stabilizer's CoM offset is added; a held sole turns by its (roll, pitch) about its own axes
+    (a turned foot keeps its yaw); the swing foot and its pose stay as the swing trajectory has them;
+    the height offsets act only in double support."""
+    left, right = sole_pose(LEFT, yaw=0.4), sole_pose(RIGHT, z=0.03)
+    targets = IKTargets(np.array([0.0, 0.0, 0.85]), left, right, left_contact=True, right_contact=False)
+    out = StabilizerOutput(
+        np.array([0.01, -0.02]),
+        *(np.zeros(2),) * 4,
+        foot_heights=(0.001, -0.001),
+        foot_tilts=(np.array([0.02, -0.03]), np.array([0.05, 0.05])),
+    )
+    moved = stabilized_targets(targets, out)
+    np.testing.assert_allclose(moved.com, [0.01, -0.02, 0.85])
+    np.testing.assert_allclose(moved.left_foot.translation, left.translation)  # single support: no height
+    expected = left.rotation @ pin.rpy.rpyToMatrix(0.02, -0.03, 0.0)
+    np.testing.assert_allclose(moved.left_foot.rotation, expected, atol=1e-12)
+    assert moved.right_foot.isApprox(right)  # the swing foot
+    assert targets.left_foot.isApprox(left)  # the tracker's targets are not changed in place
+    both = stabilized_targets(IKTargets(targets.com, left, right), out)
+    assert both.left_foot.translation[2] == pytest.approx(0.001)
+    assert both.right_foot.translation[2] == pytest.approx(0.029)
 
 
 def test_tracker_settles_after_a_stop_and_fades_the_lag() -> None:

@@ -21,12 +21,14 @@ al. 2010, Caron et al. 2019):
    (:func:`~humanoid_srf.walking.distribution.distribute_wrench`: forces and a CoP per sole); in single
    support the stance sole carries it all (``z_d`` clamped into that sole).
 4. **Foot-CoP admittance** (foot damping control, Kajita et al. 2010; the CoP admittance of Caron et
-   al. 2019): each loaded sole's roll/pitch target offset ``theta`` (sole frame) obeys
-   ``theta' = A_cop (tau_measured - tau_desired) - theta / leak``, with ``tau`` the contact torque about
-   the sole centre (``tau_x = f (p - c)_y``, ``tau_y = -f (p - c)_x`` in the sole frame) from the
-   measured and the desired force and CoP: the sole gives way to an excess torque, so that a CoP ahead
-   of the desired one lifts the toes (the ankle servo then presses the heel) and the measured CoP
-   follows the desired one.  A foot in the air restarts from a flat sole.
+   al. 2019): each loaded sole's roll/pitch target offset (sole frame) is
+   ``theta + C_cop e`` with ``theta' = A_cop e - theta / leak`` and ``e = tau_measured - tau_desired``,
+   ``tau`` the contact torque about the sole centre (``tau_x = f (p - c)_y``, ``tau_y = -f (p - c)_x``
+   in the sole frame) from the measured and the desired force and CoP: the sole gives way to an excess
+   torque (damping ``A_cop``, compliance ``C_cop``).  A CoP ahead of the desired one lifts the toes of
+   the IK's sole; the real sole stays on the floor, so the stiff ankle servo leans the shank forward
+   instead, and the CoM acceleration this asks for moves the CoP back.  A foot in the air restarts
+   from a flat sole.
 5. **Foot force difference control** (double support, Kajita et al. 2010): the feet's height
    difference follows the error of ``f_L - f_R`` against the distribution's.
 
@@ -52,14 +54,19 @@ if TYPE_CHECKING:  # the estimator imports MuJoCo; the settings (and the CLI) im
 
 @dataclass(frozen=True)
 class StabilizerGains:
-    """Gains of :class:`Stabilizer` (defaults: see the README's sensitivity table).
+    """Gains of :class:`Stabilizer`; the reasons and the measurements behind each default are in the
+    README's sensitivity table (20 s at 0.3 m/s and 15 s at 0.4 m/s, talos, one gain changed at a time).
 
     Attributes:
         enabled: False passes the plan through (the IK target is the plan's CoM).
-        dcm_gain: ``k_dcm`` [-], ZMP shift per metre of DCM error.
+        dcm_gain: ``k_dcm`` [-], ZMP shift per metre of DCM error; 1.5: the DCM error decays in
+            ``1 / (0.5 omega)`` = 0.59 s.  With the CoP following ``z_d`` (foot-CoP admittance), 2.0
+            pulled the CoP off the plan more than it caught up on the DCM (CoP 17.6 against 15.2 mm
+            median, DCM 5.1 mm either way, 20 s at 0.3 m/s); 1.0 (no DCM feedback within a sample, the
+            error neither grows nor decays) tracks the CoP best (13.4 mm) but leaves the DCM to the MPC.
         zmp_admittance: ``k_zmp`` [-], CoM acceleration per ZMP error, in units of ``omega^2``.
         return_frequency: ``w_n`` [rad/s] of the spring-damper returning the CoM offset to zero.
-        zmp_filter: time constant [s] of the low-pass on the measured ZMP.
+        zmp_filter: time constant [s] of the low-pass on the measured ZMP (and on each sole's torque).
         max_offset: bound [m] on each component of the CoM offset.
         polygon_margin: ``z_d`` is kept this far inside the support polygon [m].
         reset_at_sample: restart the CoM offset at each MPC sample (the plan restarts from the measured
@@ -68,17 +75,28 @@ class StabilizerGains:
             feet's height difference moves at this rate per newton of error of ``f_L - f_R`` (0: off).
         force_difference_leak: time constant [s] with which that height difference returns to zero.
         cop_admittance: ``A_cop`` [rad/(N m s)] of the foot-CoP admittance: roll/pitch rate of a loaded
-            sole's target per N m of torque error (0: off).
-        cop_leak: time constant [s] with which a sole's tilt returns to flat.
-        max_foot_tilt: bound [rad] on each of a sole's roll and pitch offsets.
+            sole's target per N m of torque error (0: off).  0.002: a 2 cm CoP error under the weight
+            (900 N, 18 N m) tilts the sole by 0.36 mrad per 10 ms tick, ~4 mrad (the median tilt
+            walking) in a step's 0.1 s sample.  Halved or doubled it tracks the CoP 1-2 mm worse; off,
+            4.4 mm worse (median) and 14 mm (p95) at 0.3 m/s.
+        cop_compliance: ``C_cop`` [rad/(N m)]: roll/pitch of a loaded sole's target per N m of torque
+            error, at once (0: off).  1e-4: 1.8 mrad for the 2 cm error above, the part of the answer
+            the damping term would take ~50 ms to build; 1.6 mm (median) better than without, 2e-4 is
+            2.3 mm worse.
+        cop_leak: time constant [s] with which a sole's tilt returns to flat.  0.5 s: long against
+            the CoP errors (a 0.1 s sample), short against a stance (0.6 s), so that a stance does not
+            end on a tilt left by an old error; 0.25 and 1 s change the CoP tracking by under 2 mm.
+        max_foot_tilt: bound [rad] on each of a sole's roll and pitch offsets.  0.05: a safety bound,
+            4.5 x the largest tilt walking 15 s at 0.4 m/s (11 mrad).
         wrench_distribution: in double support, the desired force and CoP of each sole come from
             :func:`~humanoid_srf.walking.distribution.distribute_wrench` (the force difference control
             uses its forces, the CoP admittance its CoPs); False: the point-foot pressure ratio
-            (:func:`desired_force_difference`) and no CoP admittance in double support.
+            (:func:`desired_force_difference`) and no CoP admittance in double support (CoP 1.9 mm
+            worse at 0.3 m/s, 4.3 mm at 0.4 m/s).
     """
 
     enabled: bool = True
-    dcm_gain: float = 2.0
+    dcm_gain: float = 1.5
     zmp_admittance: float = 1.0
     return_frequency: float = 0.0
     zmp_filter: float = 0.02
@@ -87,8 +105,8 @@ class StabilizerGains:
     reset_at_sample: bool = True
     force_difference_admittance: float = 0.0
     force_difference_leak: float = 0.1
-    cop_admittance: float = 0.0
-    cop_compliance: float = 0.0
+    cop_admittance: float = 0.002
+    cop_compliance: float = 1e-4
     cop_leak: float = 0.5
     max_foot_tilt: float = 0.05
     wrench_distribution: bool = True
@@ -124,7 +142,7 @@ class StabilizerOutput:
     dcm_reference: np.ndarray
     dcm_measured: np.ndarray
     foot_heights: tuple[float, float] = (0.0, 0.0)
-    foot_tilts: tuple[np.ndarray, np.ndarray] = (np.zeros(2), np.zeros(2))
+    foot_tilts: tuple[np.ndarray, np.ndarray] = field(default_factory=lambda: (np.zeros(2), np.zeros(2)))
     foot_cops: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))
 
 
