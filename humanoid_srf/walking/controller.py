@@ -7,7 +7,8 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
     every T:  PlannerStep.advance ── foot switch? ─► Tracker.reanchor, PlannerStep.land (measured sole)
               Supervisor.update(t, gait) ── STANDING? ─► Tracker.start_settling
               Measurement ─► lipm_state ─► PlannerStep.solve(state, Tracker.velocity_reference) ─► plan
-    Tracker.reference(t, sub, plan, gait) ─► IK targets ─► WholeBodyIK ─► TalosPlant.actuate (physics)
+    Tracker.reference(t, sub, plan, gait) ─► IK targets ─► Stabilizer.update ─► stabilized_targets
+        ─► WholeBodyIK ─► TalosPlant.actuate (physics)
     StateEstimator.measure ─► Measurement ─► WalkMetrics, fall_reason, frame record
 """
 
@@ -18,6 +19,7 @@ import numpy as np
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
 from humanoid_srf.params import WalkingConfig
+from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import StateEstimator
@@ -72,7 +74,8 @@ class WalkingController:
         self.timeline = timeline
         self.supervisor = Supervisor(settings, self.ik_dt, timeline)
         self.metrics = WalkMetrics(disturbance=config.disturbance.vector)
-        self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt)
+        half_sole = (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)  # the sole box MuJoCo simulates
+        self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt, half_sole)
         self.last_stabilizer: StabilizerOutput | None = None
         self.time = 0.0
         """Walking time reached [s] (after the weight shift)."""

@@ -26,14 +26,13 @@ from dataclasses import dataclass
 import numpy as np
 import proxsuite
 
-#: Weight [m] of the pressure-ratio term against the ankle torques (per unit of ``F``): a 1 % ratio
-#: deviation costs as much as a 1 mm CoP offset in a sole, so the ratio yields to the torques only
-#: where the torques would be large (a ZMP far from the segment between the sole centres).
+#: ``rho`` [m], weight of the pressure-ratio term against the ankle torques (per unit of ``F``): a 1 %
+#: ratio deviation costs as much as a 1 mm CoP offset in a sole.  The torques dominate; the ratio term
+#: picks, among splits of nearly equal torques, the one nearest the point-foot ratio (and makes the
+#: QP strictly convex in the forces).
 RATIO_WEIGHT = 0.1
 #: Below this share of the total force [-] a foot is unloaded: its CoP is set at its centre.
 UNLOADED = 1e-3
-#: Smallest share of the total force a foot is given [-] (a foot in double support stays loaded).
-MIN_SHARE = 0.0
 
 
 @dataclass(frozen=True)
@@ -91,8 +90,8 @@ def distribute_wrench(
         rows = slice(4 * foot, 4 * foot + 4)
         C[rows, 2 + 2 * foot : 4 + 2 * foot] = np.vstack([axes, -axes])
         C[rows, foot] = -np.r_[half, half]  # u.t - a f <= 0, v.t - b f <= 0, and the opposite sides
-    lower = np.r_[MIN_SHARE, MIN_SHARE, np.full(4, -np.inf)]
-    upper = np.r_[1.0 - MIN_SHARE, 1.0 - MIN_SHARE, np.full(4, np.inf)]
+    lower = np.r_[0.0, 0.0, np.full(4, -np.inf)]  # f_i >= 0 (the moments are bounded by the soles)
+    upper = np.r_[1.0, 1.0, np.full(4, np.inf)]
     qp = proxsuite.proxqp.dense.QP(6, 3, 8, True)
     qp.settings.eps_abs = 1e-10
     qp.settings.eps_rel = 0.0

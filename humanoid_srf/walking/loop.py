@@ -9,6 +9,8 @@ per-tick data flow):
 * :mod:`~humanoid_srf.walking.planner_step` -- gait advance, foot switch, projection onto X, MPC;
 * :mod:`~humanoid_srf.walking.tracker` -- IK targets from the plan (swing foot, lag, velocity integral,
   settling);
+* :mod:`~humanoid_srf.walking.stabilizer` -- offsets of the IK targets from the measured contact
+  wrenches (DCM feedback, wrench distribution, foot-CoP and CoM admittance);
 * :mod:`~humanoid_srf.walking.supervisor` -- the command, the phases of the walk, fall detection;
 * :mod:`~humanoid_srf.walking.metrics` -- the summary;
 * :mod:`~humanoid_srf.walking.telemetry` -- the plain records (:mod:`humanoid_srf.records`) emitted

@@ -44,7 +44,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from humanoid_srf.lipm import capture_point, state_capture_point, state_cop
-from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
+from humanoid_srf.params import TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH
 from humanoid_srf.walking.distribution import distribute_wrench, pressure_ratio
 from humanoid_srf.walking.geometry import clamp_to_polygon, sole_rectangle
 
@@ -146,7 +146,9 @@ class StabilizerOutput:
     foot_cops: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))
 
 
-#: A sole carrying less than this normal force [N] is not loaded: its CoP says nothing.
+#: A sole carrying less than this normal force [N] is not loaded (no admittance, no share in the
+#: distribution): 2 % of Talos's weight, what a sole carries for a tick or two at touch-down and
+#: lift-off, when its CoP (a torque over a small force) is mostly noise.
 MIN_FOOT_FORCE = 20.0
 
 
@@ -161,11 +163,14 @@ def sole_torque(force: float, cop: np.ndarray, centre: np.ndarray, yaw: float) -
 
 @dataclass
 class Stabilizer:
-    """ZMP tracking by DCM feedback and CoM admittance (see the module docstring)."""
+    """ZMP tracking by DCM feedback, wrench distribution, foot-CoP and CoM admittance and foot force
+    difference control (see the module docstring)."""
 
     gains: StabilizerGains
     omega: float
     dt: float
+    sole_half_size: tuple[float, float] = (TALOS_SOLE_LENGTH / 2, TALOS_SOLE_WIDTH / 2)
+    """Half length and half width [m] of a sole (its CoP bounds)."""
     offset: np.ndarray = field(default_factory=lambda: np.zeros(2))
     rate: np.ndarray = field(default_factory=lambda: np.zeros(2))
     zmp_filtered: np.ndarray | None = None
@@ -243,15 +248,13 @@ class Stabilizer:
         if all(loaded):
             total = float(forces.sum())
             if self.gains.wrench_distribution:
-                split = distribute_wrench(
-                    zmp_desired, total, centres, yaws, (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
-                )
+                split = distribute_wrench(zmp_desired, total, centres, yaws, self.sole_half_size)
                 return split.forces, split.cops
             difference = desired_force_difference(zmp_desired, *centres, total)
             return np.array([total + difference, total - difference]) / 2.0, cops
         for foot in range(2):
             if loaded[foot]:
-                sole = sole_rectangle(centres[foot], SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, yaws[foot])
+                sole = sole_rectangle(centres[foot], *self.sole_half_size, yaws[foot])
                 cops[foot] = clamp_to_polygon(zmp_desired, sole, self.gains.polygon_margin)
         return forces, cops
 
