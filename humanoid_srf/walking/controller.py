@@ -7,19 +7,19 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
     every T:  PlannerStep.advance ── foot switch? ─► Tracker.reanchor, PlannerStep.land (measured sole)
               Supervisor.update(t, gait) ── STANDING? ─► Tracker.start_settling
               Measurement ─► lipm_state ─► PlannerStep.solve(state, Tracker.velocity_reference) ─► plan
-    Tracker.reference(t, sub, plan, gait) ─► IK targets ─► WholeBodyIK ─► TalosPlant.actuate (physics)
+    Tracker.reference(t, sub, plan, gait) ─► IK targets ─► Stabilizer.update ─► stabilized_targets
+        ─► WholeBodyIK ─► TalosPlant.actuate (physics)
     StateEstimator.measure ─► Measurement ─► WalkMetrics, fall_reason, frame record
 """
 
 from __future__ import annotations
-
-import dataclasses
 
 import numpy as np
 
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
 from humanoid_srf.params import WalkingConfig
+from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import StateEstimator
@@ -30,7 +30,7 @@ from humanoid_srf.walking.settings import WalkSettings, pushes_force, pushes_wre
 from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerOutput
 from humanoid_srf.walking.supervisor import Supervisor, WalkMode, fall_reason
 from humanoid_srf.walking.telemetry import Sink, frame_record, plan_record
-from humanoid_srf.walking.tracker import Tracker, TrackingReference, ik_sole_centre
+from humanoid_srf.walking.tracker import Tracker, TrackingReference, ik_sole_centre, stabilized_targets
 
 #: The modes in which the stabilizer acts (standing after a stop follows a double-support settle path).
 _STABILIZED = (WalkMode.WALKING, WalkMode.STOPPING)
@@ -74,7 +74,8 @@ class WalkingController:
         self.timeline = timeline
         self.supervisor = Supervisor(settings, self.ik_dt, timeline)
         self.metrics = WalkMetrics(disturbance=config.disturbance.vector)
-        self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt)
+        half_sole = (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)  # the sole box MuJoCo simulates
+        self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt, half_sole)
         self.last_stabilizer: StabilizerOutput | None = None
         self.time = 0.0
         """Walking time reached [s] (after the weight shift)."""
@@ -112,15 +113,10 @@ class WalkingController:
             self.measurement,
             self.measurement.support_polygon(),
             active=self.supervisor.mode in _STABILIZED,
+            planned_contacts=(reference.targets.left_contact, reference.targets.right_contact),
         )
         self.last_stabilizer = stabilized
-        targets = dataclasses.replace(
-            reference.targets, com=reference.targets.com + np.r_[stabilized.com_offset, 0.0]
-        )
-        if targets.left_contact and targets.right_contact:  # double support in the plan
-            targets.left_foot.translation[2] += stabilized.foot_heights[0]
-            targets.right_foot.translation[2] += stabilized.foot_heights[1]
-        self._actuate(targets)
+        self._actuate(stabilized_targets(reference.targets, stabilized))
         self.time = t + self.ik_dt
         self._observe(index, reference, command)
         return self.fall
