@@ -120,8 +120,8 @@ class TurningCertificate:
         verdict = "HOLDS" if self.holds else "DOES NOT HOLD"
         tail = "" if failure is None else f" (first failure: {failure[0].label()}: {failure[1].verdict})"
         lines.append(
-            f"strong recursive feasibility (6) while turning: {verdict} (tol {TURNING_TOL:g} m){tail}; "
-            f"{len(self.cases)} transitions, {self.seconds:.1f} s"
+            f"strong recursive feasibility (6) while turning: {verdict}{tail}; "
+            f"{len(self.cases)} transitions, {self.seconds:.1f} s, tol {TURNING_TOL:g} m"
         )
         return "\n".join(lines)
 
