@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -252,3 +253,11 @@ def test_commands_import_no_simulator():
     )
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=False)
     assert result.returncode == 0, result.stderr
+
+
+def test_the_example_turning_timeline_mixes_turns_of_both_signs():
+    """examples/turning_timeline.toml (the README's mixed-timeline walk) parses, and turns both ways."""
+    path = Path(__file__).resolve().parent.parent / "examples" / "turning_timeline.toml"
+    timeline = CommandTimeline.load(path)
+    rates = [e.yaw_rate for e in timeline.entries]
+    assert min(rates) < 0.0 < max(rates) and rates[-1] == 0.0
