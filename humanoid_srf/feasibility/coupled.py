@@ -68,6 +68,9 @@ MAX_OUTER_VERTICES = 200_000
 #: W_kappa, so the verdict on P's vertices stays sound; only such a vertex's witness is this inexact
 #: (reported as ``member_residuals``).  Seen on turned switch transitions, ~1e-9 m.
 STALL_TOL = 1e-7
+#: HiGHS feasibility tolerance of the LPs over W after a cut failed to remove its vertex
+#: (:meth:`_Oracle.tighten`; the default is :data:`~humanoid_srf.feasibility.lp.SOLVER_TOLERANCE`).
+STRICT_LP_TOLERANCE = 1e-10
 #: Most rounds of cuts before the enumeration is refused.
 MAX_ROUNDS = 200
 #: Relative float rounding allowed in the evaluation of a dual bound (a few ulps of the sums).
@@ -92,6 +95,7 @@ class _Oracle:
     zmax: np.ndarray = field(default_factory=lambda: np.zeros(0))
     member: LinearProgram | None = None
     lps: int = 0
+    strict: bool = False
 
     def __post_init__(self) -> None:
         b = self.block
@@ -100,8 +104,24 @@ class _Oracle:
         A_rest = self.A[:, self.rest]
         cost = np.zeros(len(self.rest) + 1)
         cost[-1] = 1.0
+        self.member_cost = cost
         self.member = LinearProgram(np.hstack([A_rest, -np.ones((len(b.d), 1))]), b.d, cost, strategy="dual")
         self.zmax = self._z_bounds()
+
+    def tighten(self) -> bool:
+        """Solve the LPs over W from now on at :data:`STRICT_LP_TOLERANCE` (fresh HiGHS instances);
+        False when already done.  A rigorous cut can fail to remove its vertex when the duals of a
+        1e-9-tolerance solve are too loose (seen once in 802 turning transitions: 2.2e-6 m outside W)."""
+        if self.strict:
+            return False
+        b = self.block
+        self.strict = True
+        self.lp = LinearProgram(self.A, b.d, strategy="primal", tolerance=STRICT_LP_TOLERANCE)
+        member_rows = np.hstack([self.A[:, self.rest], -np.ones((len(b.d), 1))])
+        self.member = LinearProgram(
+            member_rows, b.d, self.member_cost, strategy="dual", tolerance=STRICT_LP_TOLERANCE
+        )
+        return True
 
     def _z_bounds(self) -> np.ndarray:
         """``max |z_j|`` over W for every variable (2 LPs each; ``inf`` if unbounded)."""
@@ -242,6 +262,10 @@ def _cut_until_members(
             worst = max(c[0] for c in cuts)
             if worst <= STALL_TOL:
                 return  # P (still outside W_kappa: every cut is valid) is kept as the outer polytope
+            if oracle.tighten():  # once: the same vertices' memberships and cuts at strict tolerances
+                for _, key, _ in cuts:
+                    members.pop(key, None)
+                continue
             raise CoupledStopError(
                 "error", f"a cut from the membership LP did not cut off its vertex ({worst:.3g} m outside W)"
             )
