@@ -357,12 +357,6 @@ def _increments(config: WalkingConfig, increments: tuple[float, ...] | None) -> 
     return tuple(float(v) for v in increments)
 
 
-def _violation(cs: ConstraintSet, U: np.ndarray, upper: np.ndarray, b_eq: np.ndarray) -> float:
-    """Largest violation [m] of ``F U <= upper`` and ``F_eq U = b_eq`` (the rows at a given state)."""
-    inequality = float(np.max(cs.F @ U - upper, initial=-np.inf))
-    return max(inequality, float(np.max(np.abs(cs.F_eq @ U - b_eq), initial=-np.inf)))
-
-
 @dataclass(frozen=True)
 class _PhaseCost:
     """The cost (module docstring) at one phase, as the yaw increments enter it: ``H`` and ``G_x`` do
@@ -555,7 +549,7 @@ class WalkingMPC:
             self.fallbacks += 1
             fallback = _new_solver(data.H.shape[0], len(b_eq), len(upper), eps_abs=FEASIBILITY_TOL / 10)
             fallback.init(data.H, g, cs.F_eq, b_eq, cs.F, np.full_like(upper, -_INF), upper)
-            U, solved, iterations = self._solve(fallback, cs, upper, b_eq)
+            U, solved, iterations = self._solve(fallback, data.qp, upper, b_eq)
         if not solved:
             raise InfeasibleMPCError(x_world, support_foot, phase, infeasible_groups(cs, x))
         elapsed = time.perf_counter() - start
@@ -563,15 +557,16 @@ class WalkingMPC:
 
     @staticmethod
     def _solve(
-        solver: proxsuite.proxqp.dense.QP, cs: ConstraintSet, upper: np.ndarray, b_eq: np.ndarray
+        solver: proxsuite.proxqp.dense.QP, qp: DenseQP, upper: np.ndarray, b_eq: np.ndarray
     ) -> tuple[np.ndarray, bool, int]:
         """One cold proxsuite solve: ``(U, solved, iterations)``; ``solved`` requires U to meet the
-        constraints."""
+        constraints (the rows of the phase's ``qp``, at these bounds)."""
         solver.settings.initial_guess = proxsuite.proxqp.InitialGuess.NO_INITIAL_GUESS
         solver.solve()
         result = solver.results
         U = np.array(result.x)
-        solved = result.info.status in _ACCEPTED and _violation(cs, U, upper, b_eq) <= FEASIBILITY_TOL
+        violation = qp.violation(U, np.concatenate([b_eq, upper]))
+        solved = result.info.status in _ACCEPTED and violation <= FEASIBILITY_TOL
         return U, solved, int(result.info.iter)
 
     def _make_plan(

@@ -47,7 +47,7 @@ from humanoid_srf.feasibility.exact_dd import (
     dyadic_normal,
     dyadic_offset,
 )
-from humanoid_srf.feasibility.lp import LinearProgram, LPStatus
+from humanoid_srf.feasibility.lp import SOLVER_TOLERANCE, LinearProgram, LPStatus
 from humanoid_srf.feasibility.polytope import Block, Chart, SetStatus, affine_hull, bounding_box
 
 #: A vertex of the outer polytope is a point of W_kappa when its membership LP relaxes the rows (2) by
@@ -101,12 +101,16 @@ class _Oracle:
         b = self.block
         self.A = np.hstack([b.E, b.F])
         self.rest = np.setdiff1d(np.arange(b.n_z), b.projection)
-        A_rest = self.A[:, self.rest]
+        self.member = self._member_lp(SOLVER_TOLERANCE)
+        self.zmax = self._z_bounds()
+
+    def _member_lp(self, tolerance: float) -> LinearProgram:
+        """The membership LP ``min t  s.t.  [E F]_rest z_rest - t <= d - [E F]_v v`` (rhs set per v)."""
+        d = self.block.d
         cost = np.zeros(len(self.rest) + 1)
         cost[-1] = 1.0
-        self.member_cost = cost
-        self.member = LinearProgram(np.hstack([A_rest, -np.ones((len(b.d), 1))]), b.d, cost, strategy="dual")
-        self.zmax = self._z_bounds()
+        rows = np.hstack([self.A[:, self.rest], -np.ones((len(d), 1))])
+        return LinearProgram(rows, d, cost, strategy="dual", tolerance=tolerance)
 
     def tighten(self) -> bool:
         """Solve the LPs over W from now on at :data:`STRICT_LP_TOLERANCE` (fresh HiGHS instances);
@@ -114,13 +118,9 @@ class _Oracle:
         1e-9-tolerance solve are too loose (seen once in 802 turning transitions: 2.2e-6 m outside W)."""
         if self.strict:
             return False
-        b = self.block
         self.strict = True
-        self.lp = LinearProgram(self.A, b.d, strategy="primal", tolerance=STRICT_LP_TOLERANCE)
-        member_rows = np.hstack([self.A[:, self.rest], -np.ones((len(b.d), 1))])
-        self.member = LinearProgram(
-            member_rows, b.d, self.member_cost, strategy="dual", tolerance=STRICT_LP_TOLERANCE
-        )
+        self.lp = self.block.lp(STRICT_LP_TOLERANCE)
+        self.member = self._member_lp(STRICT_LP_TOLERANCE)
         return True
 
     def _z_bounds(self) -> np.ndarray:

@@ -45,7 +45,7 @@ class ExactMargin:
     @property
     def exact(self) -> bool:
         """True when the basis is exactly optimal: ``lower == upper`` up to the outward rounding."""
-        return self.lower == self.upper or math.nextafter(self.lower, math.inf) >= self.upper
+        return math.nextafter(self.lower, math.inf) >= self.upper
 
 
 def _q(x: float) -> flint.fmpq:

@@ -48,11 +48,11 @@ class _PrimalFallback:
     2.3e-12 m (scipy agrees); the primal simplex found it."""
 
     def __init__(self, A: np.ndarray, cost: np.ndarray) -> None:
-        self._lp = LinearProgram(A, np.zeros(A.shape[0]), cost=cost, strategy="primal")
+        self.lp = LinearProgram(A, np.zeros(A.shape[0]), cost=cost, strategy="primal")
 
     def solve_from_scratch(self, rhs: np.ndarray) -> LPResult:
-        self._lp.set_row_upper(rhs)
-        return self._lp.solve(cold=True)
+        self.lp.set_row_upper(rhs)
+        return self.lp.solve(cold=True)
 
 
 class MarginLP:
@@ -142,7 +142,7 @@ class MarginLP:
         tightest of each bound kept); None when no solve gives a basis."""
         rhs = self.d_next - self.E_next @ self.successor(v)
         upper, lower, found = float("inf"), float("-inf"), False
-        for lp, cold in ((self._lp, False), (self._fallback()._lp, True), (self._strict(), True)):
+        for lp, cold in ((self._lp, False), (self._fallback().lp, True), (self._strict(), True)):
             lp.set_row_upper(rhs)
             if not lp.solve(cold=cold).optimal:
                 continue

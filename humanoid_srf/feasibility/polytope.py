@@ -23,7 +23,7 @@ import numpy as np
 import scipy.linalg
 
 from humanoid_srf.constraints import Transition
-from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPStatus
+from humanoid_srf.feasibility.lp import SOLVER_TOLERANCE, LinearProgram, LPFailedError, LPStatus
 from humanoid_srf.lipm import STATE_DIM
 
 #: Names of the coordinates of x (16).
@@ -84,9 +84,10 @@ class Block:
     def dim_v(self) -> int:
         return len(self.v_positions)
 
-    def lp(self) -> LinearProgram:
-        """LP over W restricted to the block, ``[E F] z <= d`` (primal simplex: only costs change)."""
-        return LinearProgram(np.hstack([self.E, self.F]), self.d, strategy="primal")
+    def lp(self, tolerance: float = SOLVER_TOLERANCE) -> LinearProgram:
+        """LP over W restricted to the block, ``[E F] z <= d`` (primal simplex: only costs change), at
+        HiGHS feasibility tolerance ``tolerance``."""
+        return LinearProgram(np.hstack([self.E, self.F]), self.d, strategy="primal", tolerance=tolerance)
 
     def cost_on_v(self, direction: np.ndarray) -> np.ndarray:
         """Cost vector on z that equals ``direction^T v``."""
