@@ -56,15 +56,15 @@ def test_straight_walking_uses_no_turn_and_claims_nothing() -> None:
     assert abs(summary.heading_change_rad) < 0.02
 
 
-def test_a_timeline_yaw_rate_ramps_like_the_velocity() -> None:
+def test_a_timeline_yaw_rate_steps_while_the_velocity_ramps() -> None:
     timeline = CommandTimeline(
         (CommandEntry(0.0, 0.1, 0.0, 0.2), CommandEntry(2.0, 0.0, 0.0, -0.2)), ramp=1.0
     )
-    assert timeline.yaw_at(0.5) == pytest.approx(0.1)
-    assert timeline.yaw_at(1.5) == pytest.approx(0.2)
-    assert timeline.yaw_at(2.5) == pytest.approx(0.0)
-    assert timeline.yaw_at(3.5) == pytest.approx(-0.2)
+    assert timeline.yaw_at(-0.1) == 0.0
+    assert timeline.yaw_at(0.0) == timeline.yaw_at(0.5) == timeline.yaw_at(1.99) == 0.2
+    assert timeline.yaw_at(2.0) == timeline.yaw_at(2.5) == timeline.yaw_at(3.5) == -0.2
     np.testing.assert_allclose(timeline.at(0.5), [0.05, 0.0])
+    np.testing.assert_allclose(timeline.at(2.5), [0.05, 0.0])
     limited, clipped = timeline.yaw_limited(0.15)
     assert clipped and limited.yaw_rates() == [0.15, -0.15]
     assert timeline.yaw_limited(1.0) == (timeline, False)

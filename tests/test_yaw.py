@@ -27,7 +27,7 @@ from humanoid_srf.params import (
     YawParameters,
     talos,
 )
-from humanoid_srf.schedule import Phase, Side, cycle_phases
+from humanoid_srf.schedule import Phase, Side, cycle_phases, foot_sides
 from humanoid_srf.yaw import (
     advance_increments,
     allowed_levels,
@@ -316,6 +316,30 @@ def test_the_turning_cases_cover_every_pair_the_walk_schedules() -> None:
         x = A @ x + B @ planner.solve(x, np.zeros(2)).plan.jerk
     assert len(seen) > 40
     assert any(len(set(b)) > 1 for _, b, _ in seen)  # neighbour changes happened
+
+
+@pytest.mark.parametrize("rate", [0.3, -0.3, 0.1])
+def test_a_turn_commanded_from_standing_starts_with_the_first_step(rate) -> None:
+    """Before the first plan the predicted steps take the schedule's increments (one level of Theta
+    per step from the standing foot's 0), a tuple the certificate of turning covers; the first plan
+    turns its footsteps by them; once planned, the steps in the horizon are committed."""
+    from humanoid_srf.gait import initial_gait
+    from humanoid_srf.simulation import standing_state
+    from humanoid_srf.walking.planner_step import PlannerStep
+    from humanoid_srf.yaw import turning_cases
+
+    gait = initial_gait(CONFIG)
+    planner = PlannerStep(CONFIG, gait)
+    planner.schedule_first_steps(rate)
+    first_side = foot_sides(gait.phase, CONFIG.mpc.steps + 1)[1]
+    expected = tuple(yaw_schedule([rate] * CONFIG.mpc.steps, first_side, CONFIG.mpc.step_duration, YAW))
+    assert planner.increments == expected and any(expected)
+    assert expected[0] == pytest.approx(math.copysign(0.1, rate))  # one level from the standing 0
+    assert any(t == expected for t, _ in turning_cases(gait.phase, CONFIG.mpc, YAW))
+    plan = planner.solve(standing_state(gait), np.zeros(2)).plan
+    np.testing.assert_allclose(plan.footstep_yaws, np.cumsum(expected))
+    with pytest.raises(RuntimeError, match="before the first plan"):
+        planner.schedule_first_steps(rate)
 
 
 @pytest.mark.parametrize("increments", [(0.2, 0.3), (-0.3, -0.2), (0.0, 0.1)])

@@ -2,7 +2,9 @@
 
 A timeline is a list of entries ``(time, vx, vy[, yaw_rate])`` -- from ``time`` [s of walking] on,
 command ``(vx, vy)`` [m/s, in the frame of the support foot] and ``yaw_rate`` [rad/s, counter-clockwise;
-optional, default 0].  The yaw rate ramps like the velocity (:meth:`CommandTimeline.yaw_at`).
+optional, default 0].  The velocity ramps; the yaw rate steps to each entry's value
+(:meth:`CommandTimeline.yaw_at`): the yaw schedule already moves the yaw increment of each step by at
+most one level of Theta (:mod:`humanoid_srf.yaw`), so a ramp of the command would only delay a turn.
 
 Semantics of :meth:`CommandTimeline.at`: the walk starts from rest (value 0).  At entry ``i`` (time
 ``t_i``, value ``v_i``) the command ramps linearly from ``p_i``, the value in force at ``t_i`` (the
@@ -143,8 +145,8 @@ class CommandTimeline:
         return self._value(t)[:2]
 
     def yaw_at(self, t: float) -> float:
-        """The yaw-rate command [rad/s] at walking time ``t`` [s] (zero before 0), ramped like the
-        velocity."""
+        """The yaw-rate command [rad/s] at walking time ``t`` [s] (zero before 0): the value of the
+        entry in force, not ramped (module docstring)."""
         return float(self._value(t)[2])
 
     def _value(self, t: float) -> np.ndarray:
@@ -205,7 +207,9 @@ def _ramped(start: np.ndarray, entry: CommandEntry, t: float, ramp: float) -> np
     Written so that with ``p = 0`` and ``t_i = 0`` it gives the very floats of ``r * v`` (``0 + x`` and
     ``v - 0`` are exact in IEEE arithmetic): a constant timeline reproduces the constant command."""
     rise = 1.0 if ramp == 0.0 else max(0.0, min(1.0, (t - entry.time) / ramp))
-    return start + rise * (entry.value - start)
+    value = start + rise * (entry.value - start)
+    value[2] = entry.yaw_rate  # the yaw rate steps: the yaw schedule ramps the increments itself
+    return value
 
 
 def _check_timeline(entries: tuple[CommandEntry, ...], ramp: float, name: str) -> None:

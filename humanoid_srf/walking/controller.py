@@ -142,6 +142,8 @@ class WalkingController:
         """The MPC sample at walking time ``t``: gait advance, foot switch, mode, plan."""
         measurement, planner, tracker = self.measurement, self.planner, self.tracker
         stopping = self.supervisor.stop_commanded(t)
+        if planner.plan is None and not stopping:
+            planner.schedule_first_steps(self.supervisor.yaw_rate(t))
         if planner.advance(walking=not stopping, yaw_rate=self.supervisor.yaw_rate(t)):
             self._switch_support()
         was_standing = self.supervisor.mode is WalkMode.STANDING

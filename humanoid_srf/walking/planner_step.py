@@ -47,6 +47,7 @@ from humanoid_srf.yaw import (
     heading_error,
     quantise,
     relative_yaws,
+    yaw_schedule,
     zero_increments,
 )
 
@@ -112,6 +113,27 @@ class PlannerStep:
         # is the plan's footstep at a switch (before :meth:`land` replaces it by the measured sole).
         self.nominal_successor = support_frame_state(predicted, self.gait.support_foot, self.gait.support_yaw)
         return self.gait.phase.support != previous
+
+    def schedule_first_steps(self, yaw_rate: float) -> None:
+        """Before the first plan: the m predicted steps take the yaw schedule's increments for the
+        yaw-rate command ``yaw_rate`` [rad/s] (:func:`~humanoid_srf.yaw.yaw_schedule`, from the
+        standing support foot's increment 0, one level of Theta per step) instead of 0, so that a
+        turn commanded from standing starts with the first step rather than with the first step that
+        enters the horizon (a step, about 0.25 rad of a turn in place, later).  The tuple is one the
+        certificate of turning covers (:func:`~humanoid_srf.yaw.turning_cases`: the first step from
+        any level, each next a neighbour); the first plan's feasibility is that plan's own solve.
+
+        Raises:
+            RuntimeError: after the first plan (the steps in the horizon are committed then).
+        """
+        if self.plan is not None:
+            raise RuntimeError("the first steps are scheduled before the first plan only")
+        if yaw_rate == 0.0:
+            return
+        mpc = self.config.mpc
+        first_side = foot_sides(self.gait.phase, mpc.steps + 1)[1]
+        self.increments = tuple(yaw_schedule([yaw_rate] * mpc.steps, first_side, mpc.step_duration, self.yaw))
+        self.increments_used.update(self.increments)
 
     def _advance_increments(self, walking: bool, yaw_rate: float) -> None:
         """The yaw increments one sample later: shifted at a switch, and the step entering the horizon
