@@ -108,3 +108,16 @@ def test_the_walk_counts_the_samples_whose_error_left_the_box():
         metrics.record_one_step_error(w, standing=False)
     metrics.record_one_step_error(outside, standing=True)  # the stand-still is not counted
     assert metrics.outside_disturbance() == 1
+
+
+def test_a_walk_certified_for_a_box_without_acceleration_errors_plans_from_the_plans_acceleration():
+    """With a non-zero D whose c'' half-widths are 0 the loop takes none of the CoP-implied
+    acceleration (the one-step error's c'' coordinate is then 0, inside D); the nominal D = 0 keeps
+    the default share; a given share is used as given."""
+    from humanoid_srf.walking.settings import MEASURED_ACCELERATION, WalkSettings
+
+    assert WalkSettings().acceleration_share(preset("talos_robust")) == 0.0
+    assert WalkSettings().acceleration_share(preset("talos")) == MEASURED_ACCELERATION
+    with_acceleration = preset("talos").with_disturbance(DisturbanceBox.uniform(0.001, 0.01, 0.1))
+    assert WalkSettings().acceleration_share(with_acceleration) == MEASURED_ACCELERATION
+    assert WalkSettings(measured_acceleration=0.3).acceleration_share(preset("talos_robust")) == 0.3

@@ -157,7 +157,7 @@ class WalkingController:
             measurement,
             self.stabilizer.zmp_filtered,
             settings.feedback,
-            settings.measured_acceleration,
+            settings.acceleration_share(self.config),
             settings.acceleration_cop_margin,
         )
         self.metrics.record_one_step_error(planner.one_step_error(state), standing=mode is WalkMode.STANDING)

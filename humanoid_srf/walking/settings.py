@@ -57,6 +57,12 @@ def pushes_wrench(pushes: tuple[Push, ...], t: float) -> np.ndarray:
     return np.zeros(6) if force is None else np.r_[force, 0.0, 0.0, 0.0, 0.0]
 
 
+#: Default share of the CoP-implied CoM acceleration in the MPC's initial state (configurations
+#: without a disturbance box; :meth:`WalkSettings.acceleration_share`).  0.75: at 0.3 m/s, 20 s, the CoP
+#: tracking median is 15.2 mm against 16.5 with 0 (the plan's own acceleration); the old stabilizer
+#: fell at 0.45 m/s with 1 (README sensitivity table).
+MEASURED_ACCELERATION = 0.75
+
 #: Largest yaw-rate command accepted [rad/s]: half a turn per second is no walking command (the yaw
 #: schedule limits the rate it walks far below, see :meth:`~humanoid_srf.params.YawParameters.max_rate`).
 MAX_YAW_RATE = math.pi
@@ -118,8 +124,11 @@ class WalkSettings:
             10 (12 cases fell only with it, 2 only without: a sign-test p of 0.013): the projection
             0.1 mm inside X, with its pull on the unmeasured acceleration, acts as a filter.
         measured_acceleration: share [0, 1] of the CoP-implied CoM acceleration in the MPC's initial
-            state (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.initial_state`); 0.75: 0 tracks
-            the CoP worse (34 vs 28 mm median at 0.3 m/s), 1 falls at 0.45 m/s (README sensitivity).
+            state (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.initial_state`); None (the
+            default): :meth:`acceleration_share`, i.e. 0 when the configuration's disturbance box D
+            is non-zero but allows no acceleration error (then the acceleration is the plan's own, and
+            the one-step error's acceleration coordinate is 0, inside D, by construction), else
+            :data:`MEASURED_ACCELERATION`.
         acceleration_cop_margin: the measured CoP is clamped this far inside the support sole before it
             gives that acceleration [m] (1 cm: constraint (10) wants it in the sole at sample 0).
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
@@ -149,7 +158,7 @@ class WalkSettings:
     max_velocity_correction: float = 0.1
     velocity_integral_leak: float = 60.0
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
-    measured_acceleration: float = 0.75
+    measured_acceleration: float | None = None
     project_every_sample: bool = True
     acceleration_cop_margin: float = 0.01
     model_errors: ModelErrors | None = None
@@ -161,6 +170,18 @@ class WalkSettings:
         if self.commands is not None:
             return self.commands
         return CommandTimeline.constant(self.speed, self.lateral, self.ramp, self.yaw_rate)
+
+    def acceleration_share(self, config: WalkingConfig) -> float:
+        """The share of the CoP-implied acceleration the loop plans from (``measured_acceleration``
+        when given): 0 when ``config.disturbance`` is a non-zero box whose acceleration half-widths are
+        0 (the certificate covers no acceleration error, so the loop does not make one), otherwise
+        :data:`MEASURED_ACCELERATION`."""
+        if self.measured_acceleration is not None:
+            return self.measured_acceleration
+        box = config.disturbance
+        if not box.is_zero and box.x[2] == 0.0 and box.y[2] == 0.0:
+            return 0.0
+        return MEASURED_ACCELERATION
 
     def turns(self) -> bool:
         """Whether the walk is commanded to turn (a yaw rate anywhere in its timeline)."""
@@ -195,7 +216,7 @@ class WalkSettings:
             value = getattr(self.stabilizer, name)
             if not value > 0.0:  # inf is allowed (no leak); nan is not
                 raise ConfigError(f"walk.stabilizer.{name}", f"must be > 0 s, got {value}")
-        if not 0.0 <= self.measured_acceleration <= 1.0:
+        if self.measured_acceleration is not None and not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"
             )
