@@ -5,7 +5,7 @@ Usage: python benchmarks/bench_mpc.py [--duration 20] [--repeats 3] [--walk-dura
 1. The loop's path: what the walking loop does at every sample (:meth:`PlannerStep.solve`), timed
    inside real Talos walks in MuJoCo (the summary's ``mpc_ms_median``), straight and turning in place,
    both ways: the probe solve from the measured state with the projector on faults only, and the
-   projector on every sample (the default, ``WalkSettings.project_every_sample``).
+   projector on every sample (``WalkSettings.project_every_sample``; the default is the probe).
 2. The QP alone (vector update + DAQP solve, :class:`~humanoid_srf.dense_qp.DenseQP`) on the LIPM
    closed loop, per preset, warm (from the phase's last working set) versus cold (a fresh workspace)
    start (the first visit of each phase, which builds its matrices and workspace, is excluded: that is

@@ -5,8 +5,8 @@ Usage: python benchmarks/bench_turning.py [--duration 20] [--repeats 3]
 
 The loop's path is the planner step itself: the gait advance with the yaw schedule, the projector and
 the MPC with the rotated constraints of the yaw increments in force, both ways the walk can run it: the
-projector on every sample (``WalkSettings.project_every_sample``, the default) and the probe solve from
-the state itself with the projector on faults only.  The LIPM closes the loop (the
+projector on every sample (``WalkSettings.project_every_sample``) and the probe solve from the state
+itself with the projector on faults only (the default).  The LIPM closes the loop (the
 next state is ``A x + B kappa``), so no MuJoCo time is counted.  Prints the median and 95th percentile
 over all samples (a sample whose phase and increments are new builds its matrices and solvers) and
 over the samples whose phase and increments were seen before.

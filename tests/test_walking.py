@@ -74,15 +74,16 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: 29.98 mm.  The foot-CoP admittance and the wrench distribution (with dcm_gain 2.0 -> 1.5) moved
 #: them from 0.92700 m, CoP 28.66/69.40 mm, max CoM error 4.52 mm, final speed 0.41300 m/s to these
 #: (+86 mm walked, the CoP error halved), the fault path from 0.94145 m, 29.98 mm to 1.02385 m,
-#: 14.91 mm (test below).  A change of the controller that moves these is a behaviour change:
-#: re-record them in the same commit and say so.
+#: 14.91 mm.  Then the fault path became the default (project_every_sample = False): these are its
+#: figures; the projection on every sample keeps 1.01305 m, 14.49 mm (test below).  A change of the
+#: controller that moves these is a behaviour change: re-record them in the same commit and say so.
 GOLDEN_4S = {
-    "distance_m": (1.0130529, 1e-3),
-    "lateral_m": (-0.0276260, 1e-3),
-    "cop_tracking_median_m": (0.0144920, 1e-4),
-    "cop_tracking_p95_m": (0.0310144, 1e-4),
-    "max_com_error_m": (0.0027756, 1e-4),
-    "final_com_speed_mps": (0.4155669, 1e-3),
+    "distance_m": (1.0238486, 1e-3),
+    "lateral_m": (-0.0278717, 1e-3),
+    "cop_tracking_median_m": (0.0149068, 1e-4),
+    "cop_tracking_p95_m": (0.0326290, 1e-4),
+    "max_com_error_m": (0.0027750, 1e-4),
+    "final_com_speed_mps": (0.4157461, 1e-3),
 }
 
 
@@ -93,13 +94,16 @@ def test_short_walk_reproduces_the_golden_figures(short_walk) -> None:
         assert abs(getattr(summary, key) - value) <= tolerance, (key, getattr(summary, key), value)
 
 
-def test_the_fault_path_loop_plans_from_the_measured_state() -> None:
-    """``project_every_sample=False``: the same 4 s walk plans from every measured state itself (no
-    sample takes the projector) and reproduces its own recorded figures."""
-    summary = walk(talos(), WalkSettings(duration=4.0, project_every_sample=False))
+def test_the_default_loop_plans_from_the_measured_state(short_walk) -> None:
+    """The default (fault path only) plans from every measured state itself: no sample of the 4 s
+    walk takes the projector.  ``project_every_sample=True`` projects all of them and reproduces its
+    own recorded figures."""
+    summary, _, _ = short_walk
     assert not summary.fell and summary.projections == 0
-    assert abs(summary.distance_m - 1.0238486) <= 1e-3
-    assert abs(summary.cop_tracking_median_m - 0.0149068) <= 1e-4
+    every = walk(talos(), WalkSettings(duration=4.0, project_every_sample=True))
+    assert not every.fell and every.projections == every.samples + 1
+    assert abs(every.distance_m - 1.0130529) <= 1e-3
+    assert abs(every.cop_tracking_median_m - 0.0144920) <= 1e-4
 
 
 def test_the_stabilizer_reduces_the_cop_tracking_error(short_walk) -> None:

@@ -117,12 +117,14 @@ class WalkSettings:
             at 0.3 m/s: inf 5.41 m, 60 s 5.35 m, 30 s 5.31 m, 10 s 5.19 m walked.
         pushes: horizontal pushes on the pelvis (they may overlap: their forces add).
         stabilizer: gains of the ZMP stabilizer between plan and IK (:mod:`~humanoid_srf.walking.stabilizer`).
-        project_every_sample: plan from the projection of every measured state onto X (True, the
-            default), or from the measured state itself with the projector only on the fault path
-            (False; :meth:`~humanoid_srf.walking.planner_step.PlannerStep.solve`).  True because on 120
-            paired Monte Carlo cases (seed 0, model errors, 10 s) the fault path fell 20 times against
-            10 (12 cases fell only with it, 2 only without: a sign-test p of 0.013): the projection
-            0.1 mm inside X, with its pull on the unmeasured acceleration, acts as a filter.
+        project_every_sample: plan from the projection of every measured state onto X (True), or
+            from the measured state itself with the projector only on the fault path (False, the
+            default; :meth:`~humanoid_srf.walking.planner_step.PlannerStep.solve`), so that the MPC
+            plans from what was measured and a projection says the certificate did not cover a step.
+            False since the foot-CoP admittance: on the 120 paired Monte Carlo cases of seed 0 (model
+            errors, 10 s) and 60 of seed 1 with pushes, neither falls (with the stabilizer before it,
+            the fault path fell 20 times in 120 against 10), and the CoP tracking median is 24.1
+            against 25.2 mm.
         measured_acceleration: share [0, 1] of the CoP-implied CoM acceleration in the MPC's initial
             state (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.initial_state`); None (the
             default): :meth:`acceleration_share`, i.e. 0 when the configuration's disturbance box D
@@ -159,7 +161,7 @@ class WalkSettings:
     velocity_integral_leak: float = 60.0
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
     measured_acceleration: float | None = None
-    project_every_sample: bool = True
+    project_every_sample: bool = False
     acceleration_cop_margin: float = 0.01
     model_errors: ModelErrors | None = None
     yaw_rate: float = 0.0
