@@ -124,7 +124,7 @@ class WalkSettings:
             False since the foot-CoP admittance: on the 120 paired Monte Carlo cases of seed 0 (model
             errors, 10 s) and 60 of seed 1 with pushes, neither falls (with the stabilizer before it,
             the fault path fell 20 times in 120 against 10), and the CoP tracking median is 24.1
-            against 25.2 mm.
+            against 25.1 mm (24.6 against 23.9 mm with the pushes).
         measured_acceleration: share [0, 1] of the CoP-implied CoM acceleration in the MPC's initial
             state (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.initial_state`); None (the
             default): :meth:`acceleration_share`, i.e. 0 when the configuration's disturbance box D
