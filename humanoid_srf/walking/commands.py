@@ -77,11 +77,6 @@ class CommandEntry:
     def velocity(self) -> np.ndarray:
         return np.array([self.vx, self.vy])
 
-    @property
-    def value(self) -> np.ndarray:
-        """``(vx, vy, yaw_rate)``: what ramps."""
-        return np.array([self.vx, self.vy, self.yaw_rate])
-
 
 @dataclass(frozen=True)
 class CommandTimeline:
@@ -99,7 +94,7 @@ class CommandTimeline:
     def __post_init__(self) -> None:
         object.__setattr__(self, "entries", tuple(self.entries))
         _check_timeline(self.entries, self.ramp, "commands")
-        starts = [np.zeros(3)]  # p_i: the value (vx, vy, yaw_rate) in force when entry i arrives
+        starts = [np.zeros(2)]  # p_i: the velocity (vx, vy) in force when entry i arrives
         for previous, entry in itertools.pairwise(self.entries):
             starts.append(_ramped(starts[-1], previous, entry.time, self.ramp))
         object.__setattr__(self, "_starts", tuple(starts))
@@ -142,18 +137,18 @@ class CommandTimeline:
 
     def at(self, t: float) -> np.ndarray:
         """The command ``(vx, vy)`` [m/s] at walking time ``t`` [s] (zero before 0)."""
-        return self._value(t)[:2]
+        i = self._index(t)
+        return np.zeros(2) if i < 0 else _ramped(self._starts[i], self.entries[i], t, self.ramp)
 
     def yaw_at(self, t: float) -> float:
         """The yaw-rate command [rad/s] at walking time ``t`` [s] (zero before 0): the value of the
         entry in force, not ramped (module docstring)."""
-        return float(self._value(t)[2])
+        i = self._index(t)
+        return 0.0 if i < 0 else self.entries[i].yaw_rate
 
-    def _value(self, t: float) -> np.ndarray:
-        i = bisect.bisect_right(self._times, t + TIME_TOL) - 1
-        if i < 0:
-            return np.zeros(3)
-        return _ramped(self._starts[i], self.entries[i], t, self.ramp)
+    def _index(self, t: float) -> int:
+        """The entry in force at ``t`` (-1 before the first)."""
+        return bisect.bisect_right(self._times, t + TIME_TOL) - 1
 
     def saturated(self, envelope: CommandEnvelope) -> tuple[CommandTimeline, bool]:
         """Every entry saturated by ``envelope.saturate`` (its ``yaw_rate`` kept); ``True`` when any
@@ -207,9 +202,7 @@ def _ramped(start: np.ndarray, entry: CommandEntry, t: float, ramp: float) -> np
     Written so that with ``p = 0`` and ``t_i = 0`` it gives the very floats of ``r * v`` (``0 + x`` and
     ``v - 0`` are exact in IEEE arithmetic): a constant timeline reproduces the constant command."""
     rise = 1.0 if ramp == 0.0 else max(0.0, min(1.0, (t - entry.time) / ramp))
-    value = start + rise * (entry.value - start)
-    value[2] = entry.yaw_rate  # the yaw rate steps: the yaw schedule ramps the increments itself
-    return value
+    return start + rise * (entry.velocity - start)
 
 
 def _check_timeline(entries: tuple[CommandEntry, ...], ramp: float, name: str) -> None:

@@ -52,6 +52,8 @@ class WalkingController:
         self.ik_dt = 1.0 / settings.ik_rate
         self.ticks_per_sample = round(settings.ik_rate * config.mpc.sampling_time)
         self.record_every = max(1, round(settings.ik_rate / settings.record_rate))
+        #: Share of the CoP-implied acceleration in the MPC's initial state (fixed for the walk).
+        self.acceleration_share = settings.acceleration_share(config)
         self.ik = WholeBodyIK(plant.robot, self.ik_dt)
         errors = settings.model_errors
         noise = (errors.velocity_noise, errors.noise_seed) if errors is not None else (0.0, 0)
@@ -141,10 +143,10 @@ class WalkingController:
     def _sample(self, t: float, command: np.ndarray) -> None:
         """The MPC sample at walking time ``t``: gait advance, foot switch, mode, plan."""
         measurement, planner, tracker = self.measurement, self.planner, self.tracker
-        stopping = self.supervisor.stop_commanded(t)
+        stopping, yaw_rate = self.supervisor.stop_commanded(t), self.supervisor.yaw_rate(t)
         if planner.plan is None and not stopping:
-            planner.schedule_first_steps(self.supervisor.yaw_rate(t))
-        if planner.advance(walking=not stopping, yaw_rate=self.supervisor.yaw_rate(t)):
+            planner.schedule_first_steps(yaw_rate)
+        if planner.advance(walking=not stopping, yaw_rate=yaw_rate):
             self._switch_support()
         was_standing = self.supervisor.mode is WalkMode.STANDING
         mode = self.supervisor.update(t, planner.gait.standing)
@@ -157,7 +159,7 @@ class WalkingController:
             measurement,
             self.stabilizer.zmp_filtered,
             settings.feedback,
-            settings.acceleration_share(self.config),
+            self.acceleration_share,
             settings.acceleration_cop_margin,
         )
         self.metrics.record_one_step_error(planner.one_step_error(state), standing=mode is WalkMode.STANDING)
