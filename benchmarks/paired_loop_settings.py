@@ -44,15 +44,7 @@ def walk_arm_case(job: ArmCase) -> dict[str, Any]:
     """Walk ``job`` (module-level, so that the process pool can import it)."""
     from humanoid_srf.walking.loop import walk
 
-    case = job.case
-    settings = WalkSettings(
-        duration=case.duration,
-        commands=case.commands,
-        pushes=case.pushes,
-        model_errors=case.model_errors,
-        **dict(job.overrides),
-    )
-    summary = walk(case.config, settings)
+    summary = walk(job.case.config, job.case.settings(**dict(job.overrides)))
     return {"fell": summary.fell, "cop": summary.cop_tracking_median_m, "projections": summary.projections}
 
 

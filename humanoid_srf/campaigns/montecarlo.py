@@ -45,7 +45,7 @@ from humanoid_srf.executor import CaseFailure, Engine, run_cases
 from humanoid_srf.params import ConfigError, WalkingConfig
 from humanoid_srf.walking.commands import CommandTimeline, random_timeline
 from humanoid_srf.walking.model_errors import ModelErrors
-from humanoid_srf.walking.settings import Push
+from humanoid_srf.walking.settings import Push, WalkSettings
 
 #: Ranges the model errors are drawn from (module docstring).
 PAYLOAD_KG = (0.0, 10.0)
@@ -79,6 +79,17 @@ class MonteCarloCase:
     commands: CommandTimeline
     model_errors: ModelErrors
     pushes: tuple[Push, ...] = ()
+
+    def settings(self, **overrides: Any) -> WalkSettings:
+        """The walk settings of this case (its duration, commands, pushes and model errors), with
+        ``overrides`` of other :class:`~humanoid_srf.walking.settings.WalkSettings` fields."""
+        return WalkSettings(
+            duration=self.duration,
+            commands=self.commands,
+            pushes=self.pushes,
+            model_errors=self.model_errors,
+            **overrides,
+        )
 
     def parameters(self) -> dict[str, Any]:
         return {
@@ -133,13 +144,10 @@ def draw_cases(
 
 def run_case(case: MonteCarloCase) -> dict[str, Any]:
     """Walk one case (no certificate gate: the campaign certifies once); returns its row fields."""
-    from humanoid_srf.walking.loop import WalkSettings, walk
+    from humanoid_srf.walking.loop import walk
 
-    settings = WalkSettings(
-        duration=case.duration, commands=case.commands, pushes=case.pushes, model_errors=case.model_errors
-    )
     started = time.perf_counter()
-    summary = walk(case.config, settings)
+    summary = walk(case.config, case.settings())
     if summary.interrupted:  # stopped mid-walk: not a result (``--resume`` runs it again)
         raise KeyboardInterrupt("interrupted")
     return {
