@@ -376,9 +376,25 @@ class WalkingConfig:
         return _to_plain(self)
 
     def parameter_hash(self) -> str:
-        """SHA-256 of the canonical JSON of the parameters (key of cached certificates)."""
-        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()
+        """SHA-256 of the canonical JSON of all the parameters (what a walk or a campaign ran with)."""
+        return _canonical_hash(self.to_dict())
+
+    def certificate_hash(self) -> str:
+        """SHA-256 of the canonical JSON of the parameters that decide the certificate: all of them but
+        the cost weights (the key of cached certificates).
+
+        Strong recursive feasibility (Definition 1) is a property of the constraints (10)-(13) and of
+        the terminal constraint alone: the cost only picks one point of the feasible set, so retuning
+        ``mpc.weights`` keeps every certificate, the hour-long certificate of turning included.
+        """
+        fields = self.to_dict()
+        fields["mpc"] = {k: v for k, v in fields["mpc"].items() if k != "weights"}
+        return _canonical_hash(fields)
+
+
+def _canonical_hash(fields: dict[str, Any]) -> str:
+    text = json.dumps(fields, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ from humanoid_srf import atomic_io
 from humanoid_srf.cli import main
 from humanoid_srf.feasibility.lp import LPFailedError
 from humanoid_srf.params import talos, to_toml
+from humanoid_srf.walking.gate import cache_entry_name, code_fingerprint
 
 REPO = Path(__file__).resolve().parent.parent
 LINUX_PROC = Path("/proc/self").is_dir()
@@ -254,11 +255,11 @@ def test_a_long_horizon_with_stops_is_decided_or_refused(capsys) -> None:
         b"\xff\xfe",
         b"{" * 100_000,
         b"[" * 100_000 + b"]" * 100_000,
-        b'{"parameter_hash": "H", "version": "V", "holds": true, "summary": "s"}',  # no robot
-        b'{"parameter_hash": "H", "version": "V", "holds": "yes", "summary": "s", "robot": "r"}',
-        b'{"parameter_hash": "H", "version": "V", "holds": true, "summary": 5, "robot": "r"}',
-        b'{"parameter_hash": "H", "version": "V", "holds": true, "summary": "s", "robot": 7}',
-        b'{"parameter_hash": "other", "version": "V", "holds": true, "summary": "s", "robot": "r"}',
+        b'{"certificate_hash": "H", "version": "V", "holds": true, "summary": "s"}',  # no robot
+        b'{"certificate_hash": "H", "version": "V", "holds": "yes", "summary": "s", "robot": "r"}',
+        b'{"certificate_hash": "H", "version": "V", "holds": true, "summary": 5, "robot": "r"}',
+        b'{"certificate_hash": "H", "version": "V", "holds": true, "summary": "s", "robot": 7}',
+        b'{"certificate_hash": "other", "version": "V", "holds": true, "summary": "s", "robot": "r"}',
     ],
 )
 def test_a_bad_cache_entry_is_a_cache_miss(entry: bytes, tmp_path: Path) -> None:
@@ -276,7 +277,7 @@ def test_a_bad_cache_entry_is_a_cache_miss(entry: bytes, tmp_path: Path) -> None
     if isinstance(fields, dict):  # even correctly signed, a malformed entry is a miss
         path.write_text(json.dumps({**fields, "hmac": entry_mac(key, fields)}))
         assert _read_cache(path, "H", "V", key) is None
-    good = {"parameter_hash": "H", "version": "V", "holds": True, "summary": HOLDS_LINE, "robot": "r"}
+    good = {"certificate_hash": "H", "version": "V", "holds": True, "summary": HOLDS_LINE, "robot": "r"}
     path.write_text(json.dumps({**good, "hmac": entry_mac(key, good)}))
     assert _read_cache(path, "H", "V", key).holds
     assert _read_cache(path, "H", "V", bytes(32)) is None  # another key
@@ -316,7 +317,7 @@ def test_a_forged_cache_entry_is_not_trusted(tmp_path: Path) -> None:
     first = walking_certificate(config, tmp_path)
     assert not first.holds and not first.cached
     assert (tmp_path / KEY_NAME).stat().st_mode & 0o777 == 0o600
-    entry = tmp_path / f"{config.parameter_hash()}.json"
+    entry = tmp_path / cache_entry_name(config.certificate_hash(), code_fingerprint())
     data = json.loads(entry.read_text())
     assert walking_certificate(config, tmp_path).cached  # the genuine entry is reused
     forged = {**data, "holds": True, "summary": data["summary"].replace("DOES NOT HOLD", "HOLDS")}
@@ -335,7 +336,7 @@ def shared_cache(tmp_path_factory) -> Path:
     from humanoid_srf.walking.gate import walking_certificate
 
     cache = tmp_path_factory.mktemp("certificates")
-    entry = cache / f"{talos().parameter_hash()}.json"
+    entry = cache / cache_entry_name(talos().certificate_hash(), code_fingerprint())
     entry.write_text("[1, 2, 3]")  # valid JSON, not an object: it used to block every later walk
     verdict = walking_certificate(talos(), cache)
     assert verdict.holds and not verdict.cached
@@ -345,7 +346,7 @@ def shared_cache(tmp_path_factory) -> Path:
 def test_a_walk_is_never_blocked_by_a_bad_cache_entry(shared_cache: Path) -> None:
     from humanoid_srf.walking.gate import walking_certificate
 
-    entry = shared_cache / f"{talos().parameter_hash()}.json"
+    entry = shared_cache / cache_entry_name(talos().certificate_hash(), code_fingerprint())
     assert json.loads(entry.read_text())["holds"] is True  # the bad entry was replaced, atomically
     assert walking_certificate(talos(), shared_cache).cached
     assert not _no_partial_files(shared_cache)

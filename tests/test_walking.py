@@ -18,7 +18,13 @@ from humanoid_srf.cli import main
 from humanoid_srf.params import ConfigError, Polygon, WalkingConfig, save_config, talos
 from humanoid_srf.recording import FrameRecord, PlanRecord
 from humanoid_srf.recording.readback import read_recording, verify_recording
-from humanoid_srf.walking.gate import CertificateRefusedError, certified_walk, walking_certificate
+from humanoid_srf.walking.gate import (
+    CertificateRefusedError,
+    cache_entry_name,
+    certified_walk,
+    code_fingerprint,
+    walking_certificate,
+)
 from humanoid_srf.walking.loop import Push, WalkSettings, walk
 from humanoid_srf.walking.stabilizer import StabilizerGains
 
@@ -205,13 +211,30 @@ def test_certificate_cache_is_keyed_by_parameters(tmp_path: Path) -> None:
     first = walking_certificate(config, tmp_path)
     again = walking_certificate(config, tmp_path)
     assert first.holds and not first.cached and again.cached and again.holds
-    entry = tmp_path / f"{config.parameter_hash()}.json"
+    entry = tmp_path / cache_entry_name(config.certificate_hash(), code_fingerprint())
     assert entry.is_file()
     # A verdict copied under the name of other parameters is never reused for them.
     other = _uncertified_config()
-    (tmp_path / f"{other.parameter_hash()}.json").write_text(entry.read_text())
+    (tmp_path / cache_entry_name(other.certificate_hash(), code_fingerprint())).write_text(entry.read_text())
     verdict = walking_certificate(other, tmp_path)
     assert not verdict.cached and not verdict.holds
+
+
+def test_retuning_the_cost_keeps_the_certificate(tmp_path: Path) -> None:
+    """SRF is a property of the constraints: new cost weights reuse the cached verdict, a new region
+    does not (and each code fingerprint has its own entry, so two versions never overwrite each other)."""
+    config = talos()
+    walking_certificate(config, tmp_path)
+    retuned = dataclasses.replace(config.mpc, weights=dataclasses.replace(config.mpc.weights, cop=1.0))
+    retuned_config = WalkingConfig(config.robot, retuned).validate()
+    assert retuned_config.parameter_hash() != config.parameter_hash()
+    assert retuned_config.certificate_hash() == config.certificate_hash()
+    assert walking_certificate(retuned_config, tmp_path).cached
+    wider = dataclasses.replace(config.robot, com_region=Polygon.centred_rectangle(0.36, 0.32))
+    assert WalkingConfig(wider, config.mpc).validate().certificate_hash() != config.certificate_hash()
+    name = cache_entry_name(config.certificate_hash(), code_fingerprint())
+    assert name != cache_entry_name(config.certificate_hash(), "0" * 64)
+    assert [p.name for p in tmp_path.glob("*.json")] == [name]
 
 
 def test_fall_is_detected() -> None:

@@ -94,8 +94,8 @@ def cmd_verify(args: argparse.Namespace) -> int:
     check_output_dir(args.export, "--export")
     if args.json and args.export and args.json.resolve() == args.export.resolve():
         raise ConfigError("--export", f"is the path of --json ({str(args.json)!r}): name another directory")
-    name, digest = config.robot.name, config.parameter_hash()[:12]
-    print(f"certifying {name} (parameter hash {digest}), method {args.method}", file=sys.stderr)
+    name, digest = config.robot.name, config.certificate_hash()[:12]
+    print(f"certifying {name} (certificate hash {digest}), method {args.method}", file=sys.stderr)
     certificate = certify(
         config,
         method=args.method,

@@ -254,6 +254,7 @@ class Certificate:
         return {
             "parameters": self.config.to_dict(),
             "parameter_hash": self.config.parameter_hash(),
+            "certificate_hash": self.config.certificate_hash(),
             "versions": package_versions(),
             "method": self.method,
             "tol": self.tol,

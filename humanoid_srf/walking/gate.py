@@ -1,10 +1,12 @@
 """The certificate gate: the robot walks only with parameters whose MPC is certified.
 
 :func:`walking_certificate` runs the exact verifier (:func:`humanoid_srf.feasibility.certify`) on the
-walking configuration, or reads a cached verdict keyed by the SHA-256 of the parameters
-(:meth:`~humanoid_srf.params.WalkingConfig.parameter_hash`) *and* a fingerprint of the code that
-defines the certified sets and decides the verdict (:func:`code_fingerprint`).  A cache entry is only
-ever used for the exact parameters it was computed for: its stored hash is re-checked on reading.
+walking configuration, or reads a cached verdict keyed by the SHA-256 of the parameters that decide
+it (:meth:`~humanoid_srf.params.WalkingConfig.certificate_hash`: all but the cost weights) *and* a
+fingerprint of the code that defines the certified sets and decides the verdict
+(:func:`code_fingerprint`).  Both are in the entry's file name (:func:`cache_entry_name`), so verdicts of
+two versions of the code live side by side, and both are re-checked on reading: a cache entry is only
+ever used for the exact parameters and code it was computed for.
 
 Cache entries are authenticated: each carries an HMAC-SHA256 of its fields (canonical JSON) keyed by
 a per-user secret, ``<cache_dir>/.key`` (32 random bytes, created once with mode 0600, trusted only
@@ -45,7 +47,7 @@ class CertificateRefusedError(HumanoidSRFError, RuntimeError):
     def __init__(self, verdict: WalkingCertificate) -> None:
         super().__init__(
             f"refusing to walk: strong recursive feasibility does not hold for {verdict.robot} "
-            f"(parameter hash {verdict.parameter_hash[:12]})\n{verdict.summary}"
+            f"(certificate hash {verdict.certificate_hash[:12]})\n{verdict.summary}"
         )
         self.verdict = verdict
 
@@ -68,7 +70,7 @@ class WalkingCertificate:
     """The verdict the gate decides on, with the human summary of the certificate."""
 
     robot: str
-    parameter_hash: str
+    certificate_hash: str
     holds: bool
     summary: str
     version: str
@@ -81,7 +83,7 @@ class WalkingCertificate:
     def to_json_dict(self) -> dict[str, object]:
         return {
             "robot": self.robot,
-            "parameter_hash": self.parameter_hash,
+            "certificate_hash": self.certificate_hash,
             "holds": self.holds,
             "summary": self.summary,
             "version": self.version,
@@ -113,6 +115,12 @@ def code_fingerprint() -> str:
             version = "absent"
         digest.update(f"{name}=={version}".encode())
     return digest.hexdigest()
+
+
+def cache_entry_name(digest: str, version: str, prefix: str = "") -> str:
+    """File name of the cache entry of the certificate ``digest`` computed by the code ``version``
+    (:func:`code_fingerprint`): ``<prefix><digest>-<first 16 hex digits of version>.json``."""
+    return f"{prefix}{digest}-{version[:16]}.json"
 
 
 def cache_key(cache_dir: Path, create: bool = True) -> bytes | None:
@@ -165,7 +173,7 @@ TURNING_HOLDS_LINE = "strong recursive feasibility (6) while turning: HOLDS;"
 
 
 def _read_cache(
-    path: Path, parameter_hash: str, version: str, key: bytes | None
+    path: Path, certificate_hash: str, version: str, key: bytes | None
 ) -> WalkingCertificate | None:
     """The cached verdict at ``path``, or ``None`` (a cache miss: certify again) when there is no key,
     the entry cannot be read, is not a JSON object with the fields of
@@ -182,14 +190,14 @@ def _read_cache(
     mac = data.pop("hmac", None)
     if not (isinstance(mac, str) and hmac.compare_digest(mac, entry_mac(key, data))):
         return None  # edited, forged or written with another key: never trusted
-    if data.get("parameter_hash") != parameter_hash or data.get("version") != version:
+    if data.get("certificate_hash") != certificate_hash or data.get("version") != version:
         return None  # never reuse a verdict for other parameters or another constraint builder
     robot, holds, summary = data.get("robot"), data.get("holds"), data.get("summary")
     if not (isinstance(robot, str) and isinstance(holds, bool) and isinstance(summary, str)):
         return None
     if holds != _summary_holds(summary):
         return None  # the verdict contradicts its own summary
-    return WalkingCertificate(robot, parameter_hash, holds, summary, version, True)
+    return WalkingCertificate(robot, certificate_hash, holds, summary, version, True)
 
 
 def _summary_holds(summary: str) -> bool:
@@ -252,14 +260,14 @@ def walking_certificate(
     ``cache_dir=None`` disables the cache; so does a key (:func:`cache_key`) that cannot be created
     or is not trusted.  Entries are authenticated by their HMAC (module docstring).
     """
-    digest = config.parameter_hash()
+    digest = config.certificate_hash()
     version = code_fingerprint()
-    path, key = _cache_entry(cache_dir, f"{digest}.json")
+    path, key = _cache_entry(cache_dir, cache_entry_name(digest, version))
     cached = _cached_verdict(path, key, digest, version, progress, "certificate of")
     if cached is not None:
         return cached
     if progress:
-        progress(f"certifying {config.robot.name} (parameter hash {digest[:12]}) with the exact method")
+        progress(f"certifying {config.robot.name} (certificate hash {digest[:12]}) with the exact method")
     box = None if config.disturbance.is_zero else config.disturbance
     certificate = certify(config, method="exact", stopping=True, disturbance=box)
     holds = certificate.holds and certificate.robust_holds is not False
@@ -270,8 +278,9 @@ def walking_certificate(
 
 
 def turning_digest(config: WalkingConfig, yaw_parameters: YawParameters) -> str:
-    """The cache key of a certificate of turning: the parameters and the yaw schedule's Theta and limits."""
-    fields = {"config": config.parameter_hash(), "yaw": dataclasses.asdict(yaw_parameters)}
+    """The cache key of a certificate of turning: the parameters that decide a certificate
+    (:meth:`~humanoid_srf.params.WalkingConfig.certificate_hash`) and the yaw schedule's Theta and limits."""
+    fields = {"config": config.certificate_hash(), "yaw": dataclasses.asdict(yaw_parameters)}
     return hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
 
 
@@ -283,9 +292,9 @@ def cached_turning_certificate(
 ) -> WalkingCertificate | None:
     """The cached certificate of turning for ``config`` and ``yaw_parameters`` (None: not computed,
     or not trusted: see :func:`_read_cache`)."""
-    digest = turning_digest(config, yaw_parameters)
-    path, key = _cache_entry(cache_dir, f"turning-{digest}.json", create=False)
-    return _cached_verdict(path, key, digest, code_fingerprint(), progress, "certificate of turning")
+    digest, version = turning_digest(config, yaw_parameters), code_fingerprint()
+    path, key = _cache_entry(cache_dir, cache_entry_name(digest, version, "turning-"), create=False)
+    return _cached_verdict(path, key, digest, version, progress, "certificate of turning")
 
 
 def require_turning_certificate(
@@ -341,7 +350,7 @@ def turning_walk_certificate(
     :func:`~humanoid_srf.feasibility.turning.certify_turning`, on ``workers``), or reuse the cached
     verdict (same cache, key :func:`turning_digest`)."""
     digest, version = turning_digest(config, yaw_parameters), code_fingerprint()
-    path, key = _cache_entry(cache_dir, f"turning-{digest}.json")
+    path, key = _cache_entry(cache_dir, cache_entry_name(digest, version, "turning-"))
     cached = _cached_verdict(path, key, digest, version, progress, "certificate of turning")
     if cached is not None:
         return cached
