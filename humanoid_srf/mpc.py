@@ -27,6 +27,7 @@ declared infeasible (and diagnosed).
 from __future__ import annotations
 
 import functools
+import math
 import time
 from dataclasses import dataclass, field
 
@@ -82,18 +83,21 @@ def _rotate_states(x: np.ndarray, theta: float) -> np.ndarray:
     return np.concatenate([pairs[..., 0], pairs[..., 1]], axis=-1)
 
 
-def nominal_separation(config: WalkingConfig, lateral_velocity: float) -> float:
+def nominal_separation(
+    config: WalkingConfig, lateral_velocity: float, lateral_step_gain: float = 1.0
+) -> float:
     """Lateral separation [m] of the nominal footsteps ``n_j`` for a lateral velocity command [m/s].
 
-    Walking sideways at ``v``, the nominal steps alternate ``s + v t_s`` (leading foot) and
-    ``s - v t_s`` (trailing foot).  With ``s = delta`` the trailing step is shorter than the step
-    region S allows as soon as ``|v| t_s > delta - y_min(S)``: the MPC then takes the shortest step S
+    Walking sideways at ``v``, the nominal steps alternate ``s + k v t_s`` (leading foot) and
+    ``s - k v t_s`` (trailing foot), ``k`` the lateral step gain of :class:`WalkingMPC` (1: the nominal
+    step of the command itself).  With ``s = delta`` the trailing step is shorter than the step region
+    S allows as soon as ``k |v| t_s > delta - y_min(S)``: the MPC then takes the shortest step S
     allows and the longest the cost pulls it to, and walks slower than commanded.  So ``s`` is widened
     to keep the trailing nominal step ``NOMINAL_STEP_MARGIN`` inside S: ``s = max(delta, y_min +
-    margin + |v| t_s)``.  Only the cost changes (the pull towards ``n_j``), never the constraints.
+    margin + k |v| t_s)``.  Only the cost changes (the pull towards ``n_j``), never the constraints.
     """
     y_min = _step_region_y_min(config.robot.step_region)
-    reach = abs(float(lateral_velocity)) * config.mpc.step_duration
+    reach = lateral_step_gain * abs(float(lateral_velocity)) * config.mpc.step_duration
     return max(config.robot.feet_separation, y_min + NOMINAL_STEP_MARGIN + reach)
 
 
@@ -380,15 +384,19 @@ class _PhaseCost:
     steps: np.ndarray
     signs: np.ndarray
 
-    def gradients(self, thetas: tuple[float, ...], step_duration: float) -> tuple[np.ndarray, np.ndarray]:
+    def gradients(
+        self, thetas: tuple[float, ...], step_duration: float, lateral_step_gain: float = 1.0
+    ) -> tuple[np.ndarray, np.ndarray]:
         """``(G_v, G_s)`` of the gradient ``g = G_x x + G_v v + G_s s`` for the yaws ``thetas`` of the m
-        predicted steps (support frame; zeros: exactly the unturned matrices, ``R = I``)."""
+        predicted steps (support frame; zeros: exactly the unturned matrices, ``R = I``); the nominal
+        step's lateral displacement is ``lateral_step_gain`` times ``v_y t_s``."""
         R = [rotation(t) for t in (0.0, *thetas)]
         G_v = -sum(block @ R[j] for j, block in enumerate(self.velocity))
         G_s = np.zeros(self.H.shape[0])
+        reach = step_duration * np.diag([1.0, lateral_step_gain])
         for j, (block, sign) in enumerate(zip(self.steps, self.signs, strict=True), start=1):
             mean = (R[j - 1] + R[j]) / 2
-            G_v = G_v - step_duration * block @ mean
+            G_v = G_v - block @ mean @ reach
             G_s = G_s - sign * block @ mean[:, 1]
         return G_v, G_s
 
@@ -400,11 +408,23 @@ class WalkingMPC:
         config: validated walking configuration.
         warm_start: start each solve of a phase from the working set of its previous solve (a hot
             start); False: every solve starts cold, in a fresh workspace.
+        lateral_step_gain: ``k`` [-] of the nominal steps ``n_j = (v_x t_s, +-s + k v_y t_s)`` the cost
+            pulls the steps towards (1, the default: the paper's nominal step of the command).  The
+            CoP term of the cost pulls a sideways step in (a wide step asks for a larger CoM sway), so
+            with k = 1 the MPC walks sideways well below its command;
+            :func:`humanoid_srf.simulation.lateral_step_gain` computes the k with which the LIPM closed
+            loop walks its lateral command (the walk's default).  Only the cost changes, never the
+            constraints: the certificate does not depend on k.
     """
 
-    def __init__(self, config: WalkingConfig, warm_start: bool = True) -> None:
+    def __init__(
+        self, config: WalkingConfig, warm_start: bool = True, lateral_step_gain: float = 1.0
+    ) -> None:
+        if not (math.isfinite(lateral_step_gain) and lateral_step_gain > 0.0):
+            raise ValueError(f"lateral_step_gain must be a finite number > 0, got {lateral_step_gain}")
         self.config = config
         self.warm_start = warm_start
+        self.lateral_step_gain = float(lateral_step_gain)
         self._phases: dict[tuple[Phase, tuple[float, ...]], _PhaseQP] = {}
         #: The part of each phase's cost the yaw increments do not change.
         self._costs: dict[Phase, _PhaseCost] = {}
@@ -438,7 +458,7 @@ class WalkingMPC:
             self._costs[phase] = self._phase_cost(phase)
         cost = self._costs[phase]
         thetas = relative_yaws(increments)
-        G_v, G_s = cost.gradients(thetas, cfg.mpc.step_duration)
+        G_v, G_s = cost.gradients(thetas, cfg.mpc.step_duration, self.lateral_step_gain)
         return _PhaseQP(
             constraints=constraints,
             H=cost.H,
@@ -497,8 +517,8 @@ class WalkingMPC:
             data.qp.reset()
 
     def nominal_separation(self, lateral_velocity: float) -> float:
-        """:func:`nominal_separation` of this MPC's configuration."""
-        return nominal_separation(self.config, lateral_velocity)
+        """:func:`nominal_separation` of this MPC's configuration and lateral step gain."""
+        return nominal_separation(self.config, lateral_velocity, self.lateral_step_gain)
 
     def plan(
         self,

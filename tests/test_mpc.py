@@ -268,3 +268,39 @@ def test_the_solved_rows_are_the_builders_bit_for_bit() -> None:
         assert np.array_equal(entry.upper, fresh.d - projector.margin)
         assert np.array_equal(entry.bounds, np.r_[fresh.d_eq, fresh.d])
         assert max(fresh.violation(projection.state, plan.U).values()) <= 1e-6
+
+
+def test_the_lateral_step_gain_scales_the_lateral_step_pull_alone() -> None:
+    """``k`` multiplies ``v_y t_s`` in the nominal step and nothing else: the gradient's forward
+    column and its velocity terms are those of ``k = 1``, the lateral step pull is ``k`` times."""
+    from humanoid_srf.mpc import nominal_separation
+
+    config, k, phase = talos(), 1.6, Phase(3, Side.RIGHT, 2)
+    plain, gained = WalkingMPC(config), WalkingMPC(config, lateral_step_gain=k)
+    a, b = plain._phase_qp(phase), gained._phase_qp(phase)
+    np.testing.assert_array_equal(a.G_v[:, 0], b.G_v[:, 0])
+    velocity_only, _ = plain._costs[phase].gradients(a.thetas, 0.0)
+    pull = a.G_v[:, 1] - velocity_only[:, 1]
+    assert np.any(pull != 0.0)
+    np.testing.assert_allclose(b.G_v[:, 1], velocity_only[:, 1] + k * pull, atol=1e-12)
+    assert gained.nominal_separation(0.05) == pytest.approx(nominal_separation(config, k * 0.05))
+    with pytest.raises(ValueError, match="lateral_step_gain"):
+        WalkingMPC(config, lateral_step_gain=float("nan"))
+
+
+def test_the_calibrated_lateral_step_gain_walks_the_largest_lateral_command() -> None:
+    """With the paper's nominal step (k = 1) the talos MPC walks 0.68 of the largest lateral command
+    the walk applies (the CoP term pulls the wide step in); with the calibrated k it walks it (2 %).
+    hrp2's footstep weight (1e-3) barely pulls the steps: its gain stays 1."""
+    from humanoid_srf.envelope import command_envelope
+    from humanoid_srf.simulation import lateral_step_gain, lateral_walking_ratio
+
+    config = talos()
+    envelope = command_envelope(config)
+    v = envelope.walk_fraction * envelope.radius(np.array([0.0, 1.0]))
+    k = lateral_step_gain(config)
+    assert 1.3 < k < 2.0
+    assert lateral_walking_ratio(config, v, 1.0) < 0.75
+    assert lateral_walking_ratio(config, v, k) == pytest.approx(1.0, abs=0.02)
+    assert lateral_walking_ratio(config, -v, k) == pytest.approx(1.0, abs=0.08)  # started on the right foot
+    assert lateral_step_gain(hrp2()) == 1.0

@@ -81,15 +81,19 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: them from 0.92700 m, CoP 28.66/69.40 mm, max CoM error 4.52 mm, final speed 0.41300 m/s to these
 #: (+86 mm walked, the CoP error halved), the fault path from 0.94145 m, 29.98 mm to 1.02385 m,
 #: 14.91 mm.  Then the fault path became the default (project_every_sample = False): these are its
-#: figures; the projection on every sample keeps 1.01305 m, 14.49 mm (test below).  A change of the
-#: controller that moves these is a behaviour change: re-record them in the same commit and say so.
+#: figures; the projection on every sample keeps 1.01305 m, 14.49 mm (test below).  The calibrated
+#: lateral step gain (WalkSettings.lateral_step_gain, 1.58 for talos; the velocity integral's small
+#: lateral corrections now pull the steps 1.58 times as far) moved the lateral drift from -27.9 to
+#: -32.5 mm and the final speed from 0.41575 to 0.42448 m/s (projection on every sample: CoP median
+#: 14.49 -> 14.30 mm).  A change of the controller that moves these is a behaviour change: re-record
+#: them in the same commit and say so.
 GOLDEN_4S = {
-    "distance_m": (1.0238486, 1e-3),
-    "lateral_m": (-0.0278717, 1e-3),
-    "cop_tracking_median_m": (0.0149068, 1e-4),
-    "cop_tracking_p95_m": (0.0326290, 1e-4),
-    "max_com_error_m": (0.0027750, 1e-4),
-    "final_com_speed_mps": (0.4157461, 1e-3),
+    "distance_m": (1.0242156, 1e-3),
+    "lateral_m": (-0.0325316, 1e-3),
+    "cop_tracking_median_m": (0.0149136, 1e-4),
+    "cop_tracking_p95_m": (0.0325342, 1e-4),
+    "max_com_error_m": (0.0027775, 1e-4),
+    "final_com_speed_mps": (0.4244756, 1e-3),
 }
 
 
@@ -108,8 +112,8 @@ def test_the_default_loop_plans_from_the_measured_state(short_walk) -> None:
     assert not summary.fell and summary.projections == 0
     every = walk(talos(), WalkSettings(duration=4.0, project_every_sample=True))
     assert not every.fell and every.projections == every.samples + 1
-    assert abs(every.distance_m - 1.0130529) <= 1e-3
-    assert abs(every.cop_tracking_median_m - 0.0144920) <= 1e-4
+    assert abs(every.distance_m - 1.0130626) <= 1e-3
+    assert abs(every.cop_tracking_median_m - 0.0142957) <= 1e-4
 
 
 def test_the_stabilizer_reduces_the_cop_tracking_error(short_walk) -> None:
@@ -261,6 +265,8 @@ def test_fall_is_detected() -> None:
         ({"stabilizer": StabilizerGains(cop_compliance=-1e-4)}, "walk.stabilizer.cop_compliance"),
         ({"stabilizer": StabilizerGains(cop_leak=0.0)}, "walk.stabilizer.cop_leak"),
         ({"measured_acceleration": 1.5}, "walk.measured_acceleration"),
+        ({"lateral_step_gain": 0.0}, "walk.lateral_step_gain"),
+        ({"lateral_step_gain": float("inf")}, "walk.lateral_step_gain"),
     ],
 )
 def test_bad_walk_settings_name_the_field(changes: dict, field: str) -> None:
@@ -272,6 +278,18 @@ def test_bad_walk_settings_name_the_field(changes: dict, field: str) -> None:
 def test_walk_cli_rejects_a_bad_output_path(tmp_path: Path, capsys) -> None:
     assert main(["walk", "--out", str(tmp_path / "walk.txt")]) == 2
     assert "--out" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_a_sideways_command_beyond_the_envelope_is_saturated_and_walked(sign: float) -> None:
+    """0.15 m/s sideways (beyond the envelope) walks its saturated command 0.082 m/s for 10 s: at least
+    80 % of that displacement (the lateral step gain; with k = 1 the MPC planned 60-76 %), no fall."""
+    summary = walk(talos(), WalkSettings(duration=10.0, speed=0.0, lateral=sign * 0.15))
+    assert not summary.fell and summary.command_clipped
+    applied = summary.applied_command[1]
+    assert sign * applied == pytest.approx(0.082, abs=2e-3)
+    assert summary.lateral_m / (applied * 10.0) >= 0.8
+    assert abs(summary.distance_m) < 0.1
 
 
 # ------------------------------------------------------------------------------ acceptance (slow)

@@ -156,6 +156,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
         stop_at=args.stop_at,
         pushes=tuple(args.push),
         model_errors=model_errors_from_arguments(args),
+        lateral_step_gain=args.lateral_step_gain,
     ).validate(config)
     cache = cache_from_arguments(args)
     try:
@@ -216,6 +217,14 @@ def register(subparsers: Subparsers) -> None:
         metavar="T,FX,FY[,DURATION]",
         help="push the pelvis at walking time T [s] with the world force (FX, FY) [N] for DURATION [s] "
         "(default 0.1); repeatable",
+    )
+    p.add_argument(
+        "--lateral-step-gain",
+        type=float,
+        metavar="K",
+        help="gain on the lateral nominal step the MPC's cost pulls a sideways step towards (default: "
+        "calibrated on the LIPM so that it walks the largest lateral command; talos 1.58; 1: the "
+        "paper's nominal step); cost only, the certificate does not depend on it",
     )
     _add_model_error_arguments(p)
     p.add_argument("--out", type=Path, help="write a Rerun recording (.rrd)")

@@ -66,7 +66,9 @@ class WalkingController:
         self.base_start = plant.base_position()[:2]
         left, right = self.measurement.left_sole, self.measurement.right_sole
         gait = GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy())
-        self.planner = PlannerStep(config, gait, settings.yaw, settings.project_every_sample)
+        self.planner = PlannerStep(
+            config, gait, settings.yaw, settings.project_every_sample, settings.step_gain(config)
+        )
         self.tracker = Tracker(config, settings, left, right, envelope)
         timeline = settings.timeline()
         self.command_clipped = False

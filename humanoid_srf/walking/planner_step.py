@@ -77,6 +77,7 @@ class PlannerStep:
         gait: GaitState,
         yaw: YawParameters | None = None,
         project_every_sample: bool = False,
+        lateral_step_gain: float = 1.0,
     ) -> None:
         self.config = config
         #: Plan from the projection of every measured state (True), or only on the fault path (False).
@@ -90,7 +91,7 @@ class PlannerStep:
         self.command_heading = gait.support_yaw
         #: Every increment the schedule gave a step (for the summary).
         self.increments_used: set[float] = set()
-        self.mpc = WalkingMPC(config)
+        self.mpc = WalkingMPC(config, lateral_step_gain=lateral_step_gain)
         self.projector = FeasibleStateProjector(config)
         self.gait = gait
         self.plan: MPCPlan | None = None

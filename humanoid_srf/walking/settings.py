@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
+from humanoid_srf.simulation import lateral_step_gain
 from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.model_errors import ModelErrors
 from humanoid_srf.walking.stabilizer import StabilizerGains
@@ -131,6 +132,13 @@ class WalkSettings:
             is non-zero but allows no acceleration error (then the acceleration is the plan's own, and
             the one-step error's acceleration coordinate is 0, inside D, by construction), else
             :data:`MEASURED_ACCELERATION`.
+        lateral_step_gain: ``k`` [-] of the MPC's nominal steps (:class:`~humanoid_srf.mpc.WalkingMPC`:
+            the cost pulls a sideways step towards ``k`` times the command's); None (the default):
+            :meth:`step_gain`, the ``k`` with which the LIPM closed loop walks the largest lateral
+            command the envelope lets through (:func:`humanoid_srf.simulation.lateral_step_gain`;
+            ``talos`` 1.58).  Only the cost: the certificate does not depend on it.  Sensitivity,
+            ``talos``, 10 s at the saturated lateral command 0.082 m/s (left / right): 1 walks 0.49 /
+            -0.62 m, 1.5 0.67 / -0.84 m, 2 0.72 / -0.89 m (README, sideways walking).
         acceleration_cop_margin: the measured CoP is clamped this far inside the support sole before it
             gives that acceleration [m] (1 cm: constraint (10) wants it in the sole at sample 0).
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
@@ -163,6 +171,7 @@ class WalkSettings:
     measured_acceleration: float | None = None
     project_every_sample: bool = False
     acceleration_cop_margin: float = 0.01
+    lateral_step_gain: float | None = None
     model_errors: ModelErrors | None = None
     yaw_rate: float = 0.0
     yaw: YawParameters = field(default_factory=YawParameters)
@@ -184,6 +193,13 @@ class WalkSettings:
         if not box.is_zero and box.x[2] == 0.0 and box.y[2] == 0.0:
             return 0.0
         return MEASURED_ACCELERATION
+
+    def step_gain(self, config: WalkingConfig) -> float:
+        """The MPC's lateral step gain (``lateral_step_gain`` when given, else the LIPM's calibration
+        :func:`~humanoid_srf.simulation.lateral_step_gain` for ``config``)."""
+        if self.lateral_step_gain is not None:
+            return self.lateral_step_gain
+        return lateral_step_gain(config)
 
     def turns(self) -> bool:
         """Whether the walk is commanded to turn (a yaw rate anywhere in its timeline)."""
@@ -222,6 +238,9 @@ class WalkSettings:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"
             )
+        gain = self.lateral_step_gain
+        if gain is not None and not (math.isfinite(gain) and gain > 0.0):
+            raise ConfigError("walk.lateral_step_gain", f"must be a finite number > 0, got {gain}")
         if not (math.isfinite(self.acceleration_cop_margin) and self.acceleration_cop_margin >= 0.0):
             raise ConfigError(
                 "walk.acceleration_cop_margin",
