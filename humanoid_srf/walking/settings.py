@@ -215,25 +215,7 @@ class WalkSettings:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
-        for name in (
-            "dcm_gain",
-            "zmp_admittance",
-            "return_frequency",
-            "zmp_filter",
-            "max_offset",
-            "polygon_margin",
-            "force_difference_admittance",
-            "cop_admittance",
-            "cop_compliance",
-            "max_foot_tilt",
-        ):
-            value = getattr(self.stabilizer, name)
-            if not (math.isfinite(value) and value >= 0.0):
-                raise ConfigError(f"walk.stabilizer.{name}", f"must be a finite number >= 0, got {value}")
-        for name in ("force_difference_leak", "cop_leak"):
-            value = getattr(self.stabilizer, name)
-            if not value > 0.0:  # inf is allowed (no leak); nan is not
-                raise ConfigError(f"walk.stabilizer.{name}", f"must be > 0 s, got {value}")
+        _validate_stabilizer(self.stabilizer)
         if self.measured_acceleration is not None and not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"
@@ -288,3 +270,26 @@ class WalkSettings:
                 "walk.double_support", f"must be in [0, t_s / 2 = {config.mpc.step_duration / 2} s)"
             )
         return self
+
+
+def _validate_stabilizer(gains: StabilizerGains) -> None:
+    """Raise :class:`~humanoid_srf.params.ConfigError` naming the first bad gain (``walk.stabilizer.*``)."""
+    for name in (
+        "dcm_gain",
+        "zmp_admittance",
+        "return_frequency",
+        "zmp_filter",
+        "max_offset",
+        "polygon_margin",
+        "force_difference_admittance",
+        "cop_admittance",
+        "cop_compliance",
+        "max_foot_tilt",
+    ):
+        value = getattr(gains, name)
+        if not (math.isfinite(value) and value >= 0.0):
+            raise ConfigError(f"walk.stabilizer.{name}", f"must be a finite number >= 0, got {value}")
+    for name in ("force_difference_leak", "cop_leak"):
+        value = getattr(gains, name)
+        if not value > 0.0:  # inf is allowed (no leak); nan is not
+            raise ConfigError(f"walk.stabilizer.{name}", f"must be > 0 s, got {value}")
