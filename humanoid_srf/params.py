@@ -493,6 +493,16 @@ def hrp2() -> WalkingConfig:
     return WalkingConfig(robot, mpc).validate()
 
 
+#: Lateral reach of the talos step region S [m] (offset of the new sole from the support sole): the
+#: command envelope's sideways border is ``(0.45 - 0.1544) / (2 t_s) = 0.185`` m/s, so that 0.15 m/s
+#: sideways lies inside its walk fraction (0.166 m/s).  README "Regions that fit Talos".
+TALOS_STEP_LATERAL = 0.45
+#: Lateral half-width of the talos CoM region C [m]: with S's reach, C caps the sideways border of the
+#: envelope at 0.136 m/s with 0.15 (below 0.15 m/s), 0.180 with 0.18 (0.162 at the walk fraction), and
+#: S caps it (0.185) with 0.2: 0.18 is the narrower C that walks 0.15 m/s sideways inside the envelope.
+TALOS_COM_LATERAL = 0.18
+
+
 def talos() -> WalkingConfig:
     """Talos of example-robot-data (``talos_reduced.urdf``) at the CoM height the demo walks at.
 
@@ -502,17 +512,19 @@ def talos() -> WalkingConfig:
 
     Regions (README "Regions that fit Talos"): S reaches 0.35 m forward and 0.2 m back (the HRP-2
     construction with a longer forward reach, so that 0.3 m/s is walked with 0.8 s steps), and laterally
-    from the no-crossing bound (sole width + 2 cm) to 0.30 m (0.09 m/s sideways; walking sideways the IK's
-    hip roll reaches 0.17 rad of its 0.52 rad limit); C is +-0.18 m forward, +-0.15 m sideways.  Wider regions
-    certify but the robot does not yet track the plans they allow (it falls at 0.45 m/s).
+    from the no-crossing bound (sole width + 2 cm) to :data:`TALOS_STEP_LATERAL` (0.45 m); C is +-0.18 m
+    both ways (:data:`TALOS_COM_LATERAL`).  The envelope then reaches 0.18 m/s sideways (C caps it), and
+    walking 0.15 m/s sideways the IK's hip roll reaches 0.35 rad of its 0.52 rad limit (the knees stay in
+    0.86-1.32 rad).  Forward and backward wider regions certify too but the robot does not yet track the
+    plans they allow (it fell at 0.45 m/s with S reaching 0.45 m forward).
     """
     length, width, delta = TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH, 0.2
     robot = RobotGeometry(
         name="talos",
         com_height=TALOS_COM_HEIGHT,
         sole=Polygon.centred_rectangle(length, width),
-        com_region=Polygon.centred_rectangle(0.36, 0.30),
-        step_region=Polygon.rectangle(-0.2, 0.35, width + 0.02, 0.30),
+        com_region=Polygon.centred_rectangle(0.36, 2 * TALOS_COM_LATERAL),
+        step_region=Polygon.rectangle(-0.2, 0.35, width + 0.02, TALOS_STEP_LATERAL),
         feet_separation=delta,
     )
     # CoP weight 10 (not 1e-2) keeps the planned CoP near the sole centre (the full robot's CoP

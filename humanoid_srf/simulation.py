@@ -110,11 +110,12 @@ def lateral_step_gain(config: WalkingConfig) -> float:
     sideways command saturates).
 
     The cost's CoP term pulls a sideways step in (a wide step asks for a larger CoM sway), so with the
-    nominal step of the command (``k = 1``) the MPC walks sideways at a fraction of it (``talos``: 0.68
-    there).  Near that command the ratio walked is affine in ``k`` until S caps the wide step: two
+    nominal step of the command (``k = 1``) the MPC walks sideways at a fraction of it (``talos``: 0.78
+    at 0.162 m/s).  Near that command the ratio walked is affine in ``k`` until S caps the wide step: two
     probe walks (:data:`PROBE_GAINS`) give the line, and ``k`` is where it reaches 1 (``talos``:
-    1.58).  Below the border the ratio is lower (``talos`` with 1.58: 0.93 at 0.06 m/s, 0.56 at 0.02),
-    where the walk's velocity integral has room to make it up; the border is where it has none.
+    1.56, which walks 0.98 of it).  Below the border the ratio differs (``talos`` with 1.56: 1.05 at
+    0.15 m/s, 1.03 at 0.1, 0.92 at 0.06, 0.55 at 0.02), where the walk's velocity integral has room to
+    make it up; the border is where it has none.
     About 0.4 s of QPs, once per configuration.  Returns 1 when the step pull does not move the
     lateral velocity (a ratio change below 1e-3: ``hrp2``, footstep weight 1e-3).
     """

@@ -132,7 +132,9 @@ def test_saturation_clips_each_entry_and_the_ramps_stay_in_the_walk_polygon():
     assert clipped
     assert np.allclose(saturated.entries[0].velocity, [0.9 * 0.4375, 0.0])
     assert saturated.entries[1] == timeline.entries[1]  # inside: unchanged, yaw rate kept
-    assert np.allclose(saturated.entries[2].velocity, [0.0, -0.9 * 0.091])  # talos: (0.30 - 0.1544) / 1.6
+    lateral = ENVELOPE.limits()["right"]  # talos: 0.18003 m/s, C at the samples caps it (test_envelope)
+    assert lateral == pytest.approx(0.18003, abs=1e-5)
+    assert np.allclose(saturated.entries[2].velocity, [0.0, -0.9 * lateral])
     assert saturated.changes() == timeline.changes() and saturated.ramp == timeline.ramp
     for t in np.arange(0.0, 12.0, 0.05):
         assert ENVELOPE.contains(saturated.at(t), ENVELOPE.walk_fraction + 1e-9), t

@@ -109,16 +109,16 @@ def test_hrp2_nominal_step_bound_is_the_hand_computed_rectangle_sampled_in_64_di
     assert _area(nominal) == pytest.approx(0.375 * 0.1375 - 4 * 0.5 * x_cut * y_cut, abs=2e-6)
 
 
-def test_talos_envelope_and_where_the_rough_com_bound_would_cap_it():
-    """talos: S = [-0.2, 0.35] x [0.1544, 0.30] (y_lo = sole width 0.1344 + 0.02), C = [+-0.18] x
-    [+-0.15], delta = 0.2, t_s = 0.8 s.
+def test_former_talos_envelope_and_where_the_rough_com_bound_would_cap_it():
+    """talos before its lateral regions were widened for 0.15 m/s sideways: S = [-0.2, 0.35] x [0.1544,
+    0.30] (y_lo = sole width 0.1344 + 0.02), C = [+-0.18] x [+-0.15], delta = 0.2, t_s = 0.8 s.
 
     Step region (1): vx in [-0.2, 0.35] / 0.8 = [-0.25, 0.4375], |vy| <= (0.30 - 0.1544) / 1.6 =
     0.1456 / 1.6 = 0.091 m/s; diagonals 0.091 sqrt(2) = 0.12869 (0.091 < 0.25).
 
     The continuous C bound (2) caps a step laterally at 2 cy = 0.30, which is S's y_hi: |vy| <= (min(0.30,
     0.30) - 0.1544) / 1.6 = 0.091 m/s, the same as (1) (forward 2 cx = 0.36 > 0.35 and backward -0.36 <
-    -0.2 do not cap either): (2) equals (1) and caps nothing.  It would cap with the former C (+-0.12
+    -0.2 do not cap either): (2) equals (1) and caps nothing.  It would cap with the C before that (+-0.12
     sideways): 2 cy = 0.24 < 0.30, |vy| <= (0.24 - 0.1544) / 1.6 = 0.0535 m/s.  The MPC constrains C at
     the samples only; the sampled gait (3) reaches (1), and the LIPM closed loop with the preset's
     weights under a large command (0.2 m/s sideways) walks it (measured 0.09100 m/s).
@@ -127,11 +127,13 @@ def test_talos_envelope_and_where_the_rough_com_bound_would_cap_it():
     0.8 = 0.0445 (where delta + |vy| t_s = 0.2356 <= 0.30 still holds); beyond, the leading step
     0.1644 + 2 |vy| t_s <= 0.30 gives |vy| <= 0.1356 / 1.6 = 0.08475 m/s, diagonals 0.08475 sqrt(2) =
     0.11985; forward and backward as S.  The walk's lateral limit 0.9 x 0.091 = 0.0819 lies *inside*
-    it, by 0.00285 m/s (with the former S it was 0.00055 m/s outside).
+    it, by 0.00285 m/s.
     """
-    config = PRESETS["talos"]
-    assert np.allclose(config.robot.step_region.bounds(), [[-0.2, 0.1544], [0.35, 0.30]])
-    assert np.allclose(config.robot.com_region.bounds(), [[-0.18, -0.15], [0.18, 0.15]])
+    config = _with(
+        PRESETS["talos"],
+        step_region=Polygon.rectangle(-0.2, 0.35, 0.1544, 0.30),
+        com_region=Polygon.centred_rectangle(0.36, 0.30),
+    )
     envelope = command_envelope(config)
     rectangle = [[-0.25, -0.091], [0.4375, -0.091], [0.4375, 0.091], [-0.25, 0.091]]
     assert _same_polygon(envelope.vertices, rectangle)
@@ -151,6 +153,38 @@ def test_talos_envelope_and_where_the_rough_com_bound_would_cap_it():
     assert walk["forward"] < nominal["forward"] and walk["backward"] < nominal["backward"]
     walked = _walked(config, np.array([0.0, 0.2]), duration=11.2)
     assert walked is not None and 0.9 * 0.091 <= walked[1] <= 1.01 * 0.091, walked
+
+
+def test_talos_envelope_walks_0_15_sideways_and_c_caps_it_below_s():
+    """talos: S = [-0.2, 0.35] x [0.1544, 0.45], C = [+-0.18] x [+-0.18].
+
+    Step region (1): vx in [-0.25, 0.4375] as before, |vy| <= (0.45 - 0.1544) / 1.6 = 0.18475 m/s.
+    The continuous C bound (2): 2 cy = 0.36 < 0.45, |vy| <= (0.36 - 0.1544) / 1.6 = 0.1285 m/s, which the
+    sampled gait (3) exceeds (the MPC constrains C at the samples only): its lateral border, 0.18003 m/s
+    from the LPs, lies between the two, so C (at the samples) caps sideways walking, not S.  At the walk
+    fraction, 0.162 m/s: a 0.15 m/s sideways command is walked as commanded.  Nominal steps (4): the
+    leading step 0.1644 + 2 |vy| t_s <= 0.45 gives |vy| <= 0.2856 / 1.6 = 0.1785 m/s.
+    """
+    config = PRESETS["talos"]
+    assert np.allclose(config.robot.step_region.bounds(), [[-0.2, 0.1544], [0.35, 0.45]])
+    assert np.allclose(config.robot.com_region.bounds(), [[-0.18, -0.18], [0.18, 0.18]])
+    envelope = command_envelope(config)
+    lateral = envelope.limits()["left"]
+    assert lateral == pytest.approx(0.18003, abs=1e-5)
+    assert _same_polygon(
+        envelope.vertices, [[-0.25, -lateral], [0.4375, -lateral], [0.4375, lateral], [-0.25, lateral]]
+    )
+    s_bound = [[-0.25, -0.18475], [0.4375, -0.18475], [0.4375, 0.18475], [-0.25, 0.18475]]
+    assert _same_polygon(step_region_bound(config), s_bound)
+    c_bound = [[-0.25, -0.1285], [0.4375, -0.1285], [0.4375, 0.1285], [-0.25, 0.1285]]
+    assert _same_polygon(com_region_bound(config), c_bound)
+    _check_limits(CommandEnvelope(nominal_step_bound(config)).limits(), 0.4375, 0.25, 0.1785, tol=2e-6)
+    walk = envelope.limits(envelope.walk_fraction)
+    assert walk["left"] == pytest.approx(0.9 * lateral, abs=1e-9) and walk["left"] > 0.15
+    assert envelope.contains(np.array([0.0, 0.15]), envelope.walk_fraction)
+    assert envelope.contains(np.array([0.3, 0.1]), envelope.walk_fraction)
+    walked = _walked(config, np.array([0.0, 0.3]), duration=11.2)
+    assert walked is not None and 0.85 * lateral <= walked[1] <= 1.01 * lateral, walked
 
 
 def test_the_steady_gait_polygon_is_the_minkowski_bound_for_a_chamfered_asymmetric_step_region():
@@ -194,12 +228,13 @@ def test_saturation_scales_towards_the_origin_and_keeps_the_direction():
     inside = np.array([0.2, 0.02])
     same, clipped = envelope.saturate(inside)
     assert not clipped and np.array_equal(same, inside)
-    # talos: the border is vx in [-0.25, 0.4375], |vy| <= 0.091, the walk polygon vx in [-0.225,
-    # 0.39375], |vy| <= 0.0819 (0.9 x the border); [0.3, 0.085] is inside the border but outside the walk
-    # polygon, [0.394, 0.082] too and just outside both walk limits.
-    for v in ([0.3, 0.085], [0.394, 0.082]):
+    # talos: the border is vx in [-0.25, 0.4375], |vy| <= 0.18003, the walk polygon vx in [-0.225,
+    # 0.39375], |vy| <= 0.16203 (0.9 x the border); [0.3, 0.17] is inside the border but outside the walk
+    # polygon, [0.394, 0.1621] too and just outside both walk limits.
+    lateral = envelope.limits()["left"]
+    for v in ([0.3, 0.17], [0.394, 0.1621]):
         assert envelope.contains(np.array(v)) and not envelope.contains(np.array(v), envelope.walk_fraction)
-    for v in ([2.0, 0.0], [0.0, -1.0], [0.3, 0.085], [-5.0, 3.0], [0.394, 0.082]):
+    for v in ([2.0, 0.0], [0.0, -1.0], [0.3, 0.17], [-5.0, 3.0], [0.394, 0.1621]):
         v = np.array(v)
         out, clipped = envelope.saturate(v)
         assert clipped
@@ -209,10 +244,10 @@ def test_saturation_scales_towards_the_origin_and_keeps_the_direction():
         assert envelope.contains(out, envelope.walk_fraction)
         assert np.linalg.norm(out) == pytest.approx(envelope.walk_fraction * envelope.radius(v), rel=1e-12)
     assert np.allclose(envelope.saturate(np.array([2.0, 0.0]))[0], [0.9 * 0.4375, 0.0])
-    assert np.allclose(envelope.saturate(np.array([0.0, -1.0]))[0], [0.0, -0.9 * 0.091])
+    assert np.allclose(envelope.saturate(np.array([0.0, -1.0]))[0], [0.0, -0.9 * lateral])
     assert np.allclose(envelope.saturate(np.array([-1.0, 0.0]))[0], [-0.9 * 0.25, 0.0])
-    # a diagonal leaves the border through vy = 0.091 (< 0.4375): saturated to 0.9 x 0.091 on both axes
-    assert np.allclose(envelope.saturate(np.array([0.3, 0.3]))[0], [0.9 * 0.091, 0.9 * 0.091])
+    # a diagonal leaves the border through vy = 0.18003 (< 0.4375): saturated to 0.9 x that on both axes
+    assert np.allclose(envelope.saturate(np.array([0.3, 0.3]))[0], [0.9 * lateral, 0.9 * lateral])
     zero, clipped = envelope.saturate(np.zeros(2))
     assert not clipped and np.array_equal(zero, np.zeros(2))
     on_border, clipped = envelope.saturate(np.array([2.0, 0.0]), fraction=1.0)

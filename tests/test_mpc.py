@@ -289,9 +289,10 @@ def test_the_lateral_step_gain_scales_the_lateral_step_pull_alone() -> None:
 
 
 def test_the_calibrated_lateral_step_gain_walks_the_largest_lateral_command() -> None:
-    """With the paper's nominal step (k = 1) the talos MPC walks 0.68 of the largest lateral command
-    the walk applies (the CoP term pulls the wide step in); with the calibrated k it walks it (2 %).
-    hrp2's footstep weight (1e-3) barely pulls the steps: its gain stays 1."""
+    """With the paper's nominal step (k = 1) the talos MPC walks 0.78 of the largest lateral command
+    the walk applies (the CoP term pulls the wide step in); with the calibrated k it walks it (within
+    3 %: the line through the two probes is extrapolated).  hrp2's footstep weight (1e-3) barely pulls
+    the steps: its gain stays 1."""
     from humanoid_srf.envelope import command_envelope
     from humanoid_srf.simulation import lateral_step_gain, lateral_walking_ratio
 
@@ -300,7 +301,7 @@ def test_the_calibrated_lateral_step_gain_walks_the_largest_lateral_command() ->
     v = envelope.walk_fraction * envelope.radius(np.array([0.0, 1.0]))
     k = lateral_step_gain(config)
     assert 1.3 < k < 2.0
-    assert lateral_walking_ratio(config, v, 1.0) < 0.75
-    assert lateral_walking_ratio(config, v, k) == pytest.approx(1.0, abs=0.02)
-    assert lateral_walking_ratio(config, -v, k) == pytest.approx(1.0, abs=0.08)  # started on the right foot
+    assert lateral_walking_ratio(config, v, 1.0) < 0.8
+    assert lateral_walking_ratio(config, v, k) == pytest.approx(1.0, abs=0.03)
+    assert lateral_walking_ratio(config, -v, k) == pytest.approx(1.0, abs=0.05)  # started on the right foot
     assert lateral_step_gain(hrp2()) == 1.0

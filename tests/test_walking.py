@@ -82,18 +82,20 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: (+86 mm walked, the CoP error halved), the fault path from 0.94145 m, 29.98 mm to 1.02385 m,
 #: 14.91 mm.  Then the fault path became the default (project_every_sample = False): these are its
 #: figures; the projection on every sample keeps 1.01305 m, 14.49 mm (test below).  The calibrated
-#: lateral step gain (WalkSettings.lateral_step_gain, 1.58 for talos; the velocity integral's small
-#: lateral corrections now pull the steps 1.58 times as far) moved the lateral drift from -27.9 to
+#: lateral step gain (WalkSettings.lateral_step_gain, 1.58 for talos then; the velocity integral's
+#: small lateral corrections now pull the steps 1.58 times as far) moved the lateral drift from -27.9 to
 #: -32.5 mm and the final speed from 0.41575 to 0.42448 m/s (projection on every sample: CoP median
-#: 14.49 -> 14.30 mm).  A change of the controller that moves these is a behaviour change: re-record
-#: them in the same commit and say so.
+#: 14.49 -> 14.30 mm).  The lateral regions widened for 0.15 m/s sideways (S to 0.45 m, C to +-0.18 m)
+#: and dcm_gain 1.5 -> 1.25 then gave 1.01915 m, CoP 13.86 mm (projection on every sample: 1.00784 m,
+#: 13.55 mm).  A change of the controller that moves these is a behaviour change: re-record them in the
+#: same commit and say so.
 GOLDEN_4S = {
-    "distance_m": (1.0242156, 1e-3),
-    "lateral_m": (-0.0325316, 1e-3),
-    "cop_tracking_median_m": (0.0149136, 1e-4),
-    "cop_tracking_p95_m": (0.0325342, 1e-4),
-    "max_com_error_m": (0.0027775, 1e-4),
-    "final_com_speed_mps": (0.4244756, 1e-3),
+    "distance_m": (1.0191530, 1e-3),
+    "lateral_m": (-0.0308169, 1e-3),
+    "cop_tracking_median_m": (0.0138622, 1e-4),
+    "cop_tracking_p95_m": (0.0301828, 1e-4),
+    "max_com_error_m": (0.0028605, 1e-4),
+    "final_com_speed_mps": (0.4250111, 1e-3),
 }
 
 
@@ -112,8 +114,8 @@ def test_the_default_loop_plans_from_the_measured_state(short_walk) -> None:
     assert not summary.fell and summary.projections == 0
     every = walk(talos(), WalkSettings(duration=4.0, project_every_sample=True))
     assert not every.fell and every.projections == every.samples + 1
-    assert abs(every.distance_m - 1.0130626) <= 1e-3
-    assert abs(every.cop_tracking_median_m - 0.0142957) <= 1e-4
+    assert abs(every.distance_m - 1.0078378) <= 1e-3
+    assert abs(every.cop_tracking_median_m - 0.0135528) <= 1e-4
 
 
 def test_the_stabilizer_reduces_the_cop_tracking_error(short_walk) -> None:
@@ -280,14 +282,15 @@ def test_walk_cli_rejects_a_bad_output_path(tmp_path: Path, capsys) -> None:
     assert "--out" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("sign", [1.0, -1.0])
-def test_a_sideways_command_beyond_the_envelope_is_saturated_and_walked(sign: float) -> None:
-    """0.15 m/s sideways (beyond the envelope) walks its saturated command 0.082 m/s for 10 s: at least
-    80 % of that displacement (the lateral step gain; with k = 1 the MPC planned 60-76 %), no fall."""
-    summary = walk(talos(), WalkSettings(duration=10.0, speed=0.0, lateral=sign * 0.15))
-    assert not summary.fell and summary.command_clipped
+@pytest.mark.parametrize("lateral", [0.15, -0.15, -1.0])
+def test_sideways_walking_covers_its_applied_command(lateral: float) -> None:
+    """0.15 m/s sideways, both ways, lies inside the envelope (0.162 m/s at the walk fraction) and -1 m/s
+    is saturated to it: 10 s walk at least 80 % of the applied displacement, without falling (the
+    lateral step gain; with k = 1 the MPC planned 60-76 % of its command)."""
+    summary = walk(talos(), WalkSettings(duration=10.0, speed=0.0, lateral=lateral))
+    assert not summary.fell and summary.command_clipped == (abs(lateral) > 0.162)
     applied = summary.applied_command[1]
-    assert sign * applied == pytest.approx(0.082, abs=2e-3)
+    assert applied == pytest.approx(max(-0.162, lateral), abs=1e-3)
     assert summary.lateral_m / (applied * 10.0) >= 0.8
     assert abs(summary.distance_m) < 0.1
 

@@ -223,7 +223,7 @@ def register(subparsers: Subparsers) -> None:
         type=float,
         metavar="K",
         help="gain on the lateral nominal step the MPC's cost pulls a sideways step towards (default: "
-        "calibrated on the LIPM so that it walks the largest lateral command; talos 1.58; 1: the "
+        "calibrated on the LIPM so that it walks the largest lateral command; talos 1.56; 1: the "
         "paper's nominal step); cost only, the certificate does not depend on it",
     )
     _add_model_error_arguments(p)

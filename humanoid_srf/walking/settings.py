@@ -136,9 +136,10 @@ class WalkSettings:
             the cost pulls a sideways step towards ``k`` times the command's); None (the default):
             :meth:`step_gain`, the ``k`` with which the LIPM closed loop walks the largest lateral
             command the envelope lets through (:func:`humanoid_srf.simulation.lateral_step_gain`;
-            ``talos`` 1.58).  Only the cost: the certificate does not depend on it.  Sensitivity,
-            ``talos``, 10 s at the saturated lateral command 0.082 m/s (left / right): 1 walks 0.49 /
-            -0.62 m, 1.5 0.67 / -0.84 m, 2 0.72 / -0.89 m (README, sideways walking).
+            ``talos`` 1.56).  Only the cost: the certificate does not depend on it.  Sensitivity,
+            ``talos``, 10 s at 0.15 m/s sideways (left / right): 1 walks 1.19 / -1.38 m with no
+            projection, 1.56 1.34 / -1.52 m with 3 / 7 projected states, 2 1.37 / -1.52 m with 6 / 9
+            (README, Regions that fit Talos).
         acceleration_cop_margin: the measured CoP is clamped this far inside the support sole before it
             gives that acceleration [m] (1 cm: constraint (10) wants it in the sole at sample 0).
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own

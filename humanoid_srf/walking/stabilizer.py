@@ -59,11 +59,14 @@ class StabilizerGains:
 
     Attributes:
         enabled: False passes the plan through (the IK target is the plan's CoM).
-        dcm_gain: ``k_dcm`` [-], ZMP shift per metre of DCM error; 1.5: the DCM error decays in
-            ``1 / (0.5 omega)`` = 0.59 s.  With the CoP following ``z_d`` (foot-CoP admittance), 2.0
-            pulled the CoP off the plan more than it caught up on the DCM (CoP 17.6 against 15.2 mm
-            median, DCM 5.1 mm either way, 20 s at 0.3 m/s); 1.0 (no DCM feedback within a sample, the
-            error neither grows nor decays) tracks the CoP best (13.4 mm) but leaves the DCM to the MPC.
+        dcm_gain: ``k_dcm`` [-], ZMP shift per metre of DCM error; the DCM error then decays at the rate
+            ``(k_dcm - 1) omega``.  1.25: in ``1 / (0.25 omega)`` = 1.18 s, 8 % of it within a sample
+            (0.1 s, after which the MPC replans from the measured DCM).  With the CoP following ``z_d``
+            (foot-CoP admittance) a larger gain pulls the CoP off the plan more than it catches up on
+            the DCM: 20 s at 0.3 m/s, CoP median 13.4 / 13.9 / 15.0 mm and DCM 5.1 / 5.2 / 5.2 mm with
+            1.0 / 1.25 / 1.5 (2.0: CoP 17.6 mm).  1.0 (the error neither grows nor decays within a
+            sample) tracks the CoP best but leaves the DCM to the MPC alone; 1.25 keeps a decay (README
+            "Stabilizer gains": pushes and Monte Carlo measured with it).
         zmp_admittance: ``k_zmp`` [-], CoM acceleration per ZMP error, in units of ``omega^2``.
         return_frequency: ``w_n`` [rad/s] of the spring-damper returning the CoM offset to zero.
         zmp_filter: time constant [s] of the low-pass on the measured ZMP (and on each sole's torque).
@@ -96,7 +99,7 @@ class StabilizerGains:
     """
 
     enabled: bool = True
-    dcm_gain: float = 1.5
+    dcm_gain: float = 1.25
     zmp_admittance: float = 1.0
     return_frequency: float = 0.0
     zmp_filter: float = 0.02
