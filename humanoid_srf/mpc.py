@@ -231,7 +231,8 @@ PROJECTION_U_WEIGHT = 1e-6
 @dataclass(frozen=True)
 class _ProjectionQP:
     """The projection QP of one (phase, increments): the builder's rows, the DAQP workspace, the
-    tightened right-hand side ``d - margin``, the zero gradient of the U columns and the bounds."""
+    tightened right-hand side ``d - margin``, the zero gradient of the U columns and the bounds; and
+    the membership QP over U alone (the state fixed), which says whether a state is in X already."""
 
     constraints: ConstraintSet
     qp: DenseQP
@@ -239,6 +240,17 @@ class _ProjectionQP:
     zeros: np.ndarray
     #: ``(d_eq, d)``, the rows' untightened bounds (:meth:`meets`).
     bounds: np.ndarray
+    membership: DenseQP
+
+    def contains(self, x: np.ndarray) -> bool:
+        """Whether some U meets the tightened rows ``E x + F U <= d - margin`` and the equalities from
+        the state ``x`` (support frame), to :data:`FEASIBILITY_TOL`: ``x`` is in X at least ``margin``
+        (less the tolerance) inside its boundary."""
+        cs = self.constraints
+        equalities = cs.d_eq - cs.E_eq @ x
+        upper = self.upper - cs.E @ x
+        solution = self.membership.solve(self.zeros, equalities, upper)
+        return solution.solved and solution.violation <= FEASIBILITY_TOL
 
     def meets(self, z: np.ndarray) -> bool:
         """Whether ``z = (x, U)`` is finite and meets the constraints (untightened) to
@@ -302,7 +314,9 @@ class FeasibleStateProjector:
             n_u = cs.layout.size
             H = np.diag(np.r_[self._w, np.full(n_u, PROJECTION_U_WEIGHT)])
             qp = DenseQP(H, np.hstack([cs.E_eq, cs.F_eq]), np.hstack([cs.E, cs.F]))
-            self._qps[key] = _ProjectionQP(cs, qp, cs.d - self.margin, np.zeros(n_u), np.r_[cs.d_eq, cs.d])
+            membership = DenseQP(np.eye(n_u) * PROJECTION_U_WEIGHT, cs.F_eq, cs.F)
+            bounds = np.r_[cs.d_eq, cs.d]
+            self._qps[key] = _ProjectionQP(cs, qp, cs.d - self.margin, np.zeros(n_u), bounds, membership)
         return self._qps[key]
 
     def project(
@@ -316,8 +330,10 @@ class FeasibleStateProjector:
         """The state of X(phase) closest to ``x_world`` (world frame, support foot at ``support_foot``
         turned by ``yaw``, the predicted steps by the yaw ``increments``; None: straight).
 
-        A solve whose result does not meet the constraints is retried once in a fresh workspace
-        (cold) and never returned.
+        A state already ``margin`` inside X is returned unchanged, distance 0 (one QP over U alone
+        decides it): the projection QP's small ``||U||^2`` regulariser would otherwise move it too.  A
+        solve whose result does not meet the constraints is retried once in a fresh workspace (cold)
+        and never returned.
 
         Raises:
             InfeasibleMPCError: when X(phase) is empty (no state at all admits a plan).
@@ -325,6 +341,8 @@ class FeasibleStateProjector:
         support_foot = np.asarray(support_foot, dtype=float)
         x_meas = support_frame_state(x_world, support_foot, yaw)
         entry = self._qp(phase, increments)
+        if entry.contains(x_meas):
+            return StateProjection(np.array(x_world, dtype=float), 0.0, 0.0, 0.0)
         cs = entry.constraints
         z = self._solve(cs, entry, x_meas)
         if not entry.meets(z):

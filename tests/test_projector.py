@@ -88,7 +88,12 @@ def test_projection_is_the_closest_state_of_x_under_the_weights(preset, phase):
         x_world = x_support.copy()
         x_world[[0, 3]] += foot
         projection = projector.project(x_world, foot, phase)
-        x_ref, _ = _highs_projection(cs, x_support, projector.margin)
+        slack = _largest_uniform_slack(cs, x_support)
+        if abs(slack - projector.margin) < 1e-6:
+            continue  # on the tightened boundary: either answer is right to the solvers' tolerance
+        # A state already margin inside X stays as it is; any other moves to the closest one.
+        inside = slack > projector.margin
+        x_ref = x_support if inside else _highs_projection(cs, x_support, projector.margin)[0]
         x_proj = support_frame_state(projection.state, foot)
         np.testing.assert_allclose(x_proj, x_ref, atol=1e-5)
         delta = x_proj - x_support
@@ -114,13 +119,9 @@ def test_state_outside_x_is_moved_into_it(preset):
     assert _largest_uniform_slack(cs, projection.state) > 0.0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known bug: the 1e-6 ||U||^2 regulariser of the projection also moves states inside X "
-    "(here a CoM at rest on the foot, 1.7 cm inside every row: its acceleration is moved by 0.06 m/s^2), "
-    "contrary to StateProjection's 'equal to the measured one when it is in X'",
-)
 def test_state_inside_x_is_returned_unchanged():
+    """A CoM at rest on the foot, 1.7 cm inside every row: the projection QP's 1e-6 ||U||^2 regulariser
+    used to move its acceleration by 0.06 m/s^2; the membership QP now returns it as it is."""
     config = talos()
     phase = PHASES[0]
     x = STATES[0]
@@ -140,8 +141,10 @@ def test_bad_projector_settings_are_refused():
 def test_a_failed_solve_is_retried_cold_and_never_returned() -> None:
     """A solve that returns NaN (seen once in a long walk) is not passed on, nor used as a warm start."""
     config = talos()
-    phase, foot, x = PHASES[0], np.array([0.1, -0.1]), np.array([0.1, 0.2, 0.0, -0.1, 0.0, 0.0])
+    phase, foot = PHASES[0], np.array([0.1, -0.1])
+    x = np.array([0.1, 0.2, 0.0, 0.1, 0.0, 0.0])  # at rest between the feet: outside X, projected
     reference = FeasibleStateProjector(config).project(x, foot, phase)
+    assert reference.distance > 1e-3
     projector = FeasibleStateProjector(config)
     solve, calls = projector._solve, []
 

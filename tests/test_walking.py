@@ -108,14 +108,15 @@ def test_short_walk_reproduces_the_golden_figures(short_walk) -> None:
 
 def test_the_default_loop_plans_from_the_measured_state(short_walk) -> None:
     """The default (fault path only) plans from every measured state itself: no sample of the 4 s
-    walk takes the projector.  ``project_every_sample=True`` projects all of them and reproduces its
-    own recorded figures."""
+    walk takes the projector.  ``project_every_sample=True`` sends every one through the projector,
+    which returns a state already in X unchanged: the same walk, to the last digit (before the
+    projector left such states alone, it moved them and walked 1.00784 m, CoP 13.55 mm)."""
     summary, _, _ = short_walk
     assert not summary.fell and summary.projections == 0
     every = walk(talos(), WalkSettings(duration=4.0, project_every_sample=True))
-    assert not every.fell and every.projections == every.samples + 1
-    assert abs(every.distance_m - 1.0078378) <= 1e-3
-    assert abs(every.cop_tracking_median_m - 0.0135528) <= 1e-4
+    assert not every.fell and every.projections == 0
+    assert every.distance_m == summary.distance_m
+    assert every.cop_tracking_median_m == summary.cop_tracking_median_m
 
 
 def test_the_stabilizer_reduces_the_cop_tracking_error(short_walk) -> None:

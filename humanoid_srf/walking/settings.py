@@ -125,7 +125,10 @@ class WalkSettings:
             False since the foot-CoP admittance: on the 120 paired Monte Carlo cases of seed 0 (model
             errors, 10 s) and 60 of seed 1 with pushes, neither falls (with the stabilizer before it,
             the fault path fell 20 times in 120 against 10), and the CoP tracking median is 24.0
-            against 24.8 mm (24.3 against 23.7 mm with the pushes).
+            against 24.8 mm (24.3 against 23.7 mm with the pushes).  Those figures were measured when
+            the projector still moved states inside X (by its regulariser and its 0.1 mm margin); it
+            now returns them unchanged, so True plans the same as False from every state in X and
+            differs only in the path taken (the projector's extra QP, a full solve).
         measured_acceleration: share [0, 1] of the CoP-implied CoM acceleration in the MPC's initial
             state (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.initial_state`); None (the
             default): :meth:`acceleration_share`, i.e. 0 when the configuration's disturbance box D
