@@ -103,8 +103,22 @@ def lateral_walking_ratio(config: WalkingConfig, velocity: float, gain: float) -
     return float(np.polyfit(t[steady], y[steady], 1)[0]) / velocity
 
 
-@functools.lru_cache(maxsize=16)
 def lateral_step_gain(config: WalkingConfig) -> float:
+    """:func:`calibrated_lateral_step_gain`, cached per (hashable) configuration: the walk, a campaign's
+    cases and the tests asking again get it at once."""
+    try:
+        hash(config)
+    except TypeError:
+        return calibrated_lateral_step_gain(config)
+    return _cached_lateral_step_gain(config)
+
+
+@functools.lru_cache(maxsize=16)
+def _cached_lateral_step_gain(config: WalkingConfig) -> float:
+    return calibrated_lateral_step_gain(config)
+
+
+def calibrated_lateral_step_gain(config: WalkingConfig) -> float:
     """The lateral step gain ``k`` [-] with which the LIPM closed loop walks the largest lateral
     command the walk applies (the envelope's border times its walk fraction, where every larger
     sideways command saturates).
@@ -115,9 +129,9 @@ def lateral_step_gain(config: WalkingConfig) -> float:
     probe walks (:data:`PROBE_GAINS`) give the line, and ``k`` is where it reaches 1 (``talos``:
     1.56, which walks 0.98 of it).  Below the border the ratio differs (``talos`` with 1.56: 1.05 at
     0.15 m/s, 1.03 at 0.1, 0.92 at 0.06, 0.55 at 0.02), where the walk's velocity integral has room to
-    make it up; the border is where it has none.
-    About 0.4 s of QPs, once per configuration.  Returns 1 when the step pull does not move the
-    lateral velocity (a ratio change below 1e-3: ``hrp2``, footstep weight 1e-3).
+    make it up; the border is where it has none.  About 0.4 s of QPs (:func:`lateral_step_gain` caches
+    it).  Returns 1 when the step pull does not move the lateral velocity (a ratio change below 1e-3:
+    ``hrp2``, footstep weight 1e-3).
     """
     envelope = command_envelope(config)
     velocity = envelope.walk_fraction * envelope.radius(np.array([0.0, 1.0]))
