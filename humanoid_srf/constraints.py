@@ -204,7 +204,7 @@ def build_constraints(
     increments = _checked_increments(config, increments)
     thetas = (0.0, *relative_yaws(increments))
     blocks, (E_eq, F_eq, eq_groups), layout = _phase_blocks(config, phase)
-    margins = stage_margins(config)
+    margins = stage_margins(config, phase)
     rows_E, rows_F, rows_d = [], [], []
     groups: list[str] = []
     samples: list[int] = []

@@ -2,7 +2,8 @@
 
 The robot's state one MPC sample after a plan is not the LIPM successor (1) but that plus an error
 ``w`` (measured by the walk: ``w_t = x_measured(t+1) - (A x(t) + B kappa(t))``).  ``D`` bounds it by a
-half-width per axis and per state coordinate ``(c, c', c'')`` of (16).  It is part of the
+half-width per axis and per state coordinate ``(c, c', c'')`` of (16), optionally with a box of its
+own for the transitions at a foot switch (:attr:`DisturbanceBox.switch`).  It is part of the
 configuration (:class:`~humanoid_srf.params.WalkingConfig`, TOML table ``[disturbance]``): the MPC's
 constraints are tightened for it (:mod:`humanoid_srf.tightening`) and the verifier certifies robust SRF
 against it (:mod:`humanoid_srf.feasibility.robust`).  ``D = 0`` is the paper's nominal formulation.
@@ -13,6 +14,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -28,12 +30,25 @@ UNIT_HALF_WIDTHS = (1e-3, 1e-2, 1e-1)
 @dataclass(frozen=True)
 class DisturbanceBox:
     """The box ``D = {w : |w[3 a + k]| <= half_widths[a][k]}`` for axis ``a`` (x, y) and coordinate
-    ``k`` (c, c', c'') in the units of x (16): m, m/s, m/s^2.  ``D = 0`` is the nominal certificate."""
+    ``k`` (c, c', c'') in the units of x (16): m, m/s, m/s^2.  ``D = 0`` is the nominal certificate.
+
+    ``switch``: the box of the transitions at a foot switch, when it differs (None: ``D`` at every
+    transition).  The one-step error of a switch also holds the *landing error*: the MPC's new frame is
+    the measured sole, not the planned footstep (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.
+    land`), so the CoM position relative to the new foot moves by the foot's miss; it happens once a
+    step, and a box of its own keeps it from being paid at every sample.
+    """
 
     x: tuple[float, float, float] = (0.0, 0.0, 0.0)
     y: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    switch: DisturbanceBox | None = None
 
     def __post_init__(self) -> None:
+        if self.switch is not None:
+            if not isinstance(self.switch, DisturbanceBox):
+                raise ValueError(f"switch must be a DisturbanceBox or None, got {self.switch!r:.60}")
+            if self.switch.switch is not None:
+                raise ValueError("the switch box cannot have a switch box of its own")
         for axis, widths in zip(AXES, (self.x, self.y), strict=True):
             if len(widths) != 3:
                 raise ValueError(f"axis {axis}: 3 half-widths (c, v, a) expected, got {len(widths)}")
@@ -78,11 +93,20 @@ class DisturbanceBox:
 
     @property
     def is_zero(self) -> bool:
-        return not np.any(self.vector)
+        """No error at any transition (the switch box included)."""
+        return not np.any(self.vector) and (self.switch is None or self.switch.is_zero)
+
+    def at_transition(self, switch: bool) -> DisturbanceBox:
+        """The box of one transition (without a switch box of its own): :attr:`switch` at a foot switch
+        when there is one, else the ordinary box."""
+        if switch and self.switch is not None:
+            return self.switch
+        return DisturbanceBox(self.x, self.y)
 
     def scaled(self, r: float) -> DisturbanceBox:
-        """``r D``."""
-        return DisturbanceBox(tuple(r * h for h in self.x), tuple(r * h for h in self.y))  # type: ignore[arg-type]
+        """``r D`` (the switch box scaled too)."""
+        switch = None if self.switch is None else self.switch.scaled(r)
+        return DisturbanceBox(tuple(r * h for h in self.x), tuple(r * h for h in self.y), switch)  # type: ignore[arg-type]
 
     def corners(self, state_cols: np.ndarray) -> np.ndarray:
         """Corners of D restricted to the coordinates ``state_cols`` (rows, in that order): every sign
@@ -97,19 +121,25 @@ class DisturbanceBox:
             rows.append(w)
         return np.array(rows)
 
-    def to_json_dict(self) -> dict[str, dict[str, float]]:
-        """``{"x": {"c": .., "v": .., "a": ..}, "y": {...}}`` (m, m/s, m/s^2)."""
-        return {
+    def to_json_dict(self) -> dict[str, Any]:
+        """``{"x": {"c": .., "v": .., "a": ..}, "y": {...}}`` (m, m/s, m/s^2), plus ``"switch"`` (the same
+        form) when there is a switch box."""
+        out: dict[str, Any] = {
             axis: dict(zip(COORDINATES, w, strict=True))
             for axis, w in zip(AXES, (self.x, self.y), strict=True)
         }
+        if self.switch is not None:
+            out["switch"] = self.switch.to_json_dict()
+        return out
 
     def label(self) -> str:
-        """A one-line description, e.g. ``x: c=0.0005 v=0.005 a=0.05; y: ...``."""
-        return "; ".join(
+        """A one-line description, e.g. ``x: c=0.0005 v=0.005 a=0.05; y: ...`` (then ``; at a switch
+        x: ...; y: ...`` when there is a switch box)."""
+        text = "; ".join(
             f"{axis}: " + " ".join(f"{n}={h:g}" for n, h in zip(COORDINATES, w, strict=True))
             for axis, w in zip(AXES, (self.x, self.y), strict=True)
         )
+        return text if self.switch is None else f"{text}; at a switch {self.switch.label()}"
 
 
 def _parse_items(items: list[str]) -> tuple[dict[str, float], dict[tuple[str, str], float]]:

@@ -373,6 +373,8 @@ class WalkingConfig:
         return WalkingConfig(self.robot, self.mpc, disturbance).validate()
 
     def to_dict(self) -> dict[str, Any]:
+        """Every field as plain data; the disturbance box's ``switch`` only when there is one (so a
+        box without it reads and hashes as before it existed)."""
         return _to_plain(self)
 
     def parameter_hash(self) -> str:
@@ -542,20 +544,32 @@ def talos() -> WalkingConfig:
     return WalkingConfig(robot, mpc).validate()
 
 
-#: The disturbance box of :func:`talos_robust` [m, m/s, m/s^2 per axis: c, c', c''].  Sized from the
-#: one-step errors measured walking 20 s at 0.3 m/s (p99 of |w|: x 4.2 mm, 47 mm/s; y 2.9 mm,
-#: 35 mm/s; c'' 0 when the loop plans from the plan's acceleration): each axis is the largest multiple
-#: of that p99 profile for which the tightened MPC certifies robust SRF (the axes decouple): 99 % of it
-#: in x, 18 % in y (the lateral transfer at the phase with one sample on the last step binds), rounded
-#: down.  README "The robust certificate".
-TALOS_DISTURBANCE = DisturbanceBox(x=(0.004, 0.045, 0.0), y=(0.0005, 0.006, 0.0))
+#: The disturbance box of :func:`talos_robust` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
+#: its own for the transitions at a foot switch (whose error holds the landing error of the new
+#: foot).  Sized from the one-step errors of the 20 s walk at 0.3 m/s, per transition kind
+#: (``humanoid-srf walk --preset talos_robust --duration 20``; max of |w| at the samples right after a
+#: switch / at the others: x 8.1 mm, 23 mm/s / 2.7 mm, 42 mm/s; y 2.3 mm, 16 mm/s / 1.6 mm, 24 mm/s;
+#: c'' 0, since the loop plans from the plan's own acceleration): each half-width above its maximum,
+#: as far as the tightened MPC still certifies robust SRF.  The lateral velocity binds: 26 mm/s holds,
+#: 28 mm/s does not (radius 0.98 at ``new_step``).  README "The robust certificate".
+TALOS_DISTURBANCE = DisturbanceBox(
+    x=(0.003, 0.05, 0.0),
+    y=(0.002, 0.026, 0.0),
+    switch=DisturbanceBox(x=(0.01, 0.03, 0.0), y=(0.003, 0.02, 0.0)),
+)
 
 
 def talos_robust() -> WalkingConfig:
-    """:func:`talos` with its MPC tightened for, and certified against, :data:`TALOS_DISTURBANCE`."""
+    """:func:`talos` with its MPC tightened for, and certified against, :data:`TALOS_DISTURBANCE`, and
+    the paper's terminal constraint (13) (``"capture_point"``) instead of ``"rest"``: with the CoM at
+    rest at N, the phase whose last step carries one sample before N has no lateral room left for the
+    tightening (twice the former lateral box empties W there), while (13) asks only for the capture
+    point on the last foot.  (13) alone is not invariant (the nominal ``talos`` with it fails (6) by
+    3e-7 m); the tightening's margins absorb that, and the certificate proves it at every transition."""
     base = talos()
     robot = dataclasses.replace(base.robot, name="talos_robust")
-    return WalkingConfig(robot, base.mpc, TALOS_DISTURBANCE).validate()
+    mpc = dataclasses.replace(base.mpc, terminal="capture_point")
+    return WalkingConfig(robot, mpc, TALOS_DISTURBANCE).validate()
 
 
 #: Chamfer [m] of the two toe corners of :func:`talos_hexagonal` (along each edge).
@@ -606,6 +620,9 @@ def _positive(name: str, value: Any) -> None:
 def _to_plain(obj: Any) -> Any:
     if isinstance(obj, Polygon):
         return {"A": [list(r) for r in obj.A], "b": list(obj.b)}
+    if isinstance(obj, DisturbanceBox):  # the switch box only when there is one
+        plain = {"x": list(obj.x), "y": list(obj.y)}
+        return plain if obj.switch is None else {**plain, "switch": _to_plain(obj.switch)}
     if dataclasses.is_dataclass(obj):
         return {f.name: _to_plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
     if isinstance(obj, tuple):
@@ -693,10 +710,12 @@ _SCHEMA: dict[str, Any] = {
         "terminal": None,
         "weights": {f.name: None for f in dataclasses.fields(CostWeights)},
     },
-    "disturbance": {"x": None, "y": None},
+    "disturbance": {"x": None, "y": None, "switch": {"x": None, "y": None}},
 }
 #: Tables a file may leave out without naming a base (their absence has a documented meaning).
 _OPTIONAL_TABLES = {"disturbance": "the nominal formulation, D = 0"}
+#: Sub-tables a table may leave out (their absence has a documented meaning).
+_OPTIONAL_SUBTABLES = {"disturbance.switch": "the box of [disturbance] at every transition"}
 
 
 def _check_table(data: Any, path: str, schema: dict[str, Any], base: str | None) -> dict[str, Any]:
@@ -708,6 +727,8 @@ def _check_table(data: Any, path: str, schema: dict[str, Any], base: str | None)
     if unknown:
         raise ConfigError(_join(path, unknown[0]), f"unknown key (known keys: {', '.join(sorted(schema))})")
     for key, sub in schema.items():
+        if key not in data and _join(path, key) in _OPTIONAL_SUBTABLES:
+            continue
         if key not in data:
             hint = (
                 '; name a base preset (base = "talos" or "hrp2") to take the missing keys from it'
@@ -855,19 +876,21 @@ def read_config_dict(data: dict[str, Any]) -> LoadedConfig:
 _ZERO_TABLES: dict[str, Any] = {"disturbance": {"x": [0.0, 0.0, 0.0], "y": [0.0, 0.0, 0.0]}}
 
 
-def _disturbance(data: dict[str, Any]) -> DisturbanceBox:
-    """``[disturbance]``: ``x`` and ``y``, three half-widths ``[c, v, a]`` each (m, m/s, m/s^2)."""
+def _disturbance(data: dict[str, Any], path: str = "disturbance") -> DisturbanceBox:
+    """``[disturbance]``: ``x`` and ``y``, three half-widths ``[c, v, a]`` each (m, m/s, m/s^2), and the
+    optional ``[disturbance.switch]`` of the same form (the box at a foot switch)."""
+    switch = _disturbance(data["switch"], f"{path}.switch") if "switch" in data else None
     widths = []
     for axis in ("x", "y"):
         value = data[axis]
-        field_name = f"disturbance.{axis}"
+        field_name = f"{path}.{axis}"
         if not isinstance(value, list | tuple) or len(value) != 3:
             raise ConfigError(field_name, f"must be a list of 3 half-widths [c, v, a], got {value!r:.60}")
         numbers = tuple(_float(v, field_name, "a number") for v in value)
         if not all(math.isfinite(v) and v >= 0.0 for v in numbers):
             raise ConfigError(field_name, f"half-widths must be finite numbers >= 0, got {list(numbers)}")
         widths.append(numbers)
-    return DisturbanceBox(widths[0], widths[1])
+    return DisturbanceBox(widths[0], widths[1], switch)
 
 
 def config_from_dict(data: dict[str, Any]) -> WalkingConfig:

@@ -9,16 +9,27 @@ The design argument
     (:func:`disturbance_response`).  Tighten every CoP row (10) and CoM row (11) ``a' z_k <= b`` at
     prediction sample ``k`` by
 
-        mu_k = sum_(j < k) h_D(a' R L_j)          (R: the CoP row (9) or the position row),
+        mu_k = sum_(i = 1..k) h_(D_i)(a' R L_(k-i))      (R: the CoP row (9) or the position row),
 
-    ``h_D`` the support function of D.  The candidate at t+1 (the tail of the plan at t plus the
-    response to ``w``) then meets the tightened row at sample k, because it met the row of sample
-    ``k + 1`` at t, whose tightening is larger by exactly ``h_D(a' R L_k)``; the response is zero
-    after ``n <= N`` samples, so the terminal equalities (13) and the footstep rows (12) are untouched.
+    ``h_D`` the support function of a box, ``D_i`` the box of the transition into prediction sample
+    ``i``: D's switch box (:attr:`~humanoid_srf.disturbance.DisturbanceBox.switch`) at the foot switches
+    of the schedule (:func:`switch_samples`), D at the others, and the smallest box holding both at a
+    switch due at sample N, which happens when the robot walks on but not when it stops
+    (:func:`transition_boxes`; with a single box, ``mu_k = sum_(j < k) h_D(a' R L_j)``).
+
+    The candidate at t+1 (the tail of the plan at t plus the response to ``w``) then meets the
+    tightened row at sample k, because it met the row of sample ``k + 1`` at t, whose tightening is
+    larger by ``h_(D_1)(a' R L_k)`` (exactly, but at k + 1 = N after an undecided switch: by at least
+    that; the switches of t+1's schedule are those of t's, one sample earlier); the response is zero
+    after ``n <= N`` samples, so the terminal equalities (13) and the footstep rows (12) are
+    untouched.  The margins are those of :data:`DESIGN_FACTOR` times D, so that a certificate at
+    exactly the designed box is not decided by rounding (a certified radius of 1 would be a margin of 0
+    up to the LP solver's 1e-9).
+
     The argument is a design (why the margins have this shape); the *proof* that robust SRF holds is
     the exact verifier's check at the vertices of ``W_kappa`` times the corners of ``D``
-    (:mod:`humanoid_srf.feasibility.robust`), which also reports the certified radius (1 when the
-    tightening is exactly as large as needed).
+    (:mod:`humanoid_srf.feasibility.robust`), which also reports the certified radius (up to
+    :data:`DESIGN_FACTOR` when the tightening is exactly as large as needed).
 
 The response
     For each state coordinate ``i`` (c, c', c''), the response to the unit error ``e_i`` minimises
@@ -37,14 +48,18 @@ from scipy.optimize import linprog
 
 from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.lipm import axis_dynamics, cop_row
-from humanoid_srf.params import WalkingConfig
+from humanoid_srf.params import MPCParameters, WalkingConfig
+from humanoid_srf.schedule import Phase
 
 __all__ = [
+    "DESIGN_FACTOR",
     "POSITION_WEIGHT",
     "RESPONSE_SAMPLES",
     "StageMargins",
     "disturbance_response",
     "stage_margins",
+    "switch_samples",
+    "transition_boxes",
 ]
 
 #: Length ``n`` [samples] of the disturbance response.  8 (one step of the presets, 0.8 s): the
@@ -53,6 +68,11 @@ __all__ = [
 RESPONSE_SAMPLES = 8
 #: Weight of the CoM excursion against the CoP excursion in the response LP (module docstring).
 POSITION_WEIGHT = 0.1
+#: The tightening is designed for ``DESIGN_FACTOR * D`` [-], so the certified radius of D is at most
+#: this, and a box certified at radius 1 holds by a margin, not by the LP tolerance: 1.01.  With 1,
+#: ``talos_robust`` (capture-point terminal) fails robust SRF by 3.9e-9 m at radius 1.0 (the verdict
+#: tolerance is 1e-9 m).
+DESIGN_FACTOR = 1.01
 _AXIS = 3
 
 
@@ -123,25 +143,63 @@ class StageMargins:
         return np.abs(normals) @ table[k]
 
 
-def stage_margins(config: WalkingConfig) -> StageMargins | None:
-    """The tightening of ``config``'s CoP and CoM rows for its disturbance box (None when D = 0)."""
+def switch_samples(phase: Phase, mpc: MPCParameters) -> tuple[bool | None, ...]:
+    """For ``i = 1..N``: is the transition into prediction sample ``i`` a foot switch?  The schedule's
+    switches (19): every ``P`` samples from the phase's, at most ``phase.steps`` of them (the steps in
+    use: none when standing).  ``None`` when the phase does not decide it: a switch due at sample N
+    itself (its step has no sample in the horizon) happens if the robot walks on, not if it stops."""
+    P, N = mpc.samples_per_step, mpc.horizon
+    first = P - phase.sample
+    switches = {first + j * P for j in range(phase.steps)}
+    return tuple((None if i == N else True) if i in switches else False for i in range(1, N + 1))
+
+
+def stage_margins(config: WalkingConfig, phase: Phase) -> StageMargins | None:
+    """The tightening of ``config``'s CoP and CoM rows at ``phase`` for its disturbance box (None when
+    D = 0)."""
     box = config.disturbance
     if box.is_zero:
         return None
     mpc, omega = config.mpc, config.robot.omega
-    return _margins(mpc.sampling_time, omega, mpc.horizon, box)
+    switches = switch_samples(phase, mpc) if box.switch is not None else (False,) * mpc.horizon
+    return _margins(mpc.sampling_time, omega, mpc.horizon, box.scaled(DESIGN_FACTOR), switches)
 
 
-@functools.lru_cache(maxsize=32)
-def _margins(sampling_time: float, omega: float, horizon: int, box: DisturbanceBox) -> StageMargins:
+def transition_boxes(box: DisturbanceBox) -> dict[bool | None, DisturbanceBox]:
+    """The box of a transition by :func:`switch_samples`' answer: the ordinary box (False), the switch
+    box (True), and, when the phase does not decide (None), the smallest box holding both (their
+    half-widths' maxima), which makes the margins sound for either future."""
+    ordinary, switch = box.at_transition(False), box.at_transition(True)
+    either = DisturbanceBox(
+        tuple(np.maximum(ordinary.x, switch.x).tolist()),  # type: ignore[arg-type]
+        tuple(np.maximum(ordinary.y, switch.y).tolist()),  # type: ignore[arg-type]
+    )
+    return {False: ordinary, True: switch, None: either}
+
+
+@functools.lru_cache(maxsize=64)
+def _margins(
+    sampling_time: float, omega: float, horizon: int, box: DisturbanceBox, switches: tuple[bool | None, ...]
+) -> StageMargins:
+    """``mu_k`` of the module docstring, ``switches[i - 1]`` the kind of the transition into sample i."""
     n = min(RESPONSE_SAMPLES, horizon)
     response = disturbance_response(sampling_time, omega, n)  # (3, n+1, 3)
-    half_widths = box.vector.reshape(2, _AXIS)  # (axis, coordinate)
+    boxes = transition_boxes(box)
     tables = []
     for row in (cop_row(omega)[0], np.array([1.0, 0.0, 0.0])):
-        per_sample = np.abs(response @ row).T @ half_widths.T  # (n+1, axis): h_D(R L_j) per axis
-        padded = np.zeros((horizon + 1, 2))
-        padded[: min(n + 1, horizon + 1)] = per_sample[: horizon + 1]
-        cumulative = np.vstack([np.zeros((1, 2)), np.cumsum(padded, axis=0)[:horizon]])
-        tables.append(cumulative)
+        lag_gain = np.abs(response @ row).T  # (n+1, coordinate): |a' R L_j e_i| per lag j
+        per_lag = {kind: _lag_support(lag_gain, b, horizon) for kind, b in boxes.items()}
+        table = np.zeros((horizon + 1, 2))
+        for k in range(1, horizon + 1):  # mu_k = sum_(i=1..k) h_(D_i)(a' R L_(k-i))
+            table[k] = sum(per_lag[switches[i - 1]][k - i] for i in range(1, k + 1))
+        tables.append(table)
     return StageMargins(cop=tables[0], com=tables[1])
+
+
+def _lag_support(lag_gain: np.ndarray, box: DisturbanceBox, horizon: int) -> np.ndarray:
+    """``h_D(a' R L_j)`` per lag ``j = 0..N`` (0 past the response) and axis: (N + 1, 2)."""
+    half_widths = box.vector.reshape(2, _AXIS)  # (axis, coordinate)
+    per_lag = lag_gain @ half_widths.T  # (n+1, axis)
+    padded = np.zeros((horizon + 1, 2))
+    padded[: min(len(per_lag), horizon + 1)] = per_lag[: horizon + 1]
+    return padded

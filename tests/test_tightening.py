@@ -18,8 +18,15 @@ from humanoid_srf.params import (
     preset,
     to_toml,
 )
-from humanoid_srf.schedule import Phase, Side
-from humanoid_srf.tightening import RESPONSE_SAMPLES, disturbance_response, stage_margins
+from humanoid_srf.schedule import Phase, Side, cycle_phases, is_switch, next_phase, stopping_phases
+from humanoid_srf.tightening import (
+    DESIGN_FACTOR,
+    RESPONSE_SAMPLES,
+    disturbance_response,
+    stage_margins,
+    switch_samples,
+    transition_boxes,
+)
 from humanoid_srf.walking.metrics import WalkMetrics
 
 
@@ -40,26 +47,84 @@ def test_the_response_starts_at_the_error_follows_the_dynamics_and_returns_to_ze
         disturbance_response(T, omega, 2)
 
 
-def test_margins_start_at_zero_grow_and_stop_growing_after_the_response():
+def _lag_supports(config, box: DisturbanceBox, row: np.ndarray) -> np.ndarray:
+    """``h_box(a' R L_j)`` per lag j = 0..N and axis, from the response itself (N + 1, 2)."""
+    mpc = config.mpc
+    L = disturbance_response(mpc.sampling_time, config.robot.omega, min(RESPONSE_SAMPLES, mpc.horizon))
+    per_lag = np.abs(L @ row).T @ box.vector.reshape(2, 3).T
+    out = np.zeros((mpc.horizon + 1, 2))
+    out[: len(per_lag)] = per_lag
+    return out
+
+
+def test_margins_start_at_zero_and_sample_1_pays_the_error_itself():
     config = preset("talos_robust")
-    margins = stage_margins(config)
-    assert margins is not None and stage_margins(preset("talos")) is None
+    phase = Phase(3, Side.RIGHT, config.mpc.steps)  # the transition into sample 1 is not a switch
+    margins = stage_margins(config, phase)
+    assert margins is not None and stage_margins(preset("talos"), phase) is None
     for table in (margins.cop, margins.com):
         assert table.shape == (config.mpc.horizon + 1, 2)
         np.testing.assert_array_equal(table[0], 0.0)
-        assert np.all(np.diff(table, axis=0) >= -1e-15)
-        np.testing.assert_allclose(table[RESPONSE_SAMPLES + 1 :] - table[RESPONSE_SAMPLES + 1], 0.0)
-    # sample 1: the error itself, h_D(R w) = |c| h_c + |c''| h_a / omega^2 on the CoP row
+    # sample 1: the error itself, h_D(R w) = |c| h_c + |c''| h_a / omega^2 on the CoP row, for the
+    # designed box DESIGN_FACTOR * D
     omega = config.robot.omega
-    h = TALOS_DISTURBANCE.vector
+    h = DESIGN_FACTOR * TALOS_DISTURBANCE.vector
     expected = [abs(cop_row(omega)[0]) @ h[:3], abs(cop_row(omega)[0]) @ h[3:]]
     np.testing.assert_allclose(margins.cop[1], expected)
 
 
+@pytest.mark.parametrize("walking", [True, False], ids=["walking", "stopping"])
+def test_the_margins_shift_by_the_support_of_the_next_transitions_box(walking):
+    """The design identity of the module docstring, at every phase of the cycle (and of a stop):
+    ``mu_t(k + 1) = h_(D_1)(a' R L_k) + mu_(t+1)(k)``, ``D_1`` the box of the transition t -> t+1 (the
+    switch box at a foot switch), so the tail of the plan at t plus the response meets t+1's rows."""
+    config = preset("talos_robust")
+    mpc, omega = config.mpc, config.robot.omega
+    phases = cycle_phases(mpc) if walking else stopping_phases(mpc)
+    for phase in phases:
+        following = next_phase(phase, mpc, walking)
+        switch = is_switch(phase, following)
+        assert switch_samples(phase, mpc)[0] is switch
+        box = config.disturbance.at_transition(switch).scaled(DESIGN_FACTOR)
+        now, later = stage_margins(config, phase), stage_margins(config, following)
+        for group, row in (("cop", cop_row(omega)[0]), ("com", np.array([1.0, 0.0, 0.0]))):
+            h = _lag_supports(config, box, row)
+            a, b = getattr(now, group), getattr(later, group)
+            label = f"{phase.label()} {group}"
+            np.testing.assert_allclose(a[1:-1], h[:-2] + b[:-2], atol=1e-15, err_msg=label)
+            # sample N: at least that (a switch due there is undecided at t: the larger box is paid)
+            assert np.all(a[-1] >= h[-2] + b[-2] - 1e-15), label
+
+
+def test_a_switch_due_at_sample_n_is_undecided_and_pays_the_larger_box():
+    config = preset("talos_robust")
+    mpc = config.mpc
+    assert switch_samples(Phase(0, Side.RIGHT, 2), mpc)[-1] is None  # step 2 would start at N
+    assert switch_samples(Phase(0, Side.RIGHT, 2), mpc)[7] is True  # step 1 lands at sample 8
+    assert not any(switch_samples(Phase(0, Side.RIGHT, 0), mpc))  # standing: no switch
+    boxes = transition_boxes(config.disturbance)
+    either, ordinary, switch = boxes[None], boxes[False], boxes[True]
+    assert np.all(either.vector >= ordinary.vector) and np.all(either.vector >= switch.vector)
+    assert np.all((either.vector == ordinary.vector) | (either.vector == switch.vector))
+
+
+def test_the_switch_box_is_paid_at_the_switches_only():
+    """A switch box of its own tightens less than the smallest single box holding both boxes, which
+    would pay the landing error at every sample."""
+    config = preset("talos_robust")
+    phase = Phase(3, Side.RIGHT, config.mpc.steps)
+    mixed = stage_margins(config, phase)
+    uniform = stage_margins(config.with_disturbance(transition_boxes(config.disturbance)[None]), phase)
+    for group in ("cop", "com"):
+        a, b = getattr(mixed, group), getattr(uniform, group)
+        assert np.all(a <= b + 1e-15) and np.any(a < b - 1e-4), group
+
+
 def test_tightening_moves_only_the_cop_and_com_offsets_by_the_margins():
-    nominal, robust = preset("talos"), preset("talos_robust")
-    margins = stage_margins(robust)
+    robust = preset("talos_robust")
+    nominal = preset("talos").replace_mpc(terminal=robust.mpc.terminal)
     phase = Phase(3, Side.RIGHT, robust.mpc.steps)
+    margins = stage_margins(robust, phase)
     a, b = build_constraints(nominal, phase), build_constraints(robust, phase)
     np.testing.assert_array_equal(a.E, b.E)
     np.testing.assert_array_equal(a.F, b.F)
@@ -74,11 +139,14 @@ def test_tightening_moves_only_the_cop_and_com_offsets_by_the_margins():
 
 
 def test_the_tightened_mpc_is_robustly_certified_and_the_nominal_one_is_not():
-    """The design of the module docstring: robust SRF for D holds with the tightening (radius 1: the
-    margins are exactly as large as needed) and fails without it (a vertex on the boundary of X)."""
+    """The design of the module docstring: robust SRF for D holds with the tightening (radius just
+    below DESIGN_FACTOR: the margins are as large as needed for that box, less the 3e-7 m by which
+    the capture-point terminal set (13) is not invariant) and fails without it (a vertex on the
+    boundary of X)."""
     robust = certify(preset("talos_robust"), disturbance=TALOS_DISTURBANCE)
     assert robust.holds and robust.robust_holds
-    assert robust.disturbance_radius == pytest.approx(1.0, abs=1e-5)
+    assert 1.0 < robust.disturbance_radius <= DESIGN_FACTOR + 1e-9
+    assert robust.disturbance_radius == pytest.approx(DESIGN_FACTOR, abs=1e-4)
     phase = [Phase(0, Side.RIGHT, 2)]
     nominal = certify(preset("talos"), disturbance=TALOS_DISTURBANCE, phases=phase)
     assert nominal.holds and nominal.robust_holds is False
@@ -99,15 +167,55 @@ def test_the_disturbance_table_round_trips_and_bad_values_name_their_field():
         config_from_dict(data)
 
 
-def test_the_walk_counts_the_samples_whose_error_left_the_box():
-    metrics = WalkMetrics(disturbance=TALOS_DISTURBANCE.vector)
+def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_field():
+    config = preset("talos_robust")
+    data = tomllib.loads(to_toml(config))
+    assert data["disturbance"]["switch"] == {"x": [0.01, 0.03, 0.0], "y": [0.003, 0.02, 0.0]}
+    del data["disturbance"]["switch"]
+    single = config_from_dict(data).disturbance
+    assert single.switch is None and single.at_transition(True) == single.at_transition(False)
+    data["disturbance"]["switch"] = {"x": [0.01, 0.03, 0.0], "y": [0.003, float("nan"), 0.0]}
+    with pytest.raises(ConfigError, match=r"disturbance\.switch\.y.*finite"):
+        config_from_dict(data)
+    data["disturbance"]["switch"] = {"x": [0.01, 0.03, 0.0]}
+    with pytest.raises(ConfigError, match=r"disturbance\.switch\.y.*missing"):
+        config_from_dict(data)
+    data["disturbance"]["switch"] = {"x": [0.0] * 3, "y": [0.0] * 3, "z": [0.0] * 3}
+    with pytest.raises(ConfigError, match=r"disturbance\.switch\.z.*unknown key"):
+        config_from_dict(data)
+    with pytest.raises(ValueError, match="switch box of its own"):
+        DisturbanceBox(switch=DisturbanceBox(switch=DisturbanceBox()))
+
+
+def test_the_robust_check_of_a_switch_uses_the_switch_box():
+    """At a foot switch the corners are those of the switch box (its 10 mm landing error), elsewhere
+    those of D; the certified radius scales both."""
+    config = preset("talos_robust")
+    switch, ordinary = Phase(7, Side.RIGHT, 2), Phase(3, Side.RIGHT, 2)
+    cert = certify(config, disturbance=config.disturbance, phases=[switch, ordinary])
+    boxes = {t.phase.label(): t.robust.box for t in cert.transitions}
+    assert boxes[switch.label()] == config.disturbance.at_transition(True)
+    assert boxes[ordinary.label()] == config.disturbance.at_transition(False)
+    corners = next(t for t in cert.transitions if t.phase == switch).robust.blocks[0].corners
+    assert np.max(np.abs(corners[:, 0])) == pytest.approx(0.01)
+    assert DisturbanceBox.parse("c=0.001").scaled(2.0).switch is None
+    assert config.disturbance.scaled(2.0).switch == config.disturbance.switch.scaled(2.0)
+
+
+def test_the_walk_counts_the_samples_whose_error_left_the_box_of_their_transition():
+    metrics = WalkMetrics(disturbance=TALOS_DISTURBANCE)
     inside = TALOS_DISTURBANCE.vector * 0.5
     outside = inside.copy()
-    outside[4] = 0.01  # y velocity error of 1 cm/s > 6 mm/s
+    outside[4] = 0.03  # y velocity error of 3 cm/s > 26 mm/s (and > the switch box's 20 mm/s)
+    landing = inside.copy()
+    landing[0] = 0.008  # x position error of 8 mm: outside D (3 mm), inside the switch box (10 mm)
     for w in (inside, -inside, outside, None):
         metrics.record_one_step_error(w, standing=False)
+    metrics.record_one_step_error(landing, standing=False, switch=True)
     metrics.record_one_step_error(outside, standing=True)  # the stand-still is not counted
-    assert metrics.outside_disturbance() == 1
+    assert metrics.samples_outside_disturbance() == 1
+    metrics.record_one_step_error(landing, standing=False)  # the same error away from a switch
+    assert metrics.samples_outside_disturbance() == 2
 
 
 def test_a_walk_certified_for_a_box_without_acceleration_errors_plans_from_the_plans_acceleration():

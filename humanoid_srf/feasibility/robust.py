@@ -10,7 +10,9 @@ when
 At a foot switch the successor is re-expressed in the frame of the new support foot by subtracting
 the footstep s_1 from the positions (:func:`~humanoid_srf.constraints.successor_map`); that map is a
 translation, so the error ``w`` (measured in the old frame) enters the new frame unchanged and (R) is
-``M v + c + w`` at a switch too.
+``M v + c + w`` at a switch too.  A box with a switch box of its own
+(:attr:`~humanoid_srf.disturbance.DisturbanceBox.switch`, the landing error of the new foot) has its
+corners at the switch transitions, and D's at the others; the certified radius scales both.
 
 ``X_{t+1}`` is convex and ``(v, w) -> M v + c + w`` is affine, so (R) holds on ``W_kappa x D`` iff it
 holds at the pairs (vertex of W_kappa, corner of D) (Section II applied to the product polytope).  The

@@ -49,7 +49,7 @@ from humanoid_srf.feasibility.random_vertices import sample_vertices
 from humanoid_srf.feasibility.robust import DisturbanceBox, RobustBlock, RobustTransition, robust_block
 from humanoid_srf.lipm import STATE_DIM
 from humanoid_srf.params import WalkingConfig
-from humanoid_srf.schedule import Phase, cycle_phases, stopping_phases
+from humanoid_srf.schedule import Phase, TransitionKind, cycle_phases, stopping_phases
 
 #: Default tolerance on the margin: (6) holds at a vertex iff margin <= TOL (metres).
 TOL = 1e-9
@@ -201,8 +201,10 @@ def _robust(
     """Robust SRF (R) of :mod:`~humanoid_srf.feasibility.robust` on the vertices found: per block, the
     robust margin and the radius LP at every (vertex, corner); the worst pair is re-solved on the full
     rows of t+1 as a :class:`RobustCounterexample`.  Not decided (``holds=False``, radius 0) unless
-    the nominal verdict holds on a complete vertex set of every block (or the sampled points)."""
+    the nominal verdict holds on a complete vertex set of every block (or the sampled points).  The
+    corners are those of the transition's own box: ``box``'s switch box at a foot switch."""
     start = time.perf_counter()
+    box = box.at_transition(transition.kind is TransitionKind.SWITCH)
     if verdict != Verdict.HOLDS or not all(len(r.vertices) for r in results):
         why = f"nominal SRF (6) is not established (verdict {verdict})"
         return RobustTransition(box, False, float("nan"), 0.0, reason=why)

@@ -77,7 +77,7 @@ class WalkingController:
         timeline, self.yaw_clipped = timeline.yaw_limited(settings.yaw.max_rate(config.mpc.step_duration))
         self.timeline = timeline
         self.supervisor = Supervisor(settings, self.ik_dt, timeline)
-        self.metrics = WalkMetrics(disturbance=config.disturbance.vector)
+        self.metrics = WalkMetrics(disturbance=config.disturbance)
         half_sole = (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)  # the sole box MuJoCo simulates
         self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt, half_sole)
         self.last_stabilizer: StabilizerOutput | None = None
@@ -148,7 +148,8 @@ class WalkingController:
         stopping, yaw_rate = self.supervisor.stop_commanded(t), self.supervisor.yaw_rate(t)
         if planner.plan is None and not stopping:
             planner.schedule_first_steps(yaw_rate)
-        if planner.advance(walking=not stopping, yaw_rate=yaw_rate):
+        switched = planner.advance(walking=not stopping, yaw_rate=yaw_rate)
+        if switched:
             self._switch_support()
         was_standing = self.supervisor.mode is WalkMode.STANDING
         mode = self.supervisor.update(t, planner.gait.standing)
@@ -164,7 +165,9 @@ class WalkingController:
             self.acceleration_share,
             settings.acceleration_cop_margin,
         )
-        self.metrics.record_one_step_error(planner.one_step_error(state), standing=mode is WalkMode.STANDING)
+        self.metrics.record_one_step_error(
+            planner.one_step_error(state), standing=mode is WalkMode.STANDING, switch=switched
+        )
         reference = tracker.velocity_reference(
             command, measurement.com_velocity, stopping, planner.gait.support_yaw
         )

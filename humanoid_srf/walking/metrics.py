@@ -4,9 +4,11 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 
+from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.lipm import capture_point, state_capture_point
 from humanoid_srf.mpc import StateProjection
 from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
@@ -45,9 +47,13 @@ class WalkSummary:
     ``applied_command`` the (vx, vy) [m/s] actually commanded (the last entry of a timeline);
     ``pushes``: the pushes applied (time, fx, fy, duration, impulse); ``interrupted``: the walk was
     stopped by an interrupt (SIGINT/SIGTERM) at ``duration_s``; ``disturbance_box``: the box D of the
-    configuration (half-widths per axis, c, c', c''), which its MPC is tightened and certified for;
-    ``outside_disturbance``: the walking samples whose one-step error left D (some ``|w_i| > h_i``:
-    the certificate does not cover those steps; with D = 0 every sample with an error counts).
+    configuration (half-widths per axis, c, c', c'', and ``"switch"``, the same for its switch box
+    when it has one), which its MPC is tightened and certified for; ``switch_samples`` /
+    ``switch_disturbance_max``: the samples right after a foot switch (whose error holds the landing
+    error) and the max of their ``|w|``; ``samples_outside_disturbance``: the walking samples whose
+    one-step error left the box of their transition (some ``|w_i| > h_i``, the switch box after a foot
+    switch: the certificate does not cover those steps; with D = 0 every sample with an error
+    counts).
 
     Turning: ``heading_change_rad`` is the change of the heading (the circular mean of the measured
     sole yaws, unwrapped tick by tick) over the walk, ``mean_yaw_rate_radps`` that change over
@@ -91,8 +97,10 @@ class WalkSummary:
     applied_command: list[float] = field(default_factory=lambda: [0.0, 0.0])
     pushes: list[dict[str, float]] = field(default_factory=list)
     interrupted: bool = False
-    disturbance_box: dict[str, list[float]] = field(default_factory=dict)
-    outside_disturbance: int = 0
+    disturbance_box: dict[str, Any] = field(default_factory=dict)
+    switch_samples: int = 0
+    switch_disturbance_max: dict[str, list[float]] = field(default_factory=dict)
+    samples_outside_disturbance: int = 0
     heading_change_rad: float = 0.0
     mean_yaw_rate_radps: float = 0.0
     min_feet_distance_m: float = 0.0
@@ -110,6 +118,14 @@ def _per_axis(errors: list[np.ndarray], statistic: Callable[..., np.ndarray]) ->
         return {}
     values = statistic(np.array(errors), axis=0)
     return {"x": [float(v) for v in values[:3]], "y": [float(v) for v in values[3:]]}
+
+
+def _box_lists(box: DisturbanceBox) -> dict[str, Any]:
+    """``{"x": [c, c', c''], "y": [...]}`` of ``box`` (and ``"switch"`` in that form, when it has one)."""
+    out: dict[str, Any] = {"x": list(box.x), "y": list(box.y)}
+    if box.switch is not None:
+        out["switch"] = _box_lists(box.switch)
+    return out
 
 
 def turning_covered(increments: set[float] | list[float], certified: tuple[float, ...] | None) -> bool:
@@ -157,11 +173,13 @@ class WalkMetrics:
     cop_errors: list[float] = field(default_factory=list)
     dcm_errors: list[float] = field(default_factory=list)
     one_step_errors: list[np.ndarray] = field(default_factory=list)
+    #: for each of ``one_step_errors``: was its transition a foot switch?
+    error_at_switch: list[bool] = field(default_factory=list)
     standing_errors: list[np.ndarray] = field(default_factory=list)
     projections: int = 0
     max_projection_velocity: float = 0.0
-    #: half-widths (6,) of the configuration's disturbance box D (c, c', c'' per axis)
-    disturbance: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    #: the configuration's disturbance box D (with its switch box, if any)
+    disturbance: DisturbanceBox = field(default_factory=DisturbanceBox)
     heading: float | None = None
     heading_start: float = 0.0
     min_feet_distance: float = float("inf")
@@ -193,15 +211,25 @@ class WalkMetrics:
         if max(projection.position_shift, projection.velocity_shift) > MOVED:
             self.projections += 1
 
-    def record_one_step_error(self, error: np.ndarray | None, standing: bool) -> None:
-        """The one-step error ``w_t`` (6,) of an MPC sample (None before the second plan); the
-        stand-still after a stop (a double support the certificate does not cover) apart."""
-        if error is not None:
-            (self.standing_errors if standing else self.one_step_errors).append(np.abs(error))
+    def record_one_step_error(self, error: np.ndarray | None, standing: bool, switch: bool = False) -> None:
+        """The one-step error ``w_t`` (6,) of an MPC sample (None before the second plan), ``switch``
+        when the transition into the sample was a foot switch; the stand-still after a stop (a double
+        support the certificate does not cover) apart."""
+        if error is None:
+            return
+        if standing:
+            self.standing_errors.append(np.abs(error))
+        else:
+            self.one_step_errors.append(np.abs(error))
+            self.error_at_switch.append(switch)
 
-    def outside_disturbance(self) -> int:
-        """Walking samples whose one-step error left the box D (some ``|w_i| > h_i``)."""
-        return sum(bool(np.any(w > self.disturbance)) for w in self.one_step_errors)
+    def samples_outside_disturbance(self) -> int:
+        """Walking samples whose one-step error left the box of their transition (some ``|w_i| > h_i``)."""
+        boxes = {kind: self.disturbance.at_transition(kind).vector for kind in (False, True)}
+        return sum(
+            bool(np.any(w > boxes[kind]))
+            for w, kind in zip(self.one_step_errors, self.error_at_switch, strict=True)
+        )
 
     def record_tick(
         self,
@@ -282,6 +310,11 @@ class WalkMetrics:
             projections=self.projections,
             max_projection_position_m=self.max_projection,
             max_projection_velocity_mps=self.max_projection_velocity,
-            disturbance_box={"x": self.disturbance[:3].tolist(), "y": self.disturbance[3:].tolist()},
-            outside_disturbance=self.outside_disturbance(),
+            disturbance_box=_box_lists(self.disturbance),
+            switch_samples=sum(self.error_at_switch),
+            switch_disturbance_max=_per_axis(
+                [w for w, kind in zip(self.one_step_errors, self.error_at_switch, strict=True) if kind],
+                np.max,
+            ),
+            samples_outside_disturbance=self.samples_outside_disturbance(),
         )
