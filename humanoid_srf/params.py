@@ -546,16 +546,18 @@ def talos() -> WalkingConfig:
 
 #: The disturbance box of :func:`talos_robust` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
 #: its own for the transitions at a foot switch (whose error holds the landing error of the new
-#: foot).  Sized from the one-step errors of the 20 s walk at 0.3 m/s, per transition kind
-#: (``humanoid-srf walk --preset talos_robust --duration 20``; max of |w| at the samples right after a
-#: switch / at the others: x 8.1 mm, 23 mm/s / 2.7 mm, 42 mm/s; y 2.3 mm, 16 mm/s / 1.6 mm, 24 mm/s;
-#: c'' 0, since the loop plans from the plan's own acceleration): each half-width above its maximum,
-#: as far as the tightened MPC still certifies robust SRF.  The lateral velocity binds: 26 mm/s holds,
-#: 28 mm/s does not (radius 0.98 at ``new_step``).  README "The robust certificate".
+#: foot).  Sized from the one-step errors of 20 s walks at 0.3 m/s and at 0.45 m/s (saturated to
+#: 0.394), per transition kind (``humanoid-srf walk --preset talos_robust --duration 20 [--speed
+#: 0.45] --summary s.json``: ``switch_disturbance_max`` and ``disturbance_max``).  Largest |w| after a
+#: switch: x 8.2 / 10.9 mm, 25 / 32 mm/s; y 2.3 / 4.6 mm, 17 / 14 mm/s; at the other samples: x 2.8 /
+#: 3.5 mm, 44 / 58 mm/s; y 1.8 / 1.6 mm, 24 / 19 mm/s (c'' 0: the loop plans from the plan's own
+#: acceleration).  Each half-width is above both, as far as the tightened MPC still certifies robust
+#: SRF; the lateral axis binds (with y's velocity at 27 mm/s, or the switch box's y position at 5.5
+#: mm, the certified radius drops below 1).  README "The robust certificate".
 TALOS_DISTURBANCE = DisturbanceBox(
-    x=(0.003, 0.05, 0.0),
+    x=(0.004, 0.06, 0.0),
     y=(0.002, 0.026, 0.0),
-    switch=DisturbanceBox(x=(0.01, 0.03, 0.0), y=(0.003, 0.02, 0.0)),
+    switch=DisturbanceBox(x=(0.012, 0.04, 0.0), y=(0.005, 0.018, 0.0)),
 )
 
 

@@ -170,7 +170,7 @@ def test_the_disturbance_table_round_trips_and_bad_values_name_their_field():
 def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_field():
     config = preset("talos_robust")
     data = tomllib.loads(to_toml(config))
-    assert data["disturbance"]["switch"] == {"x": [0.01, 0.03, 0.0], "y": [0.003, 0.02, 0.0]}
+    assert data["disturbance"]["switch"] == {"x": [0.012, 0.04, 0.0], "y": [0.005, 0.018, 0.0]}
     del data["disturbance"]["switch"]
     single = config_from_dict(data).disturbance
     assert single.switch is None and single.at_transition(True) == single.at_transition(False)
@@ -188,7 +188,7 @@ def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_fi
 
 
 def test_the_robust_check_of_a_switch_uses_the_switch_box():
-    """At a foot switch the corners are those of the switch box (its 10 mm landing error), elsewhere
+    """At a foot switch the corners are those of the switch box (its 12 mm landing error), elsewhere
     those of D; the certified radius scales both."""
     config = preset("talos_robust")
     switch, ordinary = Phase(7, Side.RIGHT, 2), Phase(3, Side.RIGHT, 2)
@@ -197,7 +197,7 @@ def test_the_robust_check_of_a_switch_uses_the_switch_box():
     assert boxes[switch.label()] == config.disturbance.at_transition(True)
     assert boxes[ordinary.label()] == config.disturbance.at_transition(False)
     corners = next(t for t in cert.transitions if t.phase == switch).robust.blocks[0].corners
-    assert np.max(np.abs(corners[:, 0])) == pytest.approx(0.01)
+    assert np.max(np.abs(corners[:, 0])) == pytest.approx(0.012)
     assert DisturbanceBox.parse("c=0.001").scaled(2.0).switch is None
     assert config.disturbance.scaled(2.0).switch == config.disturbance.switch.scaled(2.0)
 
@@ -206,9 +206,9 @@ def test_the_walk_counts_the_samples_whose_error_left_the_box_of_their_transitio
     metrics = WalkMetrics(disturbance=TALOS_DISTURBANCE)
     inside = TALOS_DISTURBANCE.vector * 0.5
     outside = inside.copy()
-    outside[4] = 0.03  # y velocity error of 3 cm/s > 26 mm/s (and > the switch box's 20 mm/s)
+    outside[4] = 0.03  # y velocity error of 3 cm/s > 26 mm/s (and > the switch box's 18 mm/s)
     landing = inside.copy()
-    landing[0] = 0.008  # x position error of 8 mm: outside D (3 mm), inside the switch box (10 mm)
+    landing[0] = 0.008  # x position error of 8 mm: outside D (4 mm), inside the switch box (12 mm)
     for w in (inside, -inside, outside, None):
         metrics.record_one_step_error(w, standing=False)
     metrics.record_one_step_error(landing, standing=False, switch=True)

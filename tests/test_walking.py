@@ -365,3 +365,20 @@ def test_a_timeline_and_a_push_from_the_command_line(tmp_path: Path) -> None:
         {"time_s": 1.2, "fx_N": 30.0, "fy_N": 0.0, "duration_s": 0.1, "impulse_Ns": pytest.approx(3.0)}
     ]
     assert main(["walk", "--commands", str(timeline), "--speed", "0.1"]) == 2  # one or the other
+
+
+def test_the_robust_walk_stays_inside_its_certified_disturbance_box() -> None:
+    """Issue 10's acceptance: ``talos_robust`` walks 20 s at 0.3 m/s behind a gate that certified
+    nominal and robust SRF for its box D, every measured one-step error lies in the box of its
+    transition (the switch box right after a foot switch), and no measured state needed the projector."""
+    from humanoid_srf.params import preset
+
+    config = preset("talos_robust")
+    summary, verdict = certified_walk(config, WalkSettings(duration=20.0))
+    assert verdict.holds and summary.certificate_holds
+    assert not summary.fell and summary.distance_m > 5.4
+    assert summary.samples > 190 and summary.switch_samples >= 20
+    assert summary.samples_outside_disturbance == 0
+    assert summary.projections == 0
+    # the switch box is needed: the landing error leaves D's ordinary 3 mm at the switches
+    assert summary.switch_disturbance_max["x"][0] > config.disturbance.x[0]

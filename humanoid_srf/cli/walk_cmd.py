@@ -122,6 +122,13 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
         f"final CoM speed {summary.final_com_speed_mps:.3f} m/s, "
         f"real-time factor {summary.realtime_factor:.1f}"
     )
+    if summary.samples:
+        n_standing = summary.standing_projections
+        standing = f", {n_standing} of them standing" if n_standing else ""
+        print(
+            f"  one-step errors outside the certified D: {summary.samples_outside_disturbance} of "
+            f"{summary.samples} walking samples; {summary.projections} projections{standing}"
+        )
 
 
 def cmd_walk(args: argparse.Namespace) -> int:

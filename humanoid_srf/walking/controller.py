@@ -172,7 +172,7 @@ class WalkingController:
             command, measurement.com_velocity, stopping, planner.gait.support_yaw
         )
         output = planner.solve(state, reference)
-        self.metrics.record_plan(output.projection, output.milliseconds)
+        self.metrics.record_plan(output.projection, output.milliseconds, standing=mode is WalkMode.STANDING)
         if self.sink:
             self.sink(plan_record(t, output.plan, self.config.robot.com_height))
 

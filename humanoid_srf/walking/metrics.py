@@ -30,30 +30,29 @@ class WalkSummary:
     """Outcome of a walk (the JSON of ``humanoid-srf walk --summary``).
 
     ``max_cop_margin_violation_m``: worst distance of the measured CoP (contact forces) outside the
-    support polygon of the soles in contact; ``max_com_error_m``: worst horizontal distance between
-    the measured CoM and the planned one; ``cop_tracking_*``: distance between the measured CoP and
-    the plan's CoP (9) in single support; ``projected_states``: MPC samples whose measured state was
-    moved into X by more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move;
-    ``certificate_holds``: the walk was gated by a certificate that holds
-    (:func:`~humanoid_srf.walking.gate.certified_walk`) and covers every step walked (False for an
-    ungated :func:`walk`, and once a step turned: see ``turning_certificate``);
-    ``samples``, ``disturbance_max``, ``disturbance_p99``: the one-step errors
-    ``w_t = x(t+1) - (A x(t) + B kappa(t))`` of the MPC samples while walking, per axis (``"x"``,
-    ``"y"``) and coordinate (c [m], c' [m/s], c'' [m/s^2]), in the support frame the MPC plans in
-    (``standing_*``: the stand-still after a stop, apart); ``projections``: every sample whose state the
-    projector moved (by more than 1e-9), ``max_projection_position_m`` / ``_velocity_mps`` its largest
-    shifts; ``dcm_tracking_*``: distance between the measured capture point (14) and the reference one while
+    support polygon of the soles in contact; ``max_com_error_m``: worst horizontal distance between the
+    measured CoM and the planned one; ``cop_tracking_*``: distance between the measured CoP and the plan's
+    CoP (9) in single support; ``projected_states``: MPC samples whose measured state was moved into X by
+    more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move; ``certificate_holds``: the
+    walk was gated by a certificate that holds (:func:`~humanoid_srf.walking.gate.certified_walk`) and
+    covers every step walked (False for an ungated :func:`walk`, and once a step turned: see
+    ``turning_certificate``); ``samples``, ``disturbance_max``, ``disturbance_p99``: the one-step errors
+    ``w_t = x(t+1) - (A x(t) + B kappa(t))`` of the MPC samples while walking, per axis (``"x"``, ``"y"``)
+    and coordinate (c [m], c' [m/s], c'' [m/s^2]), in the support frame the MPC plans in (``standing_*``:
+    the stand-still after a stop, apart); ``projections``: every sample whose state the projector moved
+    (by more than 1e-9; ``standing_projections`` those of the stand-still after a stop, a double support
+    the certificate does not cover), ``max_projection_position_m`` / ``_velocity_mps`` its largest shifts;
+    ``dcm_tracking_*``: distance between the measured capture point (14) and the reference one while
     walking; ``command_clipped``: the command was outside the command envelope and was saturated to it,
-    ``applied_command`` the (vx, vy) [m/s] actually commanded (the last entry of a timeline);
-    ``pushes``: the pushes applied (time, fx, fy, duration, impulse); ``interrupted``: the walk was
-    stopped by an interrupt (SIGINT/SIGTERM) at ``duration_s``; ``disturbance_box``: the box D of the
-    configuration (half-widths per axis, c, c', c'', and ``"switch"``, the same for its switch box
-    when it has one), which its MPC is tightened and certified for; ``switch_samples`` /
-    ``switch_disturbance_max``: the samples right after a foot switch (whose error holds the landing
-    error) and the max of their ``|w|``; ``samples_outside_disturbance``: the walking samples whose
-    one-step error left the box of their transition (some ``|w_i| > h_i``, the switch box after a foot
-    switch: the certificate does not cover those steps; with D = 0 every sample with an error
-    counts).
+    ``applied_command`` the (vx, vy) [m/s] actually commanded (the last entry of a timeline); ``pushes``:
+    the pushes applied (time, fx, fy, duration, impulse); ``interrupted``: the walk was stopped by an
+    interrupt (SIGINT/SIGTERM) at ``duration_s``; ``disturbance_box``: the box D of the configuration
+    (half-widths per axis, c, c', c'', and ``"switch"``, the same for its switch box when it has one),
+    which its MPC is tightened and certified for; ``switch_samples`` / ``switch_disturbance_max``: the
+    samples right after a foot switch (whose error holds the landing error) and the max of their ``|w|``;
+    ``samples_outside_disturbance``: the walking samples whose one-step error left the box of their
+    transition (some ``|w_i| > h_i``, the switch box after a foot switch: the certificate does not cover
+    those steps; with D = 0 every sample with an error counts).
 
     Turning: ``heading_change_rad`` is the change of the heading (the circular mean of the measured
     sole yaws, unwrapped tick by tick) over the walk, ``mean_yaw_rate_radps`` that change over
@@ -91,6 +90,7 @@ class WalkSummary:
     standing_samples: int = 0
     standing_disturbance_max: dict[str, list[float]] = field(default_factory=dict)
     projections: int = 0
+    standing_projections: int = 0
     max_projection_position_m: float = 0.0
     max_projection_velocity_mps: float = 0.0
     command_clipped: bool = False
@@ -177,6 +177,7 @@ class WalkMetrics:
     error_at_switch: list[bool] = field(default_factory=list)
     standing_errors: list[np.ndarray] = field(default_factory=list)
     projections: int = 0
+    standing_projections: int = 0
     max_projection_velocity: float = 0.0
     #: the configuration's disturbance box D (with its switch box, if any)
     disturbance: DisturbanceBox = field(default_factory=DisturbanceBox)
@@ -198,8 +199,9 @@ class WalkMetrics:
         ]
         self.min_feet_distance = min(self.min_feet_distance, polygon_distance(*soles))
 
-    def record_plan(self, projection: StateProjection, milliseconds: float) -> None:
-        """One MPC sample: its projection of the measured state onto X and its compute time."""
+    def record_plan(self, projection: StateProjection, milliseconds: float, standing: bool = False) -> None:
+        """One MPC sample: its projection of the measured state onto X and its compute time;
+        ``standing``: the sample is in the stand-still after a stop (counted apart too)."""
         self.mpc_ms.append(milliseconds)
         if (
             projection.position_shift > PROJECTION_REPORT
@@ -210,6 +212,7 @@ class WalkMetrics:
         self.max_projection_velocity = max(self.max_projection_velocity, projection.velocity_shift)
         if max(projection.position_shift, projection.velocity_shift) > MOVED:
             self.projections += 1
+            self.standing_projections += int(standing)
 
     def record_one_step_error(self, error: np.ndarray | None, standing: bool, switch: bool = False) -> None:
         """The one-step error ``w_t`` (6,) of an MPC sample (None before the second plan), ``switch``
@@ -308,6 +311,7 @@ class WalkMetrics:
             standing_samples=len(self.standing_errors),
             standing_disturbance_max=_per_axis(self.standing_errors, np.max),
             projections=self.projections,
+            standing_projections=self.standing_projections,
             max_projection_position_m=self.max_projection,
             max_projection_velocity_mps=self.max_projection_velocity,
             disturbance_box=_box_lists(self.disturbance),
