@@ -377,6 +377,21 @@ def test_hrp2_small_disturbance_fails_without_tightening():
     assert "robust strong recursive feasibility for D: DOES NOT HOLD" in table
 
 
+def test_hrp2_tightened_for_a_small_disturbance_holds_robustly():
+    """The other half of the hrp2 acceptance: Table I with the paper's (13), its MPC tightened for a
+    small box (0.5 mm, 5 mm/s, no acceleration error), holds nominal and robust SRF at every
+    transition of the cycle, radius up to the tightening's design factor; untightened, the same box
+    fails (the test above, and :func:`certify` on ``hrp2()``)."""
+    box = DisturbanceBox.uniform(5e-4, 5e-3, 0.0)
+    cert = certify(hrp2().with_disturbance(box), disturbance=box)
+    assert cert.holds and cert.robust_holds
+    assert 1.0 < cert.disturbance_radius <= 1.01 + 1e-9
+    untightened = certify(
+        hrp2().replace_mpc(terminal="rest"), disturbance=box, phases=cycle_phases(hrp2().mpc)[:1]
+    )
+    assert untightened.holds and untightened.robust_holds is False
+
+
 def test_certified_radius_is_exact():
     """With a loose tolerance the radius is large enough to test: robust SRF holds for 0.99 r D and
     fails for 1.01 r D (decided by the margin LPs, not the radius LPs), and at the minimising pair an

@@ -382,3 +382,8 @@ def test_the_robust_walk_stays_inside_its_certified_disturbance_box() -> None:
     assert summary.projections == 0
     # the switch box is needed: the landing error leaves D's ordinary 3 mm at the switches
     assert summary.switch_disturbance_max["x"][0] > config.disturbance.x[0]
+    # per sample of the step: sample 0 is the sample right after a switch
+    by_sample = summary.disturbance_max_by_sample
+    assert len(by_sample) == config.mpc.samples_per_step
+    assert by_sample[0] == summary.switch_disturbance_max
+    assert max(s["x"][1] for s in by_sample) == summary.disturbance_max["x"][1]

@@ -166,7 +166,10 @@ class WalkingController:
             settings.acceleration_cop_margin,
         )
         self.metrics.record_one_step_error(
-            planner.one_step_error(state), standing=mode is WalkMode.STANDING, switch=switched
+            planner.one_step_error(state),
+            standing=mode is WalkMode.STANDING,
+            switch=switched,
+            sample=planner.gait.phase.sample,
         )
         reference = tracker.velocity_reference(
             command, measurement.com_velocity, stopping, planner.gait.support_yaw

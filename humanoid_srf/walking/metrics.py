@@ -52,7 +52,9 @@ class WalkSummary:
     samples right after a foot switch (whose error holds the landing error) and the max of their ``|w|``;
     ``samples_outside_disturbance``: the walking samples whose one-step error left the box of their
     transition (some ``|w_i| > h_i``, the switch box after a foot switch: the certificate does not cover
-    those steps; with D = 0 every sample with an error counts).
+    those steps; with D = 0 every sample with an error counts); ``disturbance_max_by_sample``: the max
+    of ``|w|`` per sample of the step (index 0: right after a switch), the errors being phase-locked
+    (README, The robust certificate).
 
     Turning: ``heading_change_rad`` is the change of the heading (the circular mean of the measured
     sole yaws, unwrapped tick by tick) over the walk, ``mean_yaw_rate_radps`` that change over
@@ -101,6 +103,7 @@ class WalkSummary:
     switch_samples: int = 0
     switch_disturbance_max: dict[str, list[float]] = field(default_factory=dict)
     samples_outside_disturbance: int = 0
+    disturbance_max_by_sample: list[dict[str, list[float]]] = field(default_factory=list)
     heading_change_rad: float = 0.0
     mean_yaw_rate_radps: float = 0.0
     min_feet_distance_m: float = 0.0
@@ -175,6 +178,8 @@ class WalkMetrics:
     one_step_errors: list[np.ndarray] = field(default_factory=list)
     #: for each of ``one_step_errors``: was its transition a foot switch?
     error_at_switch: list[bool] = field(default_factory=list)
+    #: for each of ``one_step_errors``: its sample in the step (0 right after a switch)
+    error_phase_samples: list[int] = field(default_factory=list)
     standing_errors: list[np.ndarray] = field(default_factory=list)
     projections: int = 0
     standing_projections: int = 0
@@ -214,10 +219,13 @@ class WalkMetrics:
             self.projections += 1
             self.standing_projections += int(standing)
 
-    def record_one_step_error(self, error: np.ndarray | None, standing: bool, switch: bool = False) -> None:
+    def record_one_step_error(
+        self, error: np.ndarray | None, standing: bool, switch: bool = False, sample: int = 0
+    ) -> None:
         """The one-step error ``w_t`` (6,) of an MPC sample (None before the second plan), ``switch``
-        when the transition into the sample was a foot switch; the stand-still after a stop (a double
-        support the certificate does not cover) apart."""
+        when the transition into the sample was a foot switch, ``sample`` its place in the step
+        (:attr:`~humanoid_srf.schedule.Phase.sample`); the stand-still after a stop (a double support
+        the certificate does not cover) apart."""
         if error is None:
             return
         if standing:
@@ -225,6 +233,16 @@ class WalkMetrics:
         else:
             self.one_step_errors.append(np.abs(error))
             self.error_at_switch.append(switch)
+            self.error_phase_samples.append(sample)
+
+    def _max_by_sample(self) -> list[dict[str, list[float]]]:
+        """``disturbance_max`` per sample of the step, 0 (right after a switch) to the last seen."""
+        if not self.error_phase_samples:
+            return []
+        by_sample: list[list[np.ndarray]] = [[] for _ in range(max(self.error_phase_samples) + 1)]
+        for w, sample in zip(self.one_step_errors, self.error_phase_samples, strict=True):
+            by_sample[sample].append(w)
+        return [_per_axis(errors, np.max) for errors in by_sample]
 
     def samples_outside_disturbance(self) -> int:
         """Walking samples whose one-step error left the box of their transition (some ``|w_i| > h_i``)."""
@@ -321,4 +339,5 @@ class WalkMetrics:
                 np.max,
             ),
             samples_outside_disturbance=self.samples_outside_disturbance(),
+            disturbance_max_by_sample=self._max_by_sample(),
         )
