@@ -281,6 +281,19 @@ def test_bad_walk_settings_name_the_field(changes: dict, field: str) -> None:
 def test_walk_cli_rejects_a_bad_output_path(tmp_path: Path, capsys) -> None:
     assert main(["walk", "--out", str(tmp_path / "walk.txt")]) == 2
     assert "--out" in capsys.readouterr().err
+    assert main(["walk", "--disturbance-plot", str(tmp_path / "w.jpg")]) == 2
+    assert "--disturbance-plot" in capsys.readouterr().err
+
+
+def test_walk_cli_draws_the_one_step_errors_against_the_box(tmp_path: Path) -> None:
+    """``--disturbance-plot`` writes a PNG from the summary's per-sample maxima (8 samples a step)."""
+    plot, summary_path = tmp_path / "w.png", tmp_path / "w.json"
+    args = ["walk", "--preset", "talos_robust", "--duration", "2", "--no-cache"]
+    assert main([*args, "--summary", str(summary_path), "--disturbance-plot", str(plot)]) == 0
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    summary = json.loads(summary_path.read_text())
+    assert len(summary["disturbance_max_by_sample"]) == 8
+    assert summary["disturbance_box"]["switch"]["x"][0] == 0.012
 
 
 @pytest.mark.parametrize("lateral", [0.15, -0.15, -1.0])

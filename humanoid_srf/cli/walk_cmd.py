@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -145,6 +146,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
     config = config_from_arguments(args)
     check_output(args.out, ".rrd", "--out")
     check_output(args.summary, ".json", "--summary", stdout=True)
+    check_output(args.disturbance_plot, ".png", "--disturbance-plot")
     speed = args.speed if args.speed is not None else (0.0 if args.lateral else DEFAULT_SPEED)
     commands = None
     if args.commands is not None:
@@ -184,9 +186,28 @@ def cmd_walk(args: argparse.Namespace) -> int:
     with report_stream(args.summary):  # --summary -: the JSON alone on stdout
         print_summary(config, summary)
     write_output(args.summary, json.dumps(summary.to_dict(), indent=2) + "\n")
+    _write_disturbance_plot(args.disturbance_plot, summary, config.robot.name)
     if summary.interrupted:  # SIGINT: 130; main turns it into 143 when SIGTERM stopped the walk
         return EXIT_INTERRUPTED
     return EXIT_FAIL if summary.fell else EXIT_OK
+
+
+def _write_disturbance_plot(path: Path | None, summary: WalkSummary, name: str) -> None:
+    """``--disturbance-plot``: the one-step errors per sample of the step against D (a line on stderr
+    when matplotlib is missing, or when the walk had no sample)."""
+    from humanoid_srf.cli.disturbance_plot import plot_one_step_errors
+
+    if path is None:
+        return
+    if not summary.samples:
+        print(
+            "no disturbance plot: the walk has no one-step error (it ended before its second plan)",
+            file=sys.stderr,
+        )
+    elif plot_one_step_errors(summary.to_dict(), name, path):
+        print(f"wrote {path}", file=sys.stderr)
+    else:
+        print('no disturbance plot: matplotlib is not installed (pip install -e ".[plot]")', file=sys.stderr)
 
 
 def register(subparsers: Subparsers) -> None:
@@ -236,6 +257,13 @@ def register(subparsers: Subparsers) -> None:
     _add_model_error_arguments(p)
     p.add_argument("--out", type=Path, help="write a Rerun recording (.rrd)")
     p.add_argument("--summary", type=Path, help="write the walk summary (.json; '-': stdout)")
+    p.add_argument(
+        "--disturbance-plot",
+        type=Path,
+        metavar="PNG",
+        help="draw the one-step errors' largest |w| per sample of the step against the certified box D "
+        "(needs matplotlib: extra 'plot')",
+    )
     add_cache_arguments(p)
     p.add_argument(
         "--yaw-levels",
