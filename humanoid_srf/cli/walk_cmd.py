@@ -126,10 +126,12 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
     if summary.samples:
         n_standing = summary.standing_projections
         standing = f", {n_standing} of them standing" if n_standing else ""
-        print(
-            f"  one-step errors outside the certified D: {summary.samples_outside_disturbance} of "
-            f"{summary.samples} walking samples; {summary.projections} projections{standing}"
-        )
+        box = summary.disturbance_box
+        if any(any(box[axis]) for axis in ("x", "y")) or "switch" in box:
+            errors = f"one-step errors outside the certified D: {summary.samples_outside_disturbance} of"
+        else:
+            errors = "the certificate is nominal (D = 0): it covers no one-step error of the"
+        print(f"  {errors} {summary.samples} walking samples; {summary.projections} projections{standing}")
 
 
 def cmd_walk(args: argparse.Namespace) -> int:
