@@ -126,8 +126,7 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
     if summary.samples:
         n_standing = summary.standing_projections
         standing = f", {n_standing} of them standing" if n_standing else ""
-        box = summary.disturbance_box
-        if any(any(box[axis]) for axis in ("x", "y")) or "switch" in box:
+        if not config.disturbance.is_zero:
             errors = f"one-step errors outside the certified D: {summary.samples_outside_disturbance} of"
         else:
             errors = "the certificate is nominal (D = 0): it covers no one-step error of the"
