@@ -57,6 +57,7 @@ __all__ = [
     "RESPONSE_SAMPLES",
     "StageMargins",
     "disturbance_response",
+    "response_jerks",
     "stage_margins",
     "switch_samples",
     "transition_boxes",
@@ -82,23 +83,44 @@ def disturbance_response(sampling_time: float, omega: float, samples: int) -> np
 
     Raises ``ValueError`` when ``samples < 3`` (a triple integrator needs 3 jerks to return to 0).
     """
+    powers, G = _response_system(sampling_time, samples)
+    jerks = response_jerks(sampling_time, omega, samples)
+    out = np.zeros((_AXIS, samples + 1, _AXIS))
+    for coordinate in range(_AXIS):
+        e = np.eye(_AXIS)[coordinate]
+        out[coordinate] = [powers[j] @ e + G[j] @ jerks[coordinate] for j in range(samples + 1)]
+    return out
+
+
+@functools.lru_cache(maxsize=16)
+def response_jerks(sampling_time: float, omega: float, samples: int) -> np.ndarray:
+    """``V[i, j]``: the correcting jerk at sample ``j = 0..samples-1`` of the response to the unit
+    error on coordinate ``i`` (c, c', c''): the ``v`` of the LP of the module docstring (read-only).
+
+    Raises ``ValueError`` when ``samples < 3`` (a triple integrator needs 3 jerks to return to 0).
+    """
+    powers, G = _response_system(sampling_time, samples)
+    rows = (cop_row(omega)[0], np.array([1.0, 0.0, 0.0]))
+    jerks = np.array(
+        [_response_jerks(powers, G, np.eye(_AXIS)[coordinate], rows, samples) for coordinate in range(_AXIS)]
+    )
+    jerks.setflags(write=False)
+    return jerks
+
+
+def _response_system(sampling_time: float, samples: int) -> tuple[list[np.ndarray], np.ndarray]:
+    """``(A^j, G[j])`` for ``j = 0..samples``: the state ``j`` samples after an error ``e`` under the
+    jerks ``v`` is ``A^j e + G[j] v`` (15).  Raises ``ValueError`` when ``samples < 3``."""
     if samples < _AXIS:
         raise ValueError(f"the response needs at least {_AXIS} samples, got {samples}")
     A, B = axis_dynamics(sampling_time)
     b = B.reshape(_AXIS)
     powers = [np.linalg.matrix_power(A, j) for j in range(samples + 1)]
-    # state_j = A^j e + G[j] v, v the correcting jerks.
     G = np.zeros((samples + 1, _AXIS, samples))
     for j in range(1, samples + 1):
         for i in range(j):
             G[j, :, i] = powers[j - 1 - i] @ b
-    rows = (cop_row(omega)[0], np.array([1.0, 0.0, 0.0]))
-    out = np.zeros((_AXIS, samples + 1, _AXIS))
-    for coordinate in range(_AXIS):
-        e = np.eye(_AXIS)[coordinate]
-        v = _response_jerks(powers, G, e, rows, samples)
-        out[coordinate] = [powers[j] @ e + G[j] @ v for j in range(samples + 1)]
-    return out
+    return powers, G
 
 
 def _response_jerks(

@@ -156,7 +156,7 @@ def test_coupled_certificate_rechecked_independently(tmp_path, source):
     its export re-checked by independent LPs."""
     config = talos_hexagonal() if source == "talos_hexagonal" else load_config(DATA / "talos_rotated.toml")
     phase = cycle_phases(config.mpc)[0]
-    cert = certify(config, phases=[phase])
+    cert = certify(config, phases=[phase], proof="vertices")
     t = cert.transitions[0]
     assert t.verdict in (Verdict.HOLDS, Verdict.FAILS), t.reason
     assert t.complete and t.dim == 8 and t.blocks[0].name == "full"
@@ -172,7 +172,7 @@ def test_perturbed_facet_is_caught_by_the_recheck(tmp_path):
     """An unsound tolerance shows: moving one exported facet inward by 1e-6 (as a confirmation that
     accepted an LP maximum above its offset would) fails the independent facet check."""
     config = load_config(DATA / "talos_rotated.toml")
-    cert = certify(config, phases=[cycle_phases(config.mpc)[0]])
+    cert = certify(config, phases=[cycle_phases(config.mpc)[0]], proof="vertices")
     (path,) = export_npz(cert, tmp_path / "npz")
     recheck_export(path, cert.tol, directions=5)
     with np.load(path) as f:
@@ -189,16 +189,18 @@ def test_facet_bounds_are_rigorous_upper_bounds():
     """The coupled method's offsets (dual bounds) are never below the LP maximum over W (scipy)."""
     from humanoid_srf.feasibility.coupled import _Oracle
     from humanoid_srf.feasibility.exact import normalising_scale
+    from humanoid_srf.feasibility.lifted import LiftedSet
     from humanoid_srf.feasibility.polytope import Chart, affine_hull, bounding_box, full_block
 
     config = load_config(DATA / "talos_rotated.toml")
     tr = build_transition(config, cycle_phases(config.mpc)[0])
     block = full_block(tr)
-    lp = block.lp()
+    lifted = LiftedSet(np.hstack([block.E, block.F]), block.d, block.n_state)
+    lp = lifted.lp
     box = bounding_box(block, lp)
     scale = normalising_scale(box)
     hull = affine_hull(block, lp, box, scale, 1e-8, list(box.points), list(box.witnesses))
-    oracle = _Oracle(block, lp, Chart.of(box, scale, hull))
+    oracle = _Oracle(block, lifted, Chart.of(box, scale, hull))
     E, F, d = tr.current.as_inequalities()
     rng = np.random.default_rng(1)
     for _ in range(5):
@@ -212,7 +214,7 @@ def test_facet_bounds_are_rigorous_upper_bounds():
 
 def test_bounded_block_without_vertex_is_an_error(monkeypatch):
     """A bounded block reported with no vertex is an error, never a silent pass."""
-    import humanoid_srf.feasibility.verify as verify
+    import humanoid_srf.feasibility.vertex_proof as vertex_proof
 
     config = talos_hexagonal()
 
@@ -221,8 +223,8 @@ def test_bounded_block_without_vertex_is_an_error(monkeypatch):
             status="bounded", dim=8, vertices=np.zeros((0, 8)), witnesses=np.zeros((0, block.n_z))
         )
 
-    monkeypatch.setattr(verify, "enumerate_coupled", no_vertex)
-    t = certify_transition(config, cycle_phases(config.mpc)[0])
+    monkeypatch.setattr(vertex_proof, "enumerate_coupled", no_vertex)
+    t = certify_transition(config, cycle_phases(config.mpc)[0], proof="vertices")
     assert t.verdict == Verdict.ERROR and not t.holds and "no vertex" in t.reason
 
 
@@ -232,7 +234,7 @@ def test_whole_coupled_cycle_never_refused(tmp_path, source):
     """Every transition of the cycle (dimension 8 and 10 at the switches): holds or fails with a real
     counterexample, never refused; the export re-checked independently."""
     config = talos_hexagonal() if source == "talos_hexagonal" else load_config(DATA / "talos_rotated.toml")
-    cert = certify(config)
+    cert = certify(config, proof="vertices")
     assert all(t.verdict in (Verdict.HOLDS, Verdict.FAILS) for t in cert.transitions)
     assert {t.dim for t in cert.transitions} == {8, 10}
     for path, t in zip(export_npz(cert, tmp_path / "npz"), cert.transitions, strict=True):
@@ -252,6 +254,8 @@ def test_a_cut_that_fails_at_the_default_tolerance_is_retried_strictly() -> None
 
     config = preset("talos")
     phase = next(p for p in stopping_phases(config.mpc) if p.label() == "left:4/2")
-    cert = certify_transition(config, phase, walking=False, increments=(-0.1, -0.2), tol=TURNING_TOL)
+    cert = certify_transition(
+        config, phase, walking=False, increments=(-0.1, -0.2), tol=TURNING_TOL, proof="vertices"
+    )
     assert cert.verdict == "holds", cert.reason
     assert cert.n_vertices > 1000

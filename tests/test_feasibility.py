@@ -30,7 +30,8 @@ LINPROG_OPTIONS = {"primal_feasibility_tolerance": 1e-10, "dual_feasibility_tole
 
 @pytest.fixture(scope="module")
 def hrp2_cert():
-    return certify(hrp2())
+    """Table I by the vertex proof: the complete vertex sets of W_kappa (the paper's object)."""
+    return certify(hrp2(), proof="vertices")
 
 
 @pytest.fixture(scope="module")
@@ -130,8 +131,7 @@ def test_demo_config_certified_at_every_transition(talos_cert):
     assert kinds.count("new_step") == kinds.count("switch") == 2
     for t in cert.transitions:
         assert t.verdict == Verdict.HOLDS, t.phase.label()
-        assert t.complete and t.worst_margin <= 1e-9
-        assert t.dim == (10 if t.kind == "switch" else 8)
+        assert t.complete and t.worst_margin <= 1e-9 and t.margin_kind == "upper bound"
 
 
 def test_demo_config_certified_through_a_stop():
@@ -148,7 +148,7 @@ def test_demo_config_certified_through_a_stop():
 
 def test_table1_with_rest_terminal_holds_everywhere():
     """Table I with the invariant terminal set: (6) holds at all 16 transitions, including new_step."""
-    cert = certify(hrp2().replace_mpc(terminal="rest"))
+    cert = certify(hrp2().replace_mpc(terminal="rest"), proof="vertices")
     assert cert.complete and cert.holds
     assert all(t.worst_margin <= 1e-9 for t in cert.transitions)
     new_step = next(t for t in cert.transitions if t.kind == "new_step")
@@ -195,7 +195,7 @@ def test_exact_vertex_set_rechecked_by_facet_lps():
     vertex has a witness U in W."""
     config = hrp2()
     transition = build_transition(config, cycle_phases(config.mpc)[0])
-    cert = certify_transition(config, cycle_phases(config.mpc)[0])
+    cert = certify_transition(config, cycle_phases(config.mpc)[0], proof="vertices")
     for block, res in zip(decompose(transition), cert.blocks, strict=True):
         A = np.hstack([block.E, block.F])
         for normal, offset in zip(res.facet_normals, res.facet_offsets, strict=True):
@@ -216,7 +216,7 @@ def test_exact_vertex_set_rechecked_by_facet_lps():
 def test_exact_and_random_agree_on_small_case():
     config = hrp2()
     phase = cycle_phases(config.mpc)[0]
-    exact = certify_transition(config, phase, method="exact")
+    exact = certify_transition(config, phase, method="exact", proof="vertices")
     rand = certify_transition(config, phase, method="random", lps=3000, seed=1)
     assert not rand.complete and exact.complete
     assert rand.verdict == exact.verdict == Verdict.HOLDS
@@ -267,14 +267,15 @@ def test_coupled_case_is_never_answered_wrongly():
     config = WalkingConfig(dataclasses.replace(base.robot, sole=sole), base.mpc).validate()
     phase = cycle_phases(config.mpc)[0]
     assert [b.name for b in decompose(build_transition(config, phase))] == ["full"]
-    cert = certify_transition(config, phase)
+    cert = certify_transition(config, phase, proof="vertices")
     assert cert.verdict in (Verdict.HOLDS, Verdict.FAILS), cert.reason
+    assert certify_transition(config, phase).verdict == cert.verdict  # the default proof agrees
     if cert.verdict == Verdict.FAILS:
         _check_counterexample_independently(cert)
     else:
         assert cert.complete and cert.counterexample is None
         _check_points_independently(cert)
-    small = certify_transition(config, phase, max_vertices=300)
+    small = certify_transition(config, phase, max_vertices=300, proof="vertices")
     assert small.verdict == Verdict.REFUSED and "refused" in small.reason and not small.holds
     assert small.counterexample is None
     _check_points_independently(small)
@@ -398,7 +399,7 @@ def test_certified_radius_is_exact():
     independent scipy LP finds the margin of ``x_next + r w`` equal to the tolerance."""
     config, tol = hrp2().replace_mpc(terminal="rest"), 1e-4
     phases = [cycle_phases(config.mpc)[i] for i in (0, 7)]
-    base = certify(config, tol=tol, phases=phases, disturbance=DisturbanceBox.unit())
+    base = certify(config, tol=tol, phases=phases, disturbance=DisturbanceBox.unit(), proof="vertices")
     for t in base.transitions:
         r = t.robust.radius
         assert 0 < r < 1
@@ -449,7 +450,7 @@ def test_export_is_rechecked_by_independent_lps(tmp_path):
 
     config = hrp2().replace_mpc(terminal="rest")
     phases = [cycle_phases(config.mpc)[i] for i in (0, 7)]  # new_step and switch (with s_1 in kappa)
-    cert = certify(config, phases=phases, disturbance=SMALL_BOX)
+    cert = certify(config, phases=phases, disturbance=SMALL_BOX, proof="vertices")
     paths = export_npz(cert, tmp_path / "npz")
     rng = np.random.default_rng(0)
     for path, tc in zip(paths, cert.transitions, strict=True):

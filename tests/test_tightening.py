@@ -191,7 +191,7 @@ def test_the_robust_check_of_a_switch_uses_the_switch_box():
     those of D; the certified radius scales both."""
     config = preset("talos_robust")
     switch, ordinary = Phase(7, Side.RIGHT, 2), Phase(3, Side.RIGHT, 2)
-    cert = certify(config, disturbance=config.disturbance, phases=[switch, ordinary])
+    cert = certify(config, disturbance=config.disturbance, phases=[switch, ordinary], proof="vertices")
     boxes = {t.phase.label(): t.robust.box for t in cert.transitions}
     assert boxes[switch.label()] == config.disturbance.at_transition(True)
     assert boxes[ordinary.label()] == config.disturbance.at_transition(False)

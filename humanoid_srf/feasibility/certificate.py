@@ -145,10 +145,23 @@ class TransitionCertificate:
     """False for a transition of a stop (no new step enters the horizon)."""
     robust: RobustTransition | None = None
     """Robust SRF for a disturbance box (``certify(..., disturbance=D)``), else ``None``."""
+    proofs: tuple[str, ...] = ()
+    """The proof that decided each block (:data:`~humanoid_srf.feasibility.proofs.PROOFS`: ``witness``,
+    ``facets``, ``vertices``; ``random`` for the paper's method)."""
+    margin_bound: float | None = None
+    """With a witness or containment proof: an upper bound of the margin over W_kappa when (6) holds,
+    the margin at the counterexample when it fails (the vertex proof's margins are per vertex)."""
+    outcomes: list[Any] = field(default_factory=list)
+    """Each block's :class:`~humanoid_srf.feasibility.proofs.BlockOutcome` (the proofs' data)."""
 
     @property
     def holds(self) -> bool:
         return self.verdict == Verdict.HOLDS
+
+    @property
+    def proof(self) -> str:
+        """The proofs of the blocks, joined (``witness``, ``facets``, ``vertices``, ``facets+vertices``)."""
+        return "+".join(dict.fromkeys(self.proofs)) or self.method
 
     @property
     def label(self) -> str:
@@ -157,7 +170,18 @@ class TransitionCertificate:
 
     @property
     def worst_margin(self) -> float:
+        """The largest margin over the vertices (vertex proof), else :attr:`margin_bound`."""
+        if self.margin_bound is not None:
+            return self.margin_bound
         return float(np.max(self.margins)) if len(self.margins) else float("nan")
+
+    @property
+    def margin_kind(self) -> str:
+        """What :attr:`worst_margin` is: ``upper bound`` (a proof), ``counterexample`` (its margin, a
+        lower bound of the worst) or ``vertices`` (the largest over the vertices found)."""
+        if self.margin_bound is None:
+            return "vertices"
+        return "counterexample" if self.counterexample is not None else "upper bound"
 
     @property
     def n_vertices(self) -> int:
@@ -173,6 +197,7 @@ class TransitionCertificate:
             "kind": self.kind,
             "new_step": self.new_step,
             "method": self.method,
+            "proof": self.proof,
             "verdict": self.verdict,
             "holds": self.holds,
             "complete": self.complete,
@@ -182,6 +207,7 @@ class TransitionCertificate:
             "facets": self.facets,
             "lps": self.lps,
             "worst_margin": _json_float(self.worst_margin),
+            "margin_kind": self.margin_kind,
             "seconds": self.seconds,
             "blocks": [
                 {

@@ -34,10 +34,9 @@ of an exact vertex (1e-16 relative) move the margins by far less than the verdic
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
 
 from humanoid_srf.feasibility.exact import VertexSet, normalising_scale
 from humanoid_srf.feasibility.exact_dd import (
@@ -47,6 +46,7 @@ from humanoid_srf.feasibility.exact_dd import (
     dyadic_normal,
     dyadic_offset,
 )
+from humanoid_srf.feasibility.lifted import LiftedSet
 from humanoid_srf.feasibility.lp import SOLVER_TOLERANCE, LinearProgram, LPStatus
 from humanoid_srf.feasibility.polytope import Block, Chart, SetStatus, affine_hull, bounding_box
 
@@ -73,8 +73,6 @@ STALL_TOL = 1e-7
 STRICT_LP_TOLERANCE = 1e-10
 #: Most rounds of cuts before the enumeration is refused.
 MAX_ROUNDS = 200
-#: Relative float rounding allowed in the evaluation of a dual bound (a few ulps of the sums).
-_SUM_EPS = 1e-14
 
 
 class CoupledStopError(Exception):
@@ -87,22 +85,24 @@ class CoupledStopError(Exception):
 
 @dataclass
 class _Oracle:
-    """The LPs over W of one block: rigorous maxima (step 4) and membership with cuts (step 3)."""
+    """The LPs over W of one block: rigorous maxima (step 4, :meth:`LiftedSet.maximum
+    <humanoid_srf.feasibility.lifted.LiftedSet.maximum>`) and membership with cuts (step 3)."""
 
     block: Block
-    lp: LinearProgram
+    lifted: LiftedSet
     chart: Chart
-    zmax: np.ndarray = field(default_factory=lambda: np.zeros(0))
     member: LinearProgram | None = None
     lps: int = 0
     strict: bool = False
+    offset_slack: float = 0.0
+    """Added to every cut's offset (chart units): P then lies at least this far outside W_kappa."""
 
     def __post_init__(self) -> None:
+        self._start = self.lifted.solves
         b = self.block
         self.A = np.hstack([b.E, b.F])
         self.rest = np.setdiff1d(np.arange(b.n_z), b.projection)
         self.member = self._member_lp(SOLVER_TOLERANCE)
-        self.zmax = self._z_bounds()
 
     def _member_lp(self, tolerance: float) -> LinearProgram:
         """The membership LP ``min t  s.t.  [E F]_rest z_rest - t <= d - [E F]_v v`` (rhs set per v)."""
@@ -119,40 +119,25 @@ class _Oracle:
         if self.strict:
             return False
         self.strict = True
-        self.lp = self.block.lp(STRICT_LP_TOLERANCE)
+        self.lps = self.spent()
+        self._start = 0
+        zmax = self.lifted.z_bounds()
+        self.lifted = LiftedSet(self.A, self.block.d, self.block.n_state, STRICT_LP_TOLERANCE)
+        self.lifted.reuse_bounds(zmax)
         self.member = self._member_lp(STRICT_LP_TOLERANCE)
         return True
 
-    def _z_bounds(self) -> np.ndarray:
-        """``max |z_j|`` over W for every variable (2 LPs each; ``inf`` if unbounded)."""
-        n = self.block.n_z
-        out = np.zeros(n)
-        for j in range(n):
-            for sign in (1.0, -1.0):
-                e = np.zeros(n)
-                e[j] = -sign
-                res = self.lp.solve(e)
-                self.lps += 1
-                out[j] = max(out[j], abs(float(res.z[j])) if res.optimal else np.inf)
-        return out
+    def spent(self) -> int:
+        """LPs solved by this oracle: memberships, and the maxima over W since it started."""
+        return self.lps + self.lifted.solves - self._start
 
     def upper_bound(self, a: np.ndarray) -> tuple[float, float]:
         """``(bound, lp_max)``: ``max a . y`` over W by the LP (7) and its rigorous dual upper bound."""
         c_v, c0 = self.chart.cost(a)
-        c = self.block.cost_on_v(c_v)
-        res = self.lp.solve(-c)
-        self.lps += 1
-        if not res.optimal:
-            raise CoupledStopError("error", f"facet LP failed: {res.status.value}")
-        lam = np.maximum(-self.lp.row_duals(), 0.0)
-        residual = np.abs(c - self.A.T @ lam)
-        with np.errstate(invalid="ignore"):
-            slack = float(np.sum(np.where(residual > 0.0, residual * self.zmax, 0.0)))
-        terms = np.abs(lam * self.block.d)
-        dual = float(lam @ self.block.d) + slack + _SUM_EPS * (float(np.sum(terms)) + abs(c0) + 1.0)
-        if not np.isfinite(dual):
+        found = self.lifted.maximum(self.block.cost_on_v(c_v))
+        if not np.isfinite(found.bound):
             raise CoupledStopError("error", "no finite dual bound for a facet LP (W unbounded in U)")
-        return max(dual + c0, -float(res.value) + c0), -float(res.value) + c0
+        return found.bound + c0, found.value + c0
 
     def membership(self, v: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
         """``(t*, z, n_v)``: the membership LP at v (step 3), a witness z (``z[projection] = v``) and
@@ -174,12 +159,22 @@ class _Oracle:
 
 
 def enumerate_coupled(
-    block: Block, tol: float = 1e-8, member_tol: float = MEMBER_TOL, max_vertices: int = MAX_OUTER_VERTICES
+    block: Block,
+    tol: float = 1e-8,
+    member_tol: float = MEMBER_TOL,
+    max_vertices: int = MAX_OUTER_VERTICES,
+    lifted: LiftedSet | None = None,
+    offset_slack: float = 0.0,
 ) -> VertexSet:
     """All vertices of W_kappa of a coupled block with an exact outer-polytope certificate (module
     docstring).  ``tol`` is the affine-hull tolerance of
-    :func:`~humanoid_srf.feasibility.polytope.affine_hull` (normalised units)."""
-    lp = block.lp()
+    :func:`~humanoid_srf.feasibility.polytope.affine_hull` (normalised units); ``lifted`` the block's W
+    when it is shared with other proofs (its LPs and bounds are then reused); ``offset_slack`` (chart
+    units) raises every cut above its bound, so that P strictly contains W_kappa (its vertices are then
+    members within ``member_tol`` of a slightly larger set)."""
+    if lifted is None:
+        lifted = LiftedSet(np.hstack([block.E, block.F]), block.d, block.n_state)
+    lp = lifted.lp
     box = bounding_box(block, lp)
     result = VertexSet(status=box.status, reason=box.reason, lps=box.lps)
     if box.status != SetStatus.BOUNDED:
@@ -191,7 +186,7 @@ def enumerate_coupled(
     result.dim, result.hull_Q, result.hull_r = hull.dim, hull.Q, hull.r
     result.hull_lp = hull.checks + (hull.Q @ box.lower)[:, None] if len(hull.Q) else np.zeros((0, 2))
     result.chart = Chart.of(box, scale, hull)
-    oracle = _Oracle(block, lp, result.chart)
+    oracle = _Oracle(block, lifted, result.chart, offset_slack=offset_slack)
     try:
         polytope, members, lp_max = _outer_loop(oracle, member_tol, max_vertices)
     except VertexBudgetError as exc:
@@ -203,7 +198,7 @@ def enumerate_coupled(
         result.status, result.reason = stop.status, stop.reason
     else:
         _store(result, oracle, polytope, members, lp_max)
-    result.lps += oracle.lps
+    result.lps += oracle.spent()
     if not result.complete:
         result.points, result.point_witnesses = np.array(points), np.array(witnesses)
     return result
@@ -283,15 +278,18 @@ def _prune(polytope: ExactPolytope, lp_max: list[float]) -> tuple[list, list[flo
     A = np.array([r[0] for r in rows], dtype=float) / grid
     b = np.array([r[1] for r in rows], dtype=float) / grid
     keep = np.ones(len(rows), dtype=bool)
+    if not len(rows):
+        return [], []
     Y = polytope.vertices()
     lo, hi = Y.min(axis=0) - 1.0, Y.max(axis=0) + 1.0
+    # One model for every row: the row tested and the rows dropped before it are switched off.
+    lp = LinearProgram(A, b, col_lower=lo, col_upper=hi, strategy="dual")
     for i in range(len(rows)):
         others = keep.copy()
         others[i] = False
-        res = scipy.optimize.linprog(
-            -A[i], A_ub=A[others], b_ub=b[others], bounds=list(zip(lo, hi, strict=True)), method="highs"
-        )
-        if res.status == 0 and -res.fun <= b[i] + PRUNE_TOL:
+        lp.set_row_upper(np.where(others, b, np.inf))
+        res = lp.solve(-A[i])
+        if res.optimal and -res.value <= b[i] + PRUNE_TOL:
             keep[i] = False
     return [r for r, k in zip(rows, keep, strict=True) if k], [
         t for t, k in zip(lp_max[first:], keep, strict=True) if k
@@ -309,7 +307,7 @@ def _apply_cuts(oracle: _Oracle, polytope: ExactPolytope, lp_max: list[float], c
             continue
         A = dyadic_normal(oracle.chart.normal(n_v))
         bound, top = oracle.upper_bound(np.array(A, dtype=float) / grid)
-        if polytope.add(A, dyadic_offset(bound), loosen=LOOSEN):
+        if polytope.add(A, dyadic_offset(bound + oracle.offset_slack), loosen=LOOSEN):
             lp_max.append(top)
             cut_any = True
             present = set(polytope.vertex_keys())

@@ -17,12 +17,14 @@ rows couple the axes (non-rectangular regions) :func:`decompose` returns one blo
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
 
 from humanoid_srf.constraints import Transition
+from humanoid_srf.feasibility.lifted import SetStatus
 from humanoid_srf.feasibility.lp import SOLVER_TOLERANCE, LinearProgram, LPFailedError, LPStatus
 from humanoid_srf.lipm import STATE_DIM
 
@@ -48,6 +50,7 @@ class Block:
         M, c: ``x_next[state_cols] = M @ v + c``.
         v_positions: positions of v in ``concat(x, kappa)``.
         coordinate_names: a name per entry of v.
+        rows, rows_next: the rows of the transition's inequality form (at t and t+1) the block holds.
     """
 
     name: str
@@ -65,6 +68,8 @@ class Block:
     c: np.ndarray
     v_positions: np.ndarray
     coordinate_names: tuple[str, ...]
+    rows: np.ndarray | None = None
+    rows_next: np.ndarray | None = None
 
     @property
     def n_state(self) -> int:
@@ -75,7 +80,7 @@ class Block:
         """Variables ``z = (x_b, U_b)`` of the block's LPs (7)."""
         return self.n_state + len(self.u_cols)
 
-    @property
+    @functools.cached_property
     def projection(self) -> np.ndarray:
         """Indices of z forming v = (x_b, kappa_b)."""
         return np.r_[np.arange(self.n_state), self.n_state + self.kappa_local].astype(int)
@@ -83,6 +88,11 @@ class Block:
     @property
     def dim_v(self) -> int:
         return len(self.v_positions)
+
+    @property
+    def z_columns(self) -> np.ndarray:
+        """Columns of the transition's ``z = (x, U)`` (state first) that form the block's z."""
+        return np.r_[self.state_cols, STATE_DIM + self.u_cols].astype(int)
 
     def lp(self, tolerance: float = SOLVER_TOLERANCE) -> LinearProgram:
         """LP over W restricted to the block, ``[E F] z <= d`` (primal simplex: only costs change), at
@@ -126,6 +136,8 @@ def full_block(transition: Transition) -> Block:
         c=transition.c,
         v_positions=np.arange(STATE_DIM + n_kappa),
         coordinate_names=STATE_NAMES + kappa_names(transition),
+        rows=np.arange(len(d)),
+        rows_next=np.arange(len(dn)),
     )
 
 
@@ -189,6 +201,8 @@ def decompose(transition: Transition) -> list[Block]:
                 c=transition.c[x_cols],
                 v_positions=v_positions,
                 coordinate_names=tuple(names[p] for p in v_positions),
+                rows=np.flatnonzero(rows),
+                rows_next=np.flatnonzero(rows_next),
             )
         )
     if not (covered_now.all() and covered_next.all()):
@@ -197,15 +211,6 @@ def decompose(transition: Transition) -> list[Block]:
 
 
 # ------------------------------------------------------------------------------------ boundedness
-
-
-class SetStatus:
-    """Outcome labels of the structural checks."""
-
-    BOUNDED = "bounded"
-    EMPTY = "empty"
-    UNBOUNDED = "unbounded"
-    ERROR = "error"
 
 
 @dataclass

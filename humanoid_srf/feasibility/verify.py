@@ -1,25 +1,29 @@
 """Certify strong recursive feasibility, Definition 1 / property (6), at every transition of the cycle.
 
 ``certify(config, method="exact")`` proves or refutes (6) at each of the 2P transitions of
-:func:`~humanoid_srf.schedule.cycle_phases` (both support sides):
+:func:`~humanoid_srf.schedule.cycle_phases` (both support sides), and with ``stopping=True`` at every
+transition of a stop.
 
-* ``method="exact"``: complete vertex set of W_kappa (4) with a facet certificate
-  (:mod:`~humanoid_srf.feasibility.exact`), then the margin LP at every vertex
-  (:mod:`~humanoid_srf.feasibility.margin`).  Since W_kappa is a polytope, X_{t+1} (5) is convex and
-  the successor is affine, (6) holds on W_kappa iff it holds at its vertices (Section II).
+* ``method="exact"``: a proof per transition, the cheapest that decides
+  (:mod:`~humanoid_srf.feasibility.proofs`): the shifted plan as a witness
+  (:mod:`~humanoid_srf.feasibility.witness`), the containment of the successor image in X_(t+1), one
+  LP per facet (:mod:`~humanoid_srf.feasibility.containment`), or the complete vertex set of W_kappa
+  (4) and the margin at every vertex (:mod:`~humanoid_srf.feasibility.vertex_proof`); ``proof=`` pins
+  the choice (``"vertices"``: the vertex proof alone).  Every feasible set is computed once per
+  certificate and shared, its mirror image included (:mod:`~humanoid_srf.feasibility.library`).
 * ``method="random"``: the paper's baseline (Sections III, VI,
   :mod:`~humanoid_srf.feasibility.random_vertices`): vertices from ``lps`` random LPs (7), then the
-  margin LP at each.  A violation is a proof of failure;
-  "holds" only means that no sampled vertex violates (6).
+  margin LP at each.  A violation is a proof of failure; "holds" only means that no sampled vertex
+  violates (6).
 
 When the rows split by axis (:func:`~humanoid_srf.feasibility.polytope.decompose`, rectangular regions)
-the exact method works per axis: W_kappa = W^x x W^y, the vertices are the pairs, and the margin of a
-pair is the larger per-axis margin (:mod:`~humanoid_srf.feasibility.exact`).  Otherwise (rotated or
-chamfered regions) it works in the full dimension with the exact outer polytope of
-:mod:`~humanoid_srf.feasibility.coupled` (with budgets; beyond them the transition is ``"refused"``,
-never answered wrongly).  Either way the transition holds only when the margin at every vertex of an
-LP-proven outer polytope of W_kappa is ``<= tol`` (the certified bound, ``BlockResult.outer_margin``),
-and a bounded block without a vertex is an error.
+every proof works per axis: W = W^x x W^y, X = X^x x X^y, and the margin of a pair is the larger
+per-axis margin.  Otherwise (rotated or chamfered regions, turned feet) it works in the full dimension.
+A transition holds only when every block's proof holds; it fails only with a counterexample, a point
+of W_kappa whose successor is outside X_(t+1), re-solved on all rows of t+1; anything else (an
+enumeration budget exceeded, an LP the solver could not solve) is ``refused`` or ``error``, never a
+wrong answer.  The transition's ``worst_margin`` is an upper bound of the margin (8) over W_kappa when
+it holds, and the margin at the counterexample when it fails.
 """
 
 from __future__ import annotations
@@ -27,7 +31,6 @@ from __future__ import annotations
 import itertools
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -40,13 +43,22 @@ from humanoid_srf.feasibility.certificate import (
     TransitionCertificate,
     Verdict,
 )
-from humanoid_srf.feasibility.coupled import enumerate_coupled, outer_vertices
-from humanoid_srf.feasibility.exact import HULL_TOL, MAX_FACETS, MAX_VERTICES, enumerate_vertices
+from humanoid_srf.feasibility.exact import HULL_TOL, MAX_FACETS, MAX_VERTICES
+from humanoid_srf.feasibility.library import SetLibrary
 from humanoid_srf.feasibility.lp import LPFailedError
 from humanoid_srf.feasibility.margin import MarginLP
 from humanoid_srf.feasibility.polytope import Block, SetStatus, decompose, full_block
-from humanoid_srf.feasibility.random_vertices import sample_vertices
-from humanoid_srf.feasibility.robust import DisturbanceBox, RobustBlock, RobustTransition, robust_block
+from humanoid_srf.feasibility.proofs import (
+    PROOFS,
+    BlockOutcome,
+    ProofContext,
+    RobustOutcome,
+    outcome_of_vertices,
+    prove_block,
+)
+from humanoid_srf.feasibility.robust import DisturbanceBox, RobustTransition, robust_block
+from humanoid_srf.feasibility.vertex_proof import vertex_block
+from humanoid_srf.feasibility.witness import shifted_candidate, successor_on_z, witness_rows
 from humanoid_srf.lipm import STATE_DIM
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase, TransitionKind, cycle_phases, stopping_phases
@@ -126,6 +138,8 @@ def certify_transition(
     disturbance: DisturbanceBox | None = None,
     increments: tuple[float, ...] | None = None,
     entering: float | None = None,
+    proof: str = "auto",
+    library: SetLibrary | None = None,
 ) -> TransitionCertificate:
     """Property (6) at the transition ``phase -> next_phase(phase, walking)``.
 
@@ -134,9 +148,9 @@ def certify_transition(
         phase: start of the transition (one of :func:`~humanoid_srf.schedule.cycle_phases`).
         method: ``"exact"`` (proof) or ``"random"`` (the paper's baseline, ``lps`` LPs (7)).
         lps, seed: random method: number of LPs, seed of the numpy Generator (unless ``rng`` is given).
-        tol: (6) holds at a vertex iff its margin <= tol [m].
+        tol: (6) holds at a point iff its margin <= tol [m].
         progress: called with short messages.
-        decouple: exact method: use the per-axis product structure when present (else full dimension).
+        decouple: use the per-axis product structure when present (else full dimension).
         random_per_axis: random method: run the LPs (7) per axis (``lps`` each) and pair the vertices
             (mathematically identical on a product; off by default: the paper solves the full LP (7)).
         hull_tol, max_vertices, max_facets: see :func:`~humanoid_srf.feasibility.exact.enumerate_vertices`.
@@ -144,99 +158,235 @@ def certify_transition(
             stopping (:func:`~humanoid_srf.schedule.next_phase` with ``walking=False``).
         disturbance: a box D: also robust SRF (R) and the certified radius (:mod:`.robust`).
         increments, entering: turning (:func:`~humanoid_srf.constraints.build_transition`).
+        proof: exact method: one of :data:`~humanoid_srf.feasibility.proofs.PROOFS`.
+        library: the feasible sets shared with other transitions (a new one when None).
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if proof not in PROOFS:
+        raise ValueError(f"proof must be one of {PROOFS}, got {proof!r}")
     start = time.perf_counter()
     transition = build_transition(config, phase, walking, increments, entering)
     blocks = _split_blocks(transition, method, decouple, random_per_axis)
-    full_margin = _full_margin(transition)
-    rng = rng if rng is not None else np.random.default_rng(seed)
+    box = None if disturbance is None else disturbance.at_transition(transition.kind is TransitionKind.SWITCH)
+    curve: list[tuple[int, int]] = []
     try:
-        results, curve = _certify_blocks(
-            blocks, phase, method, lps, rng, progress, hull_tol, max_vertices, max_facets, tol
-        )
-        verdict, reason, counterexample = _verdict(transition, blocks, results, full_margin, tol)
+        if method == "exact":
+            ctx = _context(config, transition, library or SetLibrary(), proof, tol, box, hull_tol)
+            ctx.max_vertices, ctx.max_facets = max_vertices, max_facets
+            outcomes = []
+            for block in blocks:  # once a block refutes (6), the others only give a point
+                outcomes.append(prove_block(ctx, block, point_only=any(o.violated for o in outcomes)))
+        else:
+            rng = rng if rng is not None else np.random.default_rng(seed)
+            outcomes, curve = _random_outcomes(blocks, lps, rng, progress, tol, box)
+        verdict, reason, found = _verdict(transition, blocks, outcomes, tol)
     except LPFailedError as failure:  # the verifier cannot decide this transition: say so, never crash
-        results, curve, counterexample = [], [], None
+        outcomes, found = [], None
         label = phase.label() if walking else f"stop:{phase.label()}"
         verdict = Verdict.ERROR
         reason = f"refused: {failure} at transition {label} (too large or ill-conditioned for the LP solver)"
-    robust = None if disturbance is None else _robust(transition, blocks, results, verdict, disturbance, tol)
-    vertices, margins = _product(transition, results)
-    complete = method == "exact" and bool(results) and all(r.status == SetStatus.BOUNDED for r in results)
+    if progress is not None and method == "exact":
+        for o in outcomes:
+            progress(f"{phase.label()} block {o.name}: {o.proof}, {o.status}")
+    robust = None if box is None else _robust(transition, blocks, outcomes, verdict, box, tol)
+    return _transition_certificate(
+        transition, method, verdict, reason, outcomes, found, robust, tol, walking, curve, start
+    )
+
+
+def _context(
+    config: WalkingConfig,
+    transition: Transition,
+    library: SetLibrary,
+    proof: str,
+    tol: float,
+    box: DisturbanceBox | None,
+    hull_tol: float,
+) -> ProofContext:
+    """The transition as the block proofs see it: the shifted candidate and its rows (``auto`` only)."""
+    candidate = shifted_candidate(config, transition) if proof == "auto" and _shift_can_hold(config) else None
+    layout = transition.current.layout
+    return ProofContext(
+        transition=transition,
+        library=library,
+        proof=proof,
+        tol=tol,
+        box=box,
+        candidate=candidate,
+        rows=None if candidate is None else witness_rows(transition, candidate),
+        Mz=successor_on_z(transition),
+        hull_tol=hull_tol,
+        max_vertices=MAX_VERTICES,
+        max_facets=MAX_FACETS,
+        y_columns=layout.axis_columns(1),
+    )
+
+
+def _shift_can_hold(config: WalkingConfig) -> bool:
+    """Whether the shifted plan can prove (6): with the CoM at rest at N (a fixed point of (15)), or
+    with rows tightened for a box; not with (13) alone, whose terminal set drifts under (15) (the
+    formulation choices of the README), so the witness would only cost its LPs."""
+    return config.mpc.terminal == "rest" or not config.disturbance.is_zero
+
+
+def _random_outcomes(
+    blocks: list[Block],
+    lps: int,
+    rng: np.random.Generator,
+    progress: Progress | None,
+    tol: float,
+    box: DisturbanceBox | None,
+) -> tuple[list[BlockOutcome], list[tuple[int, int]]]:
+    """The random method on every block (vertices from LPs (7), margins at each, robust SRF at every
+    (vertex, corner) when the block holds on its sample); the first non-empty curve."""
+    outcomes, curve = [], []
+    for block in blocks:
+        result, block_curve = vertex_block(
+            block, "random", tol, HULL_TOL, MAX_VERTICES, MAX_FACETS, lps, rng, progress
+        )
+        curve = curve or block_curve
+        outcome = outcome_of_vertices(block, result, tol, proof="random")
+        if box is not None and outcome.holds:
+            rb = robust_block(block, result.vertices, box, tol)
+            i, j = rb.worst
+            worst = float(np.max(rb.margins))
+            point = (result.vertices[i], result.witnesses[i], rb.corners[j])
+            outcome.robust = RobustOutcome(
+                worst <= tol, worst, float(np.min(rb.radii)), point, worst > tol, rb
+            )
+        outcomes.append(outcome)
+        if progress is not None:
+            progress(f"block {block.name}: {result.status}, {len(result.vertices)} vertices")
+    return outcomes, curve
+
+
+def _transition_certificate(
+    transition: Transition,
+    method: str,
+    verdict: str,
+    reason: str,
+    outcomes: list[BlockOutcome],
+    counterexample: Counterexample | None,
+    robust: RobustTransition | None,
+    tol: float,
+    walking: bool,
+    curve: list[tuple[int, int]],
+    start: float,
+) -> TransitionCertificate:
+    """The certificate of one transition from its block outcomes."""
+    results = [o.result for o in outcomes if o.result is not None]
+    by_vertices = bool(outcomes) and len(results) == len(outcomes)
+    vertices, margins = _product(transition, results) if by_vertices else _no_vertices(transition)
+    complete = method == "exact" and bool(outcomes) and all(o.status == SetStatus.BOUNDED for o in outcomes)
+    vertex_complete = complete and by_vertices
+    bound = None
+    if complete and not by_vertices:
+        bound = counterexample.margin if counterexample is not None else max(o.margin for o in outcomes)
     return TransitionCertificate(
-        phase=phase,
+        phase=transition.phase,
         kind=transition.kind.value,
         new_step=transition.new_step,
         method=method,
         verdict=verdict,
         reason=reason,
-        dim=sum(r.dim for r in results) if complete else None,
+        dim=sum(r.dim for r in results) if vertex_complete else None,
         vertices=vertices,
         margins=margins,
-        facets=_product_facets(results) if complete else None,
+        facets=_product_facets(results) if vertex_complete else None,
         # Each block's LPs, and one margin LP on the full rows of t+1 for a counterexample.
-        lps=sum(r.lps for r in results) + (0 if counterexample is None else 1),
-        seconds=time.perf_counter() - start - (0.0 if robust is None else robust.seconds),
+        lps=sum(o.lps for o in outcomes) + (0 if counterexample is None else 1),
+        seconds=time.perf_counter() - start,
         complete=complete,
         tol=tol,
         transition=transition,
         blocks=results,
         counterexample=counterexample,
-        curve=curve if len(blocks) == 1 else [],
+        curve=curve if len(outcomes) == 1 else [],
         walking=walking,
         robust=robust,
+        proofs=tuple(o.proof for o in outcomes),
+        margin_bound=bound,
+        outcomes=outcomes,
     )
+
+
+def _no_vertices(transition: Transition) -> tuple[np.ndarray, np.ndarray]:
+    return np.zeros((0, STATE_DIM + len(transition.kappa_idx))), np.zeros(0)
+
+
+def _verdict(
+    transition: Transition, blocks: list[Block], outcomes: list[BlockOutcome], tol: float
+) -> tuple[str, str, Counterexample | None]:
+    """Verdict, reason and counterexample of the transition.
+
+    The first block whose set is not bounded (or that has no point) sets the verdict; a violation of
+    (6) at a point of W_kappa refutes it unless that verdict is already ``empty``/``unbounded``/``error``;
+    a block that neither holds nor fails makes the transition ``refused``.
+    """
+    verdict, reason = Verdict.HOLDS, ""
+    for o in outcomes:
+        if o.status != SetStatus.BOUNDED:
+            verdict, reason = _status_verdict(o.status), f"block {o.name}: {o.reason}"
+            break
+    counterexample = None
+    if any(o.violated for o in outcomes) and all(o.point is not None for o in outcomes):
+        v, U = _assemble(transition, blocks, [o.point for o in outcomes])  # type: ignore[misc]
+        counterexample = _counterexample(transition, v, U, _full_margin(transition))
+    # A violation at a point of W_kappa refutes (6) whatever the completeness of the enumeration.
+    if counterexample is not None and verdict in (Verdict.HOLDS, Verdict.REFUSED):
+        verdict, reason = Verdict.FAILS, _failure_reason(counterexample, tol)
+    if verdict == Verdict.HOLDS:
+        undecided = next((o for o in outcomes if not o.holds), None)
+        if undecided is not None:
+            verdict, reason = Verdict.REFUSED, undecided.reason or f"block {undecided.name}: undecided"
+    return verdict, reason, counterexample
 
 
 def _robust(
     transition: Transition,
     blocks: list[Block],
-    results: list[BlockResult],
+    outcomes: list[BlockOutcome],
     verdict: str,
     box: DisturbanceBox,
     tol: float,
 ) -> RobustTransition:
-    """Robust SRF (R) of :mod:`~humanoid_srf.feasibility.robust` on the vertices found: per block, the
-    robust margin and the radius LP at every (vertex, corner); the worst pair is re-solved on the full
-    rows of t+1 as a :class:`RobustCounterexample`.  Not decided (``holds=False``, radius 0) unless
-    the nominal verdict holds on a complete vertex set of every block (or the sampled points).  The
-    corners are those of the transition's own box: ``box``'s switch box at a foot switch."""
-    start = time.perf_counter()
-    box = box.at_transition(transition.kind is TransitionKind.SWITCH)
-    if verdict != Verdict.HOLDS or not all(len(r.vertices) for r in results):
+    """Robust SRF (R) for the transition's own box ``box`` from the blocks' robust outcomes (module
+    docstring of :mod:`~humanoid_srf.feasibility.robust`): the worst margin, the smallest certified
+    radius, and the worst (point, corner) of each block re-solved on the full rows of t+1 as a
+    :class:`RobustCounterexample` when a block fails.  Not decided (``holds=False``, radius 0) unless
+    the nominal verdict holds."""
+    robust = [o.robust for o in outcomes]
+    if verdict != Verdict.HOLDS or any(r is None for r in robust):
         why = f"nominal SRF (6) is not established (verdict {verdict})"
         return RobustTransition(box, False, float("nan"), 0.0, reason=why)
-    try:
-        rblocks = [robust_block(b, r.vertices, box, tol) for b, r in zip(blocks, results, strict=True)]
-    except LPFailedError as failure:
-        return RobustTransition(box, False, float("nan"), 0.0, reason=f"refused: {failure}")
-    worst = max(float(np.max(rb.margins)) for rb in rblocks)
-    radius = min(float(np.min(rb.radii)) for rb in rblocks)
-    lps = sum(rb.lps for rb in rblocks)
-    counterexample, reason = None, ""
-    if worst > tol:
-        counterexample = _robust_counterexample(transition, blocks, results, rblocks)
+    decided = [r for r in robust if r is not None]
+    worst = max(r.margin for r in decided)
+    radius = min(r.radius for r in decided)
+    rblocks = [r.block for r in decided if r.block is not None]
+    counterexample, reason, lps = None, "", sum(rb.lps for rb in rblocks)
+    if any(r.violated for r in decided):
+        counterexample = _robust_counterexample(transition, blocks, decided)
         lps += 1
         reason = (
             f"a vertex of W_kappa disturbed by a corner of D misses X_(t+1) by {counterexample.margin:.3e} m "
             f"({_state_only_violations(transition, counterexample.x_next, tol)})"
         )
-    seconds = time.perf_counter() - start
-    return RobustTransition(box, worst <= tol, worst, radius, rblocks, counterexample, lps, seconds, reason)
+    holds = all(r.holds for r in decided)
+    return RobustTransition(box, holds, worst, radius, rblocks, counterexample, lps, 0.0, reason)
 
 
 def _robust_counterexample(
-    transition: Transition, blocks: list[Block], results: list[BlockResult], rblocks: list[RobustBlock]
+    transition: Transition, blocks: list[Block], robust: list[RobustOutcome]
 ) -> RobustCounterexample:
-    """The worst (vertex, corner) of every block assembled into a full pair, re-solved on *all* rows of
-    t+1 at ``M v + c + w`` (its margin is the worst robust margin, the largest per-block margin)."""
+    """The worst (point, corner) of every block assembled into a full pair, re-solved on *all* rows of
+    t+1 at ``M v + c + w`` (its margin is at least the failing block's)."""
     pairs, w = [], np.zeros(STATE_DIM)
-    for r, rb in zip(results, rblocks, strict=True):
-        i, j = rb.worst
-        pairs.append((r.vertices[i], r.witnesses[i]))
-        w[rb.state_cols] = rb.corners[j]
+    for block, r in zip(blocks, robust, strict=True):
+        assert r.point is not None
+        v, z, wb = r.point
+        pairs.append((v, z))
+        w[block.state_cols] = wb
     v, U = _assemble(transition, blocks, pairs)
     full_margin = _full_margin(transition)
     x_next = full_margin.successor(v) + w
@@ -280,207 +430,6 @@ def _split_blocks(transition: Transition, method: str, decouple: bool, random_pe
     """
     use_blocks = decouple if method == "exact" else random_per_axis
     return decompose(transition) if use_blocks else [full_block(transition)]
-
-
-@dataclass
-class _BlockVertices:
-    """Vertices (or points) of one block's W_kappa with their witnesses, before the margin LPs.
-
-    ``facets`` is ``(facet_normals, facet_offsets, facet_lp_max, hull_Q, hull_r)`` (empty for the
-    random method); ``lps`` counts the LPs spent finding the vertices; ``curve`` is the random
-    method's "unique vertices vs LPs".
-    """
-
-    status: str
-    reason: str
-    dim: int
-    V: np.ndarray
-    Z: np.ndarray
-    facets: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
-    lps: int
-    curve: list[tuple[int, int]] = field(default_factory=list)
-    hull_lp: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
-    outer: np.ndarray | None = None
-    """Vertices of the LP-proven outer polytope when they differ from ``V`` (axis-wise method)."""
-
-
-def _exact_vertices(block: Block, hull_tol: float, max_vertices: int, max_facets: int) -> _BlockVertices:
-    """Exact method: the complete vertex set with its facet certificate, or every point found when
-    incomplete.  Coupled blocks: :func:`~humanoid_srf.feasibility.coupled.enumerate_coupled`, whose
-    vertices are those of its LP-proven outer polytope.  Axis-wise blocks:
-    :func:`~humanoid_srf.feasibility.exact.enumerate_vertices`, then the vertices of the LP-proven
-    outer polytope (:func:`~humanoid_srf.feasibility.coupled.outer_vertices`) take the place of the
-    vertices found when each is one of them moved by less than :data:`PAIR_TOL` and its witness,
-    moved with it, still satisfies (2) within :data:`PAIR_WITNESS_TOL` (then the margins computed at
-    the vertices are the certified bound); otherwise both sets get margins."""
-    outer = None
-    if block.name == "full":  # the axes do not decouple: the exact outer polytope (coupled.py)
-        vs = enumerate_coupled(block, tol=hull_tol, max_vertices=max_vertices)
-    else:
-        vs = enumerate_vertices(block, tol=hull_tol, max_vertices=max_vertices, max_facets=max_facets)
-        if vs.complete and vs.dim > 0:
-            outer = outer_vertices(block, vs)
-    V, Z = (vs.vertices, vs.witnesses) if vs.complete else (vs.points, vs.point_witnesses)
-    if outer is not None:
-        paired = _paired_outer(block, outer, V, Z, vs.chart.scale)
-        if paired is not None:
-            V, Z, outer = *paired, None
-    facets = (vs.facet_normals, vs.facet_offsets, vs.facet_lp_max, vs.hull_Q, vs.hull_r)
-    found = _BlockVertices(vs.status, vs.reason, vs.dim, V, Z, facets, vs.lps, hull_lp=vs.hull_lp)
-    found.outer = outer
-    return found
-
-
-#: An outer-polytope vertex replaces the vertex found nearest to it when they differ by less than this
-#: (unit-box units, max norm) ...
-PAIR_TOL = 1e-7
-#: ... and the witness moved with it satisfies (2) within this [m].
-PAIR_WITNESS_TOL = 1e-9
-
-
-def _paired_outer(
-    block: Block, outer: np.ndarray, V: np.ndarray, Z: np.ndarray, scale: np.ndarray
-) -> tuple[np.ndarray, np.ndarray] | None:
-    """``(outer, witnesses)`` when the outer vertices pair one-to-one with the vertices found (see
-    :func:`_exact_vertices`), else ``None``."""
-    if len(outer) != len(V) or not len(V):
-        return None
-    gaps = np.max(np.abs(outer[:, None, :] - V[None, :, :]) / scale, axis=2)
-    nearest = np.argmin(gaps, axis=1)
-    if len(set(nearest.tolist())) != len(V) or np.max(gaps[np.arange(len(V)), nearest]) > PAIR_TOL:
-        return None
-    W = Z[nearest].copy()
-    W[:, block.projection] = outer
-    if np.max(W @ np.hstack([block.E, block.F]).T - block.d) > PAIR_WITNESS_TOL:
-        return None
-    return outer, W
-
-
-def _random_vertices(
-    block: Block, lps: int, rng: np.random.Generator, progress: Progress | None
-) -> _BlockVertices:
-    """Random method: the vertices found by ``lps`` random LPs (7)
-    (:func:`~humanoid_srf.feasibility.random_vertices.sample_vertices`); no facets, dimension -1."""
-    rs = sample_vertices(block, lps, rng, progress=progress)
-    none = np.zeros((0, block.dim_v))
-    facets = (none, np.zeros(0), np.zeros(0), none, np.zeros(0))
-    return _BlockVertices(
-        rs.status, rs.reason, -1, rs.vertices, rs.witnesses, facets, rs.lps + rs.box_lps, rs.curve
-    )
-
-
-def _block_result(block: Block, found: _BlockVertices, margin_lp: MarginLP, tol: float) -> BlockResult:
-    """The margin LP at every vertex of one block (its rows of t+1 only), decided exactly near ``tol``
-    (:meth:`~humanoid_srf.feasibility.margin.MarginLP.margins`); its LPs are counted."""
-    V = found.V.reshape(-1, block.dim_v) if found.V.size else np.zeros((0, block.dim_v))
-    Z = found.Z.reshape(-1, block.n_z) if found.Z.size else np.zeros((0, block.n_z))
-    margins = margin_lp.margins(V, exact_above=tol) if len(V) else np.zeros(0)
-    block_lps = found.lps + len(V)
-    # The certified bound: the worst margin over the vertices of the LP-proven outer polytope (the
-    # vertices themselves for the coupled method, whose vertex set *is* that polytope's).
-    outer = found.outer if found.outer is not None else V
-    outer_margins = margins if found.outer is None else margin_lp.margins(outer, exact_above=tol)
-    block_lps += 0 if found.outer is None else len(outer)
-    result = BlockResult(
-        block.name,
-        found.status,
-        found.dim,
-        V,
-        Z,
-        margins,
-        *found.facets,
-        block.v_positions,
-        block_lps,
-        found.reason,
-        hull_lp=found.hull_lp,
-    )
-    result.outer_vertices = len(outer)
-    result.outer_margin = float(np.max(outer_margins)) if len(outer_margins) else float("nan")
-    return result
-
-
-def _certify_blocks(
-    blocks: list[Block],
-    phase: Phase,
-    method: str,
-    lps: int,
-    rng: np.random.Generator,
-    progress: Progress | None,
-    hull_tol: float,
-    max_vertices: int,
-    max_facets: int,
-    tol: float,
-) -> tuple[list[BlockResult], list[tuple[int, int]]]:
-    """Vertices and margins of every block; also the first non-empty random-method curve."""
-    results: list[BlockResult] = []
-    curve: list[tuple[int, int]] = []
-    for block in blocks:
-        margin_lp = MarginLP(block.E_next, block.F_next, block.d_next, block.M, block.c)
-        if method == "exact":
-            found = _exact_vertices(block, hull_tol, max_vertices, max_facets)
-        else:
-            found = _random_vertices(block, lps, rng, progress)
-            curve = curve or found.curve
-        result = _block_result(block, found, margin_lp, tol)
-        results.append(result)
-        if progress is not None:
-            progress(f"{phase.label()} block {block.name}: {result.status}, {len(result.vertices)} vertices")
-    return results, curve
-
-
-def _verdict(
-    transition: Transition,
-    blocks: list[Block],
-    results: list[BlockResult],
-    full_margin: MarginLP,
-    tol: float,
-) -> tuple[str, str, Counterexample | None]:
-    """Verdict, reason and counterexample of the transition.
-
-    The first block whose set is not bounded sets the verdict; a violation of (6) at a vertex refutes
-    it unless that verdict is already ``empty``/``unbounded``/``error``.
-    """
-    verdict, reason = Verdict.HOLDS, ""
-    for r in results:
-        if r.status != SetStatus.BOUNDED:
-            verdict, reason = _status_verdict(r.status), f"block {r.name}: {r.reason}"
-            break
-        if not len(r.vertices):  # a bounded, non-empty set has a vertex: never a silent pass
-            verdict, reason = Verdict.ERROR, f"block {r.name}: bounded W_kappa but no vertex was found"
-            break
-    counterexample = _worst_vertex_counterexample(transition, blocks, results, full_margin, tol)
-    # A violation at a point of W_kappa refutes (6) whatever the completeness of the enumeration.
-    if counterexample is not None and verdict in (Verdict.HOLDS, Verdict.REFUSED):
-        verdict, reason = Verdict.FAILS, _failure_reason(counterexample, tol)
-    bound = max((r.outer_margin for r in results), default=float("nan"))
-    if verdict == Verdict.HOLDS and not bound <= tol:  # also NaN: no bound, no proof
-        verdict = Verdict.REFUSED
-        reason = (
-            f"refused: every vertex found satisfies (6), but the margin over the LP-proven outer polytope "
-            f"is {bound:.3e} m > tol {tol:g} (the tolerances of the enumeration could hide a violation)"
-        )
-    return verdict, reason, counterexample
-
-
-def _worst_vertex_counterexample(
-    transition: Transition,
-    blocks: list[Block],
-    results: list[BlockResult],
-    full_margin: MarginLP,
-    tol: float,
-) -> Counterexample | None:
-    """The vertex of W_kappa (product of the blocks) with the largest margin, as a counterexample when
-    that margin exceeds ``tol``.  The margin of a vertex is the max over its blocks, so the worst vertex
-    pairs each block's worst vertex; ``None`` when (6) holds there or a block has no vertex."""
-    if not all(len(r.vertices) for r in results):
-        return None
-    worst_idx = [int(np.argmax(r.margins)) for r in results]
-    worst = max(float(r.margins[i]) for r, i in zip(results, worst_idx, strict=True))
-    if worst > tol:
-        pairs = [(r.vertices[i], r.witnesses[i]) for r, i in zip(results, worst_idx, strict=True)]
-        v, U = _assemble(transition, blocks, pairs)
-        return _counterexample(transition, v, U, full_margin)
-    return None
 
 
 def _failure_reason(counterexample: Counterexample, tol: float) -> str:
@@ -535,10 +484,12 @@ def certify(
     under ``walking=False``: a stop commanded at any phase, the remaining steps, standing).  The random
     method draws all its directions from one ``numpy.random.default_rng(seed)``.  ``disturbance``
     (a :class:`~humanoid_srf.feasibility.robust.DisturbanceBox`) adds robust SRF and the certified
-    disturbance radius at every transition (:mod:`~humanoid_srf.feasibility.robust`).
+    disturbance radius at every transition (:mod:`~humanoid_srf.feasibility.robust`).  The transitions
+    share one :class:`~humanoid_srf.feasibility.library.SetLibrary` (unless ``library=`` is given).
     """
     start = time.perf_counter()
     rng = np.random.default_rng(seed)
+    kwargs.setdefault("library", SetLibrary())
     certs = []
     walking_phases = phases if phases is not None else cycle_phases(config.mpc)
     schedule = [(p, True) for p in walking_phases]
@@ -563,7 +514,7 @@ def certify(
         certs.append(cert)
         if progress is not None:
             progress(
-                f"{phase.label()} {cert.kind}: {cert.verdict}, {cert.n_vertices} vertices, "
+                f"{cert.label} {cert.kind}: {cert.verdict} ({'+'.join(cert.proofs) or method}), "
                 f"worst margin {cert.worst_margin:.3e}, {cert.seconds:.3f} s"
             )
     return Certificate(config, method, tol, seed, certs, time.perf_counter() - start, disturbance)
