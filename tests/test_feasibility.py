@@ -298,7 +298,7 @@ def test_json_and_npz_export(tmp_path, hrp2_cert):
     paths = export_npz(hrp2_cert, tmp_path)
     assert len(paths) == 16
     with np.load(paths[0]) as f:
-        assert set(f.files) == set(NPZ_ARRAYS)
+        assert set(NPZ_ARRAYS) <= set(f.files)
         assert f["vertices"].shape == (256, 8)
         assert f["margins"].shape == (256,)
         E, F, d, V = f["E_t"], f["F_t"], f["d_t"], f["vertices"]
@@ -445,8 +445,8 @@ def test_export_is_rechecked_by_independent_lps(tmp_path):
     """From the .npz alone: every facet's LP maximum over W (scipy) is its stored ``facet_lp_max`` and
     at most its offset + HULL_TOL, every vertex satisfies the facets, and the nominal and robust margins
     are the independent phase-1 LPs at ``M v + c`` and ``M v + c + w``."""
-    from humanoid_srf.feasibility.certificate import NPZ_ROBUST_ARRAYS
     from humanoid_srf.feasibility.exact import HULL_TOL
+    from humanoid_srf.feasibility.export import NPZ_ROBUST_ARRAYS
 
     config = hrp2().replace_mpc(terminal="rest")
     phases = [cycle_phases(config.mpc)[i] for i in (0, 7)]  # new_step and switch (with s_1 in kappa)
@@ -455,7 +455,7 @@ def test_export_is_rechecked_by_independent_lps(tmp_path):
     rng = np.random.default_rng(0)
     for path, tc in zip(paths, cert.transitions, strict=True):
         with np.load(path) as f:
-            assert set(f.files) == set(NPZ_ARRAYS) | set(NPZ_ROBUST_ARRAYS)
+            assert set(NPZ_ARRAYS) | set(NPZ_ROBUST_ARRAYS) <= set(f.files)
             data = {k: f[k] for k in f.files}
         E, F, d, k_idx = data["E_t"], data["F_t"], data["d_t"], data["kappa_idx"]
         V, normals, offsets = data["vertices"], data["facet_normals"], data["facet_offsets"]

@@ -19,16 +19,15 @@ baseline), :mod:`.margin` (LP (8) with a margin),
 """
 
 from humanoid_srf.feasibility.certificate import (
-    NPZ_ARRAYS,
-    NPZ_ROBUST_ARRAYS,
     Certificate,
     Counterexample,
     TransitionCertificate,
     Verdict,
-    export_npz,
     package_versions,
     summary_table,
 )
+from humanoid_srf.feasibility.export import NPZ_ARRAYS, NPZ_BLOCK_ARRAYS, NPZ_ROBUST_ARRAYS, export_npz
+from humanoid_srf.feasibility.proofs import PROOFS
 from humanoid_srf.feasibility.robust import DisturbanceBox
 from humanoid_srf.feasibility.sweep import SweepRow, sweep, sweep_table, write_csv, write_json
 from humanoid_srf.feasibility.verify import METHODS, TOL, certify, certify_transition
@@ -36,7 +35,9 @@ from humanoid_srf.feasibility.verify import METHODS, TOL, certify, certify_trans
 __all__ = [
     "METHODS",
     "NPZ_ARRAYS",
+    "NPZ_BLOCK_ARRAYS",
     "NPZ_ROBUST_ARRAYS",
+    "PROOFS",
     "TOL",
     "Certificate",
     "Counterexample",

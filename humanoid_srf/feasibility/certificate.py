@@ -11,15 +11,12 @@ from __future__ import annotations
 import importlib.metadata
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from humanoid_srf.atomic_io import atomic_directory, atomic_open
 from humanoid_srf.constraints import Transition
-from humanoid_srf.feasibility.robust import DisturbanceBox, RobustTransition, product_corners, product_margins
-from humanoid_srf.lipm import STATE_DIM
+from humanoid_srf.feasibility.robust import DisturbanceBox, RobustTransition
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase
 from humanoid_srf.version import __version__
@@ -153,6 +150,9 @@ class TransitionCertificate:
     the margin at the counterexample when it fails (the vertex proof's margins are per vertex)."""
     outcomes: list[Any] = field(default_factory=list)
     """Each block's :class:`~humanoid_srf.feasibility.proofs.BlockOutcome` (the proofs' data)."""
+    candidate: Any = None
+    """The shifted plan of the witness proof (:class:`~humanoid_srf.feasibility.witness.Candidate`),
+    when one was built."""
 
     @property
     def holds(self) -> bool:
@@ -315,123 +315,6 @@ def package_versions() -> dict[str, str]:
         except importlib.metadata.PackageNotFoundError:
             out[name] = __version__ if name == "humanoid_srf" else "unknown"
     return out
-
-
-#: Array names of :func:`export_npz`, in order.
-NPZ_ARRAYS = (
-    "E_t",
-    "F_t",
-    "d_t",
-    "kappa_idx",
-    "M",
-    "c",
-    "E_next",
-    "F_next",
-    "d_next",
-    "vertices",
-    "margins",
-    "facet_normals",
-    "facet_offsets",
-    "facet_lp_max",
-)
-#: Arrays :func:`export_npz` adds when the certificate has a disturbance box.
-NPZ_ROBUST_ARRAYS = ("disturbance_corners", "robust_margins")
-#: Largest ``vertices x corners`` table of robust margins written (else ``robust_margins`` is empty).
-MAX_ROBUST_MARGINS = 20_000_000
-
-
-def product_facet_arrays(cert: TransitionCertificate) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``(normals, offsets, lp_max)`` of W_kappa in the coordinates of ``vertices`` (concat(x, kappa)).
-
-    W_kappa is the product of its blocks, so its facets are each block's facets (zero on the other
-    blocks' coordinates); where a block is not full-dimensional each equation ``Q v = r`` of its affine
-    hull is two opposite rows, ``Q v <= r`` and ``-Q v <= -r``, with the max and -min of the affine-hull
-    LPs.  ``lp_max[i]`` is the LP maximum of ``normals[i] @ v`` over W that confirmed the row: the
-    certificate claims ``lp_max[i] <= offsets[i] + HULL_TOL`` (normals in units of the normalised
-    coordinates, see :mod:`~humanoid_srf.feasibility.exact`; for a coupled block the offsets are
-    rigorous upper bounds of the LP maxima, ``lp_max <= offsets``, see
-    :mod:`~humanoid_srf.feasibility.coupled`).  Empty when the set is not complete."""
-    n = STATE_DIM + len(cert.transition.kappa_idx)
-    normals, offsets, lp_max = [np.zeros((0, n))], [np.zeros(0)], [np.zeros(0)]
-    if not cert.complete:
-        return normals[0], offsets[0], lp_max[0]
-    for b in cert.blocks:
-        rows = [(b.facet_normals, b.facet_offsets, b.facet_lp_max)]
-        if len(b.hull_r):
-            rows.append((b.hull_Q, b.hull_r, b.hull_lp[:, 1]))
-            rows.append((-b.hull_Q, -b.hull_r, -b.hull_lp[:, 0]))
-        for A, off, top in rows:
-            full = np.zeros((len(off), n))
-            full[:, b.v_positions] = A
-            normals.append(full)
-            offsets.append(np.asarray(off, float))
-            lp_max.append(np.asarray(top, float))
-    return np.vstack(normals), np.concatenate(offsets), np.concatenate(lp_max)
-
-
-def robust_arrays(cert: TransitionCertificate) -> tuple[np.ndarray, np.ndarray]:
-    """``(disturbance_corners, robust_margins)``: the corners of D (rows in the coordinates of x) and
-    the robust margin of every (vertex, corner) pair (rows as ``vertices``); empty when undecided or
-    larger than :data:`MAX_ROBUST_MARGINS`."""
-    rob = cert.robust
-    if rob is None or not rob.blocks:
-        return np.zeros((0, STATE_DIM)), np.zeros((len(cert.vertices), 0))
-    corners = product_corners(rob.blocks, STATE_DIM)
-    if not len(cert.vertices) or len(cert.vertices) * len(corners) > MAX_ROBUST_MARGINS:
-        return corners, np.zeros((len(cert.vertices), 0))
-    return corners, product_margins(rob.blocks)
-
-
-def npz_name(cert: TransitionCertificate, index: int) -> str:
-    mode = "" if cert.walking else "stop_"
-    phase = cert.phase
-    return f"transition_{index:02d}_{mode}{phase.support.value}_{phase.sample:02d}_m{phase.steps}.npz"
-
-
-def export_npz(certificate: Certificate, directory: str | Path) -> list[Path]:
-    """One ``.npz`` per transition with the arrays of :data:`NPZ_ARRAYS` (and, with a disturbance box,
-    :data:`NPZ_ROBUST_ARRAYS`).
-
-    ``E_t, F_t, d_t`` / ``E_next, F_next, d_next``: rows of (2) at t and t+1 in inequality form;
-    ``M, c``: successor map; ``vertices``: rows ``concat(x, kappa)``; ``margins``: per vertex;
-    ``facet_normals, facet_offsets, facet_lp_max``: :func:`product_facet_arrays` (completeness:
-    ``W_kappa subset {facet_normals v <= facet_offsets}`` by the LP maxima, and every vertex is in W);
-    ``disturbance_corners, robust_margins``: :func:`robust_arrays` (the margin at ``M v + c + w``).
-    """
-    directory = Path(directory)
-    paths = []
-    # Atomic: a new directory appears complete, and each file is renamed into place once written.
-    with atomic_directory(directory) as staging:
-        for i, cert in enumerate(certificate.transitions):
-            tr = cert.transition
-            E, F, d = tr.current.as_inequalities()
-            En, Fn, dn = tr.following.as_inequalities()
-            name = npz_name(cert, i)
-            normals, offsets, lp_max = product_facet_arrays(cert)
-            extra = {}
-            if certificate.disturbance is not None:
-                extra = dict(zip(NPZ_ROBUST_ARRAYS, robust_arrays(cert), strict=True))
-            with atomic_open(staging / name, "wb") as fh:
-                np.savez(
-                    fh,
-                    facet_normals=normals,
-                    facet_offsets=offsets,
-                    facet_lp_max=lp_max,
-                    **extra,
-                    E_t=E,
-                    F_t=F,
-                    d_t=d,
-                    kappa_idx=np.asarray(tr.kappa_idx, dtype=np.int64),
-                    M=tr.M,
-                    c=tr.c,
-                    E_next=En,
-                    F_next=Fn,
-                    d_next=dn,
-                    vertices=cert.vertices,
-                    margins=cert.margins,
-                )
-            paths.append(directory / name)
-    return paths
 
 
 def _fmt_margin(value: float) -> str:

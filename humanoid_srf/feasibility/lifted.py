@@ -150,7 +150,7 @@ class LiftedSet:
 
     def maximum(self, cost: np.ndarray) -> Maximum:
         """``max cost^T z`` over W with its rigorous upper bound (module docstring); memoised."""
-        key = np.ascontiguousarray(cost, dtype=float).tobytes()
+        key = (np.ascontiguousarray(cost, dtype=float) + 0.0).tobytes()  # -0.0 and 0.0: one cost
         cached = self._memo.get(key)
         if cached is None:
             cached = self._memo[key] = self._maximum(np.asarray(cost, dtype=float))

@@ -77,6 +77,7 @@ class BlockOutcome:
     witness: WitnessProof | None = None
     containment: ContainmentProof | None = None
     robust: RobustOutcome | None = None
+    block: Block | None = None
 
 
 @dataclass
@@ -129,6 +130,7 @@ def prove_block(ctx: ProofContext, block: Block, point_only: bool = False) -> Bl
     before = ctx.library.lps
     outcome, extra = _decide(ctx, block, point_only)
     outcome.lps = ctx.library.lps - before + extra
+    outcome.block = block
     return outcome
 
 

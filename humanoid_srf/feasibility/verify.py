@@ -170,10 +170,12 @@ def certify_transition(
     blocks = _split_blocks(transition, method, decouple, random_per_axis)
     box = None if disturbance is None else disturbance.at_transition(transition.kind is TransitionKind.SWITCH)
     curve: list[tuple[int, int]] = []
+    candidate = None
     try:
         if method == "exact":
             ctx = _context(config, transition, library or SetLibrary(), proof, tol, box, hull_tol)
             ctx.max_vertices, ctx.max_facets = max_vertices, max_facets
+            candidate = ctx.candidate
             outcomes = []
             for block in blocks:  # once a block refutes (6), the others only give a point
                 outcomes.append(prove_block(ctx, block, point_only=any(o.violated for o in outcomes)))
@@ -190,9 +192,11 @@ def certify_transition(
         for o in outcomes:
             progress(f"{phase.label()} block {o.name}: {o.proof}, {o.status}")
     robust = None if box is None else _robust(transition, blocks, outcomes, verdict, box, tol)
-    return _transition_certificate(
+    cert = _transition_certificate(
         transition, method, verdict, reason, outcomes, found, robust, tol, walking, curve, start
     )
+    cert.candidate = candidate
+    return cert
 
 
 def _context(

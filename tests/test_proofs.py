@@ -1,0 +1,168 @@
+"""The proofs of (6) and their sharing: witness, containment, vertices; the mirror image; the export
+re-checked by the independent checker of ``examples/recheck_export.py``."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from humanoid_srf.constraints import build_transition
+from humanoid_srf.feasibility import Verdict, certify, certify_transition, export_npz
+from humanoid_srf.feasibility.library import SetLibrary, rows_key
+from humanoid_srf.feasibility.turning import turning_schedule
+from humanoid_srf.feasibility.witness import shifted_candidate, witness_rows
+from humanoid_srf.params import YawParameters, hrp2, preset, talos, talos_robust
+from humanoid_srf.schedule import Phase, Side, cycle_phases
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def _checker():
+    spec = importlib.util.spec_from_file_location("recheck_export", EXAMPLES / "recheck_export.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _mirror_signs(layout) -> tuple[np.ndarray, np.ndarray]:
+    N, m = layout.horizon, layout.steps
+    xs = np.array([1.0, 1.0, 1.0, -1.0, -1.0, -1.0])
+    us = np.r_[np.ones(N), -np.ones(N), np.ones(m), -np.ones(m)]
+    return xs, us
+
+
+def _same_up_to_mirror(left, right, xs: np.ndarray, us: np.ndarray) -> bool:
+    """The left set's rows are the right set's with y negated, bit for bit (an equality row of y may
+    flip its sign: it is the same equation)."""
+    if not (
+        np.array_equal(left.E * xs, right.E)
+        and np.array_equal(left.F * us, right.F)
+        and np.array_equal(left.d, right.d)
+    ):
+        return False
+    E, F = left.E_eq * xs, left.F_eq * us
+    flip = np.where(np.any(E != right.E_eq, axis=1) | np.any(F != right.F_eq, axis=1), -1.0, 1.0)[:, None]
+    return np.array_equal(E * flip, right.E_eq) and np.array_equal(F * flip, right.F_eq)
+
+
+@pytest.mark.parametrize("name", ["talos", "talos_robust", "talos_hexagonal"])
+def test_mirrored_transitions_are_bit_identical(name):
+    """y -> -y with the feet swapped maps the transition of a left support with increments d onto
+    the right support's with -d: rows at t and t+1 and the successor map, bit for bit."""
+    config = preset(name)
+    cases = [c for c in turning_schedule(config, YawParameters()) if c.phase.support is Side.LEFT][::7]
+    assert len(cases) > 40
+    for case in cases:
+        right = Phase(case.phase.sample, Side.RIGHT, case.phase.steps)
+        entering = None if case.entering is None else -case.entering
+        left_tr = build_transition(config, case.phase, case.walking, case.increments, case.entering)
+        right_tr = build_transition(config, right, case.walking, tuple(-v for v in case.increments), entering)
+        xs, us = _mirror_signs(left_tr.current.layout)
+        assert _same_up_to_mirror(left_tr.current, right_tr.current, xs, us), case.label()
+        assert _same_up_to_mirror(left_tr.following, right_tr.following, xs, us), case.label()
+        ks = np.r_[xs, us[left_tr.kappa_idx]]
+        assert np.array_equal(left_tr.M * xs[:, None] * ks[None, :], right_tr.M), case.label()
+
+
+def test_the_library_shares_a_set_and_its_mirror_image():
+    """The left support's y block is the right support's mirrored: one set of LPs serves both."""
+    config = talos()
+    library = SetLibrary()
+    right = certify_transition(config, Phase(3, Side.RIGHT, 2), library=library)
+    sets, lps = library.sets, library.lps
+    left = certify_transition(config, Phase(3, Side.LEFT, 2), library=library)
+    assert library.sets == sets and library.lps == lps  # no new set, no new LP
+    assert right.holds and left.holds and right.worst_margin == left.worst_margin
+    E, F, d = build_transition(config, Phase(3, Side.RIGHT, 2)).current.as_inequalities()
+    order = np.random.default_rng(0).permutation(len(d))
+    assert rows_key(np.hstack([E, F]), d) == rows_key(np.hstack([E, F])[order], d[order])
+
+
+def test_the_shifted_plan_meets_the_rows_of_t_plus_1_as_it_met_those_of_t():
+    """CoM at rest at N: at an ordinary transition every row of t+1 at the shifted plan is a row of t
+    but those of the last sample and the terminal rows (which W_t's equalities imply)."""
+    config = talos()
+    transition = build_transition(config, Phase(3, Side.RIGHT, 2))
+    rows = witness_rows(transition, shifted_candidate(config, transition))
+    E, F, d = transition.current.as_inequalities()
+    A = np.hstack([E, F])
+    matched = [bool(np.any(np.all(np.abs(A - c) <= 1e-15, axis=1))) for c in rows.Cz]
+    samples = transition.following.samples
+    groups = transition.following.inequality_groups()
+    N = config.mpc.horizon
+    for r, ok in enumerate(matched):
+        last = groups[r] == "terminal" or (groups[r] in ("cop", "com") and samples[r] == N)
+        assert ok or last, (groups[r], samples[r] if r < len(samples) else None)
+    assert shifted_candidate(config, build_transition(config, Phase(0, Side.RIGHT, 2))) is None  # new step
+
+
+@pytest.mark.parametrize(
+    "config",
+    [hrp2(), hrp2().replace_mpc(terminal="rest"), talos()],
+    ids=["hrp2", "hrp2-rest", "talos"],
+)
+def test_the_proofs_agree_with_the_vertex_proof(config):
+    """The default proofs give the vertex proof's verdict at every transition; where (6) holds both
+    margins are upper bounds within the tolerance, where it fails the counterexample's margin is at
+    most the worst vertex's (a point of W_kappa, not necessarily the worst)."""
+    auto = certify(config)
+    vertices = certify(config, proof="vertices")
+    for a, v in zip(auto.transitions, vertices.transitions, strict=True):
+        assert a.verdict == v.verdict, a.label
+        assert a.complete and a.margin_kind in ("upper bound", "counterexample")
+        if a.holds:
+            assert max(a.worst_margin, v.worst_margin) <= auto.tol
+        else:
+            assert auto.tol < a.worst_margin <= v.worst_margin + 1e-9
+    assert auto.lps < vertices.lps
+
+
+def test_robust_proofs_agree_with_the_vertex_proof():
+    """talos_robust: robust SRF by the witness and the facets, as by the vertices, with a certified
+    radius that is a lower bound of the vertex proof's (exact) one."""
+    config = talos_robust()
+    phases = [cycle_phases(config.mpc)[i] for i in (0, 3, 7)]
+    auto = certify(config, disturbance=config.disturbance, phases=phases)
+    vertices = certify(config, disturbance=config.disturbance, phases=phases, proof="vertices")
+    assert auto.holds and auto.robust_holds and vertices.robust_holds
+    for a, v in zip(auto.transitions, vertices.transitions, strict=True):
+        assert 1.0 < a.robust.radius <= v.robust.radius + 1e-6, a.label
+
+
+def test_the_export_is_rechecked_by_the_independent_checker(tmp_path):
+    """From the files alone (examples/recheck_export.py: scipy and numpy): witness and containment
+    blocks with a disturbance box (talos_robust), failing transitions with their counterexamples
+    (hrp2), and a perturbed bound is caught."""
+    checker = _checker()
+    config = talos_robust()
+    phases = [cycle_phases(config.mpc)[i] for i in (0, 1, 7)]  # new step, shifted plan, switch
+    robust = certify(config, disturbance=config.disturbance, phases=phases)
+    failing = certify(hrp2(), phases=cycle_phases(hrp2().mpc)[:2])
+    paths = export_npz(robust, tmp_path / "robust") + export_npz(failing, tmp_path / "failing")
+    verdicts = [checker.recheck_file(path, directions=5) for path in paths]
+    assert verdicts == ["holds"] * 3 + ["holds", "fails"]
+    proofs = {str(p) for path in paths for p in np.load(path)["block_proofs"]}
+    assert {"witness", "facets"} <= proofs
+    with np.load(paths[1]) as f:
+        data = {k: f[k] for k in f.files}
+    name = str(data["blocks"][0])
+    key = f"{name}_witness_bounds" if data["block_proofs"][0] == "witness" else f"{name}_containment_bounds"
+    data[key] = data[key] - 1e-6  # a bound below the true maximum
+    bad = tmp_path / "bad.npz"
+    np.savez(bad, **data)
+    with pytest.raises(AssertionError):
+        checker.recheck_file(bad, directions=0)
+
+
+def test_a_transition_that_fails_by_the_facets_has_a_real_counterexample():
+    config = hrp2()
+    cert = certify_transition(config, cycle_phases(config.mpc)[3])
+    assert cert.verdict == Verdict.FAILS and "facets" in cert.proofs
+    ce = cert.counterexample
+    E, F, d = cert.transition.current.as_inequalities()
+    assert np.max(E @ ce.x + F @ ce.U - d) <= 1e-9
+    assert ce.margin > cert.tol
