@@ -44,9 +44,10 @@ def _same_up_to_mirror(left, right, xs: np.ndarray, us: np.ndarray) -> bool:
         and np.array_equal(left.d, right.d)
     ):
         return False
-    E, F = left.E_eq * xs, left.F_eq * us
-    flip = np.where(np.any(E != right.E_eq, axis=1) | np.any(F != right.F_eq, axis=1), -1.0, 1.0)[:, None]
-    return np.array_equal(E * flip, right.E_eq) and np.array_equal(F * flip, right.F_eq)
+    E_eq, F_eq = left.E_eq * xs, left.F_eq * us
+    same = np.all(E_eq == right.E_eq, axis=1) & np.all(F_eq == right.F_eq, axis=1)
+    flip = np.where(same, 1.0, -1.0)[:, None]
+    return np.array_equal(E_eq * flip, right.E_eq) and np.array_equal(F_eq * flip, right.F_eq)
 
 
 @pytest.mark.parametrize("name", ["talos", "talos_robust", "talos_hexagonal"])
