@@ -89,7 +89,7 @@ def test_the_shifted_plan_meets_the_rows_of_t_plus_1_as_it_met_those_of_t():
     config = talos()
     transition = build_transition(config, Phase(3, Side.RIGHT, 2))
     rows = witness_rows(transition, shifted_candidate(config, transition))
-    E, F, d = transition.current.as_inequalities()
+    E, F, _ = transition.current.as_inequalities()
     A = np.hstack([E, F])
     matched = [bool(np.any(np.all(np.abs(A - c) <= 1e-15, axis=1))) for c in rows.Cz]
     samples = transition.following.samples
