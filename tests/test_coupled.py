@@ -247,7 +247,6 @@ def test_a_cut_that_fails_at_the_default_tolerance_is_retried_strictly() -> None
     """stop:left:4/2 with increments (-0.1, -0.2): at HiGHS's 1e-9 tolerance a rigorous cut did not
     remove a vertex 2.2e-6 m outside W (the transition was an ``error`` in the default-Theta
     certificate); the LPs over W solved again at 1e-10 cut it, and (6) holds."""
-    from humanoid_srf.feasibility.turning import TURNING_TOL
     from humanoid_srf.feasibility.verify import certify_transition
     from humanoid_srf.params import preset
     from humanoid_srf.schedule import stopping_phases
@@ -255,7 +254,7 @@ def test_a_cut_that_fails_at_the_default_tolerance_is_retried_strictly() -> None
     config = preset("talos")
     phase = next(p for p in stopping_phases(config.mpc) if p.label() == "left:4/2")
     cert = certify_transition(
-        config, phase, walking=False, increments=(-0.1, -0.2), tol=TURNING_TOL, proof="vertices"
+        config, phase, walking=False, increments=(-0.1, -0.2), tol=1e-8, proof="vertices"
     )
     assert cert.verdict == "holds", cert.reason
     assert cert.n_vertices > 1000

@@ -25,6 +25,7 @@ from humanoid_srf.cli.common import (
     report_stream,
     write_output,
 )
+from humanoid_srf.feasibility.proofs import PROOFS
 from humanoid_srf.params import ConfigError
 
 if TYPE_CHECKING:
@@ -105,6 +106,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
         progress=progress if args.verbose else None,
         stopping=args.stopping,
         disturbance=disturbance,
+        proof=args.proof,
     )
     with report_stream(args.json):
         print(summary_table(certificate))
@@ -118,14 +120,33 @@ def cmd_verify(args: argparse.Namespace) -> int:
 
 def verify_turning(config: WalkingConfig, args: argparse.Namespace) -> int:
     """``verify --turning``: the certificate of turning for Theta, through the walk gate's cache (so a
-    later ``walk`` with a yaw command starts at once); exit 0 when it holds, 1 when not."""
-    from humanoid_srf.walking.gate import turning_walk_certificate
+    later ``walk`` with a yaw command starts at once); with ``--json`` or ``--export`` it is computed
+    afresh (the files need every transition's proof) and cached too.  Exit 0 when it holds, 1 when not."""
+    from humanoid_srf.feasibility.export import export_transitions
+    from humanoid_srf.feasibility.turning import certify_turning
+    from humanoid_srf.walking.gate import store_turning_certificate, turning_walk_certificate
 
     yaw_parameters = parse_levels(args.turning, "--turning")
+    check_output(args.json, None, "--json", stdout=True)
+    check_output_dir(args.export, "--export")
     cache_dir = cache_from_arguments(args)
     engine = engine_from_arguments(args)
-    verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, progress, workers=engine)
-    print(verdict.summary)
+    if args.json is None and args.export is None:
+        verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, progress, workers=engine)
+        print(verdict.summary)
+        return EXIT_OK if verdict.holds else EXIT_FAIL
+    box = None if config.disturbance.is_zero else config.disturbance
+    certificate = certify_turning(
+        config, yaw_parameters, progress=progress, workers=engine, disturbance=box, proof=args.proof
+    )
+    verdict = store_turning_certificate(config, yaw_parameters, certificate, cache_dir, progress)
+    with report_stream(args.json):
+        print(verdict.summary)
+    sys.stdout.flush()
+    write_output(args.json, json.dumps(certificate.to_json_dict(), indent=2) + "\n")
+    if args.export:
+        paths = export_transitions(certificate.certificates, certificate.names(), args.export, box)
+        print(f"wrote {len(paths)} files to {args.export}", file=sys.stderr)
     return EXIT_OK if verdict.holds else EXIT_FAIL
 
 
@@ -145,8 +166,16 @@ def register(subparsers: Subparsers) -> None:
         "--method",
         choices=("exact", "random"),
         default="exact",
-        help="exact vertex enumeration with a completeness proof (default) or the paper's random LPs "
+        help="an exact proof per transition (default) or the paper's random LPs "
         "('no violation found' exits 3, never 0)",
+    )
+    p.add_argument(
+        "--proof",
+        choices=PROOFS,
+        default="auto",
+        help="exact method: 'auto' (the shifted plan as a witness, else the containment in X_(t+1), else "
+        "the vertices of W_kappa: the cheapest that decides; default), 'facets' (containment, else "
+        "vertices) or 'vertices' (the complete vertex set alone)",
     )
     p.add_argument("--lps", type=int, default=10_000, help="random method: LPs per transition (default 1e4)")
     p.add_argument("--seed", type=int, default=0, help="random method: seed (default 0)")
@@ -170,8 +199,9 @@ def register(subparsers: Subparsers) -> None:
     p.add_argument(
         "--export",
         type=Path,
-        help="write one .npz per transition for independent re-checks (rows, vertices, margins, "
-        "facet_normals/facet_offsets/facet_lp_max; with --disturbance disturbance_corners, robust_margins)",
+        help="write one .npz per transition (with --turning: per transition of Theta) for independent "
+        "re-checks: the rows, and each block's proof (the witness, X_(t+1)'s polytope, or the vertices); "
+        "examples/recheck_export.py re-checks a directory with scipy",
     )
     p.add_argument("--verbose", action="store_true", help="progress messages on stderr")
     p.set_defaults(func=cmd_verify)

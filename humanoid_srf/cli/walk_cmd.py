@@ -21,9 +21,11 @@ from humanoid_srf.cli.common import (
     CommandError,
     add_cache_arguments,
     add_config_arguments,
+    add_engine_arguments,
     cache_from_arguments,
     check_output,
     config_from_arguments,
+    engine_from_arguments,
     finish_recording,
     parse_levels,
     pending_output,
@@ -169,9 +171,10 @@ def cmd_walk(args: argparse.Namespace) -> int:
         lateral_step_gain=args.lateral_step_gain,
     ).validate(config)
     cache = cache_from_arguments(args)
+    engine = engine_from_arguments(args)
     try:
         verdict = require_certificate(config, cache, progress)
-        theta = certified_turning(config, settings, cache, progress, args.uncertified_turning)
+        theta = certified_turning(config, settings, cache, progress, args.uncertified_turning, engine)
     except CertificateRefusedError as refused:
         raise CommandError(str(refused), EXIT_FAIL) from None
     recorder, recording = None, pending_output(args.out)  # a temporary .rrd, renamed when closed
@@ -266,18 +269,19 @@ def register(subparsers: Subparsers) -> None:
         "(needs matplotlib: extra 'plot')",
     )
     add_cache_arguments(p)
+    add_engine_arguments(p)  # where a certificate of turning not in the cache is computed
     p.add_argument(
         "--yaw-levels",
         metavar="LEVELS",
         default="default",
         help="Theta, the yaw increments per step the yaw command is quantised to (comma-separated [rad], "
-        "sorted, with 0; default 'default': 0,+-0.1,+-0.2,+-0.3); its certificate of turning must be "
-        "cached (`verify --turning=LEVELS`)",
+        "sorted, with 0; default 'default': 0,+-0.1,+-0.2,+-0.3); its certificate of turning is read from "
+        "the cache, or computed there first (on --workers / --ray)",
     )
     p.add_argument(
         "--uncertified-turning",
         action="store_true",
-        help="turn even without a cached certificate of turning (`verify --turning`); the summary then "
+        help="turn without computing the certificate of turning when none is cached; the summary then "
         "says the turned steps are not covered and certificate_holds is false",
     )
     p.set_defaults(func=cmd_walk)

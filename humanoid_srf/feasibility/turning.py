@@ -6,9 +6,13 @@ support frame the cycle of a constant increment is time-invariant (the regions o
 change of command moves the increment of the step *entering* the horizon to a neighbouring level.
 So the transitions a turning walk can meet are, at every phase of the walking cycle and of a stop,
 the pairs ``(increments, entering)`` of :func:`~humanoid_srf.yaw.turning_cases`: each is certified
-like a transition of today's cycle (:func:`~humanoid_srf.feasibility.verify.certify_transition`, the
-exact method, on the x-y coupled rows and successor map of
-:func:`~humanoid_srf.constraints.build_transition`).
+like a transition of the straight cycle (:func:`~humanoid_srf.feasibility.verify.certify_transition`,
+the exact method, on the x-y coupled rows and successor map of
+:func:`~humanoid_srf.constraints.build_transition`), and with the configuration's box D robust SRF
+too.  The transitions that share their expensive set (:func:`sharing_key`: the set a new step enters,
+whose X the containment proof needs, or the set the others leave) run as one job of the executor
+with one :class:`~humanoid_srf.feasibility.library.SetLibrary`, the mirror image included, so each
+set's work is done once.
 
 Covered: every transition the schedule can produce with the configured Theta and limits, walking and
 stopping (a stop keeps the increments of the steps already in the horizon).  Not covered: a yaw that
@@ -24,23 +28,25 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.executor import CaseFailure, Engine, run_cases
-from humanoid_srf.feasibility.certificate import TransitionCertificate, Verdict
-from humanoid_srf.feasibility.verify import certify_transition
+from humanoid_srf.feasibility.certificate import TransitionCertificate
+from humanoid_srf.feasibility.library import SetLibrary
+from humanoid_srf.feasibility.verify import TOL, certify_transition
 from humanoid_srf.params import WalkingConfig, YawParameters
-from humanoid_srf.schedule import Phase, cycle_phases, stopping_phases
-from humanoid_srf.yaw import turning_cases
+from humanoid_srf.schedule import Phase, Side, cycle_phases, inserts_step, next_phase, stopping_phases
+from humanoid_srf.yaw import advance_increments, turning_cases
 
-__all__ = ["TURNING_TOL", "TurningCase", "TurningCertificate", "certify_turning", "turning_schedule"]
+__all__ = [
+    "TurningCase",
+    "TurningCertificate",
+    "certify_turning",
+    "sharing_key",
+    "turning_jobs",
+    "turning_schedule",
+]
 
-#: Verdict tolerance [m] of the certificate of turning (the straight cycle's is 1e-9 m).  The turned
-#: stop transitions have exact margins (decided in rational arithmetic, :mod:`.exact_lp`) of 0.7 to
-#: 1.9 nm that are real for the float data: e.g. ``stop:right:7/1`` with increments (-0.2, -0.1),
-#: 1.8529e-9 m, upper and lower bound agreeing to 2e-25 m; their cause is not identified (the straight
-#: stop's is 3.7e-17 m).  They are six orders of magnitude below anything the robot tracks, so the
-#: certificate of turning says "(6) holds within 10 nm"; a margin above this is reported as failing.
-TURNING_TOL = 1e-8
 
 
 @dataclass(frozen=True)
@@ -75,7 +81,8 @@ def turning_schedule(config: WalkingConfig, yaw: YawParameters, stopping: bool =
 
 @dataclass
 class TurningCertificate:
-    """Property (6) at every :class:`TurningCase` of ``levels`` (Theta)."""
+    """Property (6) at every :class:`TurningCase` of ``levels`` (Theta); with ``disturbance``, robust
+    SRF for that box too (the verdict holds only when both do)."""
 
     levels: tuple[float, ...]
     cases: list[TurningCase]
@@ -83,20 +90,38 @@ class TurningCertificate:
     seconds: float = 0.0
     stopping: bool = True
     notes: list[str] = field(default_factory=list)
+    disturbance: DisturbanceBox | None = None
+    tol: float = TOL
 
     @property
     def holds(self) -> bool:
-        return bool(self.certificates) and all(c.verdict == Verdict.HOLDS for c in self.certificates)
+        return bool(self.certificates) and all(_holds(c) for c in self.certificates)
+
+    @property
+    def disturbance_radius(self) -> float | None:
+        """The smallest certified radius over the transitions (None without a box)."""
+        if self.disturbance is None:
+            return None
+        return min((c.robust.radius if c.robust is not None else 0.0) for c in self.certificates)
 
     def first_failure(self) -> tuple[TurningCase, TransitionCertificate] | None:
         for case, cert in zip(self.cases, self.certificates, strict=True):
-            if cert.verdict != Verdict.HOLDS:
+            if not _holds(cert):
                 return case, cert
         return None
 
+    def names(self) -> list[str]:
+        """A file name per transition (``--export``): its index and its label."""
+        out = []
+        for i, case in enumerate(self.cases):
+            label = case.label().replace(" -> ", "_to_").replace("+", "p").replace("-", "m")
+            label = label.translate(str.maketrans(":/ ", "___", "[]"))
+            out.append(f"turning_{i:04d}_{label}.npz")
+        return out
+
     def table(self) -> str:
-        """Per increment level of the entering step (or the constant level): transitions, the worst
-        margin, vertices, facets, time; then the verdict line."""
+        """Per increment level of the entering step (or the constant level): transitions, the proofs,
+        the worst margin, time; then the verdict line."""
         rows: dict[str, list[TransitionCertificate]] = {}
         for case, cert in zip(self.cases, self.certificates, strict=True):
             key = (
@@ -105,25 +130,35 @@ class TurningCertificate:
                 else "change"
             )
             rows.setdefault(f"{key} {case.increments[-1]:+.2f}", []).append(cert)
-        columns = ("transitions", 12), ("vertices", 10), ("facets", 9), ("worst margin", 14), ("time [s]", 10)
-        header = f"{'cases':<18}" + "".join(f"{name:>{width}}" for name, width in columns)
+        columns = ("transitions", 12), ("witness", 9), ("facets", 8), ("vertices", 10), ("worst margin", 14)
+        header = (
+            f"{'cases':<18}" + "".join(f"{name:>{width}}" for name, width in columns) + f"{'time [s]':>10}"
+        )
         lines = [f"turning certificate, Theta = {list(self.levels)} rad per step", header, "-" * len(header)]
         for key in sorted(rows):
             certs = rows[key]
+            count = {p: sum(p in c.proofs for c in certs) for p in ("witness", "facets", "vertices")}
             lines.append(
-                f"{key:<18}{len(certs):>12}{sum(c.n_vertices for c in certs):>10}"
-                f"{sum(c.facets or 0 for c in certs):>9}{max(c.worst_margin for c in certs):>14.3e}"
-                f"{sum(c.seconds for c in certs):>10.2f}"
+                f"{key:<18}{len(certs):>12}{count['witness']:>9}{count['facets']:>8}{count['vertices']:>10}"
+                f"{max(c.worst_margin for c in certs):>14.3e}{sum(c.seconds for c in certs):>10.2f}"
             )
         lines.append("-" * len(header))
+        lines.append(self._verdict_line())
+        return "\n".join(lines)
+
+    def _verdict_line(self) -> str:
         failure = self.first_failure()
         verdict = "HOLDS" if self.holds else "DOES NOT HOLD"
         tail = "" if failure is None else f" (first failure: {failure[0].label()}: {failure[1].verdict})"
-        lines.append(
-            f"strong recursive feasibility (6) while turning: {verdict}{tail}; "
-            f"{len(self.cases)} transitions, {self.seconds:.1f} s, tol {TURNING_TOL:g} m"
+        robust = ""
+        if self.disturbance is not None:
+            robust = (
+                f"; robust for D ({self.disturbance.label()}), certified radius {self.disturbance_radius:.4g}"
+            )
+        return (
+            f"strong recursive feasibility (6) while turning: {verdict}{tail}{robust}; "
+            f"{len(self.cases)} transitions, {self.seconds:.1f} s, tol {self.tol:g} m"
         )
-        return "\n".join(lines)
 
     def to_json_dict(self) -> dict[str, Any]:
         return {
@@ -131,6 +166,8 @@ class TurningCertificate:
             "holds": self.holds,
             "transitions": len(self.cases),
             "seconds": self.seconds,
+            "disturbance": None if self.disturbance is None else self.disturbance.to_json_dict(),
+            "disturbance_radius": self.disturbance_radius,
             "cases": [
                 {"label": case.label(), **cert.to_json_dict()}
                 for case, cert in zip(self.cases, self.certificates, strict=True)
@@ -140,27 +177,71 @@ class TurningCertificate:
 
 @dataclass(frozen=True)
 class _TurningJob:
-    """One :class:`TurningCase` as a case of the executor (:func:`~humanoid_srf.executor.run_cases`)."""
+    """The cases that share their expensive set, as one case of the executor
+    (:func:`~humanoid_srf.executor.run_cases`): one :class:`~humanoid_srf.feasibility.library.SetLibrary`
+    serves them all (and the mirror image of each)."""
 
     config: WalkingConfig
-    case: TurningCase
-    index: int
+    cases: tuple[tuple[int, TurningCase], ...]
+    group: int
+    disturbance: DisturbanceBox | None
+    proof: str
+    tol: float
 
     @property
     def case_id(self) -> str:
-        return f"{self.index:05d}"
+        return f"{self.group:05d}"
 
 
-def _certify_job(job: _TurningJob) -> TransitionCertificate:
-    case = job.case
-    return certify_transition(
-        job.config,
-        case.phase,
-        walking=case.walking,
-        increments=case.increments,
-        entering=case.entering,
-        tol=TURNING_TOL,
-    )
+def _certify_job(job: _TurningJob) -> list[tuple[int, TransitionCertificate]]:
+    library = SetLibrary()
+    return [
+        (
+            index,
+            certify_transition(
+                job.config,
+                case.phase,
+                walking=case.walking,
+                increments=case.increments,
+                entering=case.entering,
+                tol=job.tol,
+                disturbance=job.disturbance,
+                proof=job.proof,
+                library=library,
+            ),
+        )
+        for index, case in job.cases
+    ]
+
+
+def sharing_key(config: WalkingConfig, case: TurningCase) -> tuple:
+    """The set whose work a case shares with others, right-support form (the left one is its mirror):
+    a transition where a step enters is proven on X of the set it enters (shared by the transitions
+    from every set that enters it), any other on the set it leaves."""
+    mpc = config.mpc
+    phase, increments = case.phase, case.increments
+    if inserts_step(phase, mpc, case.walking):
+        increments = advance_increments(increments, phase, mpc, case.walking, case.entering)
+        phase = next_phase(phase, mpc, case.walking)
+    sign = 1.0 if phase.support is Side.RIGHT else -1.0
+    return (phase.sample, phase.steps, tuple(sign * v + 0.0 for v in increments))
+
+
+def turning_jobs(
+    config: WalkingConfig,
+    cases: list[TurningCase],
+    disturbance: DisturbanceBox | None,
+    proof: str = "auto",
+    tol: float = TOL,
+) -> list[_TurningJob]:
+    """The cases grouped by :func:`sharing_key`, in the order of their first case."""
+    groups: dict[tuple, list[tuple[int, TurningCase]]] = {}
+    for index, case in enumerate(cases):
+        groups.setdefault(sharing_key(config, case), []).append((index, case))
+    return [
+        _TurningJob(config, tuple(members), group, disturbance, proof, tol)
+        for group, members in enumerate(groups.values())
+    ]
 
 
 def certify_turning(
@@ -169,26 +250,41 @@ def certify_turning(
     stopping: bool = True,
     progress: Callable[[str], None] | None = None,
     workers: Engine = 1,
+    disturbance: DisturbanceBox | None = None,
+    proof: str = "auto",
+    tol: float = TOL,
 ) -> TurningCertificate:
-    """Certify every transition of :func:`turning_schedule` with the exact method (module docstring),
-    on ``workers`` local processes or a Ray cluster (the one executor; the verdict does not depend on
-    it); ``progress`` gets one line every 25 transitions and one per failure.
+    """Certify every transition of :func:`turning_schedule` (module docstring), on ``workers`` local
+    processes or a Ray cluster (the one executor; the verdict does not depend on it), the cases that
+    share a set in one job (:func:`turning_jobs`); ``disturbance``: robust SRF for that box too;
+    ``progress`` gets one line every 25 transitions and one per failure.
 
     Raises:
         HumanoidSRFError: a transition's computation crashed (a worker died, or a bug): no verdict.
     """
     start = time.perf_counter()
     cases = turning_schedule(config, yaw, stopping)
-    jobs = [_TurningJob(config, case, index) for index, case in enumerate(cases)]
+    jobs = turning_jobs(config, cases, disturbance, proof, tol)
     certificates: list[TransitionCertificate | None] = [None] * len(cases)
-    for done, (job, cert) in enumerate(run_cases(_certify_job, jobs, workers), 1):
-        if isinstance(cert, CaseFailure):
-            raise HumanoidSRFError(f"turning transition {job.case.label()} crashed: {cert}")
-        certificates[job.index] = cert
-        if progress is not None and (done % 25 == 0 or cert.verdict != Verdict.HOLDS or done == len(cases)):
-            progress(
-                f"turning [{done}/{len(cases)}] {job.case.label()}: {cert.verdict}, "
-                f"{cert.n_vertices} vertices, {time.perf_counter() - start:.1f} s"
-            )
+    done = 0
+    for job, result in run_cases(_certify_job, jobs, workers):
+        if isinstance(result, CaseFailure):
+            raise HumanoidSRFError(f"turning transitions {job.cases[0][1].label()}... crashed: {result}")
+        for index, cert in result:
+            certificates[index] = cert
+            done += 1
+            if progress is not None and (done % 25 == 0 or not _holds(cert) or done == len(cases)):
+                elapsed = time.perf_counter() - start
+                eta = elapsed / done * (len(cases) - done)
+                progress(
+                    f"turning [{done}/{len(cases)}] {cases[index].label()}: {cert.verdict} ({cert.proof}), "
+                    f"{elapsed:.1f} s, ETA {eta:.0f} s"
+                )
     finished = [c for c in certificates if c is not None]
-    return TurningCertificate(yaw.levels, cases, finished, time.perf_counter() - start, stopping)
+    return TurningCertificate(
+        yaw.levels, cases, finished, time.perf_counter() - start, stopping, disturbance=disturbance, tol=tol
+    )
+
+
+def _holds(cert: TransitionCertificate) -> bool:
+    return cert.holds and (cert.robust is None or cert.robust.holds)

@@ -36,7 +36,7 @@ from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.executor import Engine
 from humanoid_srf.feasibility import certify, summary_table
-from humanoid_srf.feasibility.turning import certify_turning, turning_schedule
+from humanoid_srf.feasibility.turning import TurningCertificate, certify_turning, turning_schedule
 from humanoid_srf.params import WalkingConfig, YawParameters
 from humanoid_srf.walking.loop import Sink, WalkSettings, WalkSummary, walk
 
@@ -50,19 +50,6 @@ class CertificateRefusedError(HumanoidSRFError, RuntimeError):
             f"(certificate hash {verdict.certificate_hash[:12]})\n{verdict.summary}"
         )
         self.verdict = verdict
-
-
-class TurningNotCertifiedError(CertificateRefusedError):
-    """A walk commanded to turn, and no certificate of turning for its Theta in the cache."""
-
-    def __init__(self, robot: str, levels: tuple[float, ...], transitions: int) -> None:
-        HumanoidSRFError.__init__(
-            self,
-            f"refusing to turn: no certificate of turning for {robot} with Theta = {list(levels)} rad per "
-            f"step in the cache; compute it once with `humanoid-srf verify --turning="
-            f"{','.join(f'{v:g}' for v in levels)}` ({transitions} transitions), or walk straight",
-        )
-        self.verdict = None
 
 
 @dataclass(frozen=True)
@@ -297,45 +284,29 @@ def cached_turning_certificate(
     return _cached_verdict(path, key, digest, version, progress, "certificate of turning")
 
 
-def require_turning_certificate(
-    config: WalkingConfig,
-    yaw_parameters: YawParameters,
-    cache_dir: Path | None,
-    progress: Callable[[str], None] | None = None,
-) -> WalkingCertificate:
-    """The cached certificate of turning, raising :class:`TurningNotCertifiedError` when there is none
-    (computing it takes long: ``verify --turning`` does it once) and :class:`CertificateRefusedError`
-    when it does not hold."""
-    verdict = cached_turning_certificate(config, yaw_parameters, cache_dir, progress)
-    if verdict is None:
-        transitions = len(turning_schedule(config, yaw_parameters))
-        raise TurningNotCertifiedError(config.robot.name, yaw_parameters.levels, transitions)
-    if not verdict.holds:
-        raise CertificateRefusedError(verdict)
-    return verdict
-
-
 def certified_turning(
     config: WalkingConfig,
     settings: WalkSettings,
     cache_dir: Path | None,
     progress: Callable[[str], None] | None = None,
     uncertified: bool = False,
+    workers: Engine = 1,
 ) -> tuple[float, ...] | None:
-    """Theta when the walk turns and its cached certificate of turning holds (what ``walk``'s
-    ``turning_certified`` takes); None when it walks straight, or turns with ``uncertified`` and no
-    certificate (said through ``progress``; the summary then says the turned steps are not covered).
-    Raises :class:`TurningNotCertifiedError` / :class:`CertificateRefusedError` otherwise."""
+    """Theta when the walk turns and its certificate of turning holds (what ``walk``'s
+    ``turning_certified`` takes): read from the cache, or computed there on first use
+    (:func:`turning_walk_certificate`, on ``workers``).  None when it walks straight, or, with
+    ``uncertified``, when it turns without a cached certificate (said through ``progress``; the summary
+    then says the turned steps are not covered).  Raises :class:`CertificateRefusedError` when the
+    certificate does not hold."""
     if not settings.turns():
         return None
-    try:
-        require_turning_certificate(config, settings.yaw, cache_dir, progress)
-    except TurningNotCertifiedError:
-        if not uncertified:
-            raise
+    if uncertified and cached_turning_certificate(config, settings.yaw, cache_dir, progress) is None:
         if progress:
             progress("--uncertified-turning: walking with turned steps the certificate does not cover")
         return None
+    verdict = turning_walk_certificate(config, settings.yaw, cache_dir, progress, workers)
+    if not verdict.holds:
+        raise CertificateRefusedError(verdict)
     return settings.yaw.levels
 
 
@@ -347,8 +318,9 @@ def turning_walk_certificate(
     workers: Engine = 1,
 ) -> WalkingCertificate:
     """Certify turning (every transition of Theta, walking and stopping,
-    :func:`~humanoid_srf.feasibility.turning.certify_turning`, on ``workers``), or reuse the cached
-    verdict (same cache, key :func:`turning_digest`)."""
+    :func:`~humanoid_srf.feasibility.turning.certify_turning`, on ``workers``; robust SRF too for the
+    configuration's box D when it has one), or reuse the cached verdict (same cache, key
+    :func:`turning_digest`)."""
     digest, version = turning_digest(config, yaw_parameters), code_fingerprint()
     path, key = _cache_entry(cache_dir, cache_entry_name(digest, version, "turning-"))
     cached = _cached_verdict(path, key, digest, version, progress, "certificate of turning")
@@ -357,13 +329,31 @@ def turning_walk_certificate(
     if progress:
         progress(
             f"certifying turning for {config.robot.name}, Theta = {list(yaw_parameters.levels)} rad per step "
-            "(every transition of the cycle and of a stop; cached once computed)"
+            f"({len(turning_schedule(config, yaw_parameters))} transitions of the cycle and of a stop; "
+            "cached once computed)"
         )
-    certificate = certify_turning(config, yaw_parameters, stopping=True, progress=progress, workers=workers)
+    box = None if config.disturbance.is_zero else config.disturbance
+    certificate = certify_turning(
+        config, yaw_parameters, stopping=True, progress=progress, workers=workers, disturbance=box
+    )
+    return store_turning_certificate(config, yaw_parameters, certificate, cache_dir, progress)
+
+
+def store_turning_certificate(
+    config: WalkingConfig,
+    yaw_parameters: YawParameters,
+    certificate: TurningCertificate,
+    cache_dir: Path | None,
+    progress: Callable[[str], None] | None = None,
+) -> WalkingCertificate:
+    """The verdict of a computed certificate of turning, written to the cache (key
+    :func:`turning_digest`) for the walks that follow."""
+    digest, version = turning_digest(config, yaw_parameters), code_fingerprint()
     verdict = WalkingCertificate(config.robot.name, digest, certificate.holds, certificate.table(), version)
     if progress:
         state = "holds" if verdict.holds else "DOES NOT HOLD"
         progress(f"certificate of turning: {state}, {certificate.seconds:.1f} s")
+    path, key = _cache_entry(cache_dir, cache_entry_name(digest, version, "turning-"))
     if path is not None and key is not None:
         _write_cache(path, verdict, key, progress)
     return verdict
@@ -389,13 +379,14 @@ def certified_walk(
     sink: Sink | None = None,
     progress: Callable[[str], None] | None = None,
     cache_dir: Path | None = None,
+    workers: Engine = 1,
 ) -> tuple[WalkSummary, WalkingCertificate]:
     """Certify, then walk.  Raises :class:`CertificateRefusedError` (before any physics) when (6) fails;
-    a walk commanded to turn (a yaw rate anywhere in its timeline) also needs the cached certificate of
-    turning for its Theta (:func:`require_turning_certificate`)."""
+    a walk commanded to turn (a yaw rate anywhere in its timeline) also needs the certificate of
+    turning for its Theta, read from the cache or computed on ``workers`` (:func:`certified_turning`)."""
     settings.validate(config)
     verdict = require_certificate(config, cache_dir, progress)
-    theta = certified_turning(config, settings, cache_dir, progress)
+    theta = certified_turning(config, settings, cache_dir, progress, workers=workers)
     summary = walk(
         config, settings, sink=sink, progress=progress, certificate=verdict, turning_certified=theta
     )
