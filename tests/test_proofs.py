@@ -167,3 +167,31 @@ def test_a_transition_that_fails_by_the_facets_has_a_real_counterexample():
     E, F, d = cert.transition.current.as_inequalities()
     assert np.max(E @ ce.x + F @ ce.U - d) <= 1e-9
     assert ce.margin > cert.tol
+
+
+def test_a_certificate_of_turning_holds_and_its_export_rechecks(tmp_path):
+    """Theta = {0, 0.1} while walking (72 transitions, x-y coupled): every transition holds by the
+    shifted plan or the containment, and the export of one of each re-checks independently."""
+    from humanoid_srf.feasibility.export import export_transitions
+    from humanoid_srf.feasibility.turning import certify_turning
+
+    certificate = certify_turning(talos(), YawParameters(levels=(0.0, 0.1)), stopping=False)
+    assert certificate.holds and len(certificate.certificates) == 72
+    proofs = [cert.proof for cert in certificate.certificates]
+    assert set(proofs) == {"witness", "facets"}
+    picks = [proofs.index("witness"), proofs.index("facets")]
+    certs = [certificate.certificates[i] for i in picks]
+    names = [certificate.names()[i] for i in picks]
+    checker = _checker()
+    for path in export_transitions(certs, names, tmp_path / "turning"):
+        assert checker.recheck_file(path, directions=5) == "holds"
+
+
+@pytest.mark.slow
+def test_the_certificate_of_turning_of_the_default_theta_holds():
+    """Every transition the yaw schedule of the default Theta can produce, walking and stopping."""
+    from humanoid_srf.feasibility.turning import certify_turning
+
+    certificate = certify_turning(talos(), YawParameters(), workers=2)
+    assert certificate.holds and len(certificate.certificates) == 802
+    assert max(cert.worst_margin for cert in certificate.certificates) <= certificate.tol

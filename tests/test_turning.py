@@ -98,30 +98,36 @@ def test_the_turning_schedule_lists_every_transition_the_yaw_schedule_can_produc
     assert len(turning_schedule(config, yaw, stopping=False)) < len(cases)
 
 
-def test_a_turning_walk_is_refused_without_its_certificate_and_walks_once_it_is_cached(
+def test_a_turning_walk_certifies_turning_on_first_use_and_reads_it_back_after(
     certificate_cache, monkeypatch, capsys
 ) -> None:
-    """The gate: no cached certificate of turning -> exit 1 naming `verify --turning=...`; a cached
-    holding verdict (HMAC-authenticated) is read back and passed to the walk."""
+    """The gate: with no cached certificate of turning the walk computes it (here a stand-in verdict,
+    so that this test is about the gate: the real certificate is certified in test_proofs.py), caches
+    it (HMAC-authenticated) and walks; the next walk reads it back; a certificate that does not hold
+    refuses the walk (exit 1)."""
     from humanoid_srf.cli import main
     from humanoid_srf.feasibility.turning import TurningCertificate
     from humanoid_srf.params import YawParameters
     from humanoid_srf.walking import gate
 
-    args = ["walk", "--preset", "talos", "--speed", "0", "--yaw-rate", "0.3", "--duration", "1"]
-    args += ["--cache-dir", str(certificate_cache)]
-    assert main(args) == 1
-    assert "verify --turning=-0.3,-0.2,-0.1,0,0.1,0.2,0.3" in capsys.readouterr().err
     yaw = YawParameters()
-    # The certificate itself takes hours on the coupled rows; the gate's cache logic is what is tested
-    # here, with a verdict standing in for it.
-    fake = TurningCertificate(yaw.levels, [], [], 1.0)
-    monkeypatch.setattr(fake.__class__, "holds", property(lambda self: True))
-    monkeypatch.setattr(gate, "certify_turning", lambda *a, **k: fake)
-    verdict = gate.turning_walk_certificate(talos(), yaw, certificate_cache)
-    assert verdict.holds and not verdict.cached
+    computed = []
+
+    def stand_in(config, yaw_parameters, holds=True, **_):
+        computed.append(yaw_parameters.levels)
+        monkeypatch.setattr(TurningCertificate, "holds", property(lambda self: holds))
+        return TurningCertificate(yaw_parameters.levels, [], [], 1.0)
+
+    monkeypatch.setattr(gate, "certify_turning", stand_in)
+    args = ["walk", "--preset", "talos", "--speed", "0", "--yaw-rate", "0.3", "--duration", "1"]
+    args += ["--cache-dir", str(certificate_cache), "--workers", "1"]
+    assert main(args) == 0
+    assert computed == [yaw.levels] and "certificate of turning: holds" in capsys.readouterr().err
     again = gate.cached_turning_certificate(talos(), yaw, certificate_cache)
     assert again is not None and again.holds and again.cached
-    assert (
-        gate.cached_turning_certificate(talos(), YawParameters(levels=(0.0, 0.1)), certificate_cache) is None
-    )
+    assert main(args) == 0 and len(computed) == 1  # read back, not computed again
+    other = YawParameters(levels=(-0.1, 0.0, 0.1))
+    assert gate.cached_turning_certificate(talos(), other, certificate_cache) is None
+    monkeypatch.setattr(gate, "certify_turning", lambda *a, **k: stand_in(*a, holds=False, **k))
+    assert main([*args, "--yaw-levels=-0.1,0,0.1"]) == 1
+    assert "refusing to walk" in capsys.readouterr().err
