@@ -362,6 +362,47 @@ def terminal_rows(
     )
 
 
+@functools.lru_cache(maxsize=256)
+def variable_bounds(config: WalkingConfig, phase: Phase) -> np.ndarray | None:
+    """``zmax``: a bound ``|z_j| <= zmax_j`` on every coordinate of ``z = (x, U)`` valid on the whole
+    feasible set W (3) of ``phase``, whatever the yaw increments and the tightening, derived from the
+    regions alone (None when some sample carries no CoP or CoM row, ``"1..N"``).
+
+    With ``r_P, r_C, r_S`` the largest distance of a vertex of P, C, S from the origin (a turned region
+    has the same, a tightened one a smaller), footstep j lies within ``j r_S`` of the support foot,
+    ``c_k`` within ``r_C`` and ``p_k`` within ``r_P`` of the foot carrying sample k (rows (10)-(11) at
+    every k = 0..N), so ``|c''_k| = omega^2 |c_k - p_k| <= omega^2 (r_C + r_P)`` (9), the jerk
+    ``|u_k| = |c''_(k+1) - c''_k| / T`` and, from (15), ``|c'_k| <= (|c_(k+1)| + |c_k| + T^2/2 |c''_k| +
+    T^3/6 |u_k|) / T``.  The verifier's rigorous LP bounds (:mod:`~humanoid_srf.feasibility.lifted`)
+    multiply it by the dual residuals (~1e-16), so a loose box costs nothing, and no LP is spent on it.
+    Cached (read-only)."""
+    if config.mpc.constraint_samples != "0..N":
+        return None
+    mpc, omega = config.mpc, config.robot.omega
+    N, m, T = mpc.horizon, mpc.steps, mpc.sampling_time
+    radius = {
+        name: float(np.max(np.linalg.norm(polygon.vertices(), axis=1)))
+        for name, polygon in (
+            ("P", config.robot.sole),
+            ("C", config.robot.com_region),
+            ("S", config.robot.step_region),
+        )
+    }
+    feet = foot_indices(phase, mpc)
+    position = feet * radius["S"] + radius["C"]  # |c_k|, k = 0..N
+    acceleration = omega**2 * (radius["C"] + radius["P"])
+    jerk = 2.0 * acceleration / T
+    velocity = (position[1] + position[0] + T**2 / 2 * acceleration + T**3 / 6 * jerk) / T
+    layout = ULayout(N, m)
+    zmax = np.zeros(STATE_DIM + layout.size)
+    for axis in range(2):
+        zmax[3 * axis : 3 * axis + 3] = (position[0], velocity, acceleration)
+        zmax[STATE_DIM + np.arange(layout.size)[layout.jerk(axis)]] = jerk
+        zmax[STATE_DIM + np.arange(layout.size)[layout.step(axis)]] = radius["S"] * np.arange(1, m + 1)
+    zmax.setflags(write=False)
+    return zmax
+
+
 @dataclass(frozen=True)
 class Transition:
     """One transition ``t -> t+1`` of Definition 1.

@@ -7,7 +7,7 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from humanoid_srf.feasibility.exact_lp import exact_margin
+from humanoid_srf.feasibility.exact_lp import ExactRows, exact_margin
 from humanoid_srf.feasibility.margin import MarginLP
 from humanoid_srf.feasibility.verify import certify_transition
 from humanoid_srf.params import preset
@@ -27,7 +27,9 @@ def test_exact_bounds_at_the_optimal_basis_are_the_rational_optimum() -> None:
     a, b, x = 0.1, 0.3, 0.7  # none of them a dyadic rational: the answer is exact in their doubles
     E, F, d, M, c = _interval_lp(a, b)
     # Optimal basis: both rows active, no column at a bound.
-    bounds = exact_margin(E, F, d, M, c, np.array([x]), np.array([0, 1]), np.array([], dtype=int))
+    bounds = exact_margin(
+        ExactRows.of(E, F, d, M, c), np.array([x]), np.array([0, 1]), np.array([], dtype=int)
+    )
     assert bounds is not None and bounds.exact
     # rhs = (a - x, -b + x); U - s = a - x and -U - s = x - b, so s = (b - a) / 2 - 0 ... exactly:
     expected = (Fraction(b) - Fraction(a)) / 2
@@ -38,12 +40,12 @@ def test_exact_bounds_at_the_optimal_basis_are_the_rational_optimum() -> None:
 def test_a_basis_that_is_not_optimal_gives_an_upper_bound_and_no_lower_bound() -> None:
     E, F, d, M, c = _interval_lp(0.1, 0.3)
     # Row 0 active and U fixed at 0 (a non-basic free column): feasible but not optimal.
-    bounds = exact_margin(E, F, d, M, c, np.array([0.0]), np.array([0]), np.array([0]))
+    bounds = exact_margin(ExactRows.of(E, F, d, M, c), np.array([0.0]), np.array([0]), np.array([0]))
     assert bounds is not None and not bounds.exact
     assert bounds.lower == -np.inf
     assert bounds.upper >= 0.1  # any feasible point bounds the optimum 0.1 from above
     # Not square: not a basis.
-    assert exact_margin(E, F, d, M, c, np.array([0.0]), np.array([0, 1]), np.array([0])) is None
+    assert exact_margin(ExactRows.of(E, F, d, M, c), np.array([0.0]), np.array([0, 1]), np.array([0])) is None
 
 
 def test_exact_margin_agrees_with_the_float_margin_on_talos() -> None:

@@ -123,7 +123,7 @@ class _Oracle:
         self._start = 0
         zmax = self.lifted.z_bounds()
         self.lifted = LiftedSet(self.A, self.block.d, self.block.n_state, STRICT_LP_TOLERANCE)
-        self.lifted.reuse_bounds(zmax)
+        self.lifted.assume_bounds(zmax)
         self.member = self._member_lp(STRICT_LP_TOLERANCE)
         return True
 

@@ -31,7 +31,7 @@ from fractions import Fraction
 import flint
 import numpy as np
 
-__all__ = ["ExactMargin", "exact_margin"]
+__all__ = ["ExactMargin", "ExactRows", "exact_margin"]
 
 
 @dataclass(frozen=True)
@@ -77,43 +77,66 @@ def _column(m: flint.fmpq_mat) -> list[flint.fmpq]:
     return [m[i, 0] for i in range(m.nrows())]
 
 
+@dataclass
+class ExactRows:
+    """The rows of t+1 and the successor map of a margin LP as exact rationals, converted once and
+    kept by :class:`~humanoid_srf.feasibility.margin.MarginLP` for every exact solve at its points."""
+
+    A: list[list[flint.fmpq]]
+    A_mat: flint.fmpq_mat
+    E_next: flint.fmpq_mat
+    d_next: flint.fmpq_mat
+    M: flint.fmpq_mat
+    c: flint.fmpq_mat
+    n_u: int
+
+    @classmethod
+    def of(
+        cls, E_next: np.ndarray, F_next: np.ndarray, d_next: np.ndarray, M: np.ndarray, c: np.ndarray
+    ) -> ExactRows:
+        A = np.hstack([np.asarray(F_next, float), -np.ones((F_next.shape[0], 1))])
+        return cls(
+            A=[[_q(x) for x in row] for row in A],
+            A_mat=_qmat(A),
+            E_next=_qmat(E_next),
+            d_next=_qmat(np.reshape(d_next, (-1, 1))),
+            M=_qmat(M),
+            c=_qmat(np.reshape(c, (-1, 1))),
+            n_u=F_next.shape[1],
+        )
+
+
 def exact_margin(
-    E_next: np.ndarray,
-    F_next: np.ndarray,
-    d_next: np.ndarray,
-    M: np.ndarray,
-    c: np.ndarray,
-    v: np.ndarray,
-    active_rows: np.ndarray,
-    nonbasic_cols: np.ndarray,
+    rows: ExactRows, v: np.ndarray, active_rows: np.ndarray, nonbasic_cols: np.ndarray
 ) -> ExactMargin | None:
     """Exact bounds of ``min s  s.t.  F' U' - s 1 <= d' - E' (M v + c)`` at a basis (module docstring).
 
     Args:
-        E_next, F_next, d_next, M, c, v: the LP's data, as in :class:`~.margin.MarginLP`.
+        rows: the LP's data as rationals (:meth:`ExactRows.of`, as in :class:`~.margin.MarginLP`).
+        v: the point.
         active_rows: indices of the rows non-basic at their upper bound.
         nonbasic_cols: indices of the columns of ``(U', s)`` non-basic (at 0: every column is free).
 
     Returns None when the rows and columns given do not make a square non-singular system (not a basis).
     """
-    n_u = F_next.shape[1]
+    n_u = rows.n_u
     active_rows = np.asarray(active_rows, dtype=int)
     nonbasic_cols = np.asarray(nonbasic_cols, dtype=int)
     if len(active_rows) + len(nonbasic_cols) != n_u + 1:
         return None
-    A = np.hstack([np.asarray(F_next, float), -np.ones((F_next.shape[0], 1))])
-    x_next = _qmat(M) * _qmat(np.reshape(v, (-1, 1))) + _qmat(np.reshape(c, (-1, 1)))
-    rhs = _column(_qmat(np.reshape(d_next, (-1, 1))) - _qmat(E_next) * x_next)
-    unit = np.eye(n_u + 1)[nonbasic_cols]
-    system = np.vstack([A[active_rows], unit])
-    square = _qmat(system)
+    x_next = rows.M * _qmat(np.reshape(v, (-1, 1))) + rows.c
+    rhs = _column(rows.d_next - rows.E_next * x_next)
+    zero, one = flint.fmpq(0), flint.fmpq(1)
+    units = [[one if j == col else zero for j in range(n_u + 1)] for col in nonbasic_cols]
+    entries = [x for i in active_rows for x in rows.A[i]] + [x for row in units for x in row]
+    square = flint.fmpq_mat(n_u + 1, n_u + 1, entries)
     if square.rank() < n_u + 1:
         return None
-    b = flint.fmpq_mat(n_u + 1, 1, [rhs[i] for i in active_rows] + [flint.fmpq(0)] * len(nonbasic_cols))
+    b = flint.fmpq_mat(n_u + 1, 1, [rhs[i] for i in active_rows] + [zero] * len(nonbasic_cols))
     z = square.solve(b)
-    residuals = _column(_qmat(A) * z)  # F' U' - s at the exact basic solution
+    residuals = _column(rows.A_mat * z)  # F' U' - s at the exact basic solution
     upper = max(r - rhs[i] for i, r in enumerate(residuals)) + z[n_u, 0]  # the largest F' U' - rhs
-    cost = flint.fmpq_mat(n_u + 1, 1, [flint.fmpq(0)] * n_u + [flint.fmpq(-1)])
+    cost = flint.fmpq_mat(n_u + 1, 1, [zero] * n_u + [flint.fmpq(-1)])
     # Dual of the basis: A_B^T y_B + (unit rows)^T mu = -cost; y_B >= 0 on the active rows.
     y = _column(square.transpose().solve(cost))
     lower = -math.inf

@@ -169,9 +169,13 @@ class SetLibrary:
     mirror: bool = True
     _entries: dict[str, _Entry] = field(default_factory=dict, repr=False)
 
-    def feasible_set(self, A: np.ndarray, d: np.ndarray, n_state: int, signs: np.ndarray) -> FeasibleSet:
+    def feasible_set(
+        self, A: np.ndarray, d: np.ndarray, n_state: int, signs: np.ndarray, zmax: np.ndarray | None = None
+    ) -> FeasibleSet:
         """The set ``A z <= d`` (``z = (x_b, U_b)``, ``n_state`` state coordinates first); ``signs``
-        (one per coordinate of z) is its mirror map: the rows ``A diag(signs)`` are the other side's."""
+        (one per coordinate of z) is its mirror map: the rows ``A diag(signs)`` are the other side's;
+        ``zmax``: bounds of ``|z|`` known to hold on it (:meth:`LiftedSet.assume_bounds
+        <humanoid_srf.feasibility.lifted.LiftedSet.assume_bounds>`), for a new set."""
         A, d = np.asarray(A, dtype=float), np.asarray(d, dtype=float)
         state_signs = np.asarray(signs[:n_state], dtype=float)
         key = rows_key(A, d)
@@ -183,6 +187,8 @@ class SetLibrary:
             if twin is not None:
                 return FeasibleSet(MirroredSet(twin.lifted, np.asarray(signs, float)), state_signs, twin)
         entry = self._entries[key] = _Entry(LiftedSet(A, d, n_state))
+        if zmax is not None:
+            entry.lifted.assume_bounds(zmax)
         return FeasibleSet(entry.lifted, np.ones(n_state), entry)
 
     @property

@@ -73,6 +73,7 @@ class LiftedSet:
     _memo: dict[bytes, Maximum] = field(default_factory=dict, repr=False)
     _status: tuple[str, str] | None = field(default=None, repr=False)
     _strict: LinearProgram | None = field(default=None, repr=False)
+    _given: bool = field(default=False, repr=False)
 
     @property
     def n_z(self) -> int:
@@ -95,16 +96,31 @@ class LiftedSet:
         return self.lp.solve(cost)
 
     def status(self) -> tuple[str, str]:
-        """``(status, reason)``: :class:`SetStatus` of W from :meth:`z_bounds` (``bounded`` also when a
-        coordinate of U, not of the state, is unbounded: see :meth:`unbounded_columns`)."""
+        """``(status, reason)``: :class:`SetStatus` of W (``bounded`` also when a coordinate of U, not
+        of the state, is unbounded: see :meth:`unbounded_columns`); one LP when the bounds were given
+        (:meth:`assume_bounds`), else those of :meth:`z_bounds`."""
         if self._status is None:
-            self.z_bounds()
+            if self._zmax is not None:
+                self._feasible_point()
+            else:
+                self.z_bounds()
         assert self._status is not None
         return self._status
 
+    def _feasible_point(self) -> None:
+        """One LP with zero cost: W empty, or a first point of it."""
+        first = self.solve(np.zeros(self.n_z))
+        if first.status is LPStatus.INFEASIBLE:
+            self._status = (SetStatus.EMPTY, "W is empty: no (x, U) satisfies (2)")
+        elif not first.optimal:
+            self._status = (SetStatus.ERROR, f"LP failed ({first.status.value}) on W")
+        else:
+            self._status = (SetStatus.BOUNDED, "")
+            self._points.append(first.z)
+
     def z_bounds(self) -> np.ndarray:
-        """``max |z_j|`` over W per coordinate (2 LPs each, ``inf`` where unbounded); computed once.
-        An empty W gives zeros and the status ``empty``."""
+        """``max |z_j|`` over W per coordinate: the bounds given (:meth:`assume_bounds`), else 2 LPs
+        each (``inf`` where unbounded), computed once.  An empty W gives zeros and the status ``empty``."""
         if self._zmax is not None:
             return self._zmax
         n = self.n_z
@@ -132,18 +148,21 @@ class LiftedSet:
         self._zmax = out
         return out
 
-    def reuse_bounds(self, zmax: np.ndarray) -> None:
-        """Take ``zmax`` (the :meth:`z_bounds` of the same rows, e.g. solved at another tolerance)."""
+    def assume_bounds(self, zmax: np.ndarray) -> None:
+        """Take ``|z_j| <= zmax_j`` on W as known (e.g. solved at another tolerance, or
+        :func:`~humanoid_srf.constraints.variable_bounds`, derived from the regions): no LP is spent on
+        the bounds.  Every LP solution is checked against them; one beyond them (a bound that was
+        wrong) makes the set solve its own bounds instead."""
         self._zmax = np.asarray(zmax, dtype=float)
-        self._status = (SetStatus.BOUNDED, "")
+        self._given = True
 
     def unbounded_columns(self) -> np.ndarray:
         """Indices of the coordinates of z along which W is unbounded."""
         return np.flatnonzero(~np.isfinite(self.z_bounds()))
 
     def point(self) -> np.ndarray:
-        """A point of W (an optimum of the bound LPs); raises when W is empty."""
-        self.z_bounds()
+        """A point of W (an optimum of the first LP); raises when W is empty."""
+        self.status()
         if not self._points:
             raise LPFailedError("W has no point")
         return self._points[0]
@@ -179,14 +198,40 @@ class LiftedSet:
 
     def _bound(self, c: np.ndarray, res: LPResult, lp: LinearProgram) -> Maximum:
         """The rigorous bound of the module docstring from ``lp``'s optimal solve ``res`` of ``min -c``."""
+        if self._given and np.any(np.abs(res.z) > self._zmax * (1.0 + 1e-9) + 1e-9):
+            self._zmax, self._given = None, False  # a point beyond the assumed bounds: solve them
+            self._status = None
         value = -float(res.value)
-        lam = np.maximum(-lp.row_duals(), 0.0)
-        residual = np.abs(c - self.A.T @ lam)
         zmax = self.z_bounds()
+        lam = np.maximum(-lp.row_duals(), 0.0)
+        dual = self._dual_bound(c, lam, zmax)
+        polished = _polished_duals(self.A, c, lam)
+        if polished is not None:
+            dual = min(dual, self._dual_bound(c, polished, zmax))
+        return Maximum(max(dual, value), value, res.z)
+
+    def _dual_bound(self, c: np.ndarray, lam: np.ndarray, zmax: np.ndarray) -> float:
+        """``lam . d + sum |c - A^T lam| max|z|`` (module docstring), for any ``lam >= 0``."""
+        residual = np.abs(c - self.A.T @ lam)
         with np.errstate(invalid="ignore"):
             slack = float(np.sum(np.where(residual > 0.0, residual * zmax, 0.0)))
-        dual = float(lam @ self.d) + slack + SUM_EPS * (float(np.sum(np.abs(lam * self.d))) + 1.0)
-        return Maximum(max(dual, value), value, res.z)
+        return float(lam @ self.d) + slack + SUM_EPS * (float(np.sum(np.abs(lam * self.d))) + 1.0)
+
+
+def _polished_duals(A: np.ndarray, c: np.ndarray, lam: np.ndarray) -> np.ndarray | None:
+    """The duals of the rows HiGHS made active, solved again by least squares (``A_B^T lam_B = c``):
+    HiGHS stops at a dual feasibility tolerance of ~1e-9, which times ``max|z|`` loosens the bound by
+    up to 1e-7; the polished duals leave a residual of ~1e-15.  None when some polished dual is
+    negative (then it is no certificate)."""
+    active = np.flatnonzero(lam > 0.0)
+    if not len(active):
+        return None
+    solution, *_ = np.linalg.lstsq(A[active].T, c, rcond=None)
+    if np.any(solution < 0.0):
+        return None
+    out = np.zeros_like(lam)
+    out[active] = solution
+    return out
 
 
 @dataclass

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from humanoid_srf.feasibility.exact_lp import ExactMargin, exact_margin
+from humanoid_srf.feasibility.exact_lp import ExactMargin, ExactRows, exact_margin
 from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPResult, LPStatus
 
 #: The margin is the residual at the U' found; when it exceeds the LP value by more than this [m]
@@ -78,6 +78,7 @@ class MarginLP:
         self._A, self._cost = A, cost
         self._primal: _PrimalFallback | None = None
         self._strict_lp: LinearProgram | None = None
+        self._rational: ExactRows | None = None
 
     @property
     def solves(self) -> int:
@@ -146,12 +147,17 @@ class MarginLP:
             lp.set_row_upper(rhs)
             if not lp.solve(cold=cold).optimal:
                 continue
-            bound = exact_margin(self.E_next, self.F_next, self.d_next, self.M, self.c, v, *lp.basis())
+            bound = exact_margin(self._exact_rows(), v, *lp.basis())
             if bound is not None:
                 found, upper, lower = True, min(upper, bound.upper), max(lower, bound.lower)
                 if ExactMargin(upper, lower).exact:
                     break
         return ExactMargin(upper, lower) if found else None
+
+    def _exact_rows(self) -> ExactRows:
+        if self._rational is None:
+            self._rational = ExactRows.of(self.E_next, self.F_next, self.d_next, self.M, self.c)
+        return self._rational
 
     def _strict(self) -> LinearProgram:
         if self._strict_lp is None:

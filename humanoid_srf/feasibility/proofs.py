@@ -34,6 +34,7 @@ from humanoid_srf.feasibility.polytope import Block
 from humanoid_srf.feasibility.robust import RobustBlock, robust_block
 from humanoid_srf.feasibility.vertex_proof import vertex_block
 from humanoid_srf.feasibility.witness import Candidate, WitnessProof, WitnessRows, prove_by_witness
+from humanoid_srf.lipm import STATE_DIM
 
 __all__ = ["PROOFS", "BlockOutcome", "ProofContext", "RobustOutcome", "prove_block"]
 
@@ -96,6 +97,10 @@ class ProofContext:
     max_vertices: int
     max_facets: int
     y_columns: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    zmax: np.ndarray | None = None
+    """Bounds of ``|z|`` on W at t (:func:`~humanoid_srf.constraints.variable_bounds`), if known."""
+    zmax_next: np.ndarray | None = None
+    """The same at t+1."""
 
     def signs(self, block: Block, u_cols: np.ndarray) -> np.ndarray:
         """The mirror signs of the block's z (``y -> -y``): -1 on the y state and on the y columns of U."""
@@ -108,15 +113,22 @@ class ProofContext:
 
 
 def _sets(ctx: ProofContext, block: Block) -> tuple[FeasibleSet, FeasibleSet]:
-    """The block's W at t and at t+1 from the library (shared and mirrored)."""
+    """The block's W at t and at t+1 from the library (shared and mirrored), with the bounds of their
+    variables from the regions when the context has them."""
+    z_next = np.r_[block.state_cols, STATE_DIM + block.u_next_cols].astype(int)
     current = ctx.library.feasible_set(
-        np.hstack([block.E, block.F]), block.d, block.n_state, ctx.signs(block, block.u_cols)
+        np.hstack([block.E, block.F]),
+        block.d,
+        block.n_state,
+        ctx.signs(block, block.u_cols),
+        None if ctx.zmax is None else ctx.zmax[block.z_columns],
     )
     following = ctx.library.feasible_set(
         np.hstack([block.E_next, block.F_next]),
         block.d_next,
         block.n_state,
         ctx.signs(block, block.u_next_cols),
+        None if ctx.zmax_next is None else ctx.zmax_next[z_next],
     )
     return current, following
 

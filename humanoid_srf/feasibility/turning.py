@@ -48,7 +48,6 @@ __all__ = [
 ]
 
 
-
 @dataclass(frozen=True)
 class TurningCase:
     """One transition of a turning walk: ``phase -> next`` (walking or stopping) with the predicted

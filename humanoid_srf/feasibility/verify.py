@@ -34,7 +34,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from humanoid_srf.constraints import Transition, build_transition
+from humanoid_srf.constraints import Transition, build_transition, variable_bounds
 from humanoid_srf.feasibility.certificate import (
     BlockResult,
     Certificate,
@@ -224,6 +224,8 @@ def _context(
         max_vertices=MAX_VERTICES,
         max_facets=MAX_FACETS,
         y_columns=layout.axis_columns(1),
+        zmax=variable_bounds(config, transition.current.phase),
+        zmax_next=variable_bounds(config, transition.following.phase),
     )
 
 
