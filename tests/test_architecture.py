@@ -21,6 +21,7 @@ LAYERS: list[tuple[str, ...]] = [
         "humanoid_srf.atomic_io",
         "humanoid_srf.disturbance",
         "humanoid_srf.dense_qp",
+        "humanoid_srf.progress",
     ),
     ("humanoid_srf.params",),
     ("humanoid_srf.lipm", "humanoid_srf.schedule", "humanoid_srf.yaw"),

@@ -357,20 +357,24 @@ def test_a_command_outside_the_envelope_is_saturated_and_walked(tmp_path: Path, 
     summary_path = tmp_path / "walk.json"
     code = main(["walk", "--speed", "2", "--duration", "2", "--summary", str(summary_path), "--no-cache"])
     assert code == 0
-    assert "saturated to (0.394, 0.000)" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "saturated to (0.394, 0.000)" in err
+    assert "  walk: 2 s in " in err  # the progress of the walk off a terminal: plain lines, no bar
     summary = json.loads(summary_path.read_text())
     assert summary["command_clipped"] is True
     assert summary["applied_command"] == pytest.approx([0.9 * 0.4375, 0.0])
     assert not summary["fell"]
 
 
-def test_a_timeline_and_a_push_from_the_command_line(tmp_path: Path) -> None:
-    """``--commands`` replaces --speed; ``--push`` acts on the pelvis and is reported."""
+def test_a_timeline_and_a_push_from_the_command_line(tmp_path: Path, capsys) -> None:
+    """``--commands`` replaces --speed; ``--push`` acts on the pelvis and is reported; ``--quiet``
+    prints no progress."""
     timeline = tmp_path / "commands.csv"
     timeline.write_text("time,vx,vy\n0,0.2,0\n1.0,0,0.05\n")
     summary_path = tmp_path / "walk.json"
     args = ["walk", "--commands", str(timeline), "--push", "1.2,30,0,0.1", "--duration", "2.5"]
-    assert main([*args, "--summary", str(summary_path), "--no-cache"]) == 0
+    assert main([*args, "--summary", str(summary_path), "--no-cache", "--quiet"]) == 0
+    assert capsys.readouterr().err == f"wrote {summary_path}\n"
     summary = json.loads(summary_path.read_text())
     assert summary["applied_command"] == pytest.approx([0.0, 0.05])
     assert not summary["command_clipped"]

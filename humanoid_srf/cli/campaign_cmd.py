@@ -22,12 +22,15 @@ from humanoid_srf.cli.common import (
     add_cache_arguments,
     add_config_arguments,
     add_engine_arguments,
+    add_progress_arguments,
     cache_from_arguments,
     check_output_dir,
     config_from_arguments,
+    counting,
     describe_engine,
     engine_from_arguments,
-    progress,
+    messages,
+    progress_bar,
 )
 from humanoid_srf.params import ConfigError, to_toml
 
@@ -49,7 +52,8 @@ def check_arguments(args: argparse.Namespace) -> None:
     check_output_dir(args.out, "--out")
 
 
-def _report(done: int, total: int, row: dict[str, Any]) -> None:
+def _case_line(done: int, total: int, row: dict[str, Any]) -> str:
+    """The progress line of a finished case: its outcome and model errors."""
     e = row["parameters"]["model_errors"]
     what = (
         f"payload {e['payload_mass']:.1f} kg, mass x{e['mass_scale']:.2f}, mu {e['friction']:.2f}, "
@@ -62,7 +66,7 @@ def _report(done: int, total: int, row: dict[str, Any]) -> None:
         outcome = f"fell at {row['summary']['duration_s']:.2f} s ({row['fall_reason']})"
     else:
         outcome = f"walked {row['summary']['duration_s']:.1f} s"
-    progress(f"[{done}/{total}] {row['case_id']}: {outcome}; {what}; {row['seconds']:.1f} s")
+    return f"[{done}/{total}] {row['case_id']}: {outcome}; {what}; {row['seconds']:.1f} s"
 
 
 def cmd_campaign(args: argparse.Namespace) -> int:
@@ -86,7 +90,7 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     mc.check_settings(out, settings, args.resume)
     cache = cache_from_arguments(args)
     try:
-        require_certificate(config, cache, progress)
+        require_certificate(config, cache, messages(args))
     except CertificateRefusedError as refused:
         raise CommandError(str(refused), EXIT_FAIL) from None
     out.mkdir(parents=True, exist_ok=True)
@@ -95,12 +99,13 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     atomic_write_text(out / mc.SETTINGS, json.dumps(settings, indent=2) + "\n")
     cases = mc.draw_cases(config, args.cases, args.seed, args.duration, args.pushes)
     left = len(cases) - len(mc.finished(mc.read_rows(out / mc.ROWS)) & {c.case_id for c in cases})
-    print(
-        f"campaign: {args.cases} cases of {args.duration:g} s (seed {args.seed}), {left} to run "
-        f"on {describe_engine(engine)}; rows in {out / mc.ROWS}",
-        file=sys.stderr,
-    )
-    rows = mc.run_campaign(cases, out.resolve(), config_path, engine, _report)
+    with progress_bar(args, left, "campaign", "cases") as bar:
+        bar.note(
+            f"campaign: {args.cases} cases of {args.duration:g} s (seed {args.seed}), {left} to run "
+            f"on {describe_engine(engine)}; rows in {out / mc.ROWS}",
+            indent=False,
+        )
+        rows = mc.run_campaign(cases, out.resolve(), config_path, engine, counting(bar, _case_line))
     ids = {c.case_id for c in cases}
     summary = mc.summarize([r for cid, r in rows.items() if cid in ids], settings)
     atomic_write_text(out / mc.SUMMARY, json.dumps(summary, indent=2) + "\n")
@@ -137,4 +142,5 @@ def register(subparsers: Subparsers) -> None:
     )
     p.add_argument("--resume", action="store_true", help="skip the cases already finished in --out")
     add_cache_arguments(p)
+    add_progress_arguments(p)
     p.set_defaults(func=cmd_campaign)

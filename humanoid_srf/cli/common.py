@@ -13,9 +13,10 @@ import os
 import signal
 import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from humanoid_srf.atomic_io import (
     OutputPathError,
@@ -36,6 +37,7 @@ from humanoid_srf.params import (
     preset,
     read_config,
 )
+from humanoid_srf.progress import Progress
 
 if TYPE_CHECKING:
     #: The object ``ArgumentParser.add_subparsers`` returns, which each command's ``register`` fills.
@@ -50,14 +52,42 @@ EXIT_TERMINATED = 143
 EXIT_BROKEN_PIPE = 141
 #: The output path meaning standard output.
 STDOUT = "-"
+#: Why a plot was skipped, and how to get it.
+NO_MATPLOTLIB = 'matplotlib is not installed (pip install -e ".[plot]")'
+#: The result of one case of a campaign (:func:`counting`).
+_Case = TypeVar("_Case")
 
-#: ``--horizon`` etc. of :func:`add_config_arguments`: (argparse destination, ``mpc`` field).
-_MPC_OVERRIDES = (
-    ("horizon", "horizon"),
-    ("steps", "steps"),
-    ("step_duration", "step_duration"),
-    ("sampling", "sampling_time"),
-    ("terminal", "terminal"),
+
+@dataclass(frozen=True)
+class MPCOverride:
+    """A command-line option that overrides one ``mpc`` field of the configuration."""
+
+    flag: str
+    field: str
+    type: Callable[[str], Any]
+    help: str
+    choices: tuple[str, ...] | None = None
+
+    @property
+    def dest(self) -> str:
+        """The argparse destination of :attr:`flag` (``--step-duration`` -> ``step_duration``)."""
+        return self.flag.removeprefix("--").replace("-", "_")
+
+
+#: The MPC overrides of :func:`add_config_arguments`, the one table the options, the configuration
+#: they change (:func:`overrides_from_arguments`) and ``config --explain`` (:func:`override_flag`) read.
+MPC_OVERRIDES = (
+    MPCOverride("--horizon", "horizon", int, "override mpc.horizon N [samples]"),
+    MPCOverride("--steps", "steps", int, "override mpc.steps m"),
+    MPCOverride("--step-duration", "step_duration", float, "override mpc.step_duration t_s [s]"),
+    MPCOverride("--sampling", "sampling_time", float, "override mpc.sampling_time T [s]"),
+    MPCOverride(
+        "--terminal",
+        "terminal",
+        str,
+        "override mpc.terminal: the paper's (13) 'capture_point' or the invariant 'rest'",
+        TERMINAL_CONSTRAINTS,
+    ),
 )
 
 
@@ -72,6 +102,38 @@ class CommandError(HumanoidSRFError):
 def progress(message: str) -> None:
     """Print one indented progress line on stderr (flushed: it is interleaved with long runs)."""
     print(f"  {message}", file=sys.stderr, flush=True)
+
+
+def add_progress_arguments(parser: argparse.ArgumentParser) -> None:
+    """``-q/--quiet``: no progress bar and no progress lines (:func:`progress_bar`, :func:`messages`)."""
+    parser.add_argument(
+        "-q",
+        "--quiet",
+        action="store_true",
+        help="no progress on stderr (bar on a terminal, periodic lines otherwise); the report still prints",
+    )
+
+
+def progress_bar(args: argparse.Namespace, total: float | None, description: str, unit: str) -> Progress:
+    """The progress reporter of a long command: a bar with rate and ETA when stderr is a terminal,
+    plain periodic lines when it is not, nothing with ``--quiet``."""
+    return Progress(total, description, unit, quiet=getattr(args, "quiet", False))
+
+
+def counting(bar: Progress, line: Callable[[int, int, _Case], str]) -> Callable[[int, int, _Case], None]:
+    """A campaign's per-case callback ``(done, total, result)``: the case's ``line`` above the bar (a
+    plain line without a terminal), then one case more on ``bar``."""
+
+    def report(done: int, total: int, result: _Case) -> None:
+        bar.note(line(done, total, result))
+        bar.update()
+
+    return report
+
+
+def messages(args: argparse.Namespace) -> Callable[[str], None]:
+    """The progress messages of a command: :func:`progress`, or nothing with ``--quiet``."""
+    return (lambda message: None) if getattr(args, "quiet", False) else progress
 
 
 def add_cache_arguments(parser: argparse.ArgumentParser, scope: str = "") -> None:
@@ -137,15 +199,8 @@ def add_config_arguments(parser: argparse.ArgumentParser, overrides: bool = True
     source.add_argument("--preset", choices=sorted(PRESETS), help="built-in parameter set (default: talos)")
     source.add_argument("--config", type=Path, help="TOML configuration (see `humanoid-srf config`)")
     if overrides:
-        parser.add_argument("--horizon", type=int, help="override mpc.horizon N [samples]")
-        parser.add_argument("--steps", type=int, help="override mpc.steps m")
-        parser.add_argument("--step-duration", type=float, help="override mpc.step_duration t_s [s]")
-        parser.add_argument("--sampling", type=float, help="override mpc.sampling_time T [s]")
-        parser.add_argument(
-            "--terminal",
-            choices=TERMINAL_CONSTRAINTS,
-            help="override mpc.terminal: the paper's (13) 'capture_point' or the invariant 'rest'",
-        )
+        for option in MPC_OVERRIDES:
+            parser.add_argument(option.flag, type=option.type, choices=option.choices, help=option.help)
 
 
 def loaded_from_arguments(args: argparse.Namespace, default_preset: str = "talos") -> LoadedConfig:
@@ -168,9 +223,12 @@ def _leaf_paths(data: dict[str, Any], prefix: str = "") -> list[str]:
 
 def overrides_from_arguments(args: argparse.Namespace) -> dict[str, Any]:
     """The ``mpc`` fields set by ``--horizon`` etc. (:func:`add_config_arguments`)."""
-    return {
-        field: getattr(args, name) for name, field in _MPC_OVERRIDES if getattr(args, name, None) is not None
-    }
+    return {o.field: getattr(args, o.dest) for o in MPC_OVERRIDES if getattr(args, o.dest, None) is not None}
+
+
+def override_flag(field: str) -> str:
+    """The option of :data:`MPC_OVERRIDES` that overrides the ``mpc`` field ``field``."""
+    return next(o.flag for o in MPC_OVERRIDES if o.field == field)
 
 
 def config_from_arguments(args: argparse.Namespace, default_preset: str = "talos") -> WalkingConfig:
@@ -364,26 +422,33 @@ __all__ = [
     "EXIT_INTERRUPTED",
     "EXIT_OK",
     "EXIT_TERMINATED",
+    "MPC_OVERRIDES",
     "STDOUT",
     "CommandError",
     "InterruptSignals",
     "Interrupted",
+    "MPCOverride",
     "add_cache_arguments",
     "add_config_arguments",
     "add_engine_arguments",
+    "add_progress_arguments",
     "cache_from_arguments",
     "check_output",
     "check_output_dir",
     "config_from_arguments",
+    "counting",
     "describe_engine",
     "engine_from_arguments",
     "finish_recording",
     "is_stdout",
     "loaded_from_arguments",
+    "messages",
+    "override_flag",
     "overrides_from_arguments",
     "parse_levels",
     "pending_output",
     "progress",
+    "progress_bar",
     "report_stream",
     "signals",
     "write_output",

@@ -13,6 +13,7 @@ from humanoid_srf.cli.common import (
     add_config_arguments,
     check_output,
     loaded_from_arguments,
+    override_flag,
     overrides_from_arguments,
     write_output,
 )
@@ -20,15 +21,6 @@ from humanoid_srf.params import LoadedConfig, to_toml
 
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
-
-#: ``mpc`` field -> the option that overrides it (for ``--explain``).
-_OPTION = {
-    "horizon": "--horizon",
-    "steps": "--steps",
-    "step_duration": "--step-duration",
-    "sampling_time": "--sampling",
-    "terminal": "--terminal",
-}
 
 
 def cmd_config(args: argparse.Namespace) -> int:
@@ -58,7 +50,7 @@ def explain(loaded: LoadedConfig, changes: dict[str, Any], args: argparse.Namesp
     for path, value in _leaves(config.to_dict()):
         field = path.removeprefix("mpc.")
         if path.startswith("mpc.") and field in changes:
-            origin = _OPTION[field]
+            origin = override_flag(field)
         elif path in from_base:
             origin = f"base {loaded.base}" if args.config else source
         else:

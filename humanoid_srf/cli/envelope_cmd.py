@@ -13,6 +13,7 @@ import numpy as np
 
 from humanoid_srf.cli.common import (
     EXIT_OK,
+    NO_MATPLOTLIB,
     add_config_arguments,
     check_output,
     config_from_arguments,
@@ -127,7 +128,7 @@ def cmd_envelope(args: argparse.Namespace) -> int:
         if plot_envelope(config, envelope, args.plot):
             print(f"wrote {args.plot}", file=sys.stderr)
         else:
-            print('no plot: matplotlib is not installed (pip install -e ".[plot]")', file=sys.stderr)
+            print(f"no plot: {NO_MATPLOTLIB}", file=sys.stderr)
     if args.random_timeline is not None:
         timeline = random_timeline(envelope, args.duration, np.random.default_rng(args.seed))
         text = timeline.to_toml() if args.random_timeline.suffix == ".toml" else timeline.to_csv()

@@ -12,18 +12,23 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from humanoid_srf.atomic_io import atomic_directory
 from humanoid_srf.cli.common import (
     EXIT_FAIL,
     EXIT_OK,
+    NO_MATPLOTLIB,
     CommandError,
     add_cache_arguments,
     add_config_arguments,
     add_engine_arguments,
+    add_progress_arguments,
     cache_from_arguments,
     config_from_arguments,
+    counting,
     describe_engine,
     engine_from_arguments,
-    progress,
+    messages,
+    progress_bar,
 )
 from humanoid_srf.params import ConfigError
 
@@ -61,19 +66,19 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ConfigError("--out", f"{str(args.out)!r} exists and is not a directory")
 
 
-def _report(done: int, total: int, result: PushResult) -> None:
+def _case_line(done: int, total: int, result: PushResult) -> str:
+    """The progress line of a finished case: its direction and phase, what it survived."""
     from humanoid_srf.campaigns.pushes import direction_label
 
     what = f"{direction_label(result.direction_deg)}, {result.phase.label}, t = {result.push_time_s:.2f} s"
     if result.error:
-        progress(f"[{done}/{total}] {what}: FAILED: {result.error}")
-        return
+        return f"[{done}/{total}] {what}: FAILED: {result.error}"
     falls = (
         "never fell"
         if result.fell_at_Ns is None
         else f"falls at {result.fell_at_Ns:.4g} N s ({result.fall_reason})"
     )
-    progress(
+    return (
         f"[{done}/{total}] {what}: survives {result.max_impulse_Ns:.4g} N s, {falls}; "
         f"{result.walks} walks, {result.seconds:.1f} s"
     )
@@ -82,18 +87,18 @@ def _report(done: int, total: int, result: PushResult) -> None:
 def _write(result: PushCampaignResult, out: Path) -> None:
     from humanoid_srf.campaigns.pushes import write_csv, write_json, write_png
 
-    out.mkdir(parents=True, exist_ok=True)
-    write_json(result, out / "pushes.json")
-    write_csv(result, out / "pushes.csv")
-    written = [out / "pushes.json", out / "pushes.csv"]
-    try:
-        if write_png(result, out / "pushes.png"):
-            written.append(out / "pushes.png")
-        else:
-            print('no pushes.png: matplotlib is not installed (pip install -e ".[plot]")', file=sys.stderr)
-    except Exception as error:  # the plot is a convenience: never fail the campaign for it
-        print(f"no pushes.png: {type(error).__name__}: {error}", file=sys.stderr)
-    print(f"wrote {', '.join(map(str, written))}", file=sys.stderr)
+    names = ["pushes.json", "pushes.csv"]
+    with atomic_directory(out) as directory:  # a new directory appears complete
+        write_json(result, directory / "pushes.json")
+        write_csv(result, directory / "pushes.csv")
+        try:
+            if write_png(result, directory / "pushes.png"):
+                names.append("pushes.png")
+            else:
+                print(f"no pushes.png: {NO_MATPLOTLIB}", file=sys.stderr)
+        except Exception as error:  # the plot is a convenience: never fail the campaign for it
+            print(f"no pushes.png: {type(error).__name__}: {error}", file=sys.stderr)
+    print(f"wrote {', '.join(str(out / name) for name in names)}", file=sys.stderr)
 
 
 def cmd_pushes(args: argparse.Namespace) -> int:
@@ -118,19 +123,20 @@ def cmd_pushes(args: argparse.Namespace) -> int:
     ).validate(config)
     cache = cache_from_arguments(args)
     try:
-        require_certificate(config, cache, progress)
+        require_certificate(config, cache, messages(args))
     except CertificateRefusedError as refused:
         raise CommandError(str(refused), EXIT_FAIL) from None
     total = campaign.directions * campaign.phases
-    print(
-        f"push campaign: {campaign.directions} directions x {campaign.phases} phases = {total} cases "
-        f"on {describe_engine(engine)}",
-        file=sys.stderr,
-    )
-    try:
-        result = run_campaign(config, campaign, workers=engine, progress=_report)
-    except CampaignError as error:
-        raise CommandError(str(error), EXIT_FAIL) from None
+    with progress_bar(args, total, "pushes", "cases") as bar:
+        bar.note(
+            f"push campaign: {campaign.directions} directions x {campaign.phases} phases = {total} cases "
+            f"on {describe_engine(engine)}",
+            indent=False,
+        )
+        try:
+            result = run_campaign(config, campaign, workers=engine, progress=counting(bar, _case_line))
+        except CampaignError as error:
+            raise CommandError(str(error), EXIT_FAIL) from None
     print(table(result))
     if args.out is not None:
         _write(result, args.out)
@@ -164,4 +170,5 @@ def register(subparsers: Subparsers) -> None:
     add_engine_arguments(p)
     p.add_argument("--out", type=Path, help="directory for pushes.json, pushes.csv and pushes.png")
     add_cache_arguments(p)
+    add_progress_arguments(p)
     p.set_defaults(func=cmd_pushes)

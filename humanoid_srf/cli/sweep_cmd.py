@@ -13,9 +13,11 @@ from humanoid_srf.atomic_io import atomic_directory
 from humanoid_srf.cli.common import (
     EXIT_OK,
     add_engine_arguments,
+    add_progress_arguments,
     check_output_dir,
     describe_engine,
     engine_from_arguments,
+    progress_bar,
 )
 from humanoid_srf.params import TERMINAL_CONSTRAINTS, ConfigError, load_config, preset
 
@@ -47,14 +49,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     durations = parse_list(float, args.step_duration, "--step-duration")
     samplings = parse_list(float, args.sampling, "--sampling") if args.sampling else [base.mpc.sampling_time]
     total = len(horizons) * len(steps) * len(durations) * len(samplings)
-    print(f"sweeping {total} combinations on {describe_engine(engine)}", file=sys.stderr)
-    done: list[object] = []
-
-    def count(row: object) -> None:
-        done.append(row)
-        print(f"  {len(done)}/{total}", file=sys.stderr, flush=True)
-
-    rows = sweep(base, horizons, steps, durations, samplings, workers=engine, progress=count)
+    with progress_bar(args, total, "sweep", "combinations") as bar:
+        bar.note(f"sweeping {total} combinations on {describe_engine(engine)}", indent=False)
+        rows = sweep(
+            base, horizons, steps, durations, samplings, workers=engine, progress=lambda row: bar.update()
+        )
     print(sweep_table(rows))
     if args.out:
         with atomic_directory(args.out) as directory:  # a new directory appears complete
@@ -79,4 +78,5 @@ def register(subparsers: Subparsers) -> None:
     p.add_argument("--sampling", default="", help="comma-separated T values [s] (default: the preset's)")
     add_engine_arguments(p)
     p.add_argument("--out", type=Path, help="directory for sweep.csv and sweep.json")
+    add_progress_arguments(p)
     p.set_defaults(func=cmd_sweep)

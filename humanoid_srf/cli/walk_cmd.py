@@ -18,16 +18,19 @@ from humanoid_srf.cli.common import (
     EXIT_FAIL,
     EXIT_INTERRUPTED,
     EXIT_OK,
+    NO_MATPLOTLIB,
     CommandError,
     add_cache_arguments,
     add_config_arguments,
+    add_progress_arguments,
     cache_from_arguments,
     check_output,
     config_from_arguments,
     finish_recording,
+    messages,
     parse_levels,
     pending_output,
-    progress,
+    progress_bar,
     report_stream,
     write_output,
 )
@@ -168,10 +171,10 @@ def cmd_walk(args: argparse.Namespace) -> int:
         model_errors=model_errors_from_arguments(args),
         lateral_step_gain=args.lateral_step_gain,
     ).validate(config)
-    cache = cache_from_arguments(args)
+    cache, say = cache_from_arguments(args), messages(args)
     try:
-        verdict = require_certificate(config, cache, progress)
-        theta = certified_turning(config, settings, cache, progress, args.uncertified_turning)
+        verdict = require_certificate(config, cache, say)
+        theta = certified_turning(config, settings, cache, say, args.uncertified_turning)
     except CertificateRefusedError as refused:
         raise CommandError(str(refused), EXIT_FAIL) from None
     recorder, recording = None, pending_output(args.out)  # a temporary .rrd, renamed when closed
@@ -179,7 +182,10 @@ def cmd_walk(args: argparse.Namespace) -> int:
         if recording is not None:
             recorder = talos_recorder(recording.path, verdict.markdown())
         sink = None if recorder is None else recorder.add
-        summary = walk(config, settings, sink, progress, certificate=verdict, turning_certified=theta)
+        with progress_bar(args, settings.duration, "walk", "s") as bar:  # simulated seconds
+            summary = walk(
+                config, settings, sink, bar.note, verdict, turning_certified=theta, clock=bar.advance_to
+            )
     except (RobotDataNotFoundError, FileNotFoundError) as error:
         raise ConfigError("model", str(error)) from None
     finally:
@@ -208,7 +214,7 @@ def _write_disturbance_plot(path: Path | None, summary: WalkSummary, name: str) 
     elif plot_one_step_errors(summary.to_dict(), name, path):
         print(f"wrote {path}", file=sys.stderr)
     else:
-        print('no disturbance plot: matplotlib is not installed (pip install -e ".[plot]")', file=sys.stderr)
+        print(f"no disturbance plot: {NO_MATPLOTLIB}", file=sys.stderr)
 
 
 def register(subparsers: Subparsers) -> None:
@@ -280,6 +286,7 @@ def register(subparsers: Subparsers) -> None:
         help="turn even without a cached certificate of turning (`verify --turning`); the summary then "
         "says the turned steps are not covered and certificate_holds is false",
     )
+    add_progress_arguments(p)
     p.set_defaults(func=cmd_walk)
 
 

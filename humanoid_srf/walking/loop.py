@@ -49,8 +49,13 @@ def walk(
     progress: Callable[[str], None] | None = None,
     certificate: Verdict | None = None,
     turning_certified: tuple[float, ...] | None = None,
+    clock: Callable[[float], None] | None = None,
 ) -> WalkSummary:
     """Walk Talos in MuJoCo with the MPC of ``config``; returns the summary (``fell`` when it fell).
+
+    ``progress`` receives the walk's messages, and a line every :data:`PROGRESS_PERIOD` seconds of
+    walking unless ``clock`` is given: ``clock`` is then called after every tick with the walking time
+    reached [s] (a progress bar, :class:`humanoid_srf.progress.Progress`).
 
     This function does not certify: the gate that refuses uncertified parameters is
     :func:`humanoid_srf.walking.gate.certified_walk`, which passes its ``certificate`` on; the summary's
@@ -70,7 +75,7 @@ def walk(
     start = time.perf_counter()
     interrupted = False
     try:
-        _run(controller, progress)
+        _run(controller, progress, clock)
     except KeyboardInterrupt:  # SIGINT, or SIGTERM turned into one by the caller: stop, keep the summary
         interrupted = True
     holds = certificate is not None and certificate.holds
@@ -91,7 +96,11 @@ def walk(
     return summary
 
 
-def _run(controller: WalkingController, progress: Callable[[str], None] | None) -> None:
+def _run(
+    controller: WalkingController,
+    progress: Callable[[str], None] | None,
+    clock: Callable[[float], None] | None = None,
+) -> None:
     """The weight shift, then the ticks of the walk until its end or a fall."""
     settings = controller.settings
     if controller.shift_weight():
@@ -102,7 +111,9 @@ def _run(controller: WalkingController, progress: Callable[[str], None] | None) 
     for tick in range(round(settings.duration * settings.ik_rate)):
         if controller.tick(tick):
             return
-        if progress and tick and tick % report_every == 0:
+        if clock is not None:
+            clock((tick + 1) * controller.ik_dt)
+        elif progress and tick and tick % report_every == 0:
             base_x = controller.plant.base_position()[0] - controller.base_start[0]
             t = tick * controller.ik_dt
             progress(f"t = {t:5.1f} s, base x = {base_x:6.2f} m, steps {controller.metrics.steps}")
