@@ -208,6 +208,21 @@ def test_table_json_csv_and_plot_of_a_campaign(tmp_path):
         assert wrote and (tmp_path / "pushes.png").stat().st_size > 10_000
 
 
+def test_a_report_that_fails_midway_leaves_the_previous_file(tmp_path):
+    """The reports are written atomically: a CSV that fails after its header leaves the file as it was
+    and no temporary file."""
+    from dataclasses import replace
+
+    result = _fake_result(tmp_path)
+    path = tmp_path / "pushes.csv"
+    path.write_text("previous\n")
+    broken = replace(result, results=(*result.results, "not a result"))
+    with pytest.raises(TypeError):
+        write_csv(broken, path)
+    assert path.read_text() == "previous\n"
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".partial")]
+
+
 def test_a_case_that_raises_is_reported_and_the_campaign_goes_on(monkeypatch):
     def run(case):
         if case.direction_deg == 180.0:
