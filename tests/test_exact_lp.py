@@ -49,6 +49,8 @@ def test_a_basis_that_is_not_optimal_gives_an_upper_bound_and_no_lower_bound() -
 def test_exact_margin_agrees_with_the_float_margin_on_talos() -> None:
     config = preset("talos")
     cert = certify_transition(config, cycle_phases(config.mpc)[0])
+    assert cert.verdict == "holds"
+    assert len(cert.vertices) > 0  # the loop below checks something
     transition = cert.transition
     margin_lp = MarginLP(*transition.following.as_inequalities(), transition.M, transition.c)
     for v in cert.vertices[:: max(1, len(cert.vertices) // 5)]:

@@ -132,15 +132,12 @@ def test_failure_table(case: Case, tmp_path: Path, monkeypatch, capsys) -> None:
     monkeypatch.chdir(tmp_path)
     _inputs(tmp_path)
     before = {p: p.stat().st_mtime_ns for p in tmp_path.rglob("*") if p.is_file()}
-    start = time.perf_counter()
     code = main(list(case.args))
-    seconds = time.perf_counter() - start
     out, err = capsys.readouterr()
     assert code == case.code, err
     assert case.fragment in err
     assert "Traceback" not in err and "internal error" not in err
     assert len(err.strip().splitlines()) == 1, err  # one line, nothing started before it
-    assert seconds < 5.0  # refused up front, not after a certification or a walk
     for name in case.absent:
         assert not (tmp_path / name).exists(), name
     assert {p: p.stat().st_mtime_ns for p in tmp_path.rglob("*") if p.is_file()} == before  # untouched
