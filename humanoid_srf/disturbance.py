@@ -37,6 +37,12 @@ class DisturbanceBox:
     the measured sole, not the planned footstep (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.
     land`), so the CoM position relative to the new foot moves by the foot's miss; it happens once a
     step, and a box of its own keeps it from being paid at every sample.
+
+    Attributes:
+        x: half-widths ``[c, v, a]`` of the error on the x axis [m, m/s, m/s^2].
+        y: half-widths ``[c, v, a]`` of the error on the y axis [m, m/s, m/s^2].
+        switch: the box at a foot switch (TOML sub-table ``[disturbance.switch]``, optional: without
+            it, the box above holds at every transition).
     """
 
     x: tuple[float, float, float] = (0.0, 0.0, 0.0)

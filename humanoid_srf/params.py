@@ -86,7 +86,12 @@ class ConfigError(HumanoidSRFError, ValueError):
 
 @dataclass(frozen=True)
 class Polygon:
-    """Convex polygon ``{p in R^2 | A p <= b}``; rows are stored as tuples so the object is hashable."""
+    """Convex polygon ``{p in R^2 | A p <= b}``; rows are stored as tuples so the object is hashable.
+
+    Attributes:
+        A: the rows ``(a_x, a_y)`` of the edges' outward normals [-], one per edge (3 to 64 edges).
+        b: the edges' offsets [m], one per row of ``A``: the polygon is ``a_x p_x + a_y p_y <= b``.
+    """
 
     A: tuple[tuple[float, float], ...]
     b: tuple[float, ...]
@@ -179,7 +184,7 @@ class RobotGeometry:
     """Robot quantities of Section IV (Table I for HRP-2).
 
     Attributes:
-        name: label used in reports.
+        name: label used in reports: printable text of 1 to 100 characters [-].
         com_height: h, constant height of the CoM above the ground [m]; omega^2 = g / h in (9).
         sole: support polygon P of (10), CoP relative to the support-foot centre [m].
         com_region: leg-reach region C of (11), CoM relative to the support-foot centre [m].
@@ -234,7 +239,16 @@ class RobotGeometry:
 
 @dataclass(frozen=True)
 class CostWeights:
-    """Weights of the Herdt-style MPC cost (see :mod:`humanoid_srf.mpc`)."""
+    """Weights of the Herdt-style MPC cost (see :mod:`humanoid_srf.mpc`).
+
+    The cost only picks one point of the feasible set: the certificate does not depend on these.
+
+    Attributes:
+        velocity: weight of the CoM velocity's distance to the reference, per sample [-].
+        cop: weight of the CoP's distance to the support-foot centre, per sample [-].
+        jerk: weight of the squared CoM jerk [-]; > 0 so that the QP is strictly convex.
+        footstep: weight of each predicted step's distance to its nominal step ``n_j`` [-].
+    """
 
     velocity: float = 1.0
     cop: float = 1e-2
@@ -271,12 +285,15 @@ class MPCParameters:
 
     Attributes:
         sampling_time: T of (15) [s].
-        horizon: N, number of samples of the prediction.
-        steps: m, number of predicted footsteps in U_s (19).
+        horizon: N, number of samples of the prediction [samples], 2 to 500.
+        steps: m, number of predicted footsteps in U_s (19) [steps].
         step_duration: t_s [s], a multiple of T; a step holds P = t_s / T samples.
-        constraint_samples: which samples carry (10)-(11), see :data:`CONSTRAINT_SAMPLES`.
-        terminal: the terminal constraint at sample N, see :data:`TERMINAL_CONSTRAINTS`.
-        weights: cost weights.
+        constraint_samples: which samples carry (10)-(11) [-]: ``"0..N"`` (k = 0..N) or ``"1..N"``
+            (the Appendix's literal reading, which leaves W and W_kappa unbounded), see
+            :data:`CONSTRAINT_SAMPLES`.
+        terminal: the terminal constraint at sample N [-]: ``"capture_point"`` (the paper's (13)) or
+            ``"rest"`` (the CoM at rest, which is invariant), see :data:`TERMINAL_CONSTRAINTS`.
+        weights: cost weights (:class:`CostWeights`).
     """
 
     sampling_time: float
@@ -349,6 +366,12 @@ class WalkingConfig:
     tightened for it (:mod:`humanoid_srf.tightening`) and the certificate proves robust SRF against it;
     ``D = 0`` (the default, and a TOML file without a ``[disturbance]`` table) is the paper's nominal
     formulation.
+
+    Attributes:
+        robot: the robot's geometry (:class:`RobotGeometry`, TOML table ``[robot]``).
+        mpc: the MPC's settings (:class:`MPCParameters`, TOML table ``[mpc]``).
+        disturbance: the box D (:class:`~humanoid_srf.disturbance.DisturbanceBox`, TOML table
+            ``[disturbance]``, optional).
     """
 
     robot: RobotGeometry
