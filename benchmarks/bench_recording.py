@@ -4,7 +4,7 @@ Usage: python benchmarks/bench_recording.py [--duration 10] [--rate 50] [--bodie
 
 Synthetic walk with ``--bodies`` moving bodies, one mesh of about ``--vertices`` vertices each, all the
 balance points / polygons / plots (DCM and ZMP references, the stabilizer's desired ZMP, a 0.1 s push
-every 2 s; ``--no-optional`` leaves those optional fields out, as before they existed), the top view
+every 2 s; ``--no-optional`` leaves those optional fields out: the cost of the bare frame), the top view
 and an MPC plan every 0.1 s.  Prints, per frame (median over frames):
 building the ``FrameRecord`` (what the loop pays to copy its arrays), ``WalkRecorder.add_frame``, and the
 ``close`` time (all ``send_columns`` calls plus the file footer) divided by the number of frames; then

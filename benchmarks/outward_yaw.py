@@ -1,15 +1,16 @@
-"""Issue 11, outward yaw increments: re-run the exact verifier on the transitions that failed with the
-old step-region shrink (every edge of S moved in), and on a seeded sample of the other turning
-transitions.
+"""Outward yaw increments and the turned step region: re-run the exact verifier on the transitions
+that fail when every edge of S is moved in by the turned sole's extra reach (the *full shrink*), and
+on a seeded sample of the other turning transitions, with the builder's turned step region (only the
+no-crossing edge moved in).
 
     PYTHONPATH=$PWD python3 benchmarks/outward_yaw.py new-step     # the new_step cases, first step outward
     PYTHONPATH=$PWD python3 benchmarks/outward_yaw.py sample 20    # 20 other cases (seed 0) + straight
-    PYTHONPATH=$PWD python3 benchmarks/outward_yaw.py analyse      # why the old shrink fails (below)
+    PYTHONPATH=$PWD python3 benchmarks/outward_yaw.py analyse      # why the full shrink fails (below)
 
-``analyse`` rebuilds the counterexample of ``right:0/2 [+0.2, +0.2 -> +0.2]`` with the old shrink and
+``analyse`` rebuilds the counterexample of ``right:0/2 [+0.2, +0.2 -> +0.2]`` with the full shrink and
 solves, at t+1, the LP of the smallest uniform relaxation of the CoP rows (10): its dual is a Farkas
-certificate naming the rows that cannot hold together; then it re-runs the verifier with the old
-shrink applied to chosen edges of S only.
+certificate naming the rows that cannot hold together; then it re-runs the verifier with the shrink
+applied to chosen edges of S only.
 """
 
 from __future__ import annotations
@@ -30,7 +31,8 @@ from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.yaw import is_inward, rotation
 
 CONFIG = preset("talos")
-FIXED = constraints.turned_step_region
+#: The builder's turned step region (only the no-crossing edge moved in).
+BUILDER = constraints.turned_step_region
 WIDE = YawParameters(outward_limit=0.6)
 
 
@@ -77,8 +79,8 @@ def sample(count: int, seed: int = 0) -> list:
     return straight + switches + random.Random(seed).sample(rest, count)
 
 
-def old_shrink(rows: list[int]):
-    """The shrink before the fix (every edge moved in by the extra reach), applied to ``rows`` only
+def shrink_edges(rows: list[int]):
+    """The full shrink (every edge moved in by the turned sole's extra reach), applied to ``rows`` only
     (0 front, 1 back, 2 outer lateral, 3 inner = no-crossing, for the preset rectangles)."""
 
     def region(config, from_side, increment):
@@ -148,7 +150,7 @@ def centre_needed(cert) -> None:
         f"  s1_y over the plans at t: {s1_lateral_range(tr.current, ce.x, (tr.kappa_idx, ce.kappa))}, "
         f"outer edge of the shrunk S_1 at {tr.current.d[tr.current.groups.index('step') + 2]:.5f}"
     )
-    constraints.turned_step_region = old_shrink([0, 1, 3])
+    constraints.turned_step_region = shrink_edges([0, 1, 3])
     constraints._phase_blocks.cache_clear()
     relaxed = constraints.build_transition(CONFIG, phase, True, tr.current.increments, 0.2)
     print(
@@ -160,27 +162,27 @@ def centre_needed(cert) -> None:
 def analyse() -> None:
     phase = Phase(0, Side.RIGHT, 2)
     for rows in ([0, 1, 2, 3], [3], [0, 1, 3], [2], [2, 3]):
-        constraints.turned_step_region = old_shrink(rows)
+        constraints.turned_step_region = shrink_edges(rows)
         constraints._phase_blocks.cache_clear()
         for increments, entering in (((0.2, 0.2), 0.2), ((-0.2, -0.2), -0.2)):
             cert = certify_transition(CONFIG, phase, increments=increments, entering=entering)
             print(
-                f"old shrink on edges {rows}: {increments} -> {entering}: {cert.verdict!s} "
+                f"shrink on edges {rows}: {increments} -> {entering}: {cert.verdict!s} "
                 f"{cert.worst_margin:+.3e}",
                 flush=True,
             )
             if rows == [0, 1, 2, 3] and cert.counterexample is not None:
                 farkas(cert)
                 centre_needed(cert)
-                constraints.turned_step_region = old_shrink(rows)
+                constraints.turned_step_region = shrink_edges(rows)
                 constraints._phase_blocks.cache_clear()
-    # 0.3 rad outward still fails with the fix; without any shrink it nearly holds.
-    for name, region in (("fixed", FIXED), ("no shrink at all", old_shrink([]))):
+    # 0.3 rad outward fails with the builder's region too; without any shrink it nearly holds.
+    for name, region in (("builder", BUILDER), ("no shrink at all", shrink_edges([]))):
         constraints.turned_step_region = region
         constraints._phase_blocks.cache_clear()
         cert = certify_transition(CONFIG, phase, increments=(0.3, 0.3), entering=0.3)
         print(f"{name}: (0.3, 0.3) -> 0.3: {cert.verdict!s} {cert.worst_margin:+.3e}", flush=True)
-        if name == "fixed" and cert.counterexample is not None:
+        if name == "builder" and cert.counterexample is not None:
             farkas(cert)
 
 

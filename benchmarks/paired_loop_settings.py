@@ -4,8 +4,8 @@ A study, not a timing: the cases of ``humanoid-srf campaign`` (``campaigns.monte
 command timeline, model errors, optionally a push; the same for the same seed) walked twice, once
 with each arm's :class:`~humanoid_srf.walking.settings.WalkSettings` overrides, through the project's
 executor.  Prints the falls of each arm, the cases that fell in one arm only (the pairs a sign test
-counts), the CoP-tracking median over the cases, and the projected samples.  This is how the default
-``project_every_sample = False`` was chosen (README, "What the closed loop does")::
+counts), the CoP-tracking median over the cases, and the projected samples.  The comparison behind
+the default ``project_every_sample = False`` (``docs/walking.md``, The closed loop)::
 
     python3 benchmarks/paired_loop_settings.py --seed 0 --cases 120 --workers 2 \\
         --a project_every_sample=true --b project_every_sample=false

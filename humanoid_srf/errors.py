@@ -4,8 +4,8 @@
 The concrete errors live next to the code that raises them (``ConfigError`` in
 :mod:`humanoid_srf.params`, ``InfeasibleMPCError`` in :mod:`humanoid_srf.mpc`,
 ``CertificateRefusedError`` in :mod:`humanoid_srf.walking.gate`, ``RobotDataNotFoundError`` in
-:mod:`humanoid_srf.robot.paths`); each also derives from the built-in exception it used to be
-(``ValueError``, ``RuntimeError``, ``FileNotFoundError``), so existing handlers keep working.
+:mod:`humanoid_srf.robot.paths`); each also derives from the matching built-in exception
+(``ValueError``, ``RuntimeError``, ``FileNotFoundError``), so handlers of those catch it too.
 """
 
 from __future__ import annotations

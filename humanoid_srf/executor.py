@@ -99,7 +99,7 @@ class RayEngine:
 Engine = int | RayEngine
 
 #: Niceness of the workers of a local Ray started here (Ray's default is 15: see :func:`connect_ray`);
-#: on a cluster, ``RAY_worker_niceness=0 ray start ...`` sets it (README).
+#: on a cluster, ``RAY_worker_niceness=0 ray start ...`` sets it (``docs/campaigns.md``).
 WORKER_NICENESS = 0
 
 #: The extra that installs Ray, named in :class:`EngineError` messages.

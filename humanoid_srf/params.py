@@ -275,7 +275,7 @@ CONSTRAINT_SAMPLES = ("0..N", "1..N")
 #: ``"capture_point"``: the paper's (13), ``xi_N = p_N`` (0-step capturable), one equation per axis.
 #: ``"rest"``: the CoM at rest at N, ``c'_N = c''_N = 0`` (two equations per axis).  It implies (13)
 #: (``xi_N = z_N = c_N``) and is a fixed point of the sampled dynamics (15) under zero jerk, so the
-#: terminal set is invariant when the horizon shifts -- which (13) alone is not (see the README).
+#: terminal set is invariant when the horizon shifts -- which (13) alone is not (``docs/formulation.md``).
 TERMINAL_CONSTRAINTS = ("capture_point", "rest")
 
 
@@ -520,7 +520,7 @@ def hrp2() -> WalkingConfig:
 
 #: Lateral reach of the talos step region S [m] (offset of the new sole from the support sole): the
 #: command envelope's sideways border is ``(0.45 - 0.1544) / (2 t_s) = 0.185`` m/s, so that 0.15 m/s
-#: sideways lies inside its walk fraction (0.166 m/s).  README "Regions that fit Talos".
+#: sideways lies inside its walk fraction (0.166 m/s).  ``docs/walking.md``, Regions that fit Talos.
 TALOS_STEP_LATERAL = 0.45
 #: Lateral half-width of the talos CoM region C [m]: with S's reach, C caps the sideways border of the
 #: envelope at 0.136 m/s with 0.15 (below 0.15 m/s), 0.180 with 0.18 (0.162 at the walk fraction), and
@@ -535,7 +535,7 @@ def talos() -> WalkingConfig:
     under ``*_sole_link``); CoM height :data:`TALOS_COM_HEIGHT` (0.85 m), where the IK keeps the stance
     knee at about 1.04 rad and half its torque limit in single support.
 
-    Regions (README "Regions that fit Talos"): S reaches 0.35 m forward and 0.2 m back (the HRP-2
+    Regions (``docs/walking.md``, Regions that fit Talos): S reaches 0.35 m forward and 0.2 m back (the HRP-2
     construction with a longer forward reach, so that 0.3 m/s is walked with 0.8 s steps), and laterally
     from the no-crossing bound (sole width + 2 cm) to :data:`TALOS_STEP_LATERAL` (0.45 m); C is +-0.18 m
     both ways (:data:`TALOS_COM_LATERAL`).  The envelope then reaches 0.18 m/s sideways (C caps it), and
@@ -576,7 +576,7 @@ def talos() -> WalkingConfig:
 #: 3.5 mm, 44 / 58 mm/s; y 1.8 / 1.6 mm, 24 / 19 mm/s (c'' 0: the loop plans from the plan's own
 #: acceleration).  Each half-width is above both, as far as the tightened MPC still certifies robust
 #: SRF; the lateral axis binds (with y's velocity at 27 mm/s, or the switch box's y position at 5.5
-#: mm, the certified radius drops below 1).  README "The robust certificate".
+#: mm, the certified radius drops below 1).  ``docs/robust.md``, Sizing D.
 TALOS_DISTURBANCE = DisturbanceBox(
     x=(0.004, 0.06, 0.0),
     y=(0.002, 0.026, 0.0),
@@ -588,7 +588,7 @@ def talos_robust() -> WalkingConfig:
     """:func:`talos` with its MPC tightened for, and certified against, :data:`TALOS_DISTURBANCE`, and
     the paper's terminal constraint (13) (``"capture_point"``) instead of ``"rest"``: with the CoM at
     rest at N, the phase whose last step carries one sample before N has no lateral room left for the
-    tightening (twice the former lateral box empties W there), while (13) asks only for the capture
+    tightening (a lateral box of (1 mm, 12 mm/s) empties W there), while (13) asks only for the capture
     point on the last foot.  (13) alone is not invariant (the nominal ``talos`` with it fails (6) by
     3e-7 m); the tightening's margins absorb that, and the certificate proves it at every transition."""
     base = talos()

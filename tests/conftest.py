@@ -9,6 +9,6 @@ import pytest
 
 @pytest.fixture(scope="session")
 def certificate_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A certificate cache (``--cache-dir``) shared by the campaign tests of a session: the certificate
+    """A certificate cache (``--cache-dir``) shared by the campaign tests of one test run: the certificate
     of ``talos`` (tens of seconds) is computed by the first campaign and read by the others."""
     return tmp_path_factory.mktemp("certificates")

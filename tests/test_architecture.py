@@ -10,8 +10,9 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "humanoid_srf"
 
-#: Layers, bottom first (README "Library"): a module may import its own layer's modules (without a
-#: cycle) and those of the layers below.  Leaf modules with no intra-package import sit at the bottom.
+#: Layers, bottom first (``docs/architecture.md``, Layers): a module may import its own layer's
+#: modules (without a cycle) and those of the layers below.  Leaf modules with no intra-package import
+#: sit at the bottom.
 LAYERS: list[tuple[str, ...]] = [
     (
         "humanoid_srf.errors",

@@ -1,4 +1,4 @@
-"""The campaign on every engine of the executor (issue 12): the same 20 cases through 1 and 2 local
+"""The campaign on every engine of the executor: the same 20 cases through 1 and 2 local
 workers and through a local Ray give the same summary; a campaign interrupted by SIGINT keeps every
 finished case (whole JSON lines) and ``--resume`` runs only the missing ones, to the same summary."""
 

@@ -258,7 +258,8 @@ def test_commands_import_no_simulator():
 
 
 def test_the_example_turning_timeline_mixes_turns_of_both_signs():
-    """examples/turning_timeline.toml (the README's mixed-timeline walk) parses, and turns both ways."""
+    """examples/turning_timeline.toml (the mixed-timeline walk of ``docs/turning.md``) parses, and turns
+    both ways."""
     path = Path(__file__).resolve().parent.parent / "examples" / "turning_timeline.toml"
     timeline = CommandTimeline.load(path)
     rates = [e.yaw_rate for e in timeline.entries]

@@ -118,8 +118,8 @@ def test_former_talos_envelope_and_where_the_rough_com_bound_would_cap_it():
 
     The continuous C bound (2) caps a step laterally at 2 cy = 0.30, which is S's y_hi: |vy| <= (min(0.30,
     0.30) - 0.1544) / 1.6 = 0.091 m/s, the same as (1) (forward 2 cx = 0.36 > 0.35 and backward -0.36 <
-    -0.2 do not cap either): (2) equals (1) and caps nothing.  It would cap with the C before that (+-0.12
-    sideways): 2 cy = 0.24 < 0.30, |vy| <= (0.24 - 0.1544) / 1.6 = 0.0535 m/s.  The MPC constrains C at
+    -0.2 do not cap either): (2) equals (1) and caps nothing.  It would cap with a C of +-0.12
+    sideways: 2 cy = 0.24 < 0.30, |vy| <= (0.24 - 0.1544) / 1.6 = 0.0535 m/s.  The MPC constrains C at
     the samples only; the sampled gait (3) reaches (1), and the LIPM closed loop with the preset's
     weights under a large command (0.2 m/s sideways) walks it (measured 0.09100 m/s).
 
@@ -301,7 +301,7 @@ def _walked(
     became infeasible).
 
     The loop plans as the walk does (``walking.planner_step.PlannerStep.solve``): the nominal steps
-    ``mpc.nominal_separation(v_y)`` apart (``nominal=False``: ``delta`` apart, the former nominal pair).
+    ``mpc.nominal_separation(v_y)`` apart (``nominal=False``: ``delta`` apart, the paper's nominal pair).
     (``simulation.simulate_lipm`` plans with ``delta``, so it is not used here.)
     """
     T = config.mpc.sampling_time
@@ -367,7 +367,7 @@ LATERAL_RATIO_RANGE = (0.5, 0.9)
 
 #: Directions whose walk command lies in the nominal step bound (4).  hrp2: all 8 (0.9 x 0.075 = 0.0675
 #: < 0.06875).  talos: all 8 too: forward 0.39375 < 0.4375, backward 0.225 < 0.25, laterally 0.9 x
-#: 0.091 = 0.0819 < 0.08475 (0.00285 m/s inside; with the former S, lateral reach 0.2456 m, 0.9 x 0.057
+#: 0.091 = 0.0819 < 0.08475 (0.00285 m/s inside; with an S reaching 0.2456 m sideways, 0.9 x 0.057
 #: = 0.0513 was 0.00055 m/s outside 0.05075 and only forward and backward were inside).
 INSIDE_NOMINAL_BOUND = {"talos": tuple(DIRECTIONS), "hrp2": tuple(DIRECTIONS)}
 
@@ -404,7 +404,7 @@ def test_a_step_region_asymmetric_about_delta_is_walked_beyond_its_nominal_step_
 
     Envelope (1) = (3): |vy| <= (0.26 - 0.18) / 1.6 = 0.05 m/s.  Nominal steps (4), s = max(0.2, 0.19 +
     |vy| t_s): the trailing step s - |vy| t_s >= 0.19 always; the leading one 0.19 + 2 |vy| t_s <= 0.26
-    gives |vy| <= 0.07 / 1.6 = 0.04375 m/s (with s = delta, the former pair 0.2 - |vy| t_s >= 0.18 capped
+    gives |vy| <= 0.07 / 1.6 = 0.04375 m/s (with s = delta, the paper's pair, 0.2 - |vy| t_s >= 0.18 caps
     it at 0.02 / 0.8 = 0.025).
 
     The LIPM, footstep weight 1000, at 0.04 m/s (between 0.025 and 0.04375): walked at >= 90 % with the

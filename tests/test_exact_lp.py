@@ -64,9 +64,9 @@ def test_exact_margin_agrees_with_the_float_margin_on_talos() -> None:
 
 @pytest.mark.slow
 def test_a_turned_stop_with_no_slack_is_decided_exactly() -> None:
-    """stop:left:7/1 with increments (0, +0.1): the float margin is 1.43e-9 m (> tol 1e-9: it used to
-    fail); the exact margin is 9.737e-10 m, below the tolerance (measured, and by an independent
-    HiGHS LP at 1e-10 tolerances)."""
+    """stop:left:7/1 with increments (0, +0.1): the float margin is 1.43e-9 m (> tol 1e-9: the float
+    residual alone would fail it); the exact margin is 9.737e-10 m, below the tolerance (measured, and
+    by an independent HiGHS LP at 1e-10 tolerances)."""
     from humanoid_srf.schedule import stopping_phases
 
     config = preset("talos")

@@ -1,4 +1,4 @@
-"""Bad input and faults (issue 13): every failure exits with its documented code and one line, without
+"""Bad input and faults: every failure exits with its documented code and one line, without
 a traceback, before any work when the input is at fault, and leaves no partial file; an interrupted
 walk keeps a valid recording and its summary.
 
@@ -231,7 +231,7 @@ def test_an_lp_failure_is_a_refused_verdict(tmp_path: Path, monkeypatch, capsys)
 
 @pytest.mark.slow
 def test_a_long_horizon_with_stops_is_decided_or_refused(capsys) -> None:
-    """N = 128 with stops made HiGHS fail a margin LP (a RuntimeError after 10 s before issue 13)."""
+    """N = 128 with stops makes HiGHS fail a margin LP: the transition is refused, one line, exit 1."""
     code = main(["verify", "--preset", "talos", "--stopping", "--horizon", "128"])
     out = capsys.readouterr().out
     assert code == 1
@@ -287,7 +287,7 @@ def test_a_bad_cache_entry_is_a_cache_miss(entry: bytes, tmp_path: Path) -> None
 
 
 def _failing_talos():
-    """``talos`` with C = +-0.15 m sideways and the former step region: (6) fails at new_step
+    """``talos`` with C = +-0.15 m sideways and a narrow step region: (6) fails at new_step
     (``tests/test_feasibility.py::test_wide_lateral_com_region_fails_at_new_step``)."""
     from humanoid_srf.params import Polygon, WalkingConfig
 
@@ -334,7 +334,7 @@ def shared_cache(tmp_path_factory) -> Path:
 
     cache = tmp_path_factory.mktemp("certificates")
     entry = cache / cache_entry_name(talos().certificate_hash(), code_fingerprint())
-    entry.write_text("[1, 2, 3]")  # valid JSON, not an object: it used to block every later walk
+    entry.write_text("[1, 2, 3]")  # valid JSON, not an object: a miss, not a block
     verdict = walking_certificate(talos(), cache)
     assert verdict.holds and not verdict.cached
     return cache

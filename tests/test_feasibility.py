@@ -155,15 +155,15 @@ def test_table1_with_rest_terminal_holds_everywhere():
     assert (new_step.dim, new_step.n_vertices, new_step.facets) == (8, 256, 16)
 
 
-#: The lateral reach of ``talos``'s step region before issue 9 widened it (y in [0.1544, 0.2456] m):
-#: with it, a CoM region of +-0.15 m sideways fails (6) at the new step.
+#: A step region of ``talos`` with a narrow lateral reach (y in [0.1544, 0.2456] m): with it, a CoM
+#: region of +-0.15 m sideways fails (6) at the new step.
 NARROW_STEP_REGION = Polygon.rectangle(-0.2, 0.35, 0.1344 + 0.02, 0.4 - 0.1344 - 0.02)
 
 
 def test_wide_lateral_com_region_fails_at_new_step():
-    """Talos with C = +-0.15 m laterally and the former, narrower S (lateral reach 0.2456 m): the new
-    step cannot capture a CoM thrown 0.13 m outside the stance foot; the counterexample is re-checked
-    with scipy.  (With today's S, reaching 0.30 m, the same C holds: see the preset certificate.)"""
+    """Talos with C = +-0.15 m laterally and a narrow S (lateral reach 0.2456 m): the new step cannot
+    capture a CoM thrown 0.13 m outside the stance foot; the counterexample is re-checked with scipy.
+    (With the preset's S, reaching 0.45 m, a wider C holds: see the preset certificate.)"""
     base = talos()
     robot = dataclasses.replace(
         base.robot, com_region=Polygon.centred_rectangle(0.36, 0.3), step_region=NARROW_STEP_REGION

@@ -168,7 +168,7 @@ def test_talos_preset_uses_the_talos_constants():
 
 
 def test_without_base_every_field_is_required():
-    """No library default is chosen for the user: a missing table or key is named (issue 13)."""
+    """No library default is chosen for the user: a missing table or key is named."""
     for path in (("mpc", "weights"), ("mpc", "terminal"), ("robot", "gravity"), ("robot", "name")):
         data = talos().to_dict()
         del data[path[0]][path[1]]

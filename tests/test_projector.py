@@ -120,8 +120,8 @@ def test_state_outside_x_is_moved_into_it(preset):
 
 
 def test_state_inside_x_is_returned_unchanged():
-    """A CoM at rest on the foot, 1.7 cm inside every row: the projection QP's 1e-6 ||U||^2 regulariser
-    used to move its acceleration by 0.06 m/s^2; the membership QP now returns it as it is."""
+    """A CoM at rest on the foot, 1.7 cm inside every row: the membership QP returns it as it is (the
+    projection QP's 1e-6 ||U||^2 regulariser alone would move its acceleration by 0.06 m/s^2)."""
     config = talos()
     phase = PHASES[0]
     x = STATES[0]

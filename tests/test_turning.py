@@ -1,4 +1,4 @@
-"""Talos turns in MuJoCo (issue 11): the yaw command through the planner, the tracker and the IK.
+"""Talos turns in MuJoCo: the yaw command through the planner, the tracker and the IK.
 
 The short turn in place runs in CI; the acceptance runs (10 s in place, a full circle, a mixed
 timeline) are in the closing note of the branch, with their commands.

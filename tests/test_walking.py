@@ -28,14 +28,14 @@ from humanoid_srf.walking.gate import (
 from humanoid_srf.walking.loop import Push, WalkSettings, walk
 from humanoid_srf.walking.stabilizer import StabilizerGains
 
-#: The lateral reach of ``talos``'s step region before issue 9 widened it (y in [0.1544, 0.2456] m):
-#: with it, a CoM region of +-0.15 m sideways fails (6) at the new step.
+#: A step region of ``talos`` with a narrow lateral reach (y in [0.1544, 0.2456] m): with it, a CoM
+#: region of +-0.15 m sideways fails (6) at the new step.
 NARROW_STEP_REGION = Polygon.rectangle(-0.2, 0.35, 0.1344 + 0.02, 0.4 - 0.1344 - 0.02)
 
 
 def _uncertified_config() -> WalkingConfig:
-    """Talos with a lateral CoM region of +-0.15 m and the former, narrower step region: fails (6) at
-    the new-step transition."""
+    """Talos with a lateral CoM region of +-0.15 m and a narrow step region: fails (6) at the new-step
+    transition."""
     base = talos()
     robot = dataclasses.replace(
         base.robot, com_region=Polygon.centred_rectangle(0.36, 0.3), step_region=NARROW_STEP_REGION
@@ -70,25 +70,11 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
         assert x_lo - 1e-6 <= dx <= x_hi + 1e-6 and y_lo - 1e-6 <= abs(dy) <= y_hi + 1e-6
 
 
-#: The 4 s walk at 0.3 m/s with the ZMP stabilizer, recorded when it was introduced (issue 9), with the
-#: tolerances it must keep: distance to 1 mm, CoP tracking to 0.1 mm.  Runs of the same code differ by
-#: ~5e-7 m (floating-point non-determinism in the solvers), far inside these.  History: issue 8 split
-#: the loop (0.74054 m, CoP median 43.16 mm), then gave the velocity integral anti-windup (0.73550 m,
-#: 43.29 mm); the stabilizer alone gave 0.90547 m, 36.71 mm; with the MPC's acceleration partly from
-#: the measured CoP (measured_acceleration = 0.75), these.  Planning from the measured state with the
-#: projector on the fault path only (WalkSettings.project_every_sample = False) gives 0.94145 m,
-#: 29.98 mm.  The foot-CoP admittance and the wrench distribution (with dcm_gain 2.0 -> 1.5) moved
-#: them from 0.92700 m, CoP 28.66/69.40 mm, max CoM error 4.52 mm, final speed 0.41300 m/s to these
-#: (+86 mm walked, the CoP error halved), the fault path from 0.94145 m, 29.98 mm to 1.02385 m,
-#: 14.91 mm.  Then the fault path became the default (project_every_sample = False): these are its
-#: figures; the projection on every sample keeps 1.01305 m, 14.49 mm (test below).  The calibrated
-#: lateral step gain (WalkSettings.lateral_step_gain, 1.58 for talos then; the velocity integral's
-#: small lateral corrections now pull the steps 1.58 times as far) moved the lateral drift from -27.9 to
-#: -32.5 mm and the final speed from 0.41575 to 0.42448 m/s (projection on every sample: CoP median
-#: 14.49 -> 14.30 mm).  The lateral regions widened for 0.15 m/s sideways (S to 0.45 m, C to +-0.18 m)
-#: and dcm_gain 1.5 -> 1.25 then gave 1.01915 m, CoP 13.86 mm (projection on every sample: 1.00784 m,
-#: 13.55 mm).  A change of the controller that moves these is a behaviour change: re-record them in the
-#: same commit and say so.
+#: The 4 s walk of ``talos`` at 0.3 m/s with the default loop, with the tolerances it must keep:
+#: distance to 1 mm, CoP tracking to 0.1 mm.  Runs of the same code differ by ~5e-7 m (floating-point
+#: non-determinism in the solvers), far inside these.  A change of the controller that moves these is
+#: a behaviour change: re-record them in the same commit and say so (the values of earlier versions of
+#: the controller are in CHANGELOG.md).
 GOLDEN_4S = {
     "distance_m": (1.0191530, 1e-3),
     "lateral_m": (-0.0308169, 1e-3),
@@ -109,8 +95,7 @@ def test_short_walk_reproduces_the_golden_figures(short_walk) -> None:
 def test_the_default_loop_plans_from_the_measured_state(short_walk) -> None:
     """The default (fault path only) plans from every measured state itself: no sample of the 4 s
     walk takes the projector.  ``project_every_sample=True`` sends every one through the projector,
-    which returns a state already in X unchanged: the same walk, to the last digit (before the
-    projector left such states alone, it moved them and walked 1.00784 m, CoP 13.55 mm)."""
+    which returns a state already in X unchanged: the same walk, to the last digit."""
     summary, _, _ = short_walk
     assert not summary.fell and summary.projections == 0
     every = walk(talos(), WalkSettings(duration=4.0, project_every_sample=True))
@@ -385,7 +370,7 @@ def test_a_timeline_and_a_push_from_the_command_line(tmp_path: Path, capsys) -> 
 
 
 def test_the_robust_walk_stays_inside_its_certified_disturbance_box() -> None:
-    """Issue 10's acceptance: ``talos_robust`` walks 20 s at 0.3 m/s behind a gate that certified
+    """The robust walk: ``talos_robust`` walks 20 s at 0.3 m/s behind a gate that certified
     nominal and robust SRF for its box D, every measured one-step error lies in the box of its
     transition (the switch box right after a foot switch), and no measured state needed the projector."""
     from humanoid_srf.params import preset

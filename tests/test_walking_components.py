@@ -253,7 +253,7 @@ def test_planner_step_predicts_by_equation_15_and_lands_on_the_measured_sole() -
 
 
 def test_planner_plans_from_the_measured_state_and_projects_only_on_a_fault() -> None:
-    """Issue 10 (item 4): a state in X is planned from as measured (no projection); a state outside X
+    """A state in X is planned from as measured (no projection); a state outside X
     (a CoM pushed to 2 m/s) goes through the fault path, which moves it into X and still plans."""
     planner, _ = _planner_and_tracker(WalkSettings())
     planner.advance(walking=True)

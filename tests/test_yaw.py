@@ -254,7 +254,7 @@ def test_the_turned_step_region_keeps_the_reach_of_the_foot_centre(side, d) -> N
 
 
 def test_an_outward_first_step_of_0_2_rad_is_strongly_recursively_feasible_at_the_new_step() -> None:
-    """Issue 11: with every edge of S moved in, (6) failed here by 1.25 mm (the successor needs the
+    """With every edge of S moved in, (6) fails here by 1.25 mm (the successor needs the
     first step's centre 2 cm beyond the shrunk outer edge); with the reach edges kept it holds."""
     cert = certify_transition(CONFIG, Phase(0, Side.RIGHT, 2), increments=(0.2, 0.2), entering=0.2)
     assert cert.verdict == Verdict.HOLDS, cert.reason

@@ -1,4 +1,4 @@
-"""The Monte Carlo campaign (``humanoid-srf campaign``, README "Monte Carlo campaign"): many short walks
+"""The Monte Carlo campaign (``humanoid-srf campaign``, ``docs/campaigns.md``): many short walks
 of Talos under random commands, model errors and (optionally) pushes, and how often it falls.
 
 **Cases.**  Case ``i`` of a campaign of seed ``s`` draws everything from

@@ -1,5 +1,5 @@
 """The push campaign: the largest impulse on the pelvis after which Talos keeps walking, per direction
-and phase of the step cycle (``humanoid-srf pushes``, README "Push campaign").
+and phase of the step cycle (``humanoid-srf pushes``, ``docs/campaigns.md``).
 
 **Grid.**  ``directions`` evenly spaced angles in the world frame (0 deg = +x, forward; 90 deg = +y,
 left) times ``phases`` evenly spaced instants over **one step cycle of two steps**: the step on the

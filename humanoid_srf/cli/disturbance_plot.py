@@ -1,6 +1,6 @@
 """``walk --disturbance-plot``: the walk's one-step errors per sample of the step against the box D.
 
-The errors ``w`` are phase-locked (README, The robust certificate): their largest value at each sample
+The errors ``w`` are phase-locked (``docs/robust.md``, Sizing D): their largest value at each sample
 of the step (``WalkSummary.disturbance_max_by_sample``) against the half-width the certificate covers
 there (D's switch box at sample 0, right after a foot switch; D at the others) says at a glance which
 coordinate, at which moment of the step, leaves what is proven.

@@ -54,7 +54,7 @@ class WalkSummary:
     transition (some ``|w_i| > h_i``, the switch box after a foot switch: the certificate does not cover
     those steps; with D = 0 every sample with an error counts); ``disturbance_max_by_sample``: the max
     of ``|w|`` per sample of the step (index 0: right after a switch), the errors being phase-locked
-    (README, The robust certificate).
+    (``docs/robust.md``, Sizing D).
 
     Turning: ``heading_change_rad`` is the change of the heading (the circular mean of the measured
     sole yaws, unwrapped tick by tick) over the walk, ``mean_yaw_rate_radps`` that change over

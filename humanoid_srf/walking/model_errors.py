@@ -17,7 +17,7 @@
 
 The controller's own models (Pinocchio, the LIPM) are never changed: that is what makes them errors.
 ``ModelErrors()`` (all neutral) changes nothing but is not "no errors": ``WalkSettings.model_errors =
-None`` is today's walk exactly.
+None`` is the nominal walk exactly.
 """
 
 from __future__ import annotations

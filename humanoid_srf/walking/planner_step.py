@@ -18,7 +18,7 @@ of the step before) and the planned one (:func:`~humanoid_srf.yaw.heading_error`
 increments shift (the state is re-expressed in the new foot's frame by
 :func:`~humanoid_srf.mpc.support_frame_state` with the new yaw).  The support yaw is the planned one,
 not the measured sole's: the IK holds each foot at its planned yaw (as it holds its position where its
-model has it), and straight walking keeps exactly the frames of before.
+model has it), and straight walking has exactly the frames of zero yaw.
 """
 
 from __future__ import annotations
@@ -233,7 +233,7 @@ class PlannerStep:
         ``probe=True``); the projection it returns is the identity (zero shifts).  The fault path, the
         projector (:class:`~humanoid_srf.mpc.FeasibleStateProjector`) and a full solve, is counted by
         the metrics with the shifts it made.  With ``project_every_sample`` every sample takes the
-        projector's path (the loop of before the fault path; see ``WalkSettings.project_every_sample``).
+        projector's path (see ``WalkSettings.project_every_sample``).
 
         Raises:
             InfeasibleMPCError: when X is empty at this phase or the MPC has no solution.

@@ -60,8 +60,8 @@ def pushes_wrench(pushes: tuple[Push, ...], t: float) -> np.ndarray:
 
 #: Default share of the CoP-implied CoM acceleration in the MPC's initial state (configurations
 #: without a disturbance box; :meth:`WalkSettings.acceleration_share`).  0.75: at 0.3 m/s, 20 s, the CoP
-#: tracking median is 15.2 mm against 16.5 with 0 (the plan's own acceleration); the old stabilizer
-#: fell at 0.45 m/s with 1 (README sensitivity table).
+#: tracking median is 15.2 mm against 16.5 with 0 (the plan's own acceleration); 1 fell at 0.45 m/s
+#: with the stabilizer without foot-CoP admittance (``CHANGELOG.md``).
 MEASURED_ACCELERATION = 0.75
 
 #: Largest yaw-rate command accepted [rad/s]: half a turn per second is no walking command (the yaw
@@ -122,12 +122,10 @@ class WalkSettings:
             from the measured state itself with the projector only on the fault path (False, the
             default; :meth:`~humanoid_srf.walking.planner_step.PlannerStep.solve`), so that the MPC
             plans from what was measured and a projection says the certificate did not cover a step.
-            False since the foot-CoP admittance: on the 120 paired Monte Carlo cases of seed 0 (model
-            errors, 10 s) and 60 of seed 1 with pushes, neither falls (with the stabilizer before it,
-            the fault path fell 20 times in 120 against 10), and the CoP tracking median is 24.0
-            against 24.8 mm (24.3 against 23.7 mm with the pushes).  Those figures were measured when
-            the projector still moved states inside X (by its regulariser and its 0.1 mm margin); it
-            now returns them unchanged, so True plans the same as False from every state in X and
+            False by default: on the 120 paired Monte Carlo cases of seed 0 (model errors, 10 s) and
+            60 of seed 1 with pushes, neither falls, and the CoP tracking median is 24.0 against
+            24.8 mm (24.3 against 23.7 mm with the pushes; ``docs/walking.md``).  The projector returns
+            a state inside X unchanged, so True plans the same as False from every state in X and
             differs only in the path taken (the projector's extra QP, a full solve).
         measured_acceleration: share [0, 1] of the CoP-implied CoM acceleration in the MPC's initial
             state (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.initial_state`); None (the
@@ -142,7 +140,7 @@ class WalkSettings:
             ``talos`` 1.56).  Only the cost: the certificate does not depend on it.  Sensitivity,
             ``talos``, 10 s at 0.15 m/s sideways (left / right): 1 walks 1.19 / -1.38 m with no
             projection, 1.56 1.34 / -1.52 m with 3 / 7 projected states, 2 1.37 / -1.52 m with 6 / 9
-            (README, Regions that fit Talos).
+            (``docs/walking.md``, Sideways nominal steps).
         acceleration_cop_margin: the measured CoP is clamped this far inside the support sole before it
             gives that acceleration [m] (1 cm: constraint (10) wants it in the sole at sample 0).
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own

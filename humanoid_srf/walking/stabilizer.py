@@ -2,8 +2,8 @@
 
 A plan's CoP (9) is a wish: the position-controlled robot tracks its IK targets with servo lag, re-bases
 on the measured CoM at every MPC sample and swings its legs, so its real CoP departs from the LIPM's.
-The stabilizer closes that loop from measured quantities (see ``shared/notes/stabilizer.md``; Kajita et
-al. 2010, Caron et al. 2019):
+The stabilizer closes that loop from measured quantities (Kajita et al. 2010, Caron et al. 2019; the
+documentation's walking page, ``docs/walking.md``, gives the gains and their measurements):
 
 1. **DCM feedback** (capture point (14), ``xi = c + c'/omega``): the desired ZMP is
    ``z_d = z_ref + k_dcm (xi - xi_ref)`` (``k_dcm > 1``: the DCM diverges from the ZMP,
@@ -55,7 +55,7 @@ if TYPE_CHECKING:  # the estimator imports MuJoCo; the settings (and the CLI) im
 @dataclass(frozen=True)
 class StabilizerGains:
     """Gains of :class:`Stabilizer`; the reasons and the measurements behind each default are in the
-    README's sensitivity table (20 s at 0.3 m/s and 15 s at 0.4 m/s, talos, one gain changed at a time).
+    stabilizer section of ``docs/walking.md`` (walks of talos, one gain changed at a time).
 
     Attributes:
         enabled: False passes the plan through (the IK target is the plan's CoM).
@@ -65,8 +65,8 @@ class StabilizerGains:
             (foot-CoP admittance) a larger gain pulls the CoP off the plan more than it catches up on
             the DCM: 20 s at 0.3 m/s, CoP median 13.4 / 13.9 / 15.0 mm and DCM 5.1 / 5.2 / 5.2 mm with
             1.0 / 1.25 / 1.5 (2.0: CoP 17.6 mm).  1.0 (the error neither grows nor decays within a
-            sample) tracks the CoP best but leaves the DCM to the MPC alone; 1.25 keeps a decay (README
-            "Stabilizer gains": pushes and Monte Carlo measured with it).
+            sample) tracks the CoP best but leaves the DCM to the MPC alone; 1.25 keeps a decay (the push and
+            Monte Carlo campaigns of ``docs/campaigns.md`` are measured with it).
         zmp_admittance: ``k_zmp`` [-], CoM acceleration per ZMP error, in units of ``omega^2``.
         return_frequency: ``w_n`` [rad/s] of the spring-damper returning the CoM offset to zero.
         zmp_filter: time constant [s] of the low-pass on the measured ZMP (and on each sole's torque).
