@@ -25,34 +25,30 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from humanoid_srf.cli.common import (
-    EXIT_BAD_INPUT,
-    EXIT_BROKEN_PIPE,
-    EXIT_FAIL,
-    EXIT_INTERRUPTED,
-    EXIT_OK,
-    EXIT_TERMINATED,
-)
+from humanoid_srf.cli import common
 from humanoid_srf.cli.verify_cmd import EXIT_NO_VIOLATION_FOUND
 from humanoid_srf.params import PRESETS, WalkingConfig, preset
 
 #: Every exit code of ``humanoid-srf`` and what it means (the CLI reference lists them).
 EXIT_CODES = (
-    (EXIT_OK, "success: the certificate holds, the walk or the campaign ran (falls included)"),
+    (common.EXIT_OK, "success: the certificate holds, the walk or the campaign ran (falls included)"),
     (
-        EXIT_FAIL,
+        common.EXIT_FAIL,
         "failure: the certificate fails or cannot be decided, the walk was refused or the robot fell, the "
         "MPC was infeasible, a case raised, an output could not be written after the work, an internal "
         "error (one line; HUMANOID_SRF_TRACEBACK=1 shows the traceback)",
     ),
-    (EXIT_BAD_INPUT, "bad input: one line naming the field or flag; nothing was started"),
+    (common.EXIT_BAD_INPUT, "bad input: one line naming the field or flag; nothing was started"),
     (
         EXIT_NO_VIOLATION_FOUND,
         "`verify --method random` found no violation: sampled vertices are evidence, not a proof",
     ),
-    (EXIT_INTERRUPTED, "interrupted (SIGINT, Ctrl-C): temporary files removed, a walk's outputs completed"),
-    (EXIT_BROKEN_PIPE, "standard output closed early (`| head`)"),
-    (EXIT_TERMINATED, "terminated (SIGTERM), as for SIGINT"),
+    (
+        common.EXIT_INTERRUPTED,
+        "interrupted (SIGINT, Ctrl-C): temporary files removed, a walk's outputs completed",
+    ),
+    (common.EXIT_BROKEN_PIPE, "standard output closed early (`| head`)"),
+    (common.EXIT_TERMINATED, "terminated (SIGTERM), as for SIGINT"),
 )
 
 #: A bracketed unit in an attribute's description: ``[m]``, ``[m/s^2]``, ``[-]`` (not in a code span).
