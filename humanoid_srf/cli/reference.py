@@ -60,6 +60,12 @@ def _cell(text: str) -> str:
     return " ".join(str(text).split()).replace("|", "\\|")
 
 
+def _sentence(text: str) -> str:
+    """A table cell (:func:`_cell`) starting with a capital letter (a table's introduction)."""
+    text = _cell(text)
+    return text[:1].upper() + text[1:]
+
+
 def _code(text: str) -> str:
     return f"`{text}`" if text else ""
 
@@ -263,30 +269,48 @@ def undocumented_keys(keys: list[ConfigKey] | None = None) -> list[str]:
     return problems
 
 
+def _toml(value: Any) -> str:
+    """``value`` as TOML, numbers to 12 significant digits (``0.1476``, not ``0.14759999999999998``)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return f"{value:.12g}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_toml(v) for v in value) + "]"
+    return json.dumps(value)
+
+
 def _preset_value(data: dict[str, Any], path: str) -> str:
     for part in path.split("."):
         if not isinstance(data, dict) or part not in data:
-            return "-"
+            return "(absent)"
         data = data[part]
-    return _code(json.dumps(data, separators=(", ", ": ")))
+    return _code(_toml(data))
+
+
+def _table_section(table: ConfigKey, keys: list[ConfigKey], presets: dict[str, dict[str, Any]]) -> list[str]:
+    """One TOML table: its keys with type, unit and meaning, then each key's value in each preset."""
+    lines = [f"## `[{table.path}]`", "", _sentence(table.meaning), "", "| key | type | unit | meaning |"]
+    lines.append("|---|---|---|---|")
+    for key in keys:
+        name = key.path.rpartition(".")[2]
+        lines.append(f"| `{name}` | {key.kind} | {_code(key.unit) or '-'} | {_cell(key.meaning)} |")
+    lines += ["", "Its values in the presets:", ""]
+    lines += ["| key | " + " | ".join(f"`{n}`" for n in presets) + " |", "|---|" + "---|" * len(presets)]
+    for key in keys:
+        values = " | ".join(_preset_value(data, key.path) for data in presets.values())
+        lines.append(f"| `{key.path.rpartition('.')[2]}` | {values} |")
+    return [*lines, ""]
 
 
 def config_reference() -> str:
     """The Markdown reference of every key of a configuration file, table by table."""
     presets = {name: preset(name).to_dict() for name in PRESETS}
-    header = "| key | type | unit | meaning | " + " | ".join(f"`{n}`" for n in presets) + " |"
-    rule = "|---|---|---|---|" + "---|" * len(presets)
-    lines: list[str] = []
     every = config_keys()
+    lines: list[str] = []
     for table in (k for k in every if k.kind == "table"):
         keys = [k for k in every if k.kind != "table" and k.path.rpartition(".")[0] == table.path]
-        lines += [f"## `[{table.path}]`", "", _cell(table.meaning), "", header, rule]
-        for key in keys:
-            values = " | ".join(_preset_value(data, key.path) for data in presets.values())
-            name = key.path.rpartition(".")[2]
-            row = [f"`{name}`", key.kind, _code(key.unit), _cell(key.meaning)]
-            lines.append(f"| {' | '.join(row)} | {values} |")
-        lines.append("")
+        lines += _table_section(table, keys, presets)
     return "\n".join(lines)
 
 
