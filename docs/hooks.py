@@ -6,7 +6,9 @@
   :func:`humanoid_srf.cli.reference.config_reference`, from the parameter dataclasses;
 * ``<!-- generated: api PREFIX ... -->`` (``docs/reference/api/*.md``) becomes one mkdocstrings
   ``::: module`` block per module of the package under each prefix (``=NAME``: that module alone),
-  found on disk, so a new module appears without editing the page.
+  found on disk, so a new module appears without editing the page;
+* the docstrings' Sphinx roles (``:func:`x```, ``:class:`~a.B```), which the Google-style renderer
+  leaves as text, become plain code in the rendered pages (``x``, ``B``).
 
 The references are rebuilt at every build and cannot drift from the code.
 """
@@ -25,6 +27,8 @@ CLI_MARKER = "<!-- generated: cli-reference -->"
 CONFIG_MARKER = "<!-- generated: config-reference -->"
 #: The marker of an API page: the module prefixes it documents.
 API_MARKER = re.compile(r"<!-- generated: api (?P<prefixes>[^>]*?) -->")
+#: A Sphinx role before inline code in the rendered HTML (``:func:<code>~a.b</code>``).
+SPHINX_ROLE = re.compile(r":(?:func|meth|class|mod|data|attr|exc|obj|const):<code>(~?)([^<]*)</code>")
 #: The package whose modules the API pages document.
 PACKAGE = Path(__file__).resolve().parent.parent / "humanoid_srf"
 
@@ -64,3 +68,13 @@ def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
     if CONFIG_MARKER in markdown:
         markdown = markdown.replace(CONFIG_MARKER, config_reference())
     return API_MARKER.sub(_api_blocks, markdown)
+
+
+def _plain_role(match: re.Match[str]) -> str:
+    tilde, target = match.groups()
+    return f"<code>{target.rsplit('.', 1)[-1] if tilde else target}</code>"
+
+
+def on_page_content(html: str, page: Any, config: Any, files: Any) -> str:
+    """The page's HTML with the docstrings' Sphinx roles shown as plain code."""
+    return SPHINX_ROLE.sub(_plain_role, html)

@@ -119,3 +119,10 @@ def test_every_module_is_on_an_api_page(hooks: ModuleType) -> None:
         for match in hooks.API_MARKER.finditer(page.read_text()):
             documented += hooks.modules_of(match.group("prefixes").split(), modules)
     assert sorted(documented) == modules  # each module on exactly one page
+
+
+def test_sphinx_roles_render_as_code(hooks: ModuleType) -> None:
+    html = "see :func:<code>humanoid_srf.walking.loop.walk</code> and :class:<code>~a.b.Box</code>"
+    assert hooks.on_page_content(html, None, None, None) == (
+        "see <code>humanoid_srf.walking.loop.walk</code> and <code>Box</code>"
+    )

@@ -61,7 +61,7 @@ def _cell(text: str) -> str:
 
 
 def _sentence(text: str) -> str:
-    """A table cell (:func:`_cell`) starting with a capital letter (a table's introduction)."""
+    """A table cell (:func:`_cell`) starting with a capital letter (a command's or a table's summary)."""
     text = _cell(text)
     return text[:1].upper() + text[1:]
 
@@ -126,7 +126,7 @@ def _flag_rows(parser: argparse.ArgumentParser, actions: list[argparse.Action]) 
 
 def _command_section(name: str, summary: str, parser: argparse.ArgumentParser) -> list[str]:
     usage = " ".join(parser.format_usage().removeprefix("usage: ").split())
-    lines = [f"## `{name}`", "", f"{summary}." if summary else "", "", "```text", usage, "```", ""]
+    lines = [f"## `{name}`", "", f"{_sentence(summary)}." if summary else "", "", "```text", usage, "```", ""]
     listed = set(documented_actions(parser))
     for group in parser._action_groups:
         actions = [a for a in group._group_actions if a in listed]
