@@ -1,7 +1,7 @@
 """Every script of ``benchmarks/`` runs on a tiny case and exits 0: a benchmark nobody runs rots.
 
 The figures themselves are not checked (they are timings, on a shared machine); each script must run
-through, end to end, on the code as it is.  The runs are marked ``benchmarks`` (about 3 min in all:
+through, end to end, on the code as it is.  The runs are marked ``benchmarks`` (about 2 min in all:
 excluded from the default suite, run by CI with ``python3 -m pytest -m benchmarks``); a script added to
 ``benchmarks/`` without a case here fails :func:`test_every_benchmark_has_a_smoke_case`, which the
 default suite runs.
