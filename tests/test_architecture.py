@@ -10,8 +10,9 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "humanoid_srf"
 
-#: Layers, bottom first (README "Library"): a module may import its own layer's modules (without a
-#: cycle) and those of the layers below.  Leaf modules with no intra-package import sit at the bottom.
+#: Layers, bottom first (``docs/architecture.md``, Layers): a module may import its own layer's
+#: modules (without a cycle) and those of the layers below.  Leaf modules with no intra-package import
+#: sit at the bottom.
 LAYERS: list[tuple[str, ...]] = [
     (
         "humanoid_srf.errors",
@@ -21,6 +22,7 @@ LAYERS: list[tuple[str, ...]] = [
         "humanoid_srf.atomic_io",
         "humanoid_srf.disturbance",
         "humanoid_srf.dense_qp",
+        "humanoid_srf.progress",
     ),
     ("humanoid_srf.params",),
     ("humanoid_srf.lipm", "humanoid_srf.schedule", "humanoid_srf.yaw"),
