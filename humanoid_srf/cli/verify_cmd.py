@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import sys
@@ -15,24 +16,28 @@ from humanoid_srf.cli.common import (
     add_cache_arguments,
     add_config_arguments,
     add_engine_arguments,
+    add_progress_arguments,
     cache_from_arguments,
     check_output,
     check_output_dir,
     config_from_arguments,
     engine_from_arguments,
+    messages,
     parse_levels,
-    progress,
+    progress_bar,
     report_stream,
     write_output,
 )
 from humanoid_srf.feasibility.proofs import PROOFS
 from humanoid_srf.params import ConfigError
+from humanoid_srf.schedule import cycle_phases, stopping_phases
 
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
     from humanoid_srf.feasibility import Certificate
     from humanoid_srf.feasibility.robust import DisturbanceBox
     from humanoid_srf.params import WalkingConfig
+    from humanoid_srf.progress import Progress
 
 
 #: Exit code of ``verify --method random`` when no violation was found: evidence, not a proof.
@@ -96,18 +101,21 @@ def cmd_verify(args: argparse.Namespace) -> int:
     if args.json and args.export and args.json.resolve() == args.export.resolve():
         raise ConfigError("--export", f"is the path of --json ({str(args.json)!r}): name another directory")
     name, digest = config.robot.name, config.certificate_hash()[:12]
-    print(f"certifying {name} (certificate hash {digest}), method {args.method}", file=sys.stderr)
-    certificate = certify(
-        config,
-        method=args.method,
-        lps=args.lps,
-        seed=args.seed,
-        tol=args.tol,
-        progress=progress if args.verbose else None,
-        stopping=args.stopping,
-        disturbance=disturbance,
-        proof=args.proof,
-    )
+    messages(args)(f"certifying {name} (certificate hash {digest}), method {args.method}")
+    total = len(cycle_phases(config.mpc)) + (len(stopping_phases(config.mpc)) if args.stopping else 0)
+    with progress_bar(args, total, "verify", "transitions") as bar:
+        certificate = certify(
+            config,
+            method=args.method,
+            lps=args.lps,
+            seed=args.seed,
+            tol=args.tol,
+            progress=bar.note if args.verbose else None,
+            stopping=args.stopping,
+            disturbance=disturbance,
+            proof=args.proof,
+            tick=bar.update,
+        )
     with report_stream(args.json):
         print(summary_table(certificate))
     sys.stdout.flush()
@@ -123,23 +131,31 @@ def verify_turning(config: WalkingConfig, args: argparse.Namespace) -> int:
     later ``walk`` with a yaw command starts at once); with ``--json`` or ``--export`` it is computed
     afresh (the files need every transition's proof) and cached too.  Exit 0 when it holds, 1 when not."""
     from humanoid_srf.feasibility.export import export_transitions
-    from humanoid_srf.feasibility.turning import certify_turning
+    from humanoid_srf.feasibility.turning import certify_turning, turning_schedule
     from humanoid_srf.walking.gate import store_turning_certificate, turning_walk_certificate
 
     yaw_parameters = parse_levels(args.turning, "--turning")
     check_output(args.json, None, "--json", stdout=True)
     check_output_dir(args.export, "--export")
-    cache_dir = cache_from_arguments(args)
+    cache_dir, say = cache_from_arguments(args), messages(args)
     engine = engine_from_arguments(args)
     if args.json is None and args.export is None:
-        verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, progress, workers=engine)
+        meter = functools.partial(_meter, args)
+        verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, say, engine, meter)
         print(verdict.summary)
         return EXIT_OK if verdict.holds else EXIT_FAIL
     box = None if config.disturbance.is_zero else config.disturbance
-    certificate = certify_turning(
-        config, yaw_parameters, progress=progress, workers=engine, disturbance=box, proof=args.proof
-    )
-    verdict = store_turning_certificate(config, yaw_parameters, certificate, cache_dir, progress)
+    with _meter(args, len(turning_schedule(config, yaw_parameters)), "turning") as bar:
+        certificate = certify_turning(
+            config,
+            yaw_parameters,
+            progress=bar.note,
+            workers=engine,
+            disturbance=box,
+            proof=args.proof,
+            tick=bar.update,
+        )
+    verdict = store_turning_certificate(config, yaw_parameters, certificate, cache_dir, say)
     with report_stream(args.json):
         print(verdict.summary)
     sys.stdout.flush()
@@ -148,6 +164,11 @@ def verify_turning(config: WalkingConfig, args: argparse.Namespace) -> int:
         paths = export_transitions(certificate.certificates, certificate.names(), args.export, box)
         print(f"wrote {len(paths)} files to {args.export}", file=sys.stderr)
     return EXIT_OK if verdict.holds else EXIT_FAIL
+
+
+def _meter(args: argparse.Namespace, total: int, what: str) -> Progress:
+    """The bar of a certificate (transitions)."""
+    return progress_bar(args, total, what, "transitions")
 
 
 def register(subparsers: Subparsers) -> None:
@@ -203,5 +224,6 @@ def register(subparsers: Subparsers) -> None:
         "re-checks: the rows, and each block's proof (the witness, X_(t+1)'s polytope, or the vertices); "
         "examples/recheck_export.py re-checks a directory with scipy",
     )
-    p.add_argument("--verbose", action="store_true", help="progress messages on stderr")
+    p.add_argument("--verbose", action="store_true", help="a line per transition above the progress bar")
+    add_progress_arguments(p)
     p.set_defaults(func=cmd_verify)

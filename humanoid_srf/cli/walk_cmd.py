@@ -8,6 +8,7 @@ MuJoCo, Pinocchio and Rerun are imported inside :func:`cmd_walk` only, so that t
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import sys
@@ -44,6 +45,7 @@ from humanoid_srf.walking.settings import Push, check_yaw_rate
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
     from humanoid_srf.params import WalkingConfig
+    from humanoid_srf.progress import Progress
     from humanoid_srf.walking.loop import WalkSummary
 
 
@@ -175,9 +177,10 @@ def cmd_walk(args: argparse.Namespace) -> int:
     ).validate(config)
     cache, say = cache_from_arguments(args), messages(args)
     engine = engine_from_arguments(args)
+    meter = functools.partial(_meter, args)
     try:
-        verdict = require_certificate(config, cache, say)
-        theta = certified_turning(config, settings, cache, say, args.uncertified_turning, engine)
+        verdict = require_certificate(config, cache, say, meter)
+        theta = certified_turning(config, settings, cache, say, args.uncertified_turning, engine, meter)
     except CertificateRefusedError as refused:
         raise CommandError(str(refused), EXIT_FAIL) from None
     recorder, recording = None, pending_output(args.out)  # a temporary .rrd, renamed when closed
@@ -200,6 +203,11 @@ def cmd_walk(args: argparse.Namespace) -> int:
     if summary.interrupted:  # SIGINT: 130; main turns it into 143 when SIGTERM stopped the walk
         return EXIT_INTERRUPTED
     return EXIT_FAIL if summary.fell else EXIT_OK
+
+
+def _meter(args: argparse.Namespace, total: int, what: str) -> Progress:
+    """The bar of a certificate the walk computes first (transitions)."""
+    return progress_bar(args, total, what, "transitions")
 
 
 def _write_disturbance_plot(path: Path | None, summary: WalkSummary, name: str) -> None:

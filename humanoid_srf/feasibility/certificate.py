@@ -325,7 +325,7 @@ def summary_table(certificate: Certificate) -> str:
     """Human-readable table: one line per transition (dimension, vertices, facets, LPs, worst margin,
     verdict, time), and a last line with the overall verdict."""
     header = (
-        f"{'transition':<18}{'kind':<10}{'dim':>5}{'vertices':>10}{'facets':>8}{'LPs':>9}"
+        f"{'transition':<18}{'kind':<10}{'proof':<16}{'dim':>5}{'vertices':>10}{'facets':>8}{'LPs':>9}"
         f"{'worst margin':>14}{'verdict':>18}{'time [s]':>10}"
     )
     mpc = certificate.config.mpc
@@ -338,8 +338,9 @@ def summary_table(certificate: Certificate) -> str:
     ]
     for t in certificate.transitions:
         verdict = t.verdict if t.complete or t.verdict != Verdict.HOLDS else "holds (sampled)"
+        vertices = t.n_vertices if t.margin_bound is None else "-"
         lines.append(
-            f"{t.label:<18}{t.kind:<10}{t.dim if t.dim is not None else '-':>5}{t.n_vertices:>10}"
+            f"{t.label:<18}{t.kind:<10}{t.proof:<16}{t.dim if t.dim is not None else '-':>5}{vertices:>10}"
             f"{t.facets if t.facets is not None else '-':>8}{t.lps:>9}{_fmt_margin(t.worst_margin):>14}"
             f"{verdict:>18}{t.seconds:>10.3f}"
         )

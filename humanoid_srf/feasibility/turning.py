@@ -252,11 +252,12 @@ def certify_turning(
     disturbance: DisturbanceBox | None = None,
     proof: str = "auto",
     tol: float = TOL,
+    tick: Callable[[], None] | None = None,
 ) -> TurningCertificate:
     """Certify every transition of :func:`turning_schedule` (module docstring), on ``workers`` local
     processes or a Ray cluster (the one executor; the verdict does not depend on it), the cases that
     share a set in one job (:func:`turning_jobs`); ``disturbance``: robust SRF for that box too;
-    ``progress`` gets one line every 25 transitions and one per failure.
+    ``progress`` gets one line every 25 transitions and one per failure, ``tick`` a call per transition.
 
     Raises:
         HumanoidSRFError: a transition's computation crashed (a worker died, or a bug): no verdict.
@@ -272,6 +273,8 @@ def certify_turning(
         for index, cert in result:
             certificates[index] = cert
             done += 1
+            if tick is not None:
+                tick()
             if progress is not None and (done % 25 == 0 or not _holds(cert) or done == len(cases)):
                 elapsed = time.perf_counter() - start
                 eta = elapsed / done * (len(cases) - done)

@@ -375,7 +375,7 @@ def _robust(
         counterexample = _robust_counterexample(transition, blocks, decided)
         lps += 1
         reason = (
-            f"a vertex of W_kappa disturbed by a corner of D misses X_(t+1) by {counterexample.margin:.3e} m "
+            f"a point of W_kappa disturbed by a corner of D misses X_(t+1) by {counterexample.margin:.3e} m "
             f"({_state_only_violations(transition, counterexample.x_next, tol)})"
         )
     holds = all(r.holds for r in decided)
@@ -442,7 +442,7 @@ def _failure_reason(counterexample: Counterexample, tol: float) -> str:
     """Why (6) fails: the margin of the counterexample and the constraint groups relaxed at the optimum."""
     groups = ", ".join(g for g, val in counterexample.group_violations.items() if val > tol)
     return (
-        f"the successor of a vertex of W_kappa misses X_(t+1) by {counterexample.margin:.3e} m "
+        f"the successor of a point of W_kappa misses X_(t+1) by {counterexample.margin:.3e} m "
         f"(rows relaxed at the optimum: {groups})"
     )
 
@@ -481,6 +481,7 @@ def certify(
     phases: list[Phase] | None = None,
     stopping: bool = False,
     disturbance: DisturbanceBox | None = None,
+    tick: Callable[[], None] | None = None,
     **kwargs,
 ) -> Certificate:
     """Property (6) at every transition of the walking cycle (both sides), see the module docstring.
@@ -491,7 +492,8 @@ def certify(
     method draws all its directions from one ``numpy.random.default_rng(seed)``.  ``disturbance``
     (a :class:`~humanoid_srf.feasibility.robust.DisturbanceBox`) adds robust SRF and the certified
     disturbance radius at every transition (:mod:`~humanoid_srf.feasibility.robust`).  The transitions
-    share one :class:`~humanoid_srf.feasibility.library.SetLibrary` (unless ``library=`` is given).
+    share one :class:`~humanoid_srf.feasibility.library.SetLibrary` (unless ``library=`` is given);
+    ``tick`` is called once per transition certified (a progress bar's count).
     """
     start = time.perf_counter()
     rng = np.random.default_rng(seed)
@@ -518,6 +520,8 @@ def certify(
             **kwargs,
         )
         certs.append(cert)
+        if tick is not None:
+            tick()
         if progress is not None:
             progress(
                 f"{cert.label} {cert.kind}: {cert.verdict} ({'+'.join(cert.proofs) or method}), "

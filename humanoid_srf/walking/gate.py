@@ -19,6 +19,7 @@ contradicts its own summary is a cache miss: the configuration is certified agai
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import hmac
@@ -27,7 +28,7 @@ import json
 import os
 import secrets
 import stat
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -38,6 +39,8 @@ from humanoid_srf.executor import Engine
 from humanoid_srf.feasibility import certify, summary_table
 from humanoid_srf.feasibility.turning import TurningCertificate, certify_turning, turning_schedule
 from humanoid_srf.params import WalkingConfig, YawParameters
+from humanoid_srf.progress import Progress
+from humanoid_srf.schedule import cycle_phases, stopping_phases
 from humanoid_srf.walking.loop import Sink, WalkSettings, WalkSummary, walk
 
 
@@ -232,10 +235,29 @@ def _cached_verdict(
     return cached
 
 
+#: A progress bar for ``total`` units of work described by the string (e.g. the command's
+#: :func:`~humanoid_srf.cli.common.progress_bar`): the gate counts the transitions it certifies on it.
+Meter = Callable[[int, str], Progress]
+
+
+@contextlib.contextmanager
+def _metered(
+    meter: Meter | None, total: int, what: str, progress: Callable[[str], None] | None
+) -> Iterator[tuple[Callable[[], None] | None, Callable[[str], None] | None]]:
+    """``(tick, messages)`` for certifying ``total`` transitions: a bar's count and notes (messages
+    printed above it) when there is a meter, else no count and ``progress`` itself."""
+    if meter is None:
+        yield None, progress
+        return
+    with meter(total, what) as bar:
+        yield bar.update, (None if progress is None else bar.note)
+
+
 def walking_certificate(
     config: WalkingConfig,
     cache_dir: Path | None = None,
     progress: Callable[[str], None] | None = None,
+    meter: Meter | None = None,
 ) -> WalkingCertificate:
     """Certify ``config`` with the exact method, or reuse the cached verdict.
 
@@ -256,7 +278,9 @@ def walking_certificate(
     if progress:
         progress(f"certifying {config.robot.name} (certificate hash {digest[:12]}) with the exact method")
     box = None if config.disturbance.is_zero else config.disturbance
-    certificate = certify(config, method="exact", stopping=True, disturbance=box)
+    total = len(cycle_phases(config.mpc)) + len(stopping_phases(config.mpc))
+    with _metered(meter, total, "certificate", progress) as (tick, _):
+        certificate = certify(config, method="exact", stopping=True, disturbance=box, tick=tick)
     holds = certificate.holds and certificate.robust_holds is not False
     verdict = WalkingCertificate(config.robot.name, digest, holds, summary_table(certificate), version)
     if path is not None and key is not None:
@@ -291,6 +315,7 @@ def certified_turning(
     progress: Callable[[str], None] | None = None,
     uncertified: bool = False,
     workers: Engine = 1,
+    meter: Meter | None = None,
 ) -> tuple[float, ...] | None:
     """Theta when the walk turns and its certificate of turning holds (what ``walk``'s
     ``turning_certified`` takes): read from the cache, or computed there on first use
@@ -304,7 +329,7 @@ def certified_turning(
         if progress:
             progress("--uncertified-turning: walking with turned steps the certificate does not cover")
         return None
-    verdict = turning_walk_certificate(config, settings.yaw, cache_dir, progress, workers)
+    verdict = turning_walk_certificate(config, settings.yaw, cache_dir, progress, workers, meter)
     if not verdict.holds:
         raise CertificateRefusedError(verdict)
     return settings.yaw.levels
@@ -316,6 +341,7 @@ def turning_walk_certificate(
     cache_dir: Path | None = None,
     progress: Callable[[str], None] | None = None,
     workers: Engine = 1,
+    meter: Meter | None = None,
 ) -> WalkingCertificate:
     """Certify turning (every transition of Theta, walking and stopping,
     :func:`~humanoid_srf.feasibility.turning.certify_turning`, on ``workers``; robust SRF too for the
@@ -333,9 +359,11 @@ def turning_walk_certificate(
             "cached once computed)"
         )
     box = None if config.disturbance.is_zero else config.disturbance
-    certificate = certify_turning(
-        config, yaw_parameters, stopping=True, progress=progress, workers=workers, disturbance=box
-    )
+    total = len(turning_schedule(config, yaw_parameters))
+    with _metered(meter, total, "turning", progress) as (tick, say):
+        certificate = certify_turning(
+            config, yaw_parameters, progress=say, workers=workers, disturbance=box, tick=tick
+        )
     return store_turning_certificate(config, yaw_parameters, certificate, cache_dir, progress)
 
 
@@ -363,9 +391,10 @@ def require_certificate(
     config: WalkingConfig,
     cache_dir: Path | None = None,
     progress: Callable[[str], None] | None = None,
+    meter: Meter | None = None,
 ) -> WalkingCertificate:
     """:func:`walking_certificate`, raising :class:`CertificateRefusedError` unless it holds."""
-    verdict = walking_certificate(config, cache_dir, progress)
+    verdict = walking_certificate(config, cache_dir, progress, meter)
     if not verdict.holds:
         raise CertificateRefusedError(verdict)
     if progress:
