@@ -50,7 +50,7 @@ def test_a_basis_that_is_not_optimal_gives_an_upper_bound_and_no_lower_bound() -
 
 def test_exact_margin_agrees_with_the_float_margin_on_talos() -> None:
     config = preset("talos")
-    cert = certify_transition(config, cycle_phases(config.mpc)[0])
+    cert = certify_transition(config, cycle_phases(config.mpc)[0], proof="vertices")
     assert cert.verdict == "holds"
     assert len(cert.vertices) > 0  # the loop below checks something
     transition = cert.transition

@@ -210,19 +210,19 @@ def test_verify_writes_nothing_when_refused_and_json_to_stdout(tmp_path: Path, m
 
 
 def test_an_lp_failure_is_a_refused_verdict(tmp_path: Path, monkeypatch, capsys) -> None:
-    """A margin LP that fails is the verdict ``error`` of its transition ("refused: ... LP failed at
+    """An LP over W that fails is the verdict ``error`` of its transition ("refused: ... failed at
     transition ..."), exit 1, the outputs complete; never a RuntimeError."""
-    from humanoid_srf.feasibility import margin
+    from humanoid_srf.feasibility import lifted
 
-    def failing(self, v):
-        raise LPFailedError("margin LP failed (error)")
+    def failing(self, c):
+        raise LPFailedError("LP over W failed (error)")
 
-    monkeypatch.setattr(margin.MarginLP, "solve", failing)
+    monkeypatch.setattr(lifted.LiftedSet, "_maximum", failing)
     out_json = tmp_path / "c.json"
     code = main(["verify", "--preset", "hrp2", "--json", str(out_json), "--export", str(tmp_path / "npz")])
     out, err = capsys.readouterr()
     assert code == 1
-    assert "refused: margin LP failed (error) at transition right:0/2" in out
+    assert "refused: LP over W failed (error) at transition right:0/2" in out
     assert "DOES NOT HOLD" in out and "Traceback" not in err
     data = json.loads(out_json.read_text())
     assert {t["verdict"] for t in data["transitions"]} == {"error"}

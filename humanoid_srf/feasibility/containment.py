@@ -28,8 +28,11 @@ from humanoid_srf.feasibility.library import FeasibleSet, StatePolytope
 __all__ = ["FACET_SLACK", "ContainmentProof", "prove_by_containment"]
 
 #: Every facet of X_(t+1)'s polytope P lies this far above its bound (unit-box units of X): more than
-#: the rounding of a tight transition's LP bounds (~1e-11), far less than the membership tolerance.
-FACET_SLACK = 1e-10
+#: the rounding of a tight transition's LP bounds (~1e-13 with polished duals; the facets of P and the
+#: successor image of a tight transition touch), and small enough that P's vertices, this far outside
+#: X, are members of X well within the tolerance (1e-11 gives margins of ~1e-10 m; 1e-10 up to 7e-10 m
+#: on the certificate of turning of Theta = {-0.1, 0, 0.1}; 1e-12 lets the rounding win on hrp2).
+FACET_SLACK = 1e-11
 #: A facet's bound above its offset by at most this is solved again at a strict LP tolerance
 #: (:meth:`~humanoid_srf.feasibility.lifted.LiftedSet.refined_maximum`) before it counts as exceeded.
 REFINE_BAND = 1e-7

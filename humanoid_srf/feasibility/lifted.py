@@ -202,8 +202,8 @@ class LiftedSet:
             self._zmax, self._given = None, False  # a point beyond the assumed bounds: solve them
             self._status = None
         value = -float(res.value)
+        lam = np.maximum(-lp.row_duals(), 0.0)  # before any other solve on this model
         zmax = self.z_bounds()
-        lam = np.maximum(-lp.row_duals(), 0.0)
         dual = self._dual_bound(c, lam, zmax)
         polished = _polished_duals(self.A, c, lam)
         if polished is not None:
@@ -219,18 +219,16 @@ class LiftedSet:
 
 
 def _polished_duals(A: np.ndarray, c: np.ndarray, lam: np.ndarray) -> np.ndarray | None:
-    """The duals of the rows HiGHS made active, solved again by least squares (``A_B^T lam_B = c``):
-    HiGHS stops at a dual feasibility tolerance of ~1e-9, which times ``max|z|`` loosens the bound by
-    up to 1e-7; the polished duals leave a residual of ~1e-15.  None when some polished dual is
-    negative (then it is no certificate)."""
+    """The duals of the rows HiGHS made active, solved again by least squares (``A_B^T lam_B = c``)
+    and clipped at 0 (any ``lam >= 0`` gives a valid bound): HiGHS stops at a dual feasibility
+    tolerance of ~1e-9, which times ``max|z|`` loosens the bound by up to 1e-7; the polished duals
+    leave a residual of ~1e-15.  None when no row is active."""
     active = np.flatnonzero(lam > 0.0)
     if not len(active):
         return None
     solution, *_ = np.linalg.lstsq(A[active].T, c, rcond=None)
-    if np.any(solution < 0.0):
-        return None
     out = np.zeros_like(lam)
-    out[active] = solution
+    out[active] = np.maximum(solution, 0.0)
     return out
 
 
