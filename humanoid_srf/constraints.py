@@ -13,7 +13,7 @@ Layout of ``U`` (21), see :class:`ULayout`
     each axis, plus the first predicted footstep at a foot switch: that footstep becomes the new support
     foot, so it is applied to the system exactly then.
 
-Choices the paper leaves open (each explicit, see :mod:`humanoid_srf.params` and the README)
+Choices the paper leaves open (each explicit: :mod:`humanoid_srf.params`, the docs' formulation page)
     * Samples carrying (10)-(11): ``mpc.constraint_samples``.  ``"0..N"`` (default) constrains the
       current CoP and CoM too.  ``"1..N"`` (the literal reading of (22)-(23)) leaves the direction
       ``(x, u_0) = t (-A^-1 B, 1)`` free in each axis: it changes nothing at sample 1 and later, so W and
@@ -322,7 +322,8 @@ def turned_step_region(config: WalkingConfig, from_side: Side, increment: float)
     the extra reach of the turned sole towards the stance foot along that normal.  The other edges
     bound the reach of the leg, i.e. where the foot *centre* may go, which turning the sole about that
     centre does not change: they stay (moving them in as well breaks (6) at the new-step transitions
-    of an outward first step, issue 11).  ``increment == 0`` is :func:`step_region` itself."""
+    of an outward first step, ``benchmarks/outward_yaw.py``).  ``increment == 0`` is
+    :func:`step_region` itself."""
     region = step_region(config, from_side)
     if increment == 0.0:
         return region

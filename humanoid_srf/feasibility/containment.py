@@ -25,7 +25,7 @@ import numpy as np
 
 from humanoid_srf.feasibility.library import FeasibleSet, StatePolytope
 
-__all__ = ["FACET_SLACK", "ContainmentProof", "prove_by_containment"]
+__all__ = ["FACET_SLACK", "ContainmentProof", "prove_by_containment", "search_counterexamples"]
 
 #: Every facet of X_(t+1)'s polytope P lies this far above its bound (unit-box units of X): more than
 #: the rounding of a tight transition's LP bounds (~1e-13 with polished duals; the facets of P and the
@@ -116,3 +116,21 @@ def prove_by_containment(
             points[i] = found.z
     support = np.abs(polytope.normals) @ half_widths
     return ContainmentProof(polytope, bounds, points, support, lifted.solves - before)
+
+
+def search_counterexamples(
+    current: FeasibleSet, following: FeasibleSet, Mz: np.ndarray, c: np.ndarray, directions: np.ndarray
+) -> list[np.ndarray]:
+    """Points of W_t whose successor may leave X_(t+1), found without X_(t+1)'s polytope: for each
+    direction ``a`` (the facet normals of the block's other sets), the maximum of ``a . x'`` over the
+    successor image of W_t against the maximum of ``a . x`` over X_(t+1) (an LP each); a maximiser that
+    exceeds it is a candidate (most exceeded first).  A proposal only: the caller decides each by its
+    margin (8), so the LPs' tolerances cannot make a false counterexample."""
+    found = []
+    n_z_next = following.lifted.n_z
+    for a in np.unique(directions, axis=0):
+        image = current.lifted.lp_maximum(a @ Mz)
+        top = following.lifted.lp_maximum(np.r_[a, np.zeros(n_z_next - len(a))])
+        if image.z is not None and image.value + float(a @ c) > top.value + 1e-12:
+            found.append((image.value + float(a @ c) - top.value, image.z))
+    return [z for _, z in sorted(found, key=lambda pair: -pair[0])]

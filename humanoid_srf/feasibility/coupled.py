@@ -2,7 +2,8 @@
 
 A hull of the points found (:mod:`~humanoid_srf.feasibility.exact`, qhull) breaks on the coupled
 sets: in dimension 8-10 they are nearly products of the per-axis polytopes, with many vertices and
-few facets, each facet carrying dozens of nearly coplanar points (``/work/shared/notes/coupled_hulls.md``).
+few facets, each facet carrying dozens of nearly coplanar points, where qhull and cdd in floating point
+fail (the certificate page of the docs).
 This module never builds a hull of points.  It works from the outside, with an *exact* polytope:
 
 1. :func:`~humanoid_srf.feasibility.polytope.bounding_box` and
@@ -24,7 +25,7 @@ This module never builds a hull of points.  It works from the outside, with an *
 5. Repeat 3-4 until every vertex of ``P`` is a member: then ``P = W_kappa`` up to ``MEMBER_TOL``
    (every vertex of P lies within it of W_kappa, and W_kappa lies in P).
 
-The tolerance chain (see also the README's verifier section): the margins of (6) are computed at
+The tolerance chain (see also the certificate page of the docs): the margins of (6) are computed at
 *every vertex of P*, the LP-proven outer polytope, so their maximum bounds the margin over W_kappa
 from above (the margin is convex in v) -- no facet tolerance can hide a violation.  ``MEMBER_TOL``
 only says how far outside W_kappa (in metres of the rows (2)) a vertex reported as a point of W_kappa

@@ -48,14 +48,19 @@ class ExactMargin:
         return math.nextafter(self.lower, math.inf) >= self.upper
 
 
+_ZERO = flint.fmpq(0)
+
+
 def _q(x: float) -> flint.fmpq:
+    if not x:
+        return _ZERO  # most entries of the rows are zeros: one shared rational
     n, d = float(x).as_integer_ratio()
     return flint.fmpq(n, d)
 
 
 def _qmat(a: np.ndarray) -> flint.fmpq_mat:
     a = np.atleast_2d(np.asarray(a, dtype=float))
-    return flint.fmpq_mat(a.shape[0], a.shape[1], [_q(x) for x in a.ravel()])
+    return flint.fmpq_mat(a.shape[0], a.shape[1], [_q(x) for x in a.ravel().tolist()])
 
 
 def _fraction(q: flint.fmpq) -> Fraction:
@@ -96,7 +101,7 @@ class ExactRows:
     ) -> ExactRows:
         A = np.hstack([np.asarray(F_next, float), -np.ones((F_next.shape[0], 1))])
         return cls(
-            A=[[_q(x) for x in row] for row in A],
+            A=[[_q(x) for x in row] for row in A.tolist()],
             A_mat=_qmat(A),
             E_next=_qmat(E_next),
             d_next=_qmat(np.reshape(d_next, (-1, 1))),

@@ -154,6 +154,10 @@ class FeasibleSet:
     def mirror(self) -> bool:
         return isinstance(self.lifted, MirroredSet)
 
+    def has_state_polytope(self, slack: float = 0.0, member_tol: float = MEMBER_TOL) -> bool:
+        """Whether :meth:`state_polytope` is already computed (then it costs nothing)."""
+        return (slack, member_tol) in self._entry.polytopes
+
     def state_polytope(self, slack: float = 0.0, member_tol: float = MEMBER_TOL) -> StatePolytope:
         """X (its cuts raised by ``slack``, see :meth:`_Entry.state_polytope`) in this set's
         coordinates."""
@@ -168,6 +172,18 @@ class SetLibrary:
 
     mirror: bool = True
     _entries: dict[str, _Entry] = field(default_factory=dict, repr=False)
+    _normals: dict[str, list[np.ndarray]] = field(default_factory=dict, repr=False)
+
+    def remember_normals(self, block: str, normals: np.ndarray, signs: np.ndarray) -> None:
+        """Keep the facet normals of the last state polytope of ``block`` (and their mirror images,
+        ``signs`` on the state): the directions :meth:`normals` offers the search for counterexamples
+        of the block's next transitions (the sets of one block differ little from phase to phase)."""
+        self._normals[block] = [normals, normals * signs]
+
+    def normals(self, block: str) -> np.ndarray | None:
+        """The normals remembered for ``block`` (None when none is)."""
+        known = self._normals.get(block)
+        return None if not known else np.vstack(known)
 
     def feasible_set(
         self, A: np.ndarray, d: np.ndarray, n_state: int, signs: np.ndarray, zmax: np.ndarray | None = None

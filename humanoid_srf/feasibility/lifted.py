@@ -71,6 +71,7 @@ class LiftedSet:
     _zmax: np.ndarray | None = field(default=None, repr=False)
     _points: list[np.ndarray] = field(default_factory=list, repr=False)
     _memo: dict[bytes, Maximum] = field(default_factory=dict, repr=False)
+    _raw: dict[bytes, Maximum] = field(default_factory=dict, repr=False)
     _status: tuple[str, str] | None = field(default=None, repr=False)
     _strict: LinearProgram | None = field(default=None, repr=False)
     _given: bool = field(default=False, repr=False)
@@ -175,6 +176,24 @@ class LiftedSet:
             cached = self._memo[key] = self._maximum(np.asarray(cost, dtype=float))
         return cached
 
+    def lp_maximum(self, cost: np.ndarray) -> Maximum:
+        """``max cost^T z`` by the LP alone: its value and maximiser, no rigorous bound (``bound`` is the
+        LP value), for proposals that are decided otherwise; memoised (a rigorous :meth:`maximum` of
+        the same cost answers it too)."""
+        key = (np.ascontiguousarray(cost, dtype=float) + 0.0).tobytes()
+        cached = self._memo.get(key) or self._raw.get(key)
+        if cached is not None:
+            return cached
+        res = self.solve(-np.asarray(cost, dtype=float))
+        if res.status is LPStatus.UNBOUNDED:
+            found = Maximum(np.inf, np.inf, None)
+        elif not res.optimal:
+            raise LPFailedError(f"LP over W failed ({res.status.value})")
+        else:
+            found = Maximum(-float(res.value), -float(res.value), res.z)
+        self._raw[key] = found
+        return found
+
     def refined_maximum(self, cost: np.ndarray) -> Maximum:
         """:meth:`maximum`, solved again from scratch at :data:`STRICT_TOLERANCE` on a model of its own:
         the tighter of the two rigorous bounds (for a bound that decides a proof by less than the LP
@@ -272,6 +291,9 @@ class MirroredSet:
 
     def refined_maximum(self, cost: np.ndarray) -> Maximum:
         return self._mirror(self.base.refined_maximum(np.asarray(cost, dtype=float) * self.signs))
+
+    def lp_maximum(self, cost: np.ndarray) -> Maximum:
+        return self._mirror(self.base.lp_maximum(np.asarray(cost, dtype=float) * self.signs))
 
     def _mirror(self, found: Maximum) -> Maximum:
         return Maximum(found.bound, found.value, None if found.z is None else found.z * self.signs)

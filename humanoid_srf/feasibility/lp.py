@@ -6,8 +6,9 @@ presolve off, so that a re-solve after :meth:`LinearProgram.set_cost` or :meth:`
 starts from the previous optimal basis (hot start) and the answer is always a *basic* solution, i.e. a
 vertex of the feasible set when it is bounded (Section III of the paper).
 
-No global state: every instance owns its solver.  Only one thread is used per instance (see
-``/work/shared/notes/stack_facts.md``: setting ``threads`` on a second instance breaks ``run()``).
+No global state: every instance owns its solver.  Only one thread is used per instance: setting
+``threads`` on a second instance made its later ``run()`` calls return "Not Set" (measured with highspy
+1.11).
 """
 
 from __future__ import annotations

@@ -143,7 +143,9 @@ class MarginLP:
         tightest of each bound kept); None when no solve gives a basis."""
         rhs = self.d_next - self.E_next @ self.successor(v)
         upper, lower, found = float("inf"), float("-inf"), False
-        for lp, cold in ((self._lp, False), (self._fallback().lp, True), (self._strict(), True)):
+        models = ((lambda: self._lp, False), (lambda: self._fallback().lp, True), (self._strict, True))
+        for model, cold in models:  # the other models are built only when the first basis is not exact
+            lp = model()
             lp.set_row_upper(rhs)
             if not lp.solve(cold=cold).optimal:
                 continue

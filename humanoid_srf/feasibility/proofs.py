@@ -19,6 +19,7 @@ counterexample with the other blocks, and the same for robust SRF.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,7 +27,12 @@ import numpy as np
 from humanoid_srf.constraints import Transition
 from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.feasibility.certificate import BlockResult
-from humanoid_srf.feasibility.containment import ContainmentProof, prove_by_containment
+from humanoid_srf.feasibility.containment import (
+    FACET_SLACK,
+    ContainmentProof,
+    prove_by_containment,
+    search_counterexamples,
+)
 from humanoid_srf.feasibility.library import FeasibleSet, SetLibrary
 from humanoid_srf.feasibility.lifted import SetStatus
 from humanoid_srf.feasibility.margin import MarginLP
@@ -36,7 +42,7 @@ from humanoid_srf.feasibility.vertex_proof import vertex_block
 from humanoid_srf.feasibility.witness import Candidate, WitnessProof, WitnessRows, prove_by_witness
 from humanoid_srf.lipm import STATE_DIM
 
-__all__ = ["PROOFS", "BlockOutcome", "ProofContext", "RobustOutcome", "prove_block"]
+__all__ = ["PROOFS", "BlockOutcome", "ProofContext", "RobustOutcome", "prove_blocks"]
 
 #: The proof choices of the verifier: ``auto`` (witness, then containment, then vertices),
 #: ``facets`` (containment, then vertices) and ``vertices`` (the vertex proof alone).
@@ -133,44 +139,116 @@ def _sets(ctx: ProofContext, block: Block) -> tuple[FeasibleSet, FeasibleSet]:
     return current, following
 
 
-def prove_block(ctx: ProofContext, block: Block, point_only: bool = False) -> BlockOutcome:
-    """The first proof that decides the block (module docstring); its ``lps`` are the LPs this block
-    made the library solve (a set's shared work is paid by the first transition that needs it), plus
-    the margin LPs at counterexamples and the vertex proof's own.  ``point_only``: another block
-    already refutes (6); only the structure of this one is checked and a point of it given (to
-    assemble the counterexample), without a proof (``proof = "none"``)."""
-    before = ctx.library.lps
-    outcome, extra = _decide(ctx, block, point_only)
-    outcome.lps = ctx.library.lps - before + extra
-    outcome.block = block
-    return outcome
+def prove_blocks(ctx: ProofContext, blocks: list[Block]) -> list[BlockOutcome]:
+    """The outcome of every block of a transition, the cheapest work first across blocks: the
+    structure and the witness of each; then the search for a counterexample where the witness did not
+    decide; then the containment and the vertices for what is still open.  Once one block refutes (6)
+    the others only give a point (``proof = "none"``): the transition fails whatever they are."""
+    provers = [_Prover(ctx, block) for block in blocks]
+    for prover in provers:
+        prover.run(prover.start)
+    for prover in provers:
+        if prover.open and not any(p.refutes for p in provers):
+            prover.run(prover.search)
+    for prover in provers:
+        if prover.open:
+            prover.run(prover.point if any(p.refutes for p in provers) else prover.prove)
+    return [prover.finished() for prover in provers]
 
 
-def _decide(ctx: ProofContext, block: Block, point_only: bool) -> tuple[BlockOutcome, int]:
-    current, following = _sets(ctx, block)
-    structural = _structure(block, current)
-    if structural is not None:
-        return structural, 0
-    if point_only:
-        point = _any_point(block, current)
-        return BlockOutcome(
-            block.name, "none", SetStatus.BOUNDED, "", False, float("nan"), point, False, 0
+@dataclass
+class _Prover:
+    """One block of a transition through the stages of :func:`prove_blocks`; ``lps`` counts the LPs
+    its stages made the library solve (a set's shared work is paid by the first transition that needs
+    it), plus the margin LPs at counterexamples and the vertex proof's own."""
+
+    ctx: ProofContext
+    block: Block
+    outcome: BlockOutcome | None = None
+    lps: int = 0
+
+    def __post_init__(self) -> None:
+        self.current, self.following = _sets(self.ctx, self.block)
+
+    @property
+    def open(self) -> bool:
+        return self.outcome is None
+
+    @property
+    def refutes(self) -> bool:
+        return self.outcome is not None and self.outcome.violated
+
+    def run(self, stage: Callable[[], tuple[BlockOutcome | None, int]]) -> None:
+        before = self.ctx.library.lps
+        self.outcome, extra = stage()
+        self.lps += self.ctx.library.lps - before + extra
+
+    def finished(self) -> BlockOutcome:
+        assert self.outcome is not None
+        self.outcome.lps, self.outcome.block = self.lps, self.block
+        return self.outcome
+
+    def start(self) -> tuple[BlockOutcome | None, int]:
+        """The structure of W_t, then the witness (proof ``auto``)."""
+        structural = _structure(self.block, self.current)
+        if structural is not None or self.ctx.proof == "vertices" or self.ctx.candidate is None:
+            return structural, 0
+        return _from_witness(
+            self.ctx, self.block, self.current, _witness(self.ctx, self.block, self.current)
         ), 0
-    extra = 0
-    if ctx.proof != "vertices":
-        if ctx.candidate is not None:
-            decided = _from_witness(ctx, block, current, _witness(ctx, block, current))
-            if decided is not None:
-                return decided, 0
-        containment = prove_by_containment(
-            current, following, _block_Mz(ctx, block), block.c, ctx.half_widths(block), ctx.tol
-        )
-        if containment is not None:
-            decided, extra = _from_containment(ctx, block, current, containment)
-            if decided is not None:
-                return decided, extra
-    outcome = _from_vertices(ctx, block)
-    return outcome, extra + outcome.lps
+
+    def search(self) -> tuple[BlockOutcome | None, int]:
+        """A counterexample along known facet normals, when X_(t+1)'s polytope is not computed yet."""
+        if self.ctx.proof == "vertices" or self.following.has_state_polytope(FACET_SLACK, self.ctx.tol / 2):
+            return None, 0
+        return _search(self.ctx, self.block, self.current, self.following)
+
+    def point(self) -> tuple[BlockOutcome | None, int]:
+        point = _any_point(self.block, self.current)
+        return BlockOutcome(
+            self.block.name, "none", SetStatus.BOUNDED, "", False, float("nan"), point, False, 0
+        ), 0
+
+    def prove(self) -> tuple[BlockOutcome | None, int]:
+        """The containment in X_(t+1), then the vertices."""
+        ctx, block, extra = self.ctx, self.block, 0
+        if ctx.proof != "vertices":
+            containment = prove_by_containment(
+                self.current, self.following, _block_Mz(ctx, block), block.c, ctx.half_widths(block), ctx.tol
+            )
+            if containment is not None:
+                ctx.library.remember_normals(block.name, containment.polytope.normals, _state_signs(block))
+                decided, extra = _from_containment(ctx, block, self.current, containment)
+                if decided is not None:
+                    return decided, extra
+        outcome = _from_vertices(ctx, block)
+        return outcome, extra + outcome.lps
+
+
+def _state_signs(block: Block) -> np.ndarray:
+    return np.where(block.state_cols >= 3, -1.0, 1.0)
+
+
+def _search(
+    ctx: ProofContext, block: Block, current: FeasibleSet, following: FeasibleSet
+) -> tuple[BlockOutcome | None, int]:
+    """A counterexample found before X_(t+1)'s polytope is computed, along the facet normals of the
+    block's other sets (:func:`~humanoid_srf.feasibility.containment.search_counterexamples`): the
+    first candidate whose margin (8) exceeds the tolerance refutes the block (three candidates at
+    most); None when none does.  Also the margin LPs it took."""
+    directions = ctx.library.normals(block.name)
+    if directions is None:
+        return None, 0
+    lps = 0
+    for z in search_counterexamples(current, following, _block_Mz(ctx, block), block.c, directions)[:3]:
+        v = z[block.projection]
+        margin, solves = _margin_at(block, v, ctx.tol)
+        lps += solves
+        if margin > ctx.tol:
+            return BlockOutcome(
+                block.name, "search", SetStatus.BOUNDED, "", False, margin, (v, z), True, 0
+            ), lps
+    return None, lps
 
 
 def _structure(block: Block, current: FeasibleSet) -> BlockOutcome | None:

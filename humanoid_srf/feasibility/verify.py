@@ -54,7 +54,7 @@ from humanoid_srf.feasibility.proofs import (
     ProofContext,
     RobustOutcome,
     outcome_of_vertices,
-    prove_block,
+    prove_blocks,
 )
 from humanoid_srf.feasibility.robust import DisturbanceBox, RobustTransition, robust_block
 from humanoid_srf.feasibility.vertex_proof import vertex_block
@@ -176,9 +176,7 @@ def certify_transition(
             ctx = _context(config, transition, library or SetLibrary(), proof, tol, box, hull_tol)
             ctx.max_vertices, ctx.max_facets = max_vertices, max_facets
             candidate = ctx.candidate
-            outcomes = []
-            for block in blocks:  # once a block refutes (6), the others only give a point
-                outcomes.append(prove_block(ctx, block, point_only=any(o.violated for o in outcomes)))
+            outcomes = prove_blocks(ctx, blocks)
         else:
             rng = rng if rng is not None else np.random.default_rng(seed)
             outcomes, curve = _random_outcomes(blocks, lps, rng, progress, tol, box)
@@ -232,7 +230,7 @@ def _context(
 def _shift_can_hold(config: WalkingConfig) -> bool:
     """Whether the shifted plan can prove (6): with the CoM at rest at N (a fixed point of (15)), or
     with rows tightened for a box; not with (13) alone, whose terminal set drifts under (15) (the
-    formulation choices of the README), so the witness would only cost its LPs."""
+    formulation page of the docs), so the witness would only cost its LPs."""
     return config.mpc.terminal == "rest" or not config.disturbance.is_zero
 
 

@@ -32,6 +32,7 @@ transition's margin keeps its meaning.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -208,11 +209,10 @@ def witness_rows(transition: Transition, candidate: Candidate) -> WitnessRows:
 
 @dataclass
 class WitnessProof:
-    """The witness proof on one block: per row of t+1 (``rows``, indices of the inequality form), a
-    rigorous upper bound of its residual over W_t (``bounds``, without the error) and the support of
-    its error coefficients on the box (``support``, 0 without a box)."""
+    """The witness proof on one block: per row of the block at t+1, a rigorous upper bound of its
+    residual over W_t (``bounds``, without the error) and the support of its error coefficients on the
+    box (``support``, 0 without a box)."""
 
-    rows: np.ndarray
     bounds: np.ndarray
     support: np.ndarray
     lps: int
@@ -248,31 +248,54 @@ def prove_by_witness(
     half_widths: np.ndarray,
 ) -> WitnessProof:
     """Bound every row ``Cz z + Cw w + const`` of one block over its W_t (``fset``, rows ``A_t z <=
-    d_t``): by a row of t when its coefficients are that row's (module docstring), else by a rigorous
-    LP maximum; ``half_widths`` the box's half-widths on the block's state coordinates."""
+    d_t``): by a row of t when its coefficients are that row's (module docstring, :func:`row_matches`),
+    else by a rigorous LP maximum; ``half_widths`` the box's half-widths on the block's state
+    coordinates."""
     lifted = fset.lifted
     before = lifted.solves
-    bounds = np.empty(len(const))
-    scale = np.maximum(np.max(np.abs(Cz), axis=1), 1.0)
-    diff = np.max(np.abs(Cz[:, None, :] - A_t[None, :, :]), axis=2) if len(A_t) else np.zeros((len(Cz), 0))
+    bounds = _matched_bounds(lifted.z_bounds, Cz, A_t, d_t)
     for r, c in enumerate(Cz):
-        matches = np.flatnonzero(diff[r] <= MATCH_TOL * scale[r])
         if not np.any(c):
-            bound = 0.0
-        elif len(matches):
-            bound = min(_row_bound(lifted.z_bounds(), c, A_t[j], float(d_t[j])) for j in matches)
-        else:
-            bound = lifted.maximum(c).bound
-        bounds[r] = bound + const[r]
+            bounds[r] = 0.0
+        elif not np.isfinite(bounds[r]):
+            bounds[r] = lifted.maximum(c).bound
     support = np.abs(Cw) @ half_widths
-    return WitnessProof(np.arange(len(const)), bounds, support, lifted.solves - before)
+    return WitnessProof(bounds + const, support, lifted.solves - before)
 
 
-def _row_bound(zmax: np.ndarray, c: np.ndarray, a: np.ndarray, d: float) -> float:
-    """``c . z <= d + sum |c - a| max|z|`` on ``{a . z <= d}``, ``max|z|`` over W (exact when c = a)."""
-    gap = np.abs(c - a)
-    if not np.any(gap):
-        return d
-    with np.errstate(invalid="ignore"):
-        slack = float(np.sum(np.where(gap > 0.0, gap * zmax, 0.0)))
-    return d + slack * (1.0 + 1e-14) + 1e-14 * (abs(d) + 1.0)
+def _matched_bounds(
+    zmax: Callable[[], np.ndarray], C: np.ndarray, A: np.ndarray, d: np.ndarray
+) -> np.ndarray:
+    """Per row of ``C``, the least bound ``d_j + sum |C_r - A_j| max|z|`` over the rows ``A_j`` it
+    matches (:func:`row_matches`; exactly ``d_j`` for an exact match, and ``zmax()`` is asked only
+    when some match is not exact), ``inf`` where it matches none."""
+    pairs = [(r, j) for r, found in enumerate(row_matches(C, A)) for j in found]
+    out = np.full(len(C), np.inf)
+    if not pairs:
+        return out
+    rows, cols = np.array(pairs).T
+    gaps = np.abs(C[rows] - A[cols])
+    bound = d[cols].astype(float)
+    inexact = np.any(gaps > 0.0, axis=1)
+    if np.any(inexact):
+        with np.errstate(invalid="ignore"):
+            slack = np.sum(np.where(gaps[inexact] > 0.0, gaps[inexact] * zmax(), 0.0), axis=1)
+        bound[inexact] += slack * (1.0 + 1e-14) + 1e-14 * (np.abs(bound[inexact]) + 1.0)
+    np.minimum.at(out, rows, bound)
+    return out
+
+
+def row_matches(C: np.ndarray, A: np.ndarray) -> list[list[int]]:
+    """For each row of ``C``, the rows of ``A`` equal to it within :data:`MATCH_TOL` (relative to its
+    largest coefficient): found by rounding both to that grid (a pair straddling a grid line is missed,
+    and costs an LP instead), then checked."""
+    scale = np.maximum(np.max(np.abs(C), axis=1), 1.0) if len(C) else np.zeros(0)
+    grid = MATCH_TOL * float(np.max(scale, initial=1.0))
+    index: dict[bytes, list[int]] = {}
+    for j, key in enumerate(np.round(A / grid).astype(np.int64)):
+        index.setdefault(key.tobytes(), []).append(j)
+    out = []
+    for r, key in enumerate(np.round(C / grid).astype(np.int64)):
+        found = index.get(key.tobytes(), [])
+        out.append([j for j in found if np.max(np.abs(C[r] - A[j])) <= MATCH_TOL * scale[r]])
+    return out
