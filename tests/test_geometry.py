@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from humanoid_srf.walking.geometry import convex_hull, outside_distance, sole_rectangle, support_polygon
+from humanoid_srf.walking.geometry import (
+    convex_hull,
+    outside_distance,
+    polygon_distance,
+    sole_rectangle,
+    support_polygon,
+)
 
 HL, HW = 0.1, 0.05  # half length, half width of the soles used here
 
@@ -83,3 +89,76 @@ def test_outside_distance_near_a_corner_is_the_largest_edge_distance():
     square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
     assert outside_distance(np.array([2.0, 2.0]), square) == pytest.approx(1.0, abs=1e-15)
     assert outside_distance(np.array([1.5, 3.0]), square) == pytest.approx(2.0, abs=1e-15)
+
+
+# The per-edge formulas the vectorised functions replaced, one vertex and one edge at a time: the
+# functions must give the same numbers to the last bit (the golden walk depends on them).
+def _reference_polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
+    for poly, other in ((a, b), (b, a)):
+        edges = np.roll(poly, -1, axis=0) - poly
+        normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
+        if any(np.all((other - p) @ n > 0.0) for n, p in zip(normals, poly, strict=True)):
+            break
+    else:
+        return 0.0
+
+    def point_segment(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> float:
+        d = s1 - s0
+        t = float(np.clip((p - s0) @ d / (d @ d), 0.0, 1.0))
+        return float(np.linalg.norm(p - (s0 + t * d)))
+
+    return min(
+        point_segment(p, s0, s1)
+        for poly, other in ((a, b), (b, a))
+        for p in poly
+        for s0, s1 in zip(other, np.roll(other, -1, axis=0), strict=True)
+    )
+
+
+def _reference_outside_distance(point: np.ndarray, polygon: np.ndarray) -> float:
+    worst = -np.inf
+    for a, b in zip(polygon, np.roll(polygon, -1, axis=0), strict=True):
+        edge = b - a
+        normal = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)
+        worst = max(worst, float(normal @ (point[:2] - a)))
+    return max(worst, 0.0)
+
+
+def _random_polygons(rng: np.random.Generator, count: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Pairs of convex polygons: turned sole rectangles (overlapping or not) and hulls of random points."""
+    pairs = []
+    for i in range(count):
+        if i % 2:
+            yaws = rng.uniform(-1.0, 1.0, 2) if i % 3 else (0.0, 0.0)
+            centres = rng.normal(scale=0.15, size=(2, 2))
+            pairs.append(tuple(sole_rectangle(c, 0.11, 0.067, y) for c, y in zip(centres, yaws, strict=True)))
+        else:
+            shift = rng.normal(scale=0.5, size=2)
+            a = convex_hull(rng.normal(size=(rng.integers(3, 9), 2)))
+            pairs.append((a, convex_hull(rng.normal(size=(rng.integers(3, 9), 2)) + shift)))
+    return pairs
+
+
+def test_polygon_distance_is_the_per_edge_formula_to_the_last_bit():
+    rng = np.random.default_rng(0)
+    separated = 0
+    for a, b in _random_polygons(rng, 600):
+        expected = _reference_polygon_distance(a, b)
+        assert polygon_distance(a, b) == expected
+        separated += expected > 0.0
+    assert 100 < separated < 550  # both cases were exercised
+
+
+def test_polygon_distance_by_hand():
+    square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+    assert polygon_distance(square, square + np.array([3.0, 0.0])) == pytest.approx(1.0, abs=1e-15)
+    assert polygon_distance(square, square + np.array([3.0, 3.0])) == pytest.approx(np.sqrt(2.0), abs=1e-15)
+    assert polygon_distance(square, square + np.array([1.5, 0.5])) == 0.0
+
+
+def test_outside_distance_is_the_per_edge_formula_to_the_last_bit():
+    rng = np.random.default_rng(1)
+    for a, b in _random_polygons(rng, 300):
+        hull = convex_hull(np.vstack([a, b]))
+        for point in rng.normal(scale=0.4, size=(4, 2)):
+            assert outside_distance(point, hull) == _reference_outside_distance(point, hull)

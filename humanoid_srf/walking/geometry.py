@@ -1,24 +1,48 @@
-"""Support-polygon geometry of the walking loop (pure functions of sole centres, world frame)."""
+"""Support-polygon geometry of the walking loop (pure functions of sole centres, world frame).
+
+The loop calls these at every control tick, so they work on whole polygons at once (no Python loop
+over vertices or edges) while computing each number exactly as the one-edge-at-a-time formulas do:
+every per-edge dot product is the same BLAS ``dot`` (``np.vecdot``, a batched ``@``) on the same
+operands, so the results are the same to the last bit (``tests/test_geometry.py`` checks this
+against the scalar formulas on random polygons).
+"""
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
+
+
+@functools.lru_cache(maxsize=8)
+def _corners(half_length: float, half_width: float) -> np.ndarray:
+    """Corners (4, 2) of an unturned sole centred at the origin, counter-clockwise (read-only)."""
+    corners = np.array([[half_length, half_width], [-half_length, half_width], [-half_length, -half_width]])
+    corners = np.vstack([corners, [half_length, -half_width]])
+    corners.flags.writeable = False
+    return corners
 
 
 def sole_rectangle(centre: np.ndarray, half_length: float, half_width: float, yaw: float = 0.0) -> np.ndarray:
     """Corners (4, 2), counter-clockwise, of a sole centred at ``centre`` and turned by ``yaw`` [rad]
     (aligned with x for ``yaw == 0``, exactly)."""
-    corners = np.array([[half_length, half_width], [-half_length, half_width], [-half_length, -half_width]])
-    corners = np.vstack([corners, [half_length, -half_width]])
+    corners = _corners(half_length, half_width)
     if yaw != 0.0:
         c, s = np.cos(yaw), np.sin(yaw)
         corners = corners @ np.array([[c, s], [-s, c]])
     return np.asarray(centre, dtype=float)[:2] + corners
 
 
+def _next_vertices(polygon: np.ndarray) -> np.ndarray:
+    """The vertices one step on (``np.roll(polygon, -1, axis=0)``): edge ``i`` runs from vertex ``i``
+    to row ``i`` of this."""
+    return np.concatenate((polygon[1:], polygon[:1]))
+
+
 def convex_hull(points: np.ndarray) -> np.ndarray:
-    """Convex hull (counter-clockwise, no repeated vertex) of 2-D points, by Andrew's monotone chain."""
-    pts = sorted(map(tuple, np.asarray(points, dtype=float)))
+    """Convex hull (counter-clockwise, no repeated vertex) of 2-D points, by Andrew's monotone chain
+    (on Python floats: the same IEEE arithmetic as on numpy scalars, several times faster)."""
+    pts = sorted(map(tuple, np.asarray(points, dtype=float).tolist()))
     if len(pts) <= 2:
         return np.array(pts)
 
@@ -49,46 +73,48 @@ def support_polygon(
     return convex_hull(np.vstack(rectangles))
 
 
+def _separated(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether an edge normal of ``a`` or ``b`` (convex, counter-clockwise) separates them strictly:
+    all vertices of the other polygon lie ahead of that edge (the separating axis theorem)."""
+    for poly, other in ((a, b), (b, a)):
+        edges = _next_vertices(poly) - poly
+        normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
+        # (other - p_i) @ n_i for every vertex p_i of poly: one (m, 2) @ (2,) product per edge.
+        ahead = (other[None, :, :] - poly[:, None, :]) @ normals[:, :, None]
+        if np.any(np.all(ahead[..., 0] > 0.0, axis=1)):
+            return True
+    return False
+
+
+def _vertex_segment_distances(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Distances (k, m) from each of ``points`` (k, 2) to each edge (segment) of ``polygon`` (m, 2):
+    ``|p - (s0 + t d)|`` with ``t = clip((p - s0) . d / (d . d), 0, 1)``, ``d = s1 - s0``."""
+    starts = polygon
+    d = _next_vertices(polygon) - starts
+    rel = points[:, None, :] - starts[None, :, :]
+    t = np.clip(np.vecdot(rel, d[None, :, :]) / np.vecdot(d, d), 0.0, 1.0)
+    gap = points[:, None, :] - (starts[None, :, :] + t[:, :, None] * d[None, :, :])
+    return np.sqrt(np.vecdot(gap, gap))
+
+
 def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
     """Distance [m] between two convex polygons (counter-clockwise vertices); 0 when they overlap.
 
     Separated convex polygons are closest at a vertex of one and an edge of the other, and they overlap
     exactly when no edge normal of either separates them (the separating axis theorem)."""
-
-    def separated() -> bool:
-        for poly, other in ((a, b), (b, a)):
-            edges = np.roll(poly, -1, axis=0) - poly
-            normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
-            for n, p in zip(normals, poly, strict=True):
-                if np.all((other - p) @ n > 0.0):
-                    return True
-        return False
-
-    if not separated():
+    if not _separated(a, b):
         return 0.0
-
-    def point_segment(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> float:
-        d = s1 - s0
-        t = float(np.clip((p - s0) @ d / (d @ d), 0.0, 1.0))
-        return float(np.linalg.norm(p - (s0 + t * d)))
-
-    return min(
-        point_segment(p, s0, s1)
-        for poly, other in ((a, b), (b, a))
-        for p in poly
-        for s0, s1 in zip(other, np.roll(other, -1, axis=0), strict=True)
-    )
+    return float(min(_vertex_segment_distances(a, b).min(), _vertex_segment_distances(b, a).min()))
 
 
 def outside_distance(point: np.ndarray, polygon: np.ndarray) -> float:
-    """How far ``point`` lies outside the convex polygon (counter-clockwise vertices) [m]; 0 inside."""
+    """How far ``point`` lies outside the convex polygon (counter-clockwise vertices) [m]; 0 inside:
+    the largest signed distance of ``point`` to an edge line, ``n_i . (point - a_i)`` with ``n_i`` the
+    unit outward normal of edge ``i``."""
     point = np.asarray(point, dtype=float)[:2]
-    worst = -np.inf
-    for a, b in zip(polygon, np.roll(polygon, -1, axis=0), strict=True):
-        edge = b - a
-        normal = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)
-        worst = max(worst, float(normal @ (point - a)))
-    return max(worst, 0.0)
+    edges = _next_vertices(polygon) - polygon
+    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / np.sqrt(np.vecdot(edges, edges))[:, None]
+    return max(float(np.vecdot(normals, point - polygon).max()), 0.0)
 
 
 def clamp_to_polygon(point: np.ndarray, polygon: np.ndarray, margin: float) -> np.ndarray:
@@ -97,9 +123,9 @@ def clamp_to_polygon(point: np.ndarray, polygon: np.ndarray, margin: float) -> n
     ``point`` itself when inside.  A polygon too small for the margin shrinks to its centroid."""
     point = np.asarray(point, dtype=float).copy()
     centre = polygon.mean(axis=0)
-    if outside_distance(point, polygon) == 0.0 and margin == 0.0:
+    if margin == 0.0 and outside_distance(point, polygon) == 0.0:
         return point
-    edges = np.roll(polygon, -1, axis=0) - polygon
+    edges = _next_vertices(polygon) - polygon
     normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / np.linalg.norm(edges, axis=1, keepdims=True)
     offsets = np.einsum("ij,ij->i", normals, polygon) - margin
     if np.any(normals @ centre > offsets):
