@@ -16,7 +16,7 @@ import numpy as np
 
 from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
 from humanoid_srf.schedule import Side
-from humanoid_srf.walking.geometry import clamp_to_polygon, sole_rectangle, support_polygon
+from humanoid_srf.walking.geometry import clamp_to_polygon, convex_hull, sole_rectangle
 from humanoid_srf.walking.sensing import ContactState, Sensors, trunk_tilt
 
 
@@ -62,15 +62,20 @@ class Measurement:
         return self._support_polygon
 
     @functools.cached_property
+    def sole_rectangles(self) -> tuple[np.ndarray, np.ndarray]:
+        """Corners (4, 2) of the (left, right) sole boxes, counter-clockwise
+        (:func:`~humanoid_srf.walking.geometry.sole_rectangle`), computed once per measurement (the
+        support polygon and the metrics' distance between the feet both use them)."""
+        return (
+            sole_rectangle(self.left_sole, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, self.left_yaw),
+            sole_rectangle(self.right_sole, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, self.right_yaw),
+        )
+
+    @functools.cached_property
     def _support_polygon(self) -> np.ndarray:
-        pairs = (
-            (self.left_sole, self.left_yaw, self.contacts.left),
-            (self.right_sole, self.right_yaw, self.contacts.right),
-        )
-        touching = [(c, y) for c, y, t in pairs if t] or [(c, y) for c, y, _ in pairs]
-        return support_polygon(
-            [c for c, _ in touching], SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, [y for _, y in touching]
-        )
+        contacts = (self.contacts.left, self.contacts.right)
+        touching = [r for r, t in zip(self.sole_rectangles, contacts, strict=True) if t]
+        return convex_hull(np.vstack(touching or self.sole_rectangles))
 
 
 class StateEstimator:

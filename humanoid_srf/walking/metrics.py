@@ -11,9 +11,8 @@ import numpy as np
 from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.lipm import capture_point, state_capture_point
 from humanoid_srf.mpc import StateProjection
-from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
 from humanoid_srf.walking.estimator import Measurement
-from humanoid_srf.walking.geometry import outside_distance, polygon_distance, sole_rectangle
+from humanoid_srf.walking.geometry import outside_distance, polygon_distance
 from humanoid_srf.walking.tracker import TrackingReference
 
 #: A projection counts in ``projections`` when it moves the state by more than this [m, m/s] (numerical
@@ -198,11 +197,8 @@ class WalkMetrics:
             self.heading = self.heading_start = mean
         else:
             self.heading += float(np.angle(np.exp(1j * (mean - self.heading))))
-        soles = [
-            sole_rectangle(centre, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, yaw)
-            for centre, yaw in ((measurement.left_sole, yaws[0]), (measurement.right_sole, yaws[1]))
-        ]
-        self.min_feet_distance = min(self.min_feet_distance, polygon_distance(*soles))
+        distance = polygon_distance(*measurement.sole_rectangles)
+        self.min_feet_distance = min(self.min_feet_distance, distance)
 
     def record_plan(self, projection: StateProjection, milliseconds: float, standing: bool = False) -> None:
         """One MPC sample: its projection of the measured state onto X and its compute time;
