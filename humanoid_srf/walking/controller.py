@@ -55,6 +55,9 @@ class WalkingController:
         #: Share of the CoP-implied acceleration in the MPC's initial state (fixed for the walk).
         self.acceleration_share = settings.acceleration_share(config)
         self.ik = WholeBodyIK(plant.robot, self.ik_dt)
+        #: Pinocchio data of the controller's own queries of the IK's model (its CoM, its soles): one
+        #: per walk, since ``model.createData()`` costs more than a whole control tick.
+        self.kinematics = plant.robot.model.createData()
         errors = settings.model_errors
         noise = (errors.velocity_noise, errors.noise_seed) if errors is not None else (0.0, 0)
         self.estimator = StateEstimator(plant.sensors, *noise)
@@ -90,7 +93,7 @@ class WalkingController:
     def shift_weight(self) -> str:
         """The initial weight shift over the first support foot (double support); returns the fall
         reason ("" when the robot stands)."""
-        com_start = self.plant.robot.com(self.q)
+        com_start = self.plant.robot.com(self.q, self.kinematics)
         for tick in range(round(self.settings.weight_shift * self.settings.ik_rate)):
             self._actuate(self.tracker.weight_shift_targets(tick, com_start))
             self.fall = fall_reason(self.measurement)
@@ -156,7 +159,7 @@ class WalkingController:
         if mode is WalkMode.STANDING and not was_standing:
             tracker.start_settling(t, measurement)
         if self.settings.feedback and mode is not WalkMode.STANDING:
-            tracker.update_lag(measurement.com, self.plant.robot.com(self.q))
+            tracker.update_lag(measurement.com, self.plant.robot.com(self.q, self.kinematics))
         settings = self.settings
         state = planner.initial_state(
             measurement,
@@ -186,8 +189,8 @@ class WalkingController:
         measured = self.measurement.sole(support)
         robot, q = self.plant.robot, self.q
         self.tracker.reanchor(
-            ik_sole_centre(robot, q, Side.LEFT),
-            ik_sole_centre(robot, q, Side.RIGHT),
+            ik_sole_centre(robot, q, Side.LEFT, self.kinematics),
+            ik_sole_centre(robot, q, Side.RIGHT, self.kinematics),
             support,
             measured,
             self.planner.gait.support_yaw,

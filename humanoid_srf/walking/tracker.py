@@ -58,9 +58,10 @@ def sole_pose(centre: np.ndarray, z: float = 0.0, yaw: float = 0.0) -> pin.SE3:
     return pose_from_xy_yaw(x, centre[1] - SOLE_CENTER_X * math.sin(yaw), yaw, z)
 
 
-def ik_sole_centre(robot: RobotModel, q: np.ndarray, side: Side) -> np.ndarray:
-    """(x, y) of the sole box centre in the IK's model at ``q``."""
-    pose = robot.frame_pose(q, robot.sole_id(side.value))
+def ik_sole_centre(robot: RobotModel, q: np.ndarray, side: Side, data: pin.Data | None = None) -> np.ndarray:
+    """(x, y) of the sole box centre in the IK's model at ``q`` (``data``: the Pinocchio data to
+    compute it in, a new one when None)."""
+    pose = robot.frame_pose(q, robot.sole_id(side.value), data)
     return (pose.translation + pose.rotation @ np.array([SOLE_CENTER_X, 0.0, 0.0]))[:2]
 
 
