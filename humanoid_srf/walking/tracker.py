@@ -186,6 +186,7 @@ class Tracker:
         self.settle: SettleStart | None = None
         #: The velocity reference (command + integral) is kept inside its border.
         self.envelope = envelope
+        self._tick_dynamics: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     # ------------------------------------------------------------------------- at an MPC sample
     def weight_shift_targets(self, tick: int, com_start: np.ndarray) -> IKTargets:
@@ -241,14 +242,23 @@ class Tracker:
         return reference
 
     # ---------------------------------------------------------------------------- at every tick
+    def _dynamics(self, sub: int) -> tuple[np.ndarray, np.ndarray]:
+        """The two-axis ``(A, B)`` of (15) over ``tau = (sub + 1) ik_dt + com_lead``, from the last MPC
+        sample to the end of tick ``sub``: computed once per ``sub`` (the same few every sample)."""
+        cached = self._tick_dynamics.get(sub)
+        if cached is None:
+            A_tau, B_tau = axis_dynamics((sub + 1) * self.ik_dt + self.settings.com_lead)
+            cached = self._tick_dynamics[sub] = (two_axis(A_tau), two_axis(B_tau))
+        return cached
+
     def reference(
         self, t: float, sub: int, plan: MPCPlan, x_plan: np.ndarray, gait: GaitState
     ) -> TrackingReference:
         """IK targets ``sub + 1`` IK steps after the last MPC sample (made at ``t - sub * ik_dt`` from
         ``x_plan``), and the CoM and CoP references."""
         tau = (sub + 1) * self.ik_dt
-        A_tau, B_tau = axis_dynamics(tau + self.settings.com_lead)
-        x_ref = two_axis(A_tau) @ x_plan + two_axis(B_tau) @ plan.jerk
+        A_tau, B_tau = self._dynamics(sub)
+        x_ref = A_tau @ x_plan + B_tau @ plan.jerk
         com_ref = np.array([x_ref[0], x_ref[3], self.config.robot.com_height])
         # The MPC plans from the measured CoM; the IK moves its own model by the planned increments (it
         # starts each sample where it is, not where the lagging robot is), hence the lag is subtracted.
