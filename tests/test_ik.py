@@ -80,6 +80,41 @@ def test_ik_swing_foot_and_limits(robot: RobotModel) -> None:
     assert np.all(np.isfinite(q))
 
 
+def _reference_qp(ik: WholeBodyIK, q: np.ndarray, targets: IKTargets) -> tuple[np.ndarray, ...]:
+    """The QP of one step written out directly: the cost rows stacked by ``np.vstack``."""
+    kin = Kinematics(ik.robot.model, ik.robot.model.createData(), q, ik.dt)
+    rows = [(task, *task.rows(kin)) for task in ik.walking_tasks(targets)]
+    cost = [(np.sqrt(t.weight) * J, np.sqrt(t.weight) * e) for t, J, e in rows if not t.equality]
+    Jc, ec = np.vstack([J for J, _ in cost]), np.concatenate([e for _, e in cost])
+    H = Jc.T @ Jc
+    H[np.diag_indices(ik.robot.nv)] += ik.weights.damping
+    A = np.vstack([J for t, J, _ in rows if t.equality])
+    return H, -(Jc.T @ ec), A, np.concatenate([e for t, _, e in rows if t.equality])
+
+
+def test_the_qp_written_into_kept_buffers_is_the_stacked_one_to_the_last_bit(robot: RobotModel) -> None:
+    """The IK writes the cost rows into a buffer kept per row count (double and single support have
+    different counts): the QP is the one stacked afresh, bit for bit, whichever layout came before."""
+    ik = WholeBodyIK(robot, IK_DT)
+    q = robot.q_ref.copy()
+    left, right = robot.frame_pose(q, robot.left_sole_id), robot.frame_pose(q, robot.right_sole_id)
+    com = robot.com(q)
+    for step in range(6):
+        swing = step % 3 == 1
+        targets = IKTargets(com + np.array([0.0, 0.01 * step, 0.0]), left, right, right_contact=not swing)
+        if swing:
+            targets.right_foot = pose_from_xy_yaw(
+                right.translation[0] + 0.01, right.translation[1], 0.05, 0.02
+            )
+            targets.right_foot_velocity = np.array([0.1, 0.0, 0.05, 0.0, 0.0, 0.1])
+        kin = Kinematics(robot.model, ik._data, q, IK_DT)
+        built = ik._assemble(kin, ik.walking_tasks(targets))
+        for actual, expected in zip(built, _reference_qp(ik, q, targets), strict=True):
+            np.testing.assert_array_equal(actual, expected)
+        q, _, info = ik.solve(q, targets)
+    assert info.com_error > 0.0 and 0.0 < info.stance_error < 0.05  # the residuals, computed when read
+
+
 def test_swing_trajectory_shape() -> None:
     start, end, duration, height = (0.0, -0.1, 0.0), (0.3, -0.12, 0.4), 0.8, 0.05
     ts = np.linspace(0.0, duration, 401)

@@ -10,7 +10,10 @@ integrated on the manifold: ``q_next = integrate(q, v dt)``.
 
 from __future__ import annotations
 
+import functools
+import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -70,16 +73,32 @@ class IKWeights:
 
 @dataclass
 class IKInfo:
-    """Diagnostics of one IK step."""
+    """Diagnostics of one IK step.
+
+    ``com_error`` and ``stance_error`` need the kinematics at ``q_next``: they are computed when first
+    read (the walking loop never reads them, and they cost a forward kinematics per step).
+    """
 
     solve_time: float
-    """Wall time of the whole step [s] (kinematics + assembly + QP)."""
+    """Wall time of the step [s] (kinematics, assembly, QP and integration)."""
     qp_iterations: int
-    com_error: float
-    """||CoM target - CoM(q_next)|| [m]."""
-    stance_error: float
-    """Largest stance-sole position error at q_next [m]."""
     status: str
+    residuals: Callable[[], tuple[float, float]] = field(repr=False, compare=False)
+    """Computes ``(com_error, stance_error)`` at ``q_next``."""
+
+    @functools.cached_property
+    def _residuals(self) -> tuple[float, float]:
+        return self.residuals()
+
+    @property
+    def com_error(self) -> float:
+        """||CoM target - CoM(q_next)|| [m] (0 without a CoM task)."""
+        return self._residuals[0]
+
+    @property
+    def stance_error(self) -> float:
+        """Largest stance-sole position error at q_next [m] (0 without a stance foot)."""
+        return self._residuals[1]
 
 
 @dataclass
@@ -103,6 +122,10 @@ class WholeBodyIK:
     _lo: np.ndarray = field(init=False, repr=False)
     _hi: np.ndarray = field(init=False, repr=False)
     _vmax: np.ndarray = field(init=False, repr=False)
+    _neg_vmax: np.ndarray = field(init=False, repr=False)
+    _l_box: np.ndarray = field(init=False, repr=False)
+    _u_box: np.ndarray = field(init=False, repr=False)
+    _cost_rows: dict[int, tuple[np.ndarray, np.ndarray]] = field(init=False, repr=False, default_factory=dict)
 
     def __post_init__(self) -> None:
         model = self.robot.model
@@ -110,6 +133,9 @@ class WholeBodyIK:
         self._lo = np.asarray(model.lowerPositionLimit[7:], dtype=float).copy()
         self._hi = np.asarray(model.upperPositionLimit[7:], dtype=float).copy()
         self._vmax = self.velocity_scale * np.asarray(model.velocityLimit[6:], dtype=float)
+        self._neg_vmax = -self._vmax
+        self._l_box = np.full(model.nv, -_BIG)
+        self._u_box = np.full(model.nv, _BIG)
 
     def walking_tasks(self, targets: IKTargets) -> list[Task]:
         """The task list for a walking step: CoM, feet (stance = equality, swing = cost), pelvis, torso,
@@ -143,38 +169,64 @@ class WholeBodyIK:
     def solve_tasks(self, q: np.ndarray, tasks: list[Task]) -> tuple[np.ndarray, np.ndarray, IKInfo]:
         """One IK step for an arbitrary task list. Returns ``(q_next, v, info)``."""
         t0 = time.perf_counter()
-        model, nv = self.robot.model, self.robot.nv
-        kin = Kinematics(model, self._data, q, self.dt)
-        cost_J, cost_e, eq_J, eq_e = [], [], [], []
+        kin = Kinematics(self.robot.model, self._data, q, self.dt)
+        H, g, A, b = self._assemble(kin, tasks)
+        l_box, u_box = self._velocity_box(q)
+        qp = self._solve_qp(A.shape[0], H, g, A, b, l_box, u_box)
+        v = np.array(qp.results.x)
+        # Box bounds hold to solver tolerance; clip so that q_next is always within the joint limits.
+        np.clip(v[6:], l_box[6:], u_box[6:], out=v[6:])
+        q_next = pin.integrate(self.robot.model, q, v * self.dt)
+        info = IKInfo(
+            solve_time=time.perf_counter() - t0,
+            qp_iterations=int(qp.results.info.iter),
+            status=str(qp.results.info.status),
+            residuals=functools.partial(self._residuals, q_next, tasks),
+        )
+        return q_next, v, info
+
+    def _assemble(
+        self, kin: Kinematics, tasks: list[Task]
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The QP's ``(H, g, A, b)``: the cost ``sum_k w_k ||J_k v - e_k||^2 + damping ||v||^2`` as
+        ``H = Jc^T Jc + damping I``, ``g = -Jc^T ec`` (``Jc``, ``ec``: the rows of the cost tasks scaled
+        by ``sqrt(w_k)``, written into a buffer kept per row count), the equality tasks as ``A v = b``."""
+        nv = self.robot.nv
+        cost, eq_J, eq_e = [], [], []
         for task in tasks:
             J, e = task.rows(kin)
             if task.equality:
                 eq_J.append(J)
                 eq_e.append(e)
             else:
-                s = np.sqrt(task.weight)
-                cost_J.append(s * J)
-                cost_e.append(s * e)
-        Jc = np.vstack(cost_J)
-        ec = np.concatenate(cost_e)
+                cost.append((math.sqrt(task.weight), J, e))
+        n_rows = sum(J.shape[0] for _, J, _ in cost)
+        buffers = self._cost_rows.get(n_rows)
+        if buffers is None:
+            buffers = self._cost_rows[n_rows] = (np.empty((n_rows, nv)), np.empty(n_rows))
+        Jc, ec = buffers
+        start = 0
+        for s, J, e in cost:
+            stop = start + J.shape[0]
+            np.multiply(s, J, out=Jc[start:stop])
+            np.multiply(s, e, out=ec[start:stop])
+            start = stop
         H = Jc.T @ Jc
-        H[np.diag_indices(nv)] += self.weights.damping
+        H.flat[:: nv + 1] += self.weights.damping
         g = -(Jc.T @ ec)
         A = np.vstack(eq_J) if eq_J else np.zeros((0, nv))
         b = np.concatenate(eq_e) if eq_e else np.zeros(0)
-        l_box = np.full(nv, -_BIG)
-        u_box = np.full(nv, _BIG)
-        l_box[6:] = np.maximum((self._lo - q[7:]) / self.dt, -self._vmax)
-        u_box[6:] = np.minimum((self._hi - q[7:]) / self.dt, self._vmax)
+        return H, g, A, b
+
+    def _velocity_box(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds (nv,) on ``v``: none on the base, the joint limits reached in one step and the
+        velocity limits on the joints (buffers of the IK, rewritten at every step)."""
+        l_box, u_box = self._l_box, self._u_box
+        np.maximum((self._lo - q[7:]) / self.dt, self._neg_vmax, out=l_box[6:])
+        np.minimum((self._hi - q[7:]) / self.dt, self._vmax, out=u_box[6:])
         # Infeasible boxes (q outside limits) are relaxed toward the limit.
         np.minimum(l_box, 0.0, out=l_box, where=l_box > u_box)
-        qp = self._solve_qp(A.shape[0], H, g, A, b, l_box, u_box)
-        v = np.array(qp.results.x)
-        # Box bounds hold to solver tolerance; clip so that q_next is always within the joint limits.
-        np.clip(v[6:], l_box[6:], u_box[6:], out=v[6:])
-        q_next = pin.integrate(model, q, v * self.dt)
-        info = self._info(q_next, tasks, qp, time.perf_counter() - t0)
-        return q_next, v, info
+        return l_box, u_box
 
     def _solve_qp(
         self,
@@ -204,9 +256,9 @@ class WholeBodyIK:
         qp.solve()
         return qp
 
-    def _info(
-        self, q_next: np.ndarray, tasks: list[Task], qp: proxsuite.proxqp.dense.QP, elapsed: float
-    ) -> IKInfo:
+    def _residuals(self, q_next: np.ndarray, tasks: list[Task]) -> tuple[float, float]:
+        """``(com_error, stance_error)`` of ``tasks`` at ``q_next`` (see :class:`IKInfo`), in the IK's
+        data (every step recomputes its kinematics from scratch)."""
         com_err, stance_err = 0.0, 0.0
         kin_model, data = self.robot.model, self._data
         need_fk = any(isinstance(t, (ComTask, FramePoseTask)) for t in tasks)
@@ -221,13 +273,7 @@ class WholeBodyIK:
                     stance_err = max(
                         stance_err, float(np.linalg.norm(pose.translation - task.target.translation))
                     )
-        return IKInfo(
-            solve_time=elapsed,
-            qp_iterations=int(qp.results.info.iter),
-            com_error=com_err,
-            stance_error=stance_err,
-            status=str(qp.results.info.status),
-        )
+        return com_err, stance_err
 
 
 def _mean_yaw_rotation(rot_a: np.ndarray, rot_b: np.ndarray) -> np.ndarray:

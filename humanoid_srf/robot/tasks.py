@@ -7,6 +7,7 @@ tasks (``equality = True``) become hard constraints of the QP.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -86,8 +87,9 @@ class FramePoseTask:
 
     def rows(self, kin: Kinematics) -> tuple[np.ndarray, np.ndarray]:
         pose = kin.pose(self.frame_id)
-        err = pin.log6(pose.actInv(self.target)).vector
-        J = pin.Jlog6(pose.actInv(self.target)) @ kin.frame_jacobian(self.frame_id)
+        relative = pose.actInv(self.target)
+        err = pin.log6(relative).vector
+        J = pin.Jlog6(relative) @ kin.frame_jacobian(self.frame_id)
         e = self.gain * err / kin.dt
         e[:3] = clip_norm(e[:3], MAX_LINEAR_SPEED)
         e[3:] = clip_norm(e[3:], MAX_ANGULAR_SPEED)
@@ -125,10 +127,18 @@ class PostureTask:
     equality: bool = False
 
     def rows(self, kin: Kinematics) -> tuple[np.ndarray, np.ndarray]:
-        nv = kin.model.nv
-        J = np.eye(nv)[6:]
+        J = actuated_rows(kin.model.nv)
         e = self.gain * (self.q_ref[7:] - kin.q[7:]) / kin.dt
         return J, e
+
+
+@functools.lru_cache(maxsize=4)
+def actuated_rows(nv: int) -> np.ndarray:
+    """The rows (nv - 6, nv) of the identity that select the actuated joints of ``v`` (read-only: the
+    posture task's Jacobian, the same at every step)."""
+    rows = np.eye(nv)[6:]
+    rows.flags.writeable = False
+    return rows
 
 
 Task = ComTask | FramePoseTask | OrientationTask | PostureTask
