@@ -134,3 +134,35 @@ def test_rolled_robot_touches_with_one_sole_only(rig, roll, touching):
     centre = data.geom_xpos[box][:2]
     sole = sole_rectangle(centre, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
     assert outside_distance(contacts.cop, sole) < 1e-3
+
+
+def _reference_contacts(sensors: Sensors, mj_model: mujoco.MjModel, data: mujoco.MjData) -> list[np.ndarray]:
+    """The per-foot forces and moments summed one ``mj_data.contact[i]`` at a time (the loop the
+    vectorised reading replaced)."""
+    floor = mj_model.geom("floor").id
+    soles = [mj_model.geom(g).id for g in SOLE_BOX_GEOMS]
+    forces, moments, wrench = [np.zeros(3), np.zeros(3)], [np.zeros(2), np.zeros(2)], np.zeros(6)
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        geom = contact.geom2 if contact.geom1 == floor else contact.geom1
+        if floor in (contact.geom1, contact.geom2) and geom in soles:
+            mujoco.mj_contactForce(mj_model, data, i, wrench)
+            world = np.asarray(contact.frame).reshape(3, 3).T @ wrench[:3]
+            world[2] = abs(world[2])
+            forces[soles.index(geom)] += world
+            moments[soles.index(geom)] += world[2] * np.asarray(contact.pos[:2])
+    return [*forces, *moments]
+
+
+@pytest.mark.parametrize("push", [None, (40.0, 0.0), (-30.0, -20.0)])
+def test_contact_sums_are_the_per_contact_loop_to_the_last_bit(rig, push):
+    _, mj_model, _, sensors = rig
+    data = _settle(rig, None if push is None else np.asarray(push))
+    contacts = sensors.contacts(data)
+    left_force, right_force, left_moment, right_moment = _reference_contacts(sensors, mj_model, data)
+    np.testing.assert_array_equal(contacts.left_foot.force, left_force)
+    np.testing.assert_array_equal(contacts.right_foot.force, right_force)
+    np.testing.assert_array_equal(contacts.left_foot.cop, left_moment / left_force[2])
+    np.testing.assert_array_equal(
+        contacts.cop, (left_moment + right_moment) / (left_force[2] + right_force[2])
+    )

@@ -233,7 +233,9 @@ class JointMap:
 
 
 def _quat_wxyz_to_matrix(quat: np.ndarray) -> np.ndarray:
-    w, x, y, z = quat / np.linalg.norm(quat)
+    """Rotation matrix of the quaternion ``(w, x, y, z)`` (normalised first), in Python floats (the same
+    IEEE arithmetic as numpy scalars, without their per-operation cost)."""
+    w, x, y, z = (quat / np.linalg.norm(quat)).tolist()
     return np.array(
         [
             [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],

@@ -86,37 +86,63 @@ class Sensors:
 
     def contacts(self, mj_data: mujoco.MjData) -> ContactState:
         """CoP of the floor contact forces (``sum f_z p / sum f_z``), per foot and for both, the force of
-        each foot, and which geoms touch the floor."""
+        each foot, and which geoms touch the floor.  The contact list is read as arrays (a
+        ``mj_data.contact[i]`` costs more than the force it leads to) and the forces of all sole
+        contacts are rotated to the world at once; each foot's sums run contact by contact, in
+        MuJoCo's order (:func:`_sum_in_order`)."""
+        feet, others = self._floor_contacts(mj_data)
+        sole_rows = [i for foot in feet for i in foot]
         forces = [np.zeros(3), np.zeros(3)]
         moments = [np.zeros(2), np.zeros(2)]
-        touching = [False, False]
-        others = []
-        for i in range(mj_data.ncon):
-            contact = mj_data.contact[i]
-            pair = {contact.geom1, contact.geom2}
-            if self._floor not in pair:
-                continue
-            geom = (pair - {self._floor}).pop() if len(pair) == 2 else self._floor
-            if geom not in self._soles:
-                others.append(mujoco.mj_id2name(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, geom) or str(geom))
-                continue
-            foot = self._soles.index(geom)
-            touching[foot] = True
-            mujoco.mj_contactForce(self.mj_model, mj_data, i, self._force)
-            world = np.asarray(contact.frame).reshape(3, 3).T @ self._force[:3]
-            world[2] = abs(world[2])
-            forces[foot] += world
-            moments[foot] += world[2] * np.asarray(contact.pos[:2])
-        feet = [
+        if sole_rows:
+            contact = mj_data.contact
+            local = np.empty((len(sole_rows), 6))
+            for row, i in enumerate(sole_rows):
+                mujoco.mj_contactForce(self.mj_model, mj_data, i, self._force)
+                local[row] = self._force
+            frames = contact.frame[sole_rows].reshape(-1, 3, 3)
+            world = (frames.transpose(0, 2, 1) @ local[:, :3, None])[..., 0]
+            world[:, 2] = np.abs(world[:, 2])
+            moment = world[:, 2:3] * contact.pos[sole_rows, :2]
+            start = 0
+            for foot, rows in enumerate(feet):
+                taken = slice(start, start + len(rows))
+                forces[foot], moments[foot] = _sum_in_order(world[taken]), _sum_in_order(moment[taken])
+                start = taken.stop
+        sole = [
             FootContact(f, m / f[2] if f[2] > 1e-6 else None) for f, m in zip(forces, moments, strict=True)
         ]
         total = forces[0][2] + forces[1][2]
         cop = (moments[0] + moments[1]) / total if total > 1e-6 else None
-        return ContactState(cop, total, touching[0], touching[1], tuple(others), feet[0], feet[1])
+        return ContactState(cop, total, bool(feet[0]), bool(feet[1]), others, sole[0], sole[1])
+
+    def _floor_contacts(self, mj_data: mujoco.MjData) -> tuple[tuple[list[int], list[int]], tuple[str, ...]]:
+        """The indices of the contacts of the (left, right) sole boxes with the floor, and the names of
+        the other geoms that touch the floor."""
+        contact = mj_data.contact
+        feet: tuple[list[int], list[int]] = ([], [])
+        others = []
+        for i, pair in enumerate(zip(contact.geom1.tolist(), contact.geom2.tolist(), strict=True)):
+            geoms = set(pair)
+            if self._floor not in geoms:
+                continue
+            geom = (geoms - {self._floor}).pop() if len(geoms) == 2 else self._floor
+            if geom in self._soles:
+                feet[self._soles.index(geom)].append(i)
+            else:
+                others.append(mujoco.mj_id2name(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, geom) or str(geom))
+        return feet, tuple(others)
+
+
+def _sum_in_order(rows: np.ndarray) -> np.ndarray:
+    """``0 + rows[0] + rows[1] + ...`` (k, n) -> (n,), added left to right as a loop of ``+=`` from zero
+    would (``add.accumulate`` is sequential; ``sum`` may pair the terms differently)."""
+    total = np.zeros(rows.shape[1])
+    return total + np.add.accumulate(rows, axis=0)[-1] if len(rows) else total
 
 
 def trunk_tilt(mj_data: mujoco.MjData) -> float:
     """Angle [rad] between the base's z axis and the vertical."""
-    _, x, y, _ = mj_data.qpos[3:7]
+    _, x, y, _ = mj_data.qpos[3:7].tolist()
     z_axis_z = 1.0 - 2.0 * (x * x + y * y)
     return float(np.arccos(np.clip(z_axis_z, -1.0, 1.0)))
