@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from humanoid_srf.walking.distribution import distribute_wrench, pressure_ratio
+from humanoid_srf.walking.distribution import (
+    _equalities,
+    _sole_inequalities,
+    _sole_rows,
+    distribute_wrench,
+    pressure_ratio,
+)
 from humanoid_srf.walking.geometry import clamp_to_polygon, outside_distance, sole_rectangle, support_polygon
 
 HALF = (0.1104, 0.0672)  # Talos's sole box
@@ -70,3 +76,28 @@ def test_pressure_ratio_and_bad_force() -> None:
     assert pressure_ratio(np.array([0.0, -0.5]), left, right) == 0.0
     with pytest.raises(ValueError, match="total normal force"):
         distribute_wrench(np.zeros(2), 0.0, (left, right), (0.0, 0.0), HALF)
+
+
+def test_the_qp_rows_are_the_ones_written_out_in_full() -> None:
+    """The equality and sole rows, built from their variable parts only, are the matrices written out
+    in full (np.r_, np.vstack), to the last bit: the solver sees the same QP."""
+    zmp, left, right, half = (
+        np.array([0.03, -0.01]),
+        np.array([0.2, 0.11]),
+        np.array([0.0, -0.1]),
+        np.array(HALF),
+    )
+    A_full = np.zeros((3, 6))
+    A_full[0, :2] = 1.0
+    A_full[1:, 0], A_full[1:, 1] = left, right
+    A_full[1:, 2:4], A_full[1:, 4:6] = np.eye(2), np.eye(2)
+    A, b = _equalities(zmp, left, right)
+    np.testing.assert_array_equal(A, A_full)
+    np.testing.assert_array_equal(b, np.r_[1.0, zmp])
+    axes = (_sole_rows(0.3), _sole_rows(-0.2))
+    C_full = np.zeros((8, 6))
+    for foot in range(2):
+        rows = slice(4 * foot, 4 * foot + 4)
+        C_full[rows, 2 + 2 * foot : 4 + 2 * foot] = np.vstack([axes[foot], -axes[foot]])
+        C_full[rows, foot] = -np.r_[half, half]
+    np.testing.assert_array_equal(_sole_inequalities(axes, half), C_full)

@@ -56,6 +56,40 @@ def _sole_rows(yaw: float) -> np.ndarray:
     return np.array([[c, s], [-s, c]])
 
 
+def _read_only(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False
+    return array
+
+
+#: The parts of the QP that do not depend on the feet: the cost's Hessian (torques, and the ratio
+#: term on f_L), the bounds 0 <= f_i <= F on the forces, the one-sided bounds of the sole rows.
+_HESSIAN = _read_only(np.diag([RATIO_WEIGHT**2, 0.0, 1.0, 1.0, 1.0, 1.0]))
+_LOWER = _read_only(np.array([0.0, 0.0, -np.inf, -np.inf, -np.inf, -np.inf]))
+_UPPER = _read_only(np.array([1.0, 1.0, np.inf, np.inf, np.inf, np.inf]))
+_SOLE_ROWS_LOWER = _read_only(np.full(8, -np.inf))
+_SOLE_ROWS_UPPER = _read_only(np.zeros(8))
+
+
+def _equalities(zmp: np.ndarray, c_left: np.ndarray, c_right: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``A x = b`` (3, 6): the forces add up to F, the moments about the origin to ``F zmp``."""
+    A = np.zeros((3, 6))
+    A[0, :2] = 1.0
+    A[1:, 0], A[1:, 1] = c_left, c_right
+    A[1, 2] = A[2, 3] = A[1, 4] = A[2, 5] = 1.0
+    return A, np.array([1.0, zmp[0], zmp[1]])
+
+
+def _sole_inequalities(axes: tuple[np.ndarray, np.ndarray], half: np.ndarray) -> np.ndarray:
+    """``C x <= 0`` (8, 6): each sole's moment within its CoP bounds, ``u.t - a f <= 0``,
+    ``v.t - b f <= 0`` and the opposite sides (``axes``: :func:`_sole_rows` of each sole)."""
+    C = np.zeros((8, 6))
+    for foot, rows in enumerate(axes):
+        block = slice(4 * foot, 4 * foot + 4)
+        C[block, 2 + 2 * foot : 4 + 2 * foot] = np.concatenate((rows, -rows))
+        C[block, foot] = -np.concatenate((half, half))
+    return C
+
+
 def distribute_wrench(
     zmp: np.ndarray,
     total_force: float,
@@ -73,40 +107,28 @@ def distribute_wrench(
     c_left, c_right = (np.asarray(c, dtype=float) for c in centres)
     share = pressure_ratio(zmp, c_left, c_right)
     # Variables x = (f_L, f_R, t_L (2), t_R (2)) / F: dimensionless forces and moments in metres.
-    H = np.zeros((6, 6))
-    H[2:, 2:] = np.eye(4)
-    H[0, 0] = RATIO_WEIGHT**2
     g = np.zeros(6)
     g[0] = -(RATIO_WEIGHT**2) * share
-    A = np.zeros((3, 6))
-    A[0, :2] = 1.0
-    A[1:, 0], A[1:, 1] = c_left, c_right
-    A[1:, 2:4], A[1:, 4:6] = np.eye(2), np.eye(2)
-    b = np.r_[1.0, zmp]
-    C = np.zeros((8, 6))
+    A, b = _equalities(zmp, c_left, c_right)
     half = np.asarray(half_size, dtype=float)
-    for foot, yaw in enumerate(yaws):
-        axes = _sole_rows(yaw)
-        rows = slice(4 * foot, 4 * foot + 4)
-        C[rows, 2 + 2 * foot : 4 + 2 * foot] = np.vstack([axes, -axes])
-        C[rows, foot] = -np.r_[half, half]  # u.t - a f <= 0, v.t - b f <= 0, and the opposite sides
-    lower = np.r_[0.0, 0.0, np.full(4, -np.inf)]  # f_i >= 0 (the moments are bounded by the soles)
-    upper = np.r_[1.0, 1.0, np.full(4, np.inf)]
+    axes = (_sole_rows(yaws[0]), _sole_rows(yaws[1]))
     qp = proxsuite.proxqp.dense.QP(6, 3, 8, True)
     qp.settings.eps_abs = 1e-10
     qp.settings.eps_rel = 0.0
     qp.settings.verbose = False
     qp.settings.primal_infeasibility_solving = True  # a ZMP outside the hull: the closest split
-    qp.init(H, g, A, b, C, np.full(8, -np.inf), np.zeros(8), lower, upper)
+    C = _sole_inequalities(axes, half)
+    qp.init(_HESSIAN, g, A, b, C, _SOLE_ROWS_LOWER, _SOLE_ROWS_UPPER, _LOWER, _UPPER)
     qp.solve()
     x = np.asarray(qp.results.x)
     forces = F * np.clip(x[:2], 0.0, 1.0)
     cops = np.empty((2, 2))
     for foot, centre in enumerate((c_left, c_right)):
         load, moment = x[foot], x[2 + 2 * foot : 4 + 2 * foot]
-        axes = _sole_rows(yaws[foot])
-        local = axes @ moment / load if load > UNLOADED else np.zeros(2)
-        cops[foot] = centre + axes.T @ np.clip(local, -half, half)  # in its sole, to the solver's tolerance
+        local = axes[foot] @ moment / load if load > UNLOADED else np.zeros(2)
+        cops[foot] = centre + axes[foot].T @ np.clip(
+            local, -half, half
+        )  # in its sole, to the solver's tolerance
     return FootWrenches(forces, cops)
 
 
