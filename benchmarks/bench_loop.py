@@ -1,0 +1,198 @@
+"""What the walking loop costs against the physics alone, measured in one run on one machine.
+
+1. **MuJoCo alone**: the MJCF the plant loads (:meth:`TalosPlant.load`, keyframe 0, its time step),
+   the actuators holding the initial pose (the targets the loop starts from, ``q_ref``), stepped for
+   as long as a walk simulates.  Its real-time factor is what the machine allows at best.
+2. **The loop**: :func:`humanoid_srf.walking.loop.walk` of Talos at 0.3 m/s without recording, its
+   summary's real-time factor (simulated time, weight shift included, over the wall time of the ticks).
+3. Their **ratio** (loop / MuJoCo alone): machines here are shared and noisy, so both are measured
+   in the same run, interleaved, ``--repeat`` times, and medians are printed.
+4. A **per-component breakdown** in ms per control tick (the weight shift's ticks included) from an
+   instrumented walk: each component's own time (a component called inside another is charged to
+   itself, not to its caller).  The instrumentation costs about 1 us per call; the instrumented walk's
+   total is printed next to the uninstrumented median.
+
+    python benchmarks/bench_loop.py [--repeat 5] [--duration 10]
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import functools
+import statistics
+import time
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import mujoco
+
+from humanoid_srf.params import talos
+from humanoid_srf.robot.ik import WholeBodyIK
+from humanoid_srf.walking import controller, loop
+from humanoid_srf.walking.controller import WalkingController
+from humanoid_srf.walking.estimator import Measurement, StateEstimator
+from humanoid_srf.walking.plant import TalosPlant
+from humanoid_srf.walking.settings import WalkSettings
+from humanoid_srf.walking.stabilizer import Stabilizer
+from humanoid_srf.walking.tracker import Tracker
+
+#: The components of the breakdown and the calls charged to each (owner, attribute).
+COMPONENTS: dict[str, tuple[tuple[Any, str], ...]] = {
+    "estimator": ((StateEstimator, "measure"),),
+    "planner": ((WalkingController, "_sample"),),
+    "tracker": (
+        (Tracker, "reference"),
+        (Tracker, "weight_shift_targets"),
+        (controller, "stabilized_targets"),
+    ),
+    "stabilizer": ((Stabilizer, "update"), (Stabilizer, "new_sample")),
+    "IK": ((WholeBodyIK, "solve"),),
+    "physics": ((TalosPlant, "actuate"), (TalosPlant, "apply_wrench")),
+    "metrics": ((WalkingController, "_observe"),),
+}
+#: Computed once per measurement, when first asked (by the stabilizer or the metrics): the estimator's.
+MEASUREMENT_PROPERTIES = ("_support_polygon", "sole_rectangles")
+
+
+def mujoco_alone(simulated: float) -> float:
+    """Real-time factor of ``mj_step`` alone on the plant's model for ``simulated`` seconds."""
+    plant = TalosPlant.load(0.01)
+    plant.mj_data.ctrl[:] = plant.joint_map.pin_q_to_ctrl(plant.robot.q_ref)
+    model, data = plant.mj_model, plant.mj_data
+    steps = round(simulated / model.opt.timestep)
+    start = time.perf_counter()
+    for _ in range(steps):
+        mujoco.mj_step(model, data)
+    return steps * model.opt.timestep / (time.perf_counter() - start)
+
+
+def loop_rtf(settings: WalkSettings) -> float:
+    """Real-time factor of one walk without recording (it must not fall)."""
+    summary = loop.walk(talos(), settings)
+    if summary.fell:
+        raise RuntimeError(f"the benchmark walk fell: {summary.fall_reason}")
+    return summary.realtime_factor
+
+
+class ExclusiveTimer:
+    """Charges wall time to the innermost labelled call in progress (``"other"`` outside all)."""
+
+    def __init__(self) -> None:
+        self.seconds: dict[str, float] = {}
+        self._stack = ["other"]
+        self._mark = time.perf_counter()
+
+    def _charge(self) -> None:
+        now = time.perf_counter()
+        label = self._stack[-1]
+        self.seconds[label] = self.seconds.get(label, 0.0) + now - self._mark
+        self._mark = now
+
+    def wrap(self, function: Callable[..., Any], label: str) -> Callable[..., Any]:
+        @functools.wraps(function)
+        def timed(*args: Any, **kwargs: Any) -> Any:
+            self._charge()
+            self._stack.append(label)
+            try:
+                return function(*args, **kwargs)
+            finally:
+                self._charge()
+                self._stack.pop()
+
+        return timed
+
+
+@contextlib.contextmanager
+def instrumented(timer: ExclusiveTimer) -> Iterator[None]:
+    """The calls of :data:`COMPONENTS` and :data:`MEASUREMENT_PROPERTIES` timed by ``timer``."""
+    saved: list[tuple[Any, str, Any]] = []
+    try:
+        for label, calls in COMPONENTS.items():
+            for owner, name in calls:
+                function = getattr(owner, name)
+                saved.append((owner, name, function))
+                setattr(owner, name, timer.wrap(function, label))
+        for name in MEASUREMENT_PROPERTIES:
+            prop = Measurement.__dict__[name]
+            saved.append((prop, "func", prop.func))
+            prop.func = timer.wrap(prop.func, "estimator")
+        yield
+    finally:
+        for owner, name, function in reversed(saved):
+            setattr(owner, name, function)
+
+
+def breakdown(settings: WalkSettings) -> tuple[dict[str, float], int]:
+    """Seconds per component of one instrumented walk, and its number of control ticks."""
+    timer = ExclusiveTimer()
+    run = loop._run
+
+    def timed_run(*args: Any) -> None:
+        timer.seconds.clear()
+        timer._mark = time.perf_counter()
+        run(*args)
+        timer._charge()
+
+    loop._run = timed_run
+    try:
+        with instrumented(timer):
+            loop.walk(talos(), settings)
+    finally:
+        loop._run = run
+    ticks = round((settings.weight_shift + settings.duration) * settings.ik_rate)
+    return timer.seconds, ticks
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--duration", type=float, default=10.0)
+    args = parser.parse_args()
+    settings = WalkSettings(duration=args.duration, speed=0.3)
+    simulated = settings.weight_shift + settings.duration
+    loop_rtf(WalkSettings(duration=0.5))  # the one-off set-up (envelope, step gain, imports)
+    alone, walked = [], []
+    for _ in range(args.repeat):
+        alone.append(mujoco_alone(simulated))
+        walked.append(loop_rtf(settings))
+    seconds, ticks = breakdown(settings)
+    _report(settings, alone, walked, seconds, ticks)
+
+
+def _report(
+    settings: WalkSettings, alone: list[float], walked: list[float], seconds: dict[str, float], ticks: int
+) -> None:
+    """Print the real-time factors, their ratio and the breakdown (module docstring)."""
+    model = TalosPlant.load(1.0 / settings.ik_rate).mj_model
+    print(
+        f"Talos, {settings.duration:g} s walk at {settings.speed:g} m/s (+{settings.weight_shift:g} s "
+        f"weight shift), MuJoCo time step {model.opt.timestep * 1e3:g} ms, {len(alone)} runs of each, "
+        "interleaved"
+    )
+    ratios = [w / a for w, a in zip(walked, alone, strict=True)]
+    for name, values in (("MuJoCo alone", alone), ("loop, no recording", walked)):
+        print(
+            f"  {name:20s} real-time factor median {statistics.median(values):6.2f} "
+            f"(min {min(values):.2f}, max {max(values):.2f})"
+        )
+    print(
+        f"  ratio loop / MuJoCo alone: {statistics.median(walked) / statistics.median(alone):.3f} "
+        f"(of the medians; per run median {statistics.median(ratios):.3f}, min {min(ratios):.3f}, "
+        f"max {max(ratios):.3f})"
+    )
+    tick_ms = 1e3 / (statistics.median(walked) * settings.ik_rate)
+    total = sum(seconds.values())
+    print(
+        f"per-component breakdown, ms per control tick ({ticks} ticks, one instrumented walk: "
+        f"{total / ticks * 1e3:.3f} ms per tick; uninstrumented median {tick_ms:.3f}):"
+    )
+    for label in [*COMPONENTS, "other"]:
+        value = seconds.get(label, 0.0)
+        print(f"  {label:10s} {value / ticks * 1e3:7.3f} ms  {100 * value / total:5.1f} %")
+    physics_alone = 1e3 / (statistics.median(alone) * settings.ik_rate)
+    print(f"  (MuJoCo alone: {physics_alone:.3f} ms per tick)")
+
+
+if __name__ == "__main__":
+    main()
