@@ -114,7 +114,9 @@ def instrumented(timer: ExclusiveTimer) -> Iterator[None]:
                 saved.append((owner, name, function))
                 setattr(owner, name, timer.wrap(function, label))
         for name in MEASUREMENT_PROPERTIES:
-            prop = Measurement.__dict__[name]
+            prop = Measurement.__dict__.get(name)
+            if prop is None:  # an older Measurement
+                continue
             saved.append((prop, "func", prop.func))
             prop.func = timer.wrap(prop.func, "estimator")
         yield

@@ -8,11 +8,16 @@ import pytest
 from humanoid_srf.walking.distribution import (
     _equalities,
     _sole_inequalities,
-    _sole_rows,
     distribute_wrench,
     pressure_ratio,
 )
-from humanoid_srf.walking.geometry import clamp_to_polygon, outside_distance, sole_rectangle, support_polygon
+from humanoid_srf.walking.geometry import (
+    clamp_to_polygon,
+    outside_distance,
+    sole_axes,
+    sole_rectangle,
+    support_polygon,
+)
 
 HALF = (0.1104, 0.0672)  # Talos's sole box
 
@@ -94,7 +99,7 @@ def test_the_qp_rows_are_the_ones_written_out_in_full() -> None:
     A, b = _equalities(zmp, left, right)
     np.testing.assert_array_equal(A, A_full)
     np.testing.assert_array_equal(b, np.r_[1.0, zmp])
-    axes = (_sole_rows(0.3), _sole_rows(-0.2))
+    axes = (sole_axes(0.3), sole_axes(-0.2))
     C_full = np.zeros((8, 6))
     for foot in range(2):
         rows = slice(4 * foot, 4 * foot + 4)

@@ -9,6 +9,7 @@ from humanoid_srf.walking.geometry import (
     convex_hull,
     outside_distance,
     polygon_distance,
+    sole_axes,
     sole_rectangle,
     support_polygon,
 )
@@ -162,3 +163,23 @@ def test_outside_distance_is_the_per_edge_formula_to_the_last_bit():
         hull = convex_hull(np.vstack([a, b]))
         for point in rng.normal(scale=0.4, size=(4, 2)):
             assert outside_distance(point, hull) == _reference_outside_distance(point, hull)
+
+
+def test_the_clamps_mean_and_edge_lengths_are_numpys_to_the_last_bit():
+    """clamp_to_polygon spells out polygon.mean(axis=0) and np.linalg.norm(edges, axis=1) (their
+    wrappers cost more than the clamp's arithmetic): the same reductions, the same numbers."""
+    rng = np.random.default_rng(2)
+    for a, _ in _random_polygons(rng, 200):
+        edges = np.roll(a, -1, axis=0) - a
+        np.testing.assert_array_equal(np.add.reduce(a, axis=0) / len(a), a.mean(axis=0))
+        lengths = np.sqrt(np.add.reduce(edges * edges, axis=1, keepdims=True))
+        np.testing.assert_array_equal(lengths, np.linalg.norm(edges, axis=1, keepdims=True))
+
+
+def test_sole_axes_are_the_rotation_rows_and_keep_the_sign_of_zero():
+    for yaw in (0.3, -1.2, 0.0, -0.0):
+        c, s = np.cos(yaw), np.sin(yaw)
+        np.testing.assert_array_equal(sole_axes(yaw), np.array([[c, s], [-s, c]]))
+    assert np.signbit(sole_axes(-0.0)[0, 1]) and not np.signbit(sole_axes(0.0)[0, 1])
+    with pytest.raises(ValueError):
+        sole_axes(0.3)[0, 0] = 1.0  # shared: read-only

@@ -26,6 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 import proxsuite
 
+from humanoid_srf.walking.geometry import sole_axes
+
 #: ``rho`` [m], weight of the pressure-ratio term against the ankle torques (per unit of ``F``): a 1 %
 #: ratio deviation costs as much as a 1 mm CoP offset in a sole.  The torques dominate; the ratio term
 #: picks, among splits of nearly equal torques, the one nearest the point-foot ratio (and makes the
@@ -48,12 +50,6 @@ def pressure_ratio(zmp: np.ndarray, left: np.ndarray, right: np.ndarray) -> floa
     and ``right`` at the projection of ``zmp`` on the segment between them."""
     axis = np.asarray(left) - right
     return float(np.clip((np.asarray(zmp) - right) @ axis / (axis @ axis), 0.0, 1.0))
-
-
-def _sole_rows(yaw: float) -> np.ndarray:
-    """The sole's axes (2, 2) in the world: rows ``u`` (along the foot) and ``v`` (to its left)."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, s], [-s, c]])
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
@@ -81,7 +77,8 @@ def _equalities(zmp: np.ndarray, c_left: np.ndarray, c_right: np.ndarray) -> tup
 
 def _sole_inequalities(axes: tuple[np.ndarray, np.ndarray], half: np.ndarray) -> np.ndarray:
     """``C x <= 0`` (8, 6): each sole's moment within its CoP bounds, ``u.t - a f <= 0``,
-    ``v.t - b f <= 0`` and the opposite sides (``axes``: :func:`_sole_rows` of each sole)."""
+    ``v.t - b f <= 0`` and the opposite sides (``axes``: each sole's
+    :func:`~humanoid_srf.walking.geometry.sole_axes`)."""
     C = np.zeros((8, 6))
     for foot, rows in enumerate(axes):
         block = slice(4 * foot, 4 * foot + 4)
@@ -111,7 +108,7 @@ def distribute_wrench(
     g[0] = -(RATIO_WEIGHT**2) * share
     A, b = _equalities(zmp, c_left, c_right)
     half = np.asarray(half_size, dtype=float)
-    axes = (_sole_rows(yaws[0]), _sole_rows(yaws[1]))
+    axes = (sole_axes(yaws[0]), sole_axes(yaws[1]))
     qp = proxsuite.proxqp.dense.QP(6, 3, 8, True)
     qp.settings.eps_abs = 1e-10
     qp.settings.eps_rel = 0.0

@@ -10,6 +10,7 @@ against the scalar formulas on random polygons).
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 
@@ -23,13 +24,29 @@ def _corners(half_length: float, half_width: float) -> np.ndarray:
     return corners
 
 
+def sole_axes(yaw: float) -> np.ndarray:
+    """The axes (2, 2) of a sole turned by ``yaw`` [rad], as rows in the world: ``u`` along the foot and
+    ``v`` to its left, ``[[cos, sin], [-sin, cos]]``.  Read-only and shared: the last few yaws are kept
+    (the loop asks for each sole's axes several times per tick: its rectangle, its torques, the
+    wrench distribution)."""
+    return _sole_axes(float(yaw), math.copysign(1.0, yaw))
+
+
+@functools.lru_cache(maxsize=8)
+def _sole_axes(yaw: float, sign: float) -> np.ndarray:
+    """:func:`sole_axes` (``sign``: of ``yaw``, so that -0.0 and 0.0, equal as keys, are kept apart)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    axes = np.array([[c, s], [-s, c]])
+    axes.flags.writeable = False
+    return axes
+
+
 def sole_rectangle(centre: np.ndarray, half_length: float, half_width: float, yaw: float = 0.0) -> np.ndarray:
     """Corners (4, 2), counter-clockwise, of a sole centred at ``centre`` and turned by ``yaw`` [rad]
     (aligned with x for ``yaw == 0``, exactly)."""
     corners = _corners(half_length, half_width)
     if yaw != 0.0:
-        c, s = np.cos(yaw), np.sin(yaw)
-        corners = corners @ np.array([[c, s], [-s, c]])
+        corners = corners @ sole_axes(yaw)
     return np.asarray(centre, dtype=float)[:2] + corners
 
 
@@ -121,12 +138,14 @@ def clamp_to_polygon(point: np.ndarray, polygon: np.ndarray, margin: float) -> n
     """``point`` moved into the convex polygon (counter-clockwise (k, 2)) shrunk by ``margin``: the
     closest point of that region when outside (by alternating projections on the violated edges),
     ``point`` itself when inside.  A polygon too small for the margin shrinks to its centroid."""
-    point = np.asarray(point, dtype=float).copy()
-    centre = polygon.mean(axis=0)
+    point = np.array(point, dtype=float)
+    centre = np.add.reduce(polygon, axis=0) / len(polygon)  # what polygon.mean(axis=0) computes
     if margin == 0.0 and outside_distance(point, polygon) == 0.0:
         return point
     edges = _next_vertices(polygon) - polygon
-    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / np.linalg.norm(edges, axis=1, keepdims=True)
+    # The unit normals as np.linalg.norm(edges, axis=1) would scale them, without its overhead.
+    lengths = np.sqrt(np.add.reduce(edges * edges, axis=1, keepdims=True))
+    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / lengths
     offsets = np.einsum("ij,ij->i", normals, polygon) - margin
     if np.any(normals @ centre > offsets):
         return centre

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from humanoid_srf.disturbance import DisturbanceBox
-from humanoid_srf.lipm import capture_point, state_capture_point
+from humanoid_srf.lipm import capture_point
 from humanoid_srf.mpc import StateProjection
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.geometry import outside_distance, polygon_distance
@@ -269,7 +269,9 @@ class WalkMetrics:
         self.max_com_error = max(self.max_com_error, com_error)
         if track:
             dcm = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
-            self.dcm_errors.append(float(np.linalg.norm(dcm - state_capture_point(reference.state, omega))))
+            # state_capture_point of the (6,) reference state, its axes picked by slices: the same numbers.
+            reference_dcm = capture_point(reference.state[0::3], reference.state[1::3], omega)
+            self.dcm_errors.append(float(np.linalg.norm(dcm - reference_dcm)))
 
     def summary(
         self,

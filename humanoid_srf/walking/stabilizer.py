@@ -43,10 +43,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from humanoid_srf.lipm import capture_point, state_capture_point, state_cop
+from humanoid_srf.lipm import capture_point, cop
 from humanoid_srf.params import TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH
 from humanoid_srf.walking.distribution import distribute_wrench, pressure_ratio
-from humanoid_srf.walking.geometry import clamp_to_polygon, sole_rectangle
+from humanoid_srf.walking.geometry import clamp_to_polygon, sole_axes, sole_rectangle
 
 if TYPE_CHECKING:  # the estimator imports MuJoCo; the settings (and the CLI) import these gains
     from humanoid_srf.walking.estimator import Measurement
@@ -159,8 +159,7 @@ def sole_torque(force: float, cop: np.ndarray, centre: np.ndarray, yaw: float) -
     """Contact torque (2,) [N m] about the sole centre ``centre``, in the frame of a sole turned by
     ``yaw`` [rad], of a normal force ``force`` [N] at ``cop`` (world): ``(f d_y, -f d_x)``, ``d`` the
     CoP's offset from the centre in the sole frame."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    d = np.array([[c, s], [-s, c]]) @ (np.asarray(cop) - centre)
+    d = sole_axes(yaw) @ (np.asarray(cop) - centre)
     return force * np.array([d[1], -d[0]])
 
 
@@ -196,8 +195,10 @@ class Stabilizer:
         IK holds on the ground; ``active=False`` (standing, weight shift) only lets the offsets return
         to zero."""
         omega = self.omega
-        zmp_reference = state_cop(reference_state, omega)
-        dcm_reference = state_capture_point(reference_state, omega)
+        # state_cop and state_capture_point of the (6,) state, its axes picked by slices (0::3 is
+        # (c_x, c_y)): the same numbers without a fancy index per call.
+        zmp_reference = cop(reference_state[0::3], reference_state[2::3], omega)
+        dcm_reference = capture_point(reference_state[0::3], reference_state[1::3], omega)
         dcm_measured = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
         if not self.gains.enabled:
             return StabilizerOutput(np.zeros(2), zmp_reference, zmp_reference, dcm_reference, dcm_measured)

@@ -30,7 +30,7 @@ import pinocchio as pin
 
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
-from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
+from humanoid_srf.lipm import axis_dynamics, cop, two_axis
 from humanoid_srf.mpc import MPCPlan
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.robot.constants import SOLE_CENTER_X
@@ -290,7 +290,9 @@ class Tracker:
             left_foot_velocity=velocity[Side.LEFT],
             right_foot_velocity=velocity[Side.RIGHT],
         )
-        return TrackingReference(targets, com_ref, state_cop(x_ref, self.config.robot.omega), x_ref)
+        # state_cop of the (6,) state, its axes picked by slices (0::3 is (c_x, c_y)): the same numbers.
+        cop_ref = cop(x_ref[0::3], x_ref[2::3], self.config.robot.omega)
+        return TrackingReference(targets, com_ref, cop_ref, x_ref)
 
     def _swing(
         self,
