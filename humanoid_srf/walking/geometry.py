@@ -51,9 +51,9 @@ def sole_rectangle(centre: np.ndarray, half_length: float, half_width: float, ya
 
 
 def _next_vertices(polygon: np.ndarray) -> np.ndarray:
-    """The vertices one step on (``np.roll(polygon, -1, axis=0)``): edge ``i`` runs from vertex ``i``
-    to row ``i`` of this."""
-    return np.concatenate((polygon[1:], polygon[:1]))
+    """The vertices one step on (``np.roll(polygon, -1, axis=-2)``) of a polygon (k, 2) or a batch of
+    them (B, k, 2): edge ``i`` runs from vertex ``i`` to row ``i`` of this."""
+    return np.concatenate((polygon[..., 1:, :], polygon[..., :1, :]), axis=-2)
 
 
 def convex_hull(points: np.ndarray) -> np.ndarray:
@@ -90,27 +90,33 @@ def support_polygon(
     return convex_hull(np.vstack(rectangles))
 
 
-def _separated(a: np.ndarray, b: np.ndarray) -> bool:
-    """Whether an edge normal of ``a`` or ``b`` (convex, counter-clockwise) separates them strictly:
-    all vertices of the other polygon lie ahead of that edge (the separating axis theorem)."""
-    for poly, other in ((a, b), (b, a)):
-        edges = _next_vertices(poly) - poly
-        normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
-        # (other - p_i) @ n_i for every vertex p_i of poly: one (m, 2) @ (2,) product per edge.
-        ahead = (other[None, :, :] - poly[:, None, :]) @ normals[:, :, None]
-        if np.any(np.all(ahead[..., 0] > 0.0, axis=1)):
-            return True
-    return False
+def _directions(a: np.ndarray, b: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``(polygons, others)`` batches (B, k, 2), (B, m, 2) of both directions, ``a`` against ``b`` and
+    ``b`` against ``a``: one batch of two when they have as many vertices (two soles), else two of one."""
+    if len(a) == len(b):
+        return [(np.array((a, b)), np.array((b, a)))]
+    return [(a[None], b[None]), (b[None], a[None])]
 
 
-def _vertex_segment_distances(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
-    """Distances (k, m) from each of ``points`` (k, 2) to each edge (segment) of ``polygon`` (m, 2):
-    ``|p - (s0 + t d)|`` with ``t = clip((p - s0) . d / (d . d), 0, 1)``, ``d = s1 - s0``."""
-    starts = polygon
-    d = _next_vertices(polygon) - starts
-    rel = points[:, None, :] - starts[None, :, :]
-    t = np.clip(np.vecdot(rel, d[None, :, :]) / np.vecdot(d, d), 0.0, 1.0)
-    gap = points[:, None, :] - (starts[None, :, :] + t[:, :, None] * d[None, :, :])
+def _separated(polygons: np.ndarray, others: np.ndarray) -> bool:
+    """Whether, for some batch item, an edge normal of ``polygons[i]`` (convex, counter-clockwise)
+    separates it strictly from ``others[i]``: all their vertices lie ahead of that edge (the
+    separating axis theorem)."""
+    edges = _next_vertices(polygons) - polygons
+    normals = np.stack([edges[..., 1], -edges[..., 0]], axis=-1)
+    # (other - p_i) @ n_i for every vertex p_i: one (m, 2) @ (2,) product per edge, as a batch.
+    ahead = (others[:, None, :, :] - polygons[:, :, None, :]) @ normals[..., None]
+    return bool((ahead[..., 0] > 0.0).all(axis=2).any())
+
+
+def _vertex_segment_distances(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
+    """Distances (B, k, m) from each of ``points`` (B, k, 2) to each edge (segment) of ``polygons``
+    (B, m, 2): ``|p - (s0 + t d)|`` with ``t = clip((p - s0) . d / (d . d), 0, 1)``, ``d = s1 - s0``."""
+    starts = polygons[:, None, :, :]
+    d = _next_vertices(polygons) - polygons
+    rel = points[:, :, None, :] - starts
+    t = (np.vecdot(rel, d[:, None, :, :]) / np.vecdot(d, d)[:, None, :]).clip(0.0, 1.0)
+    gap = points[:, :, None, :] - (starts + t[..., None] * d[:, None, :, :])
     return np.sqrt(np.vecdot(gap, gap))
 
 
@@ -119,9 +125,10 @@ def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
 
     Separated convex polygons are closest at a vertex of one and an edge of the other, and they overlap
     exactly when no edge normal of either separates them (the separating axis theorem)."""
-    if not _separated(a, b):
+    directions = _directions(a, b)
+    if not any(_separated(*pair) for pair in directions):
         return 0.0
-    return float(min(_vertex_segment_distances(a, b).min(), _vertex_segment_distances(b, a).min()))
+    return float(min(_vertex_segment_distances(*pair).min() for pair in directions))
 
 
 def outside_distance(point: np.ndarray, polygon: np.ndarray) -> float:

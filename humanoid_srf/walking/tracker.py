@@ -49,6 +49,15 @@ WEIGHT_SHIFT_MOTION = 0.8
 WEIGHT_SHIFT_FRACTION = 0.25
 
 
+_NO_HEIGHT = np.zeros(1)
+_NO_HEIGHT.flags.writeable = False
+
+
+def _horizontal(xy: np.ndarray) -> np.ndarray:
+    """``(x, y, 0)`` (3,) of a horizontal vector ``xy`` (2,) (``np.r_[xy, 0.0]`` without its cost)."""
+    return np.concatenate((xy, _NO_HEIGHT))
+
+
 def sole_pose(centre: np.ndarray, z: float = 0.0, yaw: float = 0.0) -> pin.SE3:
     """Flat pose, turned by ``yaw`` [rad], of the sole frame whose box centre is at ``centre`` (x, y)
     (the box centre lies ``SOLE_CENTER_X`` ahead of the frame along the foot)."""
@@ -83,7 +92,7 @@ def stabilized_targets(targets: IKTargets, stabilized: StabilizerOutput) -> IKTa
     """The IK targets moved by the stabilizer's offsets: the CoM target, and the soles the IK holds on
     the ground (their height difference in double support, their roll and pitch about their own axes);
     a swing foot is left as the swing trajectory has it."""
-    com = targets.com + np.r_[stabilized.com_offset, 0.0]
+    com = targets.com + _horizontal(stabilized.com_offset)
     feet = [targets.left_foot, targets.right_foot]
     contacts = (targets.left_contact, targets.right_contact)
     for i, (held, tilt) in enumerate(zip(contacts, stabilized.foot_tilts, strict=True)):
@@ -187,6 +196,7 @@ class Tracker:
         #: The velocity reference (command + integral) is kept inside its border.
         self.envelope = envelope
         self._tick_dynamics: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._held_poses: dict[Side, tuple[tuple[float, float, float], pin.SE3]] = {}
 
     # ------------------------------------------------------------------------- at an MPC sample
     def weight_shift_targets(self, tick: int, com_start: np.ndarray) -> IKTargets:
@@ -242,6 +252,16 @@ class Tracker:
         return reference
 
     # ---------------------------------------------------------------------------- at every tick
+    def _held_pose(self, side: Side) -> pin.SE3:
+        """A copy of :func:`sole_pose` of the foot held at ``ik_feet[side]``, ``foot_yaws[side]``, which
+        is built again only when these change (at a foot switch)."""
+        centre, yaw = self.ik_feet[side], self.foot_yaws[side]
+        key = (float(centre[0]), float(centre[1]), yaw)
+        held = self._held_poses.get(side)
+        if held is None or held[0] != key:
+            held = self._held_poses[side] = (key, sole_pose(centre, yaw=yaw))
+        return held[1].copy()
+
     def _dynamics(self, sub: int) -> tuple[np.ndarray, np.ndarray]:
         """The two-axis ``(A, B)`` of (15) over ``tau = (sub + 1) ik_dt + com_lead``, from the last MPC
         sample to the end of tick ``sub``: computed once per ``sub`` (the same few every sample)."""
@@ -263,9 +283,7 @@ class Tracker:
         # The MPC plans from the measured CoM; the IK moves its own model by the planned increments (it
         # starts each sample where it is, not where the lagging robot is), hence the lag is subtracted.
         lag_weight = self.settings.lag_compensation
-        poses = {
-            side: sole_pose(self.ik_feet[side], yaw=self.foot_yaws[side]) for side in (Side.LEFT, Side.RIGHT)
-        }
+        poses = {side: self._held_pose(side) for side in (Side.LEFT, Side.RIGHT)}
         contact = {Side.LEFT: True, Side.RIGHT: True}
         velocity: dict[Side, np.ndarray | None] = {Side.LEFT: None, Side.RIGHT: None}
         if gait.standing and self.settle is not None:
@@ -279,7 +297,7 @@ class Tracker:
             self._swing(
                 gait, gait.phase.sample * self.config.mpc.sampling_time + tau, plan, poses, contact, velocity
             )
-        offset = np.r_[self.ik_offset - lag_weight * self.lag, 0.0]
+        offset = _horizontal(self.ik_offset - lag_weight * self.lag)
         targets = IKTargets(
             com=com_ref + offset,
             left_foot=poses[Side.LEFT],
