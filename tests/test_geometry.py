@@ -8,7 +8,9 @@ import pytest
 from humanoid_srf.walking.geometry import (
     convex_hull,
     outside_distance,
+    outside_distances,
     polygon_distance,
+    polygon_distances,
     sole_axes,
     sole_rectangle,
     support_polygon,
@@ -183,3 +185,21 @@ def test_sole_axes_are_the_rotation_rows_and_keep_the_sign_of_zero():
     assert np.signbit(sole_axes(-0.0)[0, 1]) and not np.signbit(sole_axes(0.0)[0, 1])
     with pytest.raises(ValueError):
         sole_axes(0.3)[0, 0] = 1.0  # shared: read-only
+
+
+def test_the_batched_distances_are_those_of_each_pair_to_the_last_bit():
+    """polygon_distances and outside_distances over a batch (one shape: the walk's soles, and
+    polygons of different vertex counts) give each item's number of the one-pair functions."""
+    rng = np.random.default_rng(3)
+    pairs = _random_polygons(rng, 400)
+    soles = [(a, b) for a, b in pairs if a.shape == b.shape == (4, 2)]
+    left, right = np.array([a for a, _ in soles]), np.array([b for _, b in soles])
+    expected = [_reference_polygon_distance(a, b) for a, b in soles]
+    np.testing.assert_array_equal(polygon_distances(left, right), expected)
+    square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+    triangles = np.array([[[3.0, 0.0], [4.0, 0.0], [3.0, 1.0]], [[0.0, 0.0], [4.0, 0.0], [3.0, 1.0]]])
+    mixed = polygon_distances(np.array([square, square]), triangles)
+    np.testing.assert_array_equal(mixed, [_reference_polygon_distance(square, t) for t in triangles])
+    points = rng.normal(scale=0.3, size=(len(soles), 2))
+    one_by_one = [_reference_outside_distance(p, a) for p, (a, _) in zip(points, soles, strict=True)]
+    np.testing.assert_array_equal(outside_distances(points, left), one_by_one)

@@ -14,7 +14,7 @@ from humanoid_srf.params import talos
 from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import Measurement, lipm_state
-from humanoid_srf.walking.metrics import WalkMetrics
+from humanoid_srf.walking.metrics import TickExtrema, WalkMetrics
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.sensing import ContactState
 from humanoid_srf.walking.settings import WalkSettings
@@ -166,6 +166,31 @@ def test_metrics_track_the_cop_only_in_single_support() -> None:
     assert metrics.cop_errors == [pytest.approx(0.03)]
     # The double-support CoP (0, 0) lies 0.1 - 0.0672 m outside the right sole alone.
     assert metrics.max_cop == pytest.approx(0.1 - 0.0672)
+
+
+def test_tick_extrema_in_batches_are_those_of_every_tick(monkeypatch) -> None:
+    """The CoP excursion and the feet distance, kept per tick and evaluated in batches (here of 7, so
+    that batches end mid-walk), are the extrema of the one-tick functions."""
+    from humanoid_srf.walking import metrics as metrics_module
+    from humanoid_srf.walking.geometry import outside_distance, polygon_distance, sole_rectangle
+
+    monkeypatch.setattr(metrics_module, "EXTREMA_BATCH", 7)
+    rng = np.random.default_rng(0)
+    extrema, worst, nearest = TickExtrema(), 0.0, float("inf")
+    for tick in range(30):
+        centres = rng.normal(scale=0.1, size=(2, 2)) + np.array([[0.0, 0.1], [0.0, -0.1]])
+        left, right = (sole_rectangle(c, 0.11, 0.067, rng.normal(scale=0.2)) for c in centres)
+        polygon = left if tick % 3 else np.vstack([left, right])[[0, 1, 6, 7]]
+        cop = rng.normal(scale=0.15, size=2)
+        extrema.add_excursion(cop, polygon)
+        extrema.add_feet((left, right))
+        worst, nearest = (
+            max(worst, outside_distance(cop, polygon)),
+            min(nearest, polygon_distance(left, right)),
+        )
+        if tick in (3, 20):  # reading evaluates what is pending
+            assert extrema.max_cop == worst and extrema.min_feet_distance == nearest
+    assert extrema.max_cop == worst > 0.0 and extrema.min_feet_distance == nearest
 
 
 def test_metrics_dcm_error_is_the_capture_point_distance() -> None:

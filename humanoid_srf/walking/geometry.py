@@ -90,45 +90,57 @@ def support_polygon(
     return convex_hull(np.vstack(rectangles))
 
 
-def _directions(a: np.ndarray, b: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """``(polygons, others)`` batches (B, k, 2), (B, m, 2) of both directions, ``a`` against ``b`` and
-    ``b`` against ``a``: one batch of two when they have as many vertices (two soles), else two of one."""
-    if len(a) == len(b):
-        return [(np.array((a, b)), np.array((b, a)))]
-    return [(a[None], b[None]), (b[None], a[None])]
-
-
-def _separated(polygons: np.ndarray, others: np.ndarray) -> bool:
-    """Whether, for some batch item, an edge normal of ``polygons[i]`` (convex, counter-clockwise)
-    separates it strictly from ``others[i]``: all their vertices lie ahead of that edge (the
-    separating axis theorem)."""
+def _separated(polygons: np.ndarray, others: np.ndarray) -> np.ndarray:
+    """For each batch item (B,), whether an edge normal of ``polygons[i]`` (convex, counter-clockwise,
+    (B, k, 2)) separates it strictly from ``others[i]`` (B, m, 2): all their vertices lie ahead of
+    that edge (the separating axis theorem)."""
     edges = _next_vertices(polygons) - polygons
     normals = np.stack([edges[..., 1], -edges[..., 0]], axis=-1)
     # (other - p_i) @ n_i for every vertex p_i: one (m, 2) @ (2,) product per edge, as a batch.
     ahead = (others[:, None, :, :] - polygons[:, :, None, :]) @ normals[..., None]
-    return bool((ahead[..., 0] > 0.0).all(axis=2).any())
+    return (ahead[..., 0] > 0.0).all(axis=2).any(axis=1)
 
 
-def _vertex_segment_distances(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
-    """Distances (B, k, m) from each of ``points`` (B, k, 2) to each edge (segment) of ``polygons``
-    (B, m, 2): ``|p - (s0 + t d)|`` with ``t = clip((p - s0) . d / (d . d), 0, 1)``, ``d = s1 - s0``."""
+def _nearest_vertex_segment(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
+    """For each batch item (B,), the smallest distance from one of ``points[i]`` (B, k, 2) to an edge
+    (segment) of ``polygons[i]`` (B, m, 2): ``|p - (s0 + t d)|`` with ``t = clip((p - s0) . d /
+    (d . d), 0, 1)``, ``d = s1 - s0``."""
     starts = polygons[:, None, :, :]
     d = _next_vertices(polygons) - polygons
     rel = points[:, :, None, :] - starts
     t = (np.vecdot(rel, d[:, None, :, :]) / np.vecdot(d, d)[:, None, :]).clip(0.0, 1.0)
     gap = points[:, :, None, :] - (starts + t[..., None] * d[:, None, :, :])
-    return np.sqrt(np.vecdot(gap, gap))
+    return np.sqrt(np.vecdot(gap, gap)).min(axis=(1, 2))
 
 
-def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
-    """Distance [m] between two convex polygons (counter-clockwise vertices); 0 when they overlap.
+def polygon_distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distances (B,) [m] between the convex polygons (counter-clockwise vertices) ``a[i]`` (B, k, 2)
+    and ``b[i]`` (B, m, 2); 0 where they overlap (:func:`polygon_distance` of each pair, to the bit).
 
     Separated convex polygons are closest at a vertex of one and an edge of the other, and they overlap
     exactly when no edge normal of either separates them (the separating axis theorem)."""
-    directions = _directions(a, b)
-    if not any(_separated(*pair) for pair in directions):
-        return 0.0
-    return float(min(_vertex_segment_distances(*pair).min() for pair in directions))
+    if a.shape == b.shape:  # both directions as one batch (two soles)
+        polygons, others = np.concatenate((a, b)), np.concatenate((b, a))
+        separated, nearest = _separated(polygons, others), _nearest_vertex_segment(polygons, others)
+        separated, nearest = separated[: len(a)] | separated[len(a) :], nearest.reshape(2, -1).min(axis=0)
+    else:
+        separated = _separated(a, b) | _separated(b, a)
+        nearest = np.minimum(_nearest_vertex_segment(a, b), _nearest_vertex_segment(b, a))
+    return np.where(separated, nearest, 0.0)
+
+
+def polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Distance [m] between two convex polygons (counter-clockwise vertices); 0 when they overlap
+    (:func:`polygon_distances`)."""
+    return float(polygon_distances(a[None], b[None])[0])
+
+
+def outside_distances(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
+    """For each batch item (B,), how far ``points[i]`` (B, 2) lies outside the convex polygon
+    ``polygons[i]`` (B, k, 2) [m]; 0 inside (:func:`outside_distance` of each, to the bit)."""
+    edges = _next_vertices(polygons) - polygons
+    normals = np.stack([edges[..., 1], -edges[..., 0]], axis=-1) / np.sqrt(np.vecdot(edges, edges))[..., None]
+    return np.maximum(np.vecdot(normals, points[:, None, :] - polygons).max(axis=1), 0.0)
 
 
 def outside_distance(point: np.ndarray, polygon: np.ndarray) -> float:
@@ -136,9 +148,7 @@ def outside_distance(point: np.ndarray, polygon: np.ndarray) -> float:
     the largest signed distance of ``point`` to an edge line, ``n_i . (point - a_i)`` with ``n_i`` the
     unit outward normal of edge ``i``."""
     point = np.asarray(point, dtype=float)[:2]
-    edges = _next_vertices(polygon) - polygon
-    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / np.sqrt(np.vecdot(edges, edges))[:, None]
-    return max(float(np.vecdot(normals, point - polygon).max()), 0.0)
+    return float(outside_distances(point[None], polygon[None])[0])
 
 
 def clamp_to_polygon(point: np.ndarray, polygon: np.ndarray, margin: float) -> np.ndarray:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any
@@ -12,7 +13,7 @@ from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.lipm import capture_point
 from humanoid_srf.mpc import StateProjection
 from humanoid_srf.walking.estimator import Measurement
-from humanoid_srf.walking.geometry import outside_distance, polygon_distance
+from humanoid_srf.walking.geometry import outside_distances, polygon_distances
 from humanoid_srf.walking.tracker import TrackingReference
 
 #: A projection counts in ``projections`` when it moves the state by more than this [m, m/s] (numerical
@@ -161,14 +162,80 @@ def _p95(values: list[float]) -> float:
     return float(np.percentile(values, 95)) if values else 0.0
 
 
+def _norm(vector: np.ndarray) -> float:
+    """``float(np.linalg.norm(vector))`` of a 1-D vector, which is ``sqrt(vector . vector)`` (the same dot,
+    the same correctly rounded square root) without the wrapper's cost."""
+    return math.sqrt(vector @ vector)
+
+
+#: Ticks kept before :class:`TickExtrema` evaluates them (a bound on its memory, not on its results).
+EXTREMA_BATCH = 1000
+
+
+@dataclass
+class TickExtrema:
+    """The two geometric extrema of a walk over its control ticks: the worst distance of the measured CoP
+    outside the support polygon and the smallest distance between the two sole rectangles.
+
+    Each tick's polygons are kept and evaluated in batches, when an extremum is read or
+    :data:`EXTREMA_BATCH` ticks have accumulated: the batched functions (``outside_distances``,
+    ``polygon_distances``) give every tick's number to the bit as the one-tick ones do, and a max or a
+    min does not depend on the order, so the extrema are those of a tick-by-tick evaluation, at a small
+    fraction of its cost (a numpy call per batch instead of a dozen per tick)."""
+
+    _max_cop: float = 0.0
+    _min_feet: float = float("inf")
+    #: (CoP, support polygon) per tick, by the polygon's number of vertices (a batch needs one shape).
+    _excursions: dict[int, list[tuple[np.ndarray, np.ndarray]]] = field(default_factory=dict)
+    _feet: list[tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
+    _pending: int = 0
+
+    def add_excursion(self, cop: np.ndarray, polygon: np.ndarray) -> None:
+        """A tick's measured CoP (2,) and its support polygon (k, 2)."""
+        self._excursions.setdefault(len(polygon), []).append((cop, polygon))
+        self._count()
+
+    def add_feet(self, soles: tuple[np.ndarray, np.ndarray]) -> None:
+        """A tick's (left, right) sole rectangles (4, 2)."""
+        self._feet.append(soles)
+        self._count()
+
+    def _count(self) -> None:
+        self._pending += 1
+        if self._pending >= EXTREMA_BATCH:
+            self._evaluate()
+
+    def _evaluate(self) -> None:
+        for pairs in self._excursions.values():
+            points, polygons = np.array([c for c, _ in pairs]), np.array([p for _, p in pairs])
+            self._max_cop = max(self._max_cop, float(outside_distances(points, polygons).max()))
+        if self._feet:
+            left, right = np.array([f[0] for f in self._feet]), np.array([f[1] for f in self._feet])
+            self._min_feet = min(self._min_feet, float(polygon_distances(left, right).min()))
+        self._excursions.clear()
+        self._feet.clear()
+        self._pending = 0
+
+    @property
+    def max_cop(self) -> float:
+        """Worst distance [m] of a CoP outside its support polygon (0: never outside)."""
+        self._evaluate()
+        return self._max_cop
+
+    @property
+    def min_feet_distance(self) -> float:
+        """Smallest distance [m] between the soles (inf before the first tick)."""
+        self._evaluate()
+        return self._min_feet
+
+
 @dataclass
 class WalkMetrics:
-    """Statistics accumulated during a walk."""
+    """Statistics accumulated during a walk (the per-tick geometric extrema in :class:`TickExtrema`)."""
 
     steps: int = 0
     projected: int = 0
     max_projection: float = 0.0
-    max_cop: float = 0.0
     max_com_error: float = 0.0
     mpc_ms: list[float] = field(default_factory=list)
     ik_ms: list[float] = field(default_factory=list)
@@ -187,7 +254,17 @@ class WalkMetrics:
     disturbance: DisturbanceBox = field(default_factory=DisturbanceBox)
     heading: float | None = None
     heading_start: float = 0.0
-    min_feet_distance: float = float("inf")
+    extrema: TickExtrema = field(default_factory=TickExtrema)
+
+    @property
+    def max_cop(self) -> float:
+        """Worst distance [m] of the measured CoP outside the support polygon of the soles in contact."""
+        return self.extrema.max_cop
+
+    @property
+    def min_feet_distance(self) -> float:
+        """Smallest distance [m] between the measured sole rectangles (inf before the first tick)."""
+        return self.extrema.min_feet_distance
 
     def record_feet(self, measurement: Measurement) -> None:
         """The heading (circular mean of the sole yaws, unwrapped) and the distance between the soles."""
@@ -197,8 +274,7 @@ class WalkMetrics:
             self.heading = self.heading_start = mean
         else:
             self.heading += float(np.angle(np.exp(1j * (mean - self.heading))))
-        distance = polygon_distance(*measurement.sole_rectangles)
-        self.min_feet_distance = min(self.min_feet_distance, distance)
+        self.extrema.add_feet(measurement.sole_rectangles)
 
     def record_plan(self, projection: StateProjection, milliseconds: float, standing: bool = False) -> None:
         """One MPC sample: its projection of the measured state onto X and its compute time;
@@ -261,17 +337,17 @@ class WalkMetrics:
         tracking error against the plan's CoP."""
         cop = measurement.contacts.cop
         if cop is not None:
-            self.max_cop = max(self.max_cop, outside_distance(cop, polygon))
+            self.extrema.add_excursion(cop, polygon)
             if track and len(measurement.soles_in_contact()) == 1:  # the LIPM's CoP is real
-                self.cop_errors.append(float(np.linalg.norm(cop - reference.cop)))
+                self.cop_errors.append(_norm(cop - reference.cop))
         self.record_feet(measurement)
-        com_error = float(np.linalg.norm(measurement.com[:2] - reference.com[:2]))
+        com_error = _norm(measurement.com[:2] - reference.com[:2])
         self.max_com_error = max(self.max_com_error, com_error)
         if track:
             dcm = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
             # state_capture_point of the (6,) reference state, its axes picked by slices: the same numbers.
             reference_dcm = capture_point(reference.state[0::3], reference.state[1::3], omega)
-            self.dcm_errors.append(float(np.linalg.norm(dcm - reference_dcm)))
+            self.dcm_errors.append(_norm(dcm - reference_dcm))
 
     def summary(
         self,
