@@ -11,6 +11,7 @@ Conventions (verified, see ``tests/test_robot_model.py``):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import mujoco
@@ -181,7 +182,8 @@ class JointMap:
         q = np.zeros(self.pin_q_idx.size + 7)
         b = self.mj_base_qpos
         q[0:3] = qpos[b : b + 3]
-        quat = qpos[b + 3 : b + 7] / np.linalg.norm(qpos[b + 3 : b + 7])
+        quat = qpos[b + 3 : b + 7]
+        quat = quat / math.sqrt(quat @ quat)  # np.linalg.norm of a vector, without its wrapper
         q[3:6] = quat[1:4]
         q[6] = quat[0]
         q[self.pin_q_idx] = qpos[self.mj_qpos_idx]
@@ -235,7 +237,7 @@ class JointMap:
 def _quat_wxyz_to_matrix(quat: np.ndarray) -> np.ndarray:
     """Rotation matrix of the quaternion ``(w, x, y, z)`` (normalised first), in Python floats (the same
     IEEE arithmetic as numpy scalars, without their per-operation cost)."""
-    w, x, y, z = (quat / np.linalg.norm(quat)).tolist()
+    w, x, y, z = (quat / math.sqrt(quat @ quat)).tolist()
     return np.array(
         [
             [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],

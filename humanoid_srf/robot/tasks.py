@@ -8,6 +8,7 @@ tasks (``equality = True``) become hard constraints of the QP.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,7 +23,7 @@ MAX_ANGULAR_SPEED = 3.0
 
 def clip_norm(vec: np.ndarray, limit: float) -> np.ndarray:
     """``vec`` scaled down so that its Euclidean norm is at most ``limit``."""
-    norm = float(np.sqrt(vec @ vec))
+    norm = math.sqrt(vec @ vec)
     return vec if norm <= limit else vec * (limit / norm)
 
 

@@ -39,7 +39,7 @@ from humanoid_srf.mpc import (
     support_frame_state,
 )
 from humanoid_srf.params import WalkingConfig, YawParameters
-from humanoid_srf.schedule import foot_sides, next_phase
+from humanoid_srf.schedule import Phase, foot_sides, next_phase
 from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state
 from humanoid_srf.yaw import (
     advance_increments,
@@ -99,6 +99,8 @@ class PlannerStep:
         self.nominal_successor: np.ndarray | None = None
         A0, B0 = axis_dynamics(config.mpc.sampling_time)
         self._A, self._B = two_axis(A0), two_axis(B0)
+        self._transitions: dict[tuple[Phase, bool], tuple[Phase, int]] = {}
+        self._increments_after: dict[tuple, tuple[float, ...]] = {}
 
     def advance(self, walking: bool, yaw_rate: float = 0.0) -> bool:
         """Advance the gait one sample after the last plan (no-op before the first); ``walking=False``
@@ -141,10 +143,9 @@ class PlannerStep:
         scheduled for ``yaw_rate`` (one level of Theta at most from the step before it)."""
         mpc, phase = self.config.mpc, self.gait.phase
         self.command_heading += yaw_rate * mpc.sampling_time
-        following = next_phase(phase, mpc, walking)
-        j = entering_step(phase, mpc, walking)
+        following, j = self._transition(phase, walking)
         switch = following.support != phase.support
-        shifted = advance_increments(self.increments, phase, mpc, walking)
+        shifted = self._advanced(phase, walking, None)
         if switch:
             self.support_increment = self.increments[0]
         entering = None
@@ -159,7 +160,33 @@ class PlannerStep:
             error = heading_error(self.command_heading, yaw_rate, lead, planned)
             entering, _ = quantise(yaw_rate, before, error, side, mpc.step_duration, self.yaw)
             self.increments_used.add(entering)
-        self.increments = advance_increments(self.increments, phase, mpc, walking, entering)
+        self.increments = self._advanced(phase, walking, entering)
+
+    def _transition(self, phase: Phase, walking: bool) -> tuple[Phase, int]:
+        """``next_phase`` and ``entering_step`` of ``phase``: pure functions of it, kept per phase (a
+        walk visits the 2P phases of the cycle and those of a stop, the schedule's functions rebuild
+        the horizon's foot indices at each call)."""
+        key = (phase, walking)
+        known = self._transitions.get(key)
+        if known is None:
+            mpc = self.config.mpc
+            known = self._transitions[key] = (
+                next_phase(phase, mpc, walking),
+                entering_step(phase, mpc, walking),
+            )
+        return known
+
+    def _advanced(self, phase: Phase, walking: bool, entering: float | None) -> tuple[float, ...]:
+        """``advance_increments`` of the current increments (pure, kept per argument tuple: straight
+        walking asks for the same few every sample; the memo is cleared past 4096 entries)."""
+        key = (self.increments, phase, walking, entering)
+        known = self._increments_after.get(key)
+        if known is None:
+            if len(self._increments_after) >= 4096:
+                self._increments_after.clear()
+            known = advance_increments(self.increments, phase, self.config.mpc, walking, entering)
+            self._increments_after[key] = known
+        return known
 
     def one_step_error(self, state: np.ndarray) -> np.ndarray | None:
         """``w_t = x(t+1) - (A x(t) + B kappa(t))`` (6,), layout (16), in the support frame of t+1, for
