@@ -41,7 +41,8 @@ class Kinematics:
     def __post_init__(self) -> None:
         pin.computeJointJacobians(self.model, self.data, self.q)
         pin.updateFramePlacements(self.model, self.data)
-        self.com_jacobian = pin.jacobianCenterOfMass(self.model, self.data, self.q, False)
+        # From the kinematics just computed (the variant taking q runs them again: the same numbers).
+        self.com_jacobian = pin.jacobianCenterOfMass(self.model, self.data, False)
         self.com = self.data.com[0].copy()
 
     def frame_jacobian(self, frame_id: int) -> np.ndarray:

@@ -58,6 +58,7 @@ class Sensors:
         self._data = self.robot.model.createData()
         self._floor = mujoco.mj_name2id(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, "floor")
         self._soles = [mujoco.mj_name2id(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, g) for g in SOLE_BOX_GEOMS]
+        self._sole_foot = {geom: foot for foot, geom in enumerate(self._soles)}
         self._force = np.zeros(6)
 
     def sole_centres(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
@@ -91,46 +92,44 @@ class Sensors:
         contacts are rotated to the world at once; each foot's sums run contact by contact, in
         MuJoCo's order (:func:`_sum_in_order`)."""
         feet, others = self._floor_contacts(mj_data)
-        sole_rows = [i for foot in feet for i in foot]
-        forces = [np.zeros(3), np.zeros(3)]
-        moments = [np.zeros(2), np.zeros(2)]
-        if sole_rows:
+        rows = feet[0] + feet[1]
+        # Per foot: the world force (3) and the moment f_z p (2) of its contacts, summed.
+        sums = [np.zeros(5), np.zeros(5)]
+        if rows:
             contact = mj_data.contact
-            local = np.empty((len(sole_rows), 6))
-            for row, i in enumerate(sole_rows):
-                mujoco.mj_contactForce(self.mj_model, mj_data, i, self._force)
-                local[row] = self._force
-            frames = contact.frame[sole_rows].reshape(-1, 3, 3)
-            world = (frames.transpose(0, 2, 1) @ local[:, :3, None])[..., 0]
+            local = np.empty((len(rows), 6))
+            for wrench, i in zip(local, rows, strict=True):
+                mujoco.mj_contactForce(self.mj_model, mj_data, i, wrench)
+            frames = contact.frame[rows].reshape(-1, 3, 3)
+            world = np.empty((len(rows), 5))
+            world[:, :3] = (frames.transpose(0, 2, 1) @ local[:, :3, None])[..., 0]
             world[:, 2] = np.abs(world[:, 2])
-            moment = world[:, 2:3] * contact.pos[sole_rows, :2]
-            start = 0
-            for foot, rows in enumerate(feet):
-                taken = slice(start, start + len(rows))
-                forces[foot], moments[foot] = _sum_in_order(world[taken]), _sum_in_order(moment[taken])
-                start = taken.stop
-        sole = [
-            FootContact(f, m / f[2] if f[2] > 1e-6 else None) for f, m in zip(forces, moments, strict=True)
-        ]
-        total = forces[0][2] + forces[1][2]
-        cop = (moments[0] + moments[1]) / total if total > 1e-6 else None
+            world[:, 3:] = world[:, 2:3] * contact.pos[rows, :2]
+            left = len(feet[0])
+            sums = [_sum_in_order(world[:left]), _sum_in_order(world[left:])]
+        sole = [FootContact(f[:3], f[3:] / f[2] if f[2] > 1e-6 else None) for f in sums]
+        total = sums[0][2] + sums[1][2]
+        cop = (sums[0][3:] + sums[1][3:]) / total if total > 1e-6 else None
         return ContactState(cop, total, bool(feet[0]), bool(feet[1]), others, sole[0], sole[1])
 
     def _floor_contacts(self, mj_data: mujoco.MjData) -> tuple[tuple[list[int], list[int]], tuple[str, ...]]:
         """The indices of the contacts of the (left, right) sole boxes with the floor, and the names of
         the other geoms that touch the floor."""
-        contact = mj_data.contact
+        contact, floor = mj_data.contact, self._floor
         feet: tuple[list[int], list[int]] = ([], [])
         others = []
-        for i, pair in enumerate(zip(contact.geom1.tolist(), contact.geom2.tolist(), strict=True)):
-            geoms = set(pair)
-            if self._floor not in geoms:
-                continue
-            geom = (geoms - {self._floor}).pop() if len(geoms) == 2 else self._floor
-            if geom in self._soles:
-                feet[self._soles.index(geom)].append(i)
+        for i, (first, second) in enumerate(zip(contact.geom1.tolist(), contact.geom2.tolist(), strict=True)):
+            if first == floor:
+                geom = second
+            elif second == floor:
+                geom = first
             else:
+                continue
+            foot = self._sole_foot.get(geom)
+            if foot is None:
                 others.append(mujoco.mj_id2name(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, geom) or str(geom))
+            else:
+                feet[foot].append(i)
         return feet, tuple(others)
 
 
