@@ -90,12 +90,22 @@ def support_polygon(
     return convex_hull(np.vstack(rectangles))
 
 
+#: ``_outward`` multiplies the swapped edge by this: exact, the same as ``(e_y, -e_x)`` built by parts.
+_FLIP = np.array([1.0, -1.0])
+_FLIP.flags.writeable = False
+
+
+def _outward(edges: np.ndarray) -> np.ndarray:
+    """The outward normals ``(e_y, -e_x)`` (not unit) of the edges ``e`` (..., 2) of counter-clockwise
+    polygons (``np.stack([e[..., 1], -e[..., 0]], axis=-1)``, in one product by +-1)."""
+    return edges[..., ::-1] * _FLIP
+
+
 def _separated(polygons: np.ndarray, others: np.ndarray) -> np.ndarray:
     """For each batch item (B,), whether an edge normal of ``polygons[i]`` (convex, counter-clockwise,
     (B, k, 2)) separates it strictly from ``others[i]`` (B, m, 2): all their vertices lie ahead of
     that edge (the separating axis theorem)."""
-    edges = _next_vertices(polygons) - polygons
-    normals = np.stack([edges[..., 1], -edges[..., 0]], axis=-1)
+    normals = _outward(_next_vertices(polygons) - polygons)
     # (other - p_i) @ n_i for every vertex p_i: one (m, 2) @ (2,) product per edge, as a batch.
     ahead = (others[:, None, :, :] - polygons[:, :, None, :]) @ normals[..., None]
     return (ahead[..., 0] > 0.0).all(axis=2).any(axis=1)
@@ -139,7 +149,7 @@ def outside_distances(points: np.ndarray, polygons: np.ndarray) -> np.ndarray:
     """For each batch item (B,), how far ``points[i]`` (B, 2) lies outside the convex polygon
     ``polygons[i]`` (B, k, 2) [m]; 0 inside (:func:`outside_distance` of each, to the bit)."""
     edges = _next_vertices(polygons) - polygons
-    normals = np.stack([edges[..., 1], -edges[..., 0]], axis=-1) / np.sqrt(np.vecdot(edges, edges))[..., None]
+    normals = _outward(edges) / np.sqrt(np.vecdot(edges, edges))[..., None]
     return np.maximum(np.vecdot(normals, points[:, None, :] - polygons).max(axis=1), 0.0)
 
 
@@ -162,13 +172,13 @@ def clamp_to_polygon(point: np.ndarray, polygon: np.ndarray, margin: float) -> n
     edges = _next_vertices(polygon) - polygon
     # The unit normals as np.linalg.norm(edges, axis=1) would scale them, without its overhead.
     lengths = np.sqrt(np.add.reduce(edges * edges, axis=1, keepdims=True))
-    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / lengths
+    normals = _outward(edges) / lengths
     offsets = np.einsum("ij,ij->i", normals, polygon) - margin
-    if np.any(normals @ centre > offsets):
+    if (normals @ centre > offsets).any():
         return centre
     for _ in range(20):
         excess = normals @ point - offsets
-        worst = int(np.argmax(excess))
+        worst = int(excess.argmax())
         if excess[worst] <= 1e-12:
             break
         point -= excess[worst] * normals[worst]
