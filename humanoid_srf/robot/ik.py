@@ -175,7 +175,7 @@ class WholeBodyIK:
         qp = self._solve_qp(A.shape[0], H, g, A, b, l_box, u_box)
         v = np.array(qp.results.x)
         # Box bounds hold to solver tolerance; clip so that q_next is always within the joint limits.
-        np.clip(v[6:], l_box[6:], u_box[6:], out=v[6:])
+        v[6:].clip(l_box[6:], u_box[6:], out=v[6:])
         q_next = pin.integrate(self.robot.model, q, v * self.dt)
         info = IKInfo(
             solve_time=time.perf_counter() - t0,
@@ -278,8 +278,9 @@ class WholeBodyIK:
 
 def _mean_yaw_rotation(rot_a: np.ndarray, rot_b: np.ndarray) -> np.ndarray:
     """Upright rotation whose yaw is the circular mean of the two rotations' yaws."""
-    yaw_a = np.arctan2(rot_a[1, 0], rot_a[0, 0])
-    yaw_b = np.arctan2(rot_b[1, 0], rot_b[0, 0])
-    yaw = np.arctan2(np.sin(yaw_a) + np.sin(yaw_b), np.cos(yaw_a) + np.cos(yaw_b))
+    # Both yaws, sines and cosines in one call each (element by element the scalar results).
+    yaws = np.arctan2((rot_a[1, 0], rot_b[1, 0]), (rot_a[0, 0], rot_b[0, 0]))
+    sines, cosines = np.sin(yaws), np.cos(yaws)
+    yaw = np.arctan2(sines[0] + sines[1], cosines[0] + cosines[1])
     c, s = np.cos(yaw), np.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

@@ -11,6 +11,7 @@ Conventions (verified, see ``tests/test_robot_model.py``):
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -230,8 +231,15 @@ class JointMap:
         """
         a = q_prev[self.ctrl_pin_q_idx]
         b = q_next[self.ctrl_pin_q_idx]
-        alpha = np.arange(1, n_substeps + 1, dtype=float)[:, None] / n_substeps
-        return a + alpha * (b - a)
+        return a + _ramp(n_substeps) * (b - a)
+
+
+@functools.lru_cache(maxsize=8)
+def _ramp(n_substeps: int) -> np.ndarray:
+    """The fractions ``i / n`` (n, 1), ``i = 1..n``, of :meth:`JointMap.interpolated_ctrl` (read-only)."""
+    alpha = np.arange(1, n_substeps + 1, dtype=float)[:, None] / n_substeps
+    alpha.flags.writeable = False
+    return alpha
 
 
 def _quat_wxyz_to_matrix(quat: np.ndarray) -> np.ndarray:

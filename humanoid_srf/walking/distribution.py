@@ -49,7 +49,7 @@ def pressure_ratio(zmp: np.ndarray, left: np.ndarray, right: np.ndarray) -> floa
     """Share [0, 1] of the load on the left foot that puts the ZMP of two point feet at ``left``
     and ``right`` at the projection of ``zmp`` on the segment between them."""
     axis = np.asarray(left) - right
-    return float(np.clip((np.asarray(zmp) - right) @ axis / (axis @ axis), 0.0, 1.0))
+    return float(((np.asarray(zmp) - right) @ axis / (axis @ axis)).clip(0.0, 1.0))
 
 
 def _read_only(array: np.ndarray) -> np.ndarray:
@@ -118,14 +118,13 @@ def distribute_wrench(
     qp.init(_HESSIAN, g, A, b, C, _SOLE_ROWS_LOWER, _SOLE_ROWS_UPPER, _LOWER, _UPPER)
     qp.solve()
     x = np.asarray(qp.results.x)
-    forces = F * np.clip(x[:2], 0.0, 1.0)
+    forces = F * x[:2].clip(0.0, 1.0)
     cops = np.empty((2, 2))
     for foot, centre in enumerate((c_left, c_right)):
         load, moment = x[foot], x[2 + 2 * foot : 4 + 2 * foot]
         local = axes[foot] @ moment / load if load > UNLOADED else np.zeros(2)
-        cops[foot] = centre + axes[foot].T @ np.clip(
-            local, -half, half
-        )  # in its sole, to the solver's tolerance
+        # In its sole, to the solver's tolerance.
+        cops[foot] = centre + axes[foot].T @ local.clip(-half, half)
     return FootWrenches(forces, cops)
 
 

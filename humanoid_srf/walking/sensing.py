@@ -67,11 +67,9 @@ class Sensors:
 
     def sole_yaws(self, mj_data: mujoco.MjData) -> tuple[float, float]:
         """Measured yaws [rad] of the left and right sole boxes (world)."""
-        yaws = []
-        for geom in self._soles:
-            xmat = mj_data.geom_xmat[geom]  # row-major 3 x 3 rotation
-            yaws.append(float(np.arctan2(xmat[3], xmat[0])))
-        return yaws[0], yaws[1]
+        xmat = mj_data.geom_xmat[self._soles]  # row-major 3 x 3 rotations
+        left, right = np.arctan2(xmat[:, 3], xmat[:, 0]).tolist()  # element by element the scalar arctan2
+        return left, right
 
     def configuration(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """Pinocchio ``(q, v)`` of the simulated robot."""
@@ -143,5 +141,13 @@ def _sum_in_order(rows: np.ndarray) -> np.ndarray:
 def trunk_tilt(mj_data: mujoco.MjData) -> float:
     """Angle [rad] between the base's z axis and the vertical."""
     _, x, y, _ = mj_data.qpos[3:7].tolist()
-    z_axis_z = 1.0 - 2.0 * (x * x + y * y)
-    return float(np.arccos(np.clip(z_axis_z, -1.0, 1.0)))
+    return float(np.arccos(_clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0)))
+
+
+def _clip(x: float, lo: float, hi: float) -> float:
+    """``np.clip(x, lo, hi)`` of a float without its wrapper, as numpy clips: NaN stays NaN, then the
+    larger of ``x`` and ``lo``, then the smaller of that and ``hi`` (the bound on a tie)."""
+    if x != x:
+        return x
+    x = x if x > lo else lo
+    return x if x < hi else hi

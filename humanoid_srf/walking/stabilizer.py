@@ -213,7 +213,7 @@ class Stabilizer:
         w_n = g.return_frequency
         acceleration = acceleration - 2.0 * w_n * self.rate - w_n**2 * self.offset
         self.rate = self.rate + self.dt * acceleration
-        self.offset = np.clip(self.offset + self.dt * self.rate, -g.max_offset, g.max_offset)
+        self.offset = (self.offset + self.dt * self.rate).clip(-g.max_offset, g.max_offset)
         loaded = self._loaded(measurement, planned_contacts)
         forces, cops = self._foot_wrenches(measurement, zmp_desired, loaded)
         heights = self._force_difference(measurement, forces, active and all(loaded))
@@ -292,8 +292,8 @@ class Stabilizer:
                     compliance[i] = g.cop_compliance * error
             else:
                 self.torques_filtered[i] = 0.0
-            self.tilts[i] = np.clip(self.tilts[i] + self.dt * rate, -g.max_foot_tilt, g.max_foot_tilt)
-        tilts = np.clip(self.tilts + compliance, -g.max_foot_tilt, g.max_foot_tilt)
+            self.tilts[i] = (self.tilts[i] + self.dt * rate).clip(-g.max_foot_tilt, g.max_foot_tilt)
+        tilts = (self.tilts + compliance).clip(-g.max_foot_tilt, g.max_foot_tilt)
         return tilts[0], tilts[1]
 
     def _force_difference(
