@@ -58,16 +58,17 @@ def swing_foot_trajectory(
     """
     if duration <= 0.0:
         raise ValueError("duration must be positive")
-    start = np.asarray(start_xy_yaw, dtype=float)
-    end = np.asarray(end_xy_yaw, dtype=float)
+    # Python floats: the same IEEE operations as on numpy scalars, element by element.
+    x0, y0, yaw0 = (float(v) for v in start_xy_yaw)
+    x1, y1, yaw1 = (float(v) for v in end_xy_yaw)
     tau = min(max(t / duration, 0.0), 1.0)
     s, ds = minimum_jerk(tau)
     b, db = _bell(tau)
-    delta = end - start
-    delta[2] = np.arctan2(np.sin(delta[2]), np.cos(delta[2]))  # shortest yaw turn
-    x, y, yaw = start + s * delta
-    pose = pose_from_xy_yaw(x, y, yaw, ground_z + height * b)
+    dx, dy, turn = x1 - x0, y1 - y0, yaw1 - yaw0
+    turn = float(np.arctan2(np.sin(turn), np.cos(turn)))  # shortest yaw turn
+    pose = pose_from_xy_yaw(x0 + s * dx, y0 + s * dy, yaw0 + s * turn, ground_z + height * b)
     inside = 0.0 < t / duration < 1.0
     rate = 1.0 / duration if inside else 0.0
-    velocity = np.array([ds * delta[0], ds * delta[1], height * db, 0.0, 0.0, ds * delta[2]]) * rate
+    linear = (ds * dx * rate, ds * dy * rate, height * db * rate)
+    velocity = np.array([*linear, 0.0 * rate, 0.0 * rate, ds * turn * rate])
     return SwingSample(pose=pose, velocity=velocity)

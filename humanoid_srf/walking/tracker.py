@@ -206,7 +206,9 @@ class Tracker:
         goal = np.r_[right + WEIGHT_SHIFT_FRACTION * (left - right), self.config.robot.com_height]
         n_ticks = round(self.settings.weight_shift * self.settings.ik_rate)
         blend, _ = minimum_jerk(min(1.0, (tick + 1) / (WEIGHT_SHIFT_MOTION * n_ticks)))
-        return IKTargets(com_start + blend * (goal - com_start), sole_pose(left), sole_pose(right))
+        return IKTargets(
+            com_start + blend * (goal - com_start), self._held_pose(Side.LEFT), self._held_pose(Side.RIGHT)
+        )
 
     def reanchor(
         self,
