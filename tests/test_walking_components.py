@@ -14,7 +14,7 @@ from humanoid_srf.params import talos
 from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import Measurement, lipm_state
-from humanoid_srf.walking.metrics import TickExtrema, WalkMetrics
+from humanoid_srf.walking.metrics import TickStatistics, WalkMetrics
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.sensing import ContactState
 from humanoid_srf.walking.settings import WalkSettings
@@ -174,9 +174,9 @@ def test_tick_extrema_in_batches_are_those_of_every_tick(monkeypatch) -> None:
     from humanoid_srf.walking import metrics as metrics_module
     from humanoid_srf.walking.geometry import outside_distance, polygon_distance, sole_rectangle
 
-    monkeypatch.setattr(metrics_module, "EXTREMA_BATCH", 7)
+    monkeypatch.setattr(metrics_module, "TICK_BATCH", 7)
     rng = np.random.default_rng(0)
-    extrema, worst, nearest = TickExtrema(), 0.0, float("inf")
+    extrema, worst, nearest = TickStatistics(), 0.0, float("inf")
     for tick in range(30):
         centres = rng.normal(scale=0.1, size=(2, 2)) + np.array([[0.0, 0.1], [0.0, -0.1]])
         left, right = (sole_rectangle(c, 0.11, 0.067, rng.normal(scale=0.2)) for c in centres)
@@ -191,6 +191,25 @@ def test_tick_extrema_in_batches_are_those_of_every_tick(monkeypatch) -> None:
         if tick in (3, 20):  # reading evaluates what is pending
             assert extrema.max_cop == worst and extrema.min_feet_distance == nearest
     assert extrema.max_cop == worst > 0.0 and extrema.min_feet_distance == nearest
+
+
+def test_tick_tracking_errors_in_batches_are_the_norms_of_every_tick(monkeypatch) -> None:
+    from humanoid_srf.walking import metrics as metrics_module
+
+    monkeypatch.setattr(metrics_module, "TICK_BATCH", 4)
+    rng = np.random.default_rng(1)
+    from humanoid_srf.walking.geometry import sole_rectangle
+
+    soles = tuple(sole_rectangle(np.array([0.0, y]), 0.1, 0.05) for y in (0.1, -0.1))
+    ticks = TickStatistics()
+    cops, coms = rng.normal(size=(10, 2, 2)), rng.normal(size=(10, 2, 2))
+    for (cop, plan_cop), (com, plan_com) in zip(cops, coms, strict=True):
+        ticks.add_gap("cop", cop, plan_cop)
+        ticks.add_gap("com", com, plan_com)
+        ticks.add_feet(soles)
+    assert ticks.cop_errors == [float(np.linalg.norm(a - b)) for a, b in cops]
+    assert ticks.max_com_error == max(float(np.linalg.norm(a - b)) for a, b in coms)
+    assert ticks.dcm_errors == []
 
 
 def test_metrics_dcm_error_is_the_capture_point_distance() -> None:

@@ -118,7 +118,8 @@ def _nearest_vertex_segment(points: np.ndarray, polygons: np.ndarray) -> np.ndar
     starts = polygons[:, None, :, :]
     d = _next_vertices(polygons) - polygons
     rel = points[:, :, None, :] - starts
-    t = (np.vecdot(rel, d[:, None, :, :]) / np.vecdot(d, d)[:, None, :]).clip(0.0, 1.0)
+    with np.errstate(invalid="ignore", divide="ignore"):  # a point-like edge: 0 / 0, as one pair would
+        t = (np.vecdot(rel, d[:, None, :, :]) / np.vecdot(d, d)[:, None, :]).clip(0.0, 1.0)
     gap = points[:, :, None, :] - (starts + t[..., None] * d[:, None, :, :])
     return np.sqrt(np.vecdot(gap, gap)).min(axis=(1, 2))
 

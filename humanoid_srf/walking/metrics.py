@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any
@@ -162,48 +161,61 @@ def _p95(values: list[float]) -> float:
     return float(np.percentile(values, 95)) if values else 0.0
 
 
-def _norm(vector: np.ndarray) -> float:
-    """``float(np.linalg.norm(vector))`` of a 1-D vector, which is ``sqrt(vector . vector)`` (the same dot,
-    the same correctly rounded square root) without the wrapper's cost."""
-    return math.sqrt(vector @ vector)
+#: Ticks kept before :class:`TickStatistics` evaluates them (a bound on its memory, not on its results).
+TICK_BATCH = 1000
 
 
-#: Ticks kept before :class:`TickExtrema` evaluates them (a bound on its memory, not on its results).
-EXTREMA_BATCH = 1000
+def _norms(a: list[np.ndarray], b: list[np.ndarray]) -> list[float]:
+    """``float(np.linalg.norm(a[i] - b[i]))`` of each pair of vectors, which is ``sqrt(d . d)`` (the same
+    dot product per row, the same correctly rounded square root), for all pairs at once."""
+    gaps = np.array(a) - np.array(b)
+    return np.sqrt(np.vecdot(gaps, gaps)).tolist()
 
 
 @dataclass
-class TickExtrema:
-    """The two geometric extrema of a walk over its control ticks: the worst distance of the measured CoP
-    outside the support polygon and the smallest distance between the two sole rectangles.
+class TickStatistics:
+    """What the metrics take from every control tick, kept and evaluated in batches: the worst distance
+    of the measured CoP outside the support polygon, the smallest distance between the two sole
+    rectangles, the CoM, CoP and DCM tracking errors.
 
-    Each tick's polygons are kept and evaluated in batches, when an extremum is read or
-    :data:`EXTREMA_BATCH` ticks have accumulated: the batched functions (``outside_distances``,
-    ``polygon_distances``) give every tick's number to the bit as the one-tick ones do, and a max or a
-    min does not depend on the order, so the extrema are those of a tick-by-tick evaluation, at a small
-    fraction of its cost (a numpy call per batch instead of a dozen per tick)."""
+    Each tick's vectors and polygons are kept and evaluated when a statistic is read or
+    :data:`TICK_BATCH` ticks have accumulated: the batched functions (``outside_distances``,
+    ``polygon_distances``, row-wise norms) give every tick's number to the bit as the one-tick ones do,
+    the error lists keep the ticks' order, and a max or a min does not depend on the order, so every
+    statistic is that of a tick-by-tick evaluation, at a small fraction of its cost (a numpy call per
+    batch instead of a few dozen per tick)."""
 
     _max_cop: float = 0.0
     _min_feet: float = float("inf")
+    _max_com_error: float = 0.0
+    _cop_errors: list[float] = field(default_factory=list)
+    _dcm_errors: list[float] = field(default_factory=list)
     #: (CoP, support polygon) per tick, by the polygon's number of vertices (a batch needs one shape).
     _excursions: dict[int, list[tuple[np.ndarray, np.ndarray]]] = field(default_factory=dict)
     _feet: list[tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
+    #: (measured, reference) pairs of each error: CoP (single support), CoM, DCM (while tracking).
+    _gaps: dict[str, tuple[list[np.ndarray], list[np.ndarray]]] = field(
+        default_factory=lambda: {"cop": ([], []), "com": ([], []), "dcm": ([], [])}
+    )
     _pending: int = 0
 
     def add_excursion(self, cop: np.ndarray, polygon: np.ndarray) -> None:
         """A tick's measured CoP (2,) and its support polygon (k, 2)."""
         self._excursions.setdefault(len(polygon), []).append((cop, polygon))
-        self._count()
 
     def add_feet(self, soles: tuple[np.ndarray, np.ndarray]) -> None:
         """A tick's (left, right) sole rectangles (4, 2)."""
         self._feet.append(soles)
-        self._count()
-
-    def _count(self) -> None:
         self._pending += 1
-        if self._pending >= EXTREMA_BATCH:
+        if self._pending >= TICK_BATCH:
             self._evaluate()
+
+    def add_gap(self, kind: str, measured: np.ndarray, reference: np.ndarray) -> None:
+        """A tick's measured and reference vectors (2,) of the error ``kind`` (``"cop"``, ``"com"``,
+        ``"dcm"``)."""
+        measured_list, reference_list = self._gaps[kind]
+        measured_list.append(measured)
+        reference_list.append(reference)
 
     def _evaluate(self) -> None:
         for pairs in self._excursions.values():
@@ -212,6 +224,16 @@ class TickExtrema:
         if self._feet:
             left, right = np.array([f[0] for f in self._feet]), np.array([f[1] for f in self._feet])
             self._min_feet = min(self._min_feet, float(polygon_distances(left, right).min()))
+        for kind, (measured, reference) in self._gaps.items():
+            if not measured:
+                continue
+            errors = _norms(measured, reference)
+            if kind == "com":
+                self._max_com_error = max(self._max_com_error, max(errors))
+            else:
+                (self._cop_errors if kind == "cop" else self._dcm_errors).extend(errors)
+            measured.clear()
+            reference.clear()
         self._excursions.clear()
         self._feet.clear()
         self._pending = 0
@@ -228,19 +250,34 @@ class TickExtrema:
         self._evaluate()
         return self._min_feet
 
+    @property
+    def max_com_error(self) -> float:
+        """Worst horizontal distance [m] between the measured and the reference CoM."""
+        self._evaluate()
+        return self._max_com_error
+
+    @property
+    def cop_errors(self) -> list[float]:
+        """Distance [m] between the measured CoP and the plan's, each tracked single-support tick."""
+        self._evaluate()
+        return self._cop_errors
+
+    @property
+    def dcm_errors(self) -> list[float]:
+        """Distance [m] between the measured capture point and the reference one, each tracked tick."""
+        self._evaluate()
+        return self._dcm_errors
+
 
 @dataclass
 class WalkMetrics:
-    """Statistics accumulated during a walk (the per-tick geometric extrema in :class:`TickExtrema`)."""
+    """Statistics accumulated during a walk (those of every control tick in :class:`TickStatistics`)."""
 
     steps: int = 0
     projected: int = 0
     max_projection: float = 0.0
-    max_com_error: float = 0.0
     mpc_ms: list[float] = field(default_factory=list)
     ik_ms: list[float] = field(default_factory=list)
-    cop_errors: list[float] = field(default_factory=list)
-    dcm_errors: list[float] = field(default_factory=list)
     one_step_errors: list[np.ndarray] = field(default_factory=list)
     #: for each of ``one_step_errors``: was its transition a foot switch?
     error_at_switch: list[bool] = field(default_factory=list)
@@ -254,17 +291,32 @@ class WalkMetrics:
     disturbance: DisturbanceBox = field(default_factory=DisturbanceBox)
     heading: float | None = None
     heading_start: float = 0.0
-    extrema: TickExtrema = field(default_factory=TickExtrema)
+    ticks: TickStatistics = field(default_factory=TickStatistics)
 
     @property
     def max_cop(self) -> float:
         """Worst distance [m] of the measured CoP outside the support polygon of the soles in contact."""
-        return self.extrema.max_cop
+        return self.ticks.max_cop
 
     @property
     def min_feet_distance(self) -> float:
         """Smallest distance [m] between the measured sole rectangles (inf before the first tick)."""
-        return self.extrema.min_feet_distance
+        return self.ticks.min_feet_distance
+
+    @property
+    def max_com_error(self) -> float:
+        """Worst horizontal distance [m] between the measured and the planned CoM."""
+        return self.ticks.max_com_error
+
+    @property
+    def cop_errors(self) -> list[float]:
+        """CoP tracking error [m] of each tracked single-support tick, in order."""
+        return self.ticks.cop_errors
+
+    @property
+    def dcm_errors(self) -> list[float]:
+        """DCM tracking error [m] of each tracked tick, in order."""
+        return self.ticks.dcm_errors
 
     def record_feet(self, measurement: Measurement) -> None:
         """The heading (circular mean of the sole yaws, unwrapped) and the distance between the soles."""
@@ -274,7 +326,7 @@ class WalkMetrics:
             self.heading = self.heading_start = mean
         else:
             self.heading += float(np.angle(np.exp(1j * (mean - self.heading))))
-        self.extrema.add_feet(measurement.sole_rectangles)
+        self.ticks.add_feet(measurement.sole_rectangles)
 
     def record_plan(self, projection: StateProjection, milliseconds: float, standing: bool = False) -> None:
         """One MPC sample: its projection of the measured state onto X and its compute time;
@@ -335,19 +387,17 @@ class WalkMetrics:
         """One control tick: CoP excursion outside ``polygon``, CoM error against ``reference``, and
         (``track``: walking, not settling) the DCM tracking error and, in single support, the CoP
         tracking error against the plan's CoP."""
-        cop = measurement.contacts.cop
+        ticks, cop = self.ticks, measurement.contacts.cop
         if cop is not None:
-            self.extrema.add_excursion(cop, polygon)
+            ticks.add_excursion(cop, polygon)
             if track and len(measurement.soles_in_contact()) == 1:  # the LIPM's CoP is real
-                self.cop_errors.append(_norm(cop - reference.cop))
-        self.record_feet(measurement)
-        com_error = _norm(measurement.com[:2] - reference.com[:2])
-        self.max_com_error = max(self.max_com_error, com_error)
+                ticks.add_gap("cop", cop, reference.cop)
+        ticks.add_gap("com", measurement.com[:2], reference.com[:2])
         if track:
             dcm = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
             # state_capture_point of the (6,) reference state, its axes picked by slices: the same numbers.
-            reference_dcm = capture_point(reference.state[0::3], reference.state[1::3], omega)
-            self.dcm_errors.append(_norm(dcm - reference_dcm))
+            ticks.add_gap("dcm", dcm, capture_point(reference.state[0::3], reference.state[1::3], omega))
+        self.record_feet(measurement)
 
     def summary(
         self,
