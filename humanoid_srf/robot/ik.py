@@ -110,6 +110,7 @@ class WholeBodyIK:
         dt: IK step [s]; ``solve`` returns ``q_next = q (+) v dt``.
         weights: task weights and gains.
         velocity_scale: fraction of the URDF velocity limits allowed.
+        data: the Pinocchio data to compute in (see the attribute).
     """
 
     robot: RobotModel
@@ -117,6 +118,10 @@ class WholeBodyIK:
     weights: IKWeights = field(default_factory=IKWeights)
     velocity_scale: float = 1.0
     eps_abs: float = 1e-7
+    data: pin.Data | None = field(default=None, repr=False)
+    """The Pinocchio data to compute in (a new one when None).  Every step computes the kinematics it
+    reads from scratch, so it may be shared with other users that do the same (the walking loop shares
+    the estimator's: one copy of the kinematics in the cache instead of two)."""
     _data: pin.Data = field(init=False, repr=False)
     _qps: dict[int, proxsuite.proxqp.dense.QP] = field(init=False, repr=False, default_factory=dict)
     _lo: np.ndarray = field(init=False, repr=False)
@@ -129,7 +134,7 @@ class WholeBodyIK:
 
     def __post_init__(self) -> None:
         model = self.robot.model
-        self._data = model.createData()
+        self._data = model.createData() if self.data is None else self.data
         self._lo = np.asarray(model.lowerPositionLimit[7:], dtype=float).copy()
         self._hi = np.asarray(model.upperPositionLimit[7:], dtype=float).copy()
         self._vmax = self.velocity_scale * np.asarray(model.velocityLimit[6:], dtype=float)

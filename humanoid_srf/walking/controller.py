@@ -54,10 +54,11 @@ class WalkingController:
         self.record_every = max(1, round(settings.ik_rate / settings.record_rate))
         #: Share of the CoP-implied acceleration in the MPC's initial state (fixed for the walk).
         self.acceleration_share = settings.acceleration_share(config)
-        self.ik = WholeBodyIK(plant.robot, self.ik_dt)
-        #: Pinocchio data of the controller's own queries of the IK's model (its CoM, its soles): one
-        #: per walk, since ``model.createData()`` costs more than a whole control tick.
-        self.kinematics = plant.robot.model.createData()
+        # One Pinocchio data for the estimator, the IK and the controller's own queries of the IK's model
+        # (its CoM, its soles): each computes what it reads from scratch, and one copy of the kinematics
+        # stays in the cache instead of three (``model.createData()`` also costs more than a tick).
+        self.kinematics = plant.sensors.data
+        self.ik = WholeBodyIK(plant.robot, self.ik_dt, data=self.kinematics)
         errors = settings.model_errors
         noise = (errors.velocity_noise, errors.noise_seed) if errors is not None else (0.0, 0)
         self.estimator = StateEstimator(plant.sensors, *noise)

@@ -61,6 +61,12 @@ class Sensors:
         self._sole_foot = {geom: foot for foot, geom in enumerate(self._soles)}
         self._force = np.zeros(6)
 
+    @property
+    def data(self) -> pin.Data:
+        """The Pinocchio data the CoM is computed in (from scratch at every call: users that also compute
+        what they read before reading it may share it)."""
+        return self._data
+
     def sole_centres(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """Measured (x, y) of the centres of the left and right sole boxes (world)."""
         return mj_data.geom_xpos[self._soles[0], :2].copy(), mj_data.geom_xpos[self._soles[1], :2].copy()
