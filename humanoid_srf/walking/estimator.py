@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
+from typing import ClassVar
 
 import mujoco
 import numpy as np
@@ -61,14 +62,17 @@ class Measurement:
         computed once per measurement (the stabilizer and the metrics of two ticks both ask)."""
         return self._support_polygon
 
+    #: Half length and half width [m] of the sole boxes (those of :attr:`sole_rectangles`).
+    sole_half_size: ClassVar[tuple[float, float]] = (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
+
     @functools.cached_property
     def sole_rectangles(self) -> tuple[np.ndarray, np.ndarray]:
         """Corners (4, 2) of the (left, right) sole boxes, counter-clockwise
         (:func:`~humanoid_srf.walking.geometry.sole_rectangle`), computed once per measurement (the
         support polygon and the metrics' distance between the feet both use them)."""
         return (
-            sole_rectangle(self.left_sole, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, self.left_yaw),
-            sole_rectangle(self.right_sole, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, self.right_yaw),
+            sole_rectangle(self.left_sole, *self.sole_half_size, self.left_yaw),
+            sole_rectangle(self.right_sole, *self.sole_half_size, self.right_yaw),
         )
 
     @functools.cached_property

@@ -258,7 +258,10 @@ class Stabilizer:
             return np.array([total + difference, total - difference]) / 2.0, cops
         for foot in range(2):
             if loaded[foot]:
-                sole = sole_rectangle(centres[foot], *self.sole_half_size, yaws[foot])
+                if self.sole_half_size == measurement.sole_half_size:  # the measured boxes
+                    sole = measurement.sole_rectangles[foot]
+                else:
+                    sole = sole_rectangle(centres[foot], *self.sole_half_size, yaws[foot])
                 cops[foot] = clamp_to_polygon(zmp_desired, sole, self.gains.polygon_margin)
         return forces, cops
 
