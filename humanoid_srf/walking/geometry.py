@@ -62,21 +62,23 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     pts = sorted(map(tuple, np.asarray(points, dtype=float).tolist()))
     if len(pts) <= 2:
         return np.array(pts)
+    return np.array(_chain(pts)[:-1] + _chain(pts[::-1])[:-1])
 
-    def turn(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-        """z of (a - o) x (b - o): > 0 for a counter-clockwise turn."""
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
-    def chain(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        out: list[tuple[float, float]] = []
-        for p in seq:
-            while len(out) >= 2 and turn(out[-2], out[-1], p) <= 0:
-                out.pop()
-            out.append(p)
-        return out
-
-    lower, upper = chain(pts), chain(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1])
+def _chain(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """One half of Andrew's monotone chain over sorted ``points``: a point is dropped while the last two
+    kept and it do not turn counter-clockwise, ``(a - o) x (p - o) <= 0`` (the cross product written
+    out: this loop runs for every vertex of every support polygon)."""
+    out: list[tuple[float, float]] = []
+    for p in points:
+        px, py = p
+        while len(out) >= 2:
+            (ox, oy), (ax, ay) = out[-2], out[-1]
+            if not (ax - ox) * (py - oy) - (ay - oy) * (px - ox) <= 0:
+                break
+            out.pop()
+        out.append(p)
+    return out
 
 
 def support_polygon(
