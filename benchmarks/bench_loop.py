@@ -3,12 +3,16 @@
 1. **MuJoCo alone**: the MJCF the plant loads (:meth:`TalosPlant.load`, keyframe 0, its time step),
    the actuators holding the initial pose (the targets the loop starts from, ``q_ref``), stepped for
    as long as a walk simulates.  Its real-time factor is what the machine allows at best.
-2. **The loop**: :func:`humanoid_srf.walking.loop.walk` of Talos at 0.3 m/s without recording, its
-   summary's real-time factor (simulated time, weight shift included, over the wall time of the ticks).
-3. Their **ratio** (loop / MuJoCo alone): machines here are shared and noisy, so both are measured
-   in the same run, interleaved, ``--repeat`` times, and medians are printed.
+2. **The loop**: :func:`humanoid_srf.walking.loop.walk` of Talos at 0.3 m/s without recording, timed
+   over its ticks (weight shift included; the set-up before them is not, as in the summary's
+   ``realtime_factor``).
+3. Their **ratio** (loop / MuJoCo alone), both measured in the same run, interleaved, ``--repeat``
+   times, medians printed.  Each real-time factor is given twice: over the wall time, and over the
+   process's CPU time (``time.process_time``).  Machines here are shared: other processes take turns
+   on the cores, which slows a long walk and a short MuJoCo run by different amounts; the CPU time
+   counts only the turns the benchmark had (their cache and frequency effects remain).
 4. A **per-component breakdown** in ms per control tick (the weight shift's ticks included) from an
-   instrumented walk: each component's own time (a component called inside another is charged to
+   instrumented walk: each component's own wall time (a component called inside another is charged to
    itself, not to its caller).  The instrumentation costs about 1 us per call; the instrumented walk's
    total is printed next to the uninstrumented median.
 
@@ -23,6 +27,7 @@ import functools
 import statistics
 import time
 from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
@@ -55,24 +60,57 @@ COMPONENTS: dict[str, tuple[tuple[Any, str], ...]] = {
 MEASUREMENT_PROPERTIES = ("_support_polygon", "sole_rectangles")
 
 
-def mujoco_alone(simulated: float) -> float:
-    """Real-time factor of ``mj_step`` alone on the plant's model for ``simulated`` seconds."""
+@dataclass(frozen=True)
+class Timing:
+    """Simulated seconds of a run and the wall and CPU seconds it took."""
+
+    simulated: float
+    wall: float
+    cpu: float
+
+    def factors(self) -> tuple[float, float]:
+        """The (wall, CPU) real-time factors."""
+        return self.simulated / self.wall, self.simulated / self.cpu
+
+
+@contextlib.contextmanager
+def _clocks() -> Iterator[list[float]]:
+    """Yields a list that holds (wall, CPU) seconds of the block when it ends."""
+    elapsed: list[float] = []
+    wall, cpu = time.perf_counter(), time.process_time()
+    yield elapsed
+    elapsed.extend((time.perf_counter() - wall, time.process_time() - cpu))
+
+
+def mujoco_alone(simulated: float) -> Timing:
+    """``mj_step`` alone on the plant's model, holding the initial pose, for ``simulated`` seconds."""
     plant = TalosPlant.load(0.01)
     plant.mj_data.ctrl[:] = plant.joint_map.pin_q_to_ctrl(plant.robot.q_ref)
     model, data = plant.mj_model, plant.mj_data
     steps = round(simulated / model.opt.timestep)
-    start = time.perf_counter()
-    for _ in range(steps):
-        mujoco.mj_step(model, data)
-    return steps * model.opt.timestep / (time.perf_counter() - start)
+    with _clocks() as elapsed:
+        for _ in range(steps):
+            mujoco.mj_step(model, data)
+    return Timing(steps * model.opt.timestep, *elapsed)
 
 
-def loop_rtf(settings: WalkSettings) -> float:
-    """Real-time factor of one walk without recording (it must not fall)."""
-    summary = loop.walk(talos(), settings)
+def walk_timing(settings: WalkSettings) -> Timing:
+    """One walk without recording (it must not fall), timed over its ticks (``loop._run``)."""
+    run, elapsed = loop._run, []
+
+    def timed_run(*args: Any) -> None:
+        with _clocks() as clocks:
+            run(*args)
+        elapsed.extend(clocks)
+
+    loop._run = timed_run
+    try:
+        summary = loop.walk(talos(), settings)
+    finally:
+        loop._run = run
     if summary.fell:
         raise RuntimeError(f"the benchmark walk fell: {summary.fall_reason}")
-    return summary.realtime_factor
+    return Timing(summary.simulated_s, *elapsed)
 
 
 class ExclusiveTimer:
@@ -152,48 +190,56 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=10.0)
     args = parser.parse_args()
     settings = WalkSettings(duration=args.duration, speed=0.3)
-    simulated = settings.weight_shift + settings.duration
-    loop_rtf(WalkSettings(duration=0.5))  # the one-off set-up (envelope, step gain, imports)
+    walk_timing(WalkSettings(duration=0.5))  # the one-off set-up (envelope, step gain, imports)
     alone, walked = [], []
     for _ in range(args.repeat):
-        alone.append(mujoco_alone(simulated))
-        walked.append(loop_rtf(settings))
+        alone.append(mujoco_alone(settings.weight_shift + settings.duration))
+        walked.append(walk_timing(settings))
     seconds, ticks = breakdown(settings)
-    _report(settings, alone, walked, seconds, ticks)
+    _report(settings, alone, walked)
+    walls = (statistics.median(w.wall for w in walked), statistics.median(a.wall for a in alone))
+    _report_breakdown(seconds, ticks, *walls)
 
 
-def _report(
-    settings: WalkSettings, alone: list[float], walked: list[float], seconds: dict[str, float], ticks: int
-) -> None:
-    """Print the real-time factors, their ratio and the breakdown (module docstring)."""
+def _report(settings: WalkSettings, alone: list[Timing], walked: list[Timing]) -> None:
+    """Print the real-time factors and their ratio, over wall and CPU time (module docstring)."""
     model = TalosPlant.load(1.0 / settings.ik_rate).mj_model
     print(
         f"Talos, {settings.duration:g} s walk at {settings.speed:g} m/s (+{settings.weight_shift:g} s "
         f"weight shift), MuJoCo time step {model.opt.timestep * 1e3:g} ms, {len(alone)} runs of each, "
         "interleaved"
     )
-    ratios = [w / a for w, a in zip(walked, alone, strict=True)]
-    for name, values in (("MuJoCo alone", alone), ("loop, no recording", walked)):
+    for clock, index in (("wall", 0), ("CPU", 1)):
+        factors = {
+            "MuJoCo alone": [t.factors()[index] for t in alone],
+            "loop, no recording": [t.factors()[index] for t in walked],
+        }
+        for name, values in factors.items():
+            print(
+                f"  {clock:4s} {name:20s} real-time factor median {statistics.median(values):6.2f} "
+                f"(min {min(values):.2f}, max {max(values):.2f})"
+            )
+        loop_values, alone_values = factors["loop, no recording"], factors["MuJoCo alone"]
+        ratios = [w / a for w, a in zip(loop_values, alone_values, strict=True)]
         print(
-            f"  {name:20s} real-time factor median {statistics.median(values):6.2f} "
-            f"(min {min(values):.2f}, max {max(values):.2f})"
+            f"  {clock:4s} ratio loop / MuJoCo alone: "
+            f"{statistics.median(loop_values) / statistics.median(alone_values):.3f} (of the medians; "
+            f"per run median {statistics.median(ratios):.3f}, min {min(ratios):.3f}, max {max(ratios):.3f})"
         )
-    print(
-        f"  ratio loop / MuJoCo alone: {statistics.median(walked) / statistics.median(alone):.3f} "
-        f"(of the medians; per run median {statistics.median(ratios):.3f}, min {min(ratios):.3f}, "
-        f"max {max(ratios):.3f})"
-    )
-    tick_ms = 1e3 / (statistics.median(walked) * settings.ik_rate)
+
+
+def _report_breakdown(seconds: dict[str, float], ticks: int, wall: float, alone: float) -> None:
+    """Print the per-component breakdown of the instrumented walk (module docstring); ``wall``,
+    ``alone``: the median wall seconds of a walk and of MuJoCo alone for as long."""
     total = sum(seconds.values())
     print(
         f"per-component breakdown, ms per control tick ({ticks} ticks, one instrumented walk: "
-        f"{total / ticks * 1e3:.3f} ms per tick; uninstrumented median {tick_ms:.3f}):"
+        f"{total / ticks * 1e3:.3f} ms per tick; uninstrumented median {wall / ticks * 1e3:.3f}):"
     )
     for label in [*COMPONENTS, "other"]:
         value = seconds.get(label, 0.0)
         print(f"  {label:10s} {value / ticks * 1e3:7.3f} ms  {100 * value / total:5.1f} %")
-    physics_alone = 1e3 / (statistics.median(alone) * settings.ik_rate)
-    print(f"  (MuJoCo alone: {physics_alone:.3f} ms per tick)")
+    print(f"  (MuJoCo alone: {alone / ticks * 1e3:.3f} ms per tick)")
 
 
 if __name__ == "__main__":

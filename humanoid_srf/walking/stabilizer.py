@@ -43,7 +43,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from humanoid_srf.lipm import capture_point, cop
 from humanoid_srf.params import TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH
 from humanoid_srf.walking.distribution import distribute_wrench, pressure_ratio
 from humanoid_srf.walking.geometry import clamp_to_polygon, sole_axes, sole_rectangle
@@ -194,26 +193,22 @@ class Stabilizer:
         the last one, ``polygon`` its support polygon, ``planned_contacts`` the (left, right) soles the
         IK holds on the ground; ``active=False`` (standing, weight shift) only lets the offsets return
         to zero."""
+        # The 2-vectors element by element in Python floats: the same IEEE operations, in the same
+        # order, as numpy's on arrays of two (lipm.cop, lipm.capture_point), without a call per operation.
         omega = self.omega
-        # state_cop and state_capture_point of the (6,) state, its axes picked by slices (0::3 is
-        # (c_x, c_y)): the same numbers without a fancy index per call.
-        zmp_reference = cop(reference_state[0::3], reference_state[2::3], omega)
-        dcm_reference = capture_point(reference_state[0::3], reference_state[1::3], omega)
-        dcm_measured = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
+        cx, vx, ax, cy, vy, ay = reference_state.tolist()
+        (mx, my, _), (ux, uy, _) = measurement.com.tolist(), measurement.com_velocity.tolist()
+        zr = (cx - ax / omega**2, cy - ay / omega**2)
+        dr = (cx + vx / omega, cy + vy / omega)
+        dm = (mx + ux / omega, my + uy / omega)
+        zmp_reference, dcm_reference, dcm_measured = np.array(zr), np.array(dr), np.array(dm)
         if not self.gains.enabled:
             return StabilizerOutput(np.zeros(2), zmp_reference, zmp_reference, dcm_reference, dcm_measured)
         g = self.gains
-        zmp_desired = zmp_reference + g.dcm_gain * (dcm_measured - dcm_reference)
+        zmp_desired = np.array([z + g.dcm_gain * (m - d) for z, m, d in zip(zr, dm, dr, strict=True)])
         zmp_desired = clamp_to_polygon(zmp_desired, polygon, g.polygon_margin)
         self._filter(measurement)
-        if active and self.zmp_filtered is not None:
-            acceleration = g.zmp_admittance * omega**2 * (self.zmp_filtered - zmp_desired)
-        else:  # no contact, or not stabilizing: the offset returns to zero
-            acceleration = np.zeros(2)
-        w_n = g.return_frequency
-        acceleration = acceleration - 2.0 * w_n * self.rate - w_n**2 * self.offset
-        self.rate = self.rate + self.dt * acceleration
-        self.offset = (self.offset + self.dt * self.rate).clip(-g.max_offset, g.max_offset)
+        self._com_admittance(zmp_desired, active)
         loaded = self._loaded(measurement, planned_contacts)
         forces, cops = self._foot_wrenches(measurement, zmp_desired, loaded)
         heights = self._force_difference(measurement, forces, active and all(loaded))
@@ -228,6 +223,27 @@ class Stabilizer:
             tilts,
             cops,
         )
+
+    def _com_admittance(self, zmp_desired: np.ndarray, active: bool) -> None:
+        """The CoM offset (module docstring, item 2): ``dc'' = k_zmp omega^2 (z_filtered - z_d) - 2 w_n
+        dc' - w_n^2 dc``, integrated over one tick and bounded (element by element in Python floats,
+        the operations of the array expressions in their order; the bound by numpy's clip)."""
+        g, dt = self.gains, self.dt
+        if active and self.zmp_filtered is not None:
+            gain = g.zmp_admittance * self.omega**2
+            pairs = zip(self.zmp_filtered.tolist(), zmp_desired.tolist(), strict=True)
+            acceleration = [gain * (f - z) for f, z in pairs]
+        else:  # no contact, or not stabilizing: the offset returns to zero
+            acceleration = [0.0, 0.0]
+        w_n = g.return_frequency
+        damping, stiffness = 2.0 * w_n, w_n**2
+        rate = [
+            r + dt * (a - damping * r - stiffness * o)
+            for a, r, o in zip(acceleration, self.rate.tolist(), self.offset.tolist(), strict=True)
+        ]
+        self.rate = np.array(rate)
+        offset = [o + dt * r for o, r in zip(self.offset.tolist(), rate, strict=True)]
+        self.offset = np.array(offset).clip(-g.max_offset, g.max_offset)
 
     @staticmethod
     def _loaded(measurement: Measurement, planned: tuple[bool, bool]) -> tuple[bool, bool]:
