@@ -158,8 +158,14 @@ def sole_torque(force: float, cop: np.ndarray, centre: np.ndarray, yaw: float) -
     """Contact torque (2,) [N m] about the sole centre ``centre``, in the frame of a sole turned by
     ``yaw`` [rad], of a normal force ``force`` [N] at ``cop`` (world): ``(f d_y, -f d_x)``, ``d`` the
     CoP's offset from the centre in the sole frame."""
-    d = sole_axes(yaw) @ (np.asarray(cop) - centre)
-    return force * np.array([d[1], -d[0]])
+    return np.array(_sole_torque(force, cop, centre, yaw))
+
+
+def _sole_torque(force: float, cop: np.ndarray, centre: np.ndarray, yaw: float) -> tuple[float, float]:
+    """:func:`sole_torque` as two floats: the offset rotated into the sole frame by numpy, the products
+    in Python floats (the same operations as on the array ``(d_y, -d_x)``)."""
+    dx, dy = (sole_axes(yaw) @ (np.asarray(cop) - centre)).tolist()
+    return force * dy, force * -dx
 
 
 @dataclass
@@ -297,21 +303,28 @@ class Stabilizer:
         yaws = (measurement.left_yaw, measurement.right_yaw)
         blend = self.dt / (g.zmp_filter + self.dt) if g.zmp_filter > 0.0 else 1.0
         compliance = np.zeros((2, 2))
+        # Each sole's 2-vectors element by element in Python floats (the operations of the array
+        # expressions, in their order); the bounds by numpy's clip.
         for i, foot in enumerate(feet):
             if not planned[i]:  # in the air: the swing lands a flat sole
                 self.tilts[i] = 0.0
                 continue
-            rate = -self.tilts[i] / g.cop_leak
+            tilt = self.tilts[i].tolist()
+            rate = [-t / g.cop_leak for t in tilt]
             if loaded[i] and foot.cop is not None:
-                measured = sole_torque(foot.normal_force, foot.cop, centres[i], yaws[i])
-                self.torques_filtered[i] += blend * (measured - self.torques_filtered[i])
-                if active and not np.isnan(cops[i]).any():
-                    error = self.torques_filtered[i] - sole_torque(forces[i], cops[i], centres[i], yaws[i])
-                    rate = rate + g.cop_admittance * error
-                    compliance[i] = g.cop_compliance * error
+                measured = _sole_torque(foot.normal_force, foot.cop, centres[i], yaws[i])
+                pairs = zip(self.torques_filtered[i].tolist(), measured, strict=True)
+                filtered = [f + blend * (m - f) for f, m in pairs]
+                self.torques_filtered[i] = filtered
+                if active and cops[i, 0] == cops[i, 0] and cops[i, 1] == cops[i, 1]:  # no NaN
+                    desired = _sole_torque(forces[i], cops[i], centres[i], yaws[i])
+                    error = [f - d for f, d in zip(filtered, desired, strict=True)]
+                    rate = [r + g.cop_admittance * e for r, e in zip(rate, error, strict=True)]
+                    compliance[i] = [g.cop_compliance * e for e in error]
             else:
                 self.torques_filtered[i] = 0.0
-            self.tilts[i] = (self.tilts[i] + self.dt * rate).clip(-g.max_foot_tilt, g.max_foot_tilt)
+            tilted = [t + self.dt * r for t, r in zip(tilt, rate, strict=True)]
+            self.tilts[i] = np.array(tilted).clip(-g.max_foot_tilt, g.max_foot_tilt)
         tilts = (self.tilts + compliance).clip(-g.max_foot_tilt, g.max_foot_tilt)
         return tilts[0], tilts[1]
 
