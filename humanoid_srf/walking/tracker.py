@@ -30,7 +30,7 @@ import pinocchio as pin
 
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
-from humanoid_srf.lipm import axis_dynamics, cop, two_axis
+from humanoid_srf.lipm import axis_dynamics, two_axis
 from humanoid_srf.mpc import MPCPlan
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.robot.constants import SOLE_CENTER_X
@@ -299,19 +299,25 @@ class Tracker:
             self._swing(
                 gait, gait.phase.sample * self.config.mpc.sampling_time + tau, plan, poses, contact, velocity
             )
-        offset = _horizontal(self.ik_offset - lag_weight * self.lag)
+        # The IK's CoM target (the reference shifted into the IK's world, less the lag), its velocity and
+        # the plan's CoP (9) element by element in Python floats: the operations of the array
+        # expressions (``com_ref + (ik_offset - w lag, 0)``, lipm.cop), in their order.
+        x, (cx, cy, cz) = x_ref.tolist(), com_ref.tolist()
+        offset = [
+            o - lag_weight * lag for o, lag in zip(self.ik_offset.tolist(), self.lag.tolist(), strict=True)
+        ]
+        omega2 = self.config.robot.omega**2
         targets = IKTargets(
-            com=com_ref + offset,
+            com=np.array([cx + offset[0], cy + offset[1], cz + 0.0]),
             left_foot=poses[Side.LEFT],
             right_foot=poses[Side.RIGHT],
             left_contact=contact[Side.LEFT],
             right_contact=contact[Side.RIGHT],
-            com_velocity=np.array([x_ref[1], x_ref[4], 0.0]),
+            com_velocity=np.array([x[1], x[4], 0.0]),
             left_foot_velocity=velocity[Side.LEFT],
             right_foot_velocity=velocity[Side.RIGHT],
         )
-        # state_cop of the (6,) state, its axes picked by slices (0::3 is (c_x, c_y)): the same numbers.
-        cop_ref = cop(x_ref[0::3], x_ref[2::3], self.config.robot.omega)
+        cop_ref = np.array([x[0] - x[2] / omega2, x[3] - x[5] / omega2])
         return TrackingReference(targets, com_ref, cop_ref, x_ref)
 
     def _swing(
