@@ -178,26 +178,34 @@ class JointMap:
         qpos[self.mj_qpos_idx] = q[self.pin_q_idx]
         return qpos
 
+    @functools.cached_property
+    def _gathers(self) -> tuple[np.ndarray, np.ndarray]:
+        """Index arrays ``(g_q, g_v)`` with ``q = qpos[g_q]`` (the base quaternion reordered to xyzw,
+        not yet normalised) and ``v = qvel[g_v]`` (the base linear velocity still in the world frame):
+        one gather each instead of a slice per part and a fancy assignment."""
+        b, d = self.mj_base_qpos, self.mj_base_dof
+        g_q = np.full(self.pin_q_idx.size + 7, -1)
+        g_q[:7] = [b, b + 1, b + 2, b + 4, b + 5, b + 6, b + 3]
+        g_q[self.pin_q_idx] = self.mj_qpos_idx
+        g_v = np.full(self.pin_v_idx.size + 6, -1)
+        g_v[:6] = np.arange(d, d + 6)
+        g_v[self.pin_v_idx] = self.mj_dof_idx
+        if (g_q < 0).any() or (g_v < 0).any():
+            raise ValueError("the joint map covers the free flyer and 1-dof joints only")
+        return g_q, g_v
+
     def mujoco_to_pin_q(self, qpos: np.ndarray) -> np.ndarray:
         """MuJoCo ``qpos`` -> Pinocchio ``q`` (quaternion normalised)."""
-        q = np.zeros(self.pin_q_idx.size + 7)
-        b = self.mj_base_qpos
-        q[0:3] = qpos[b : b + 3]
-        quat = qpos[b + 3 : b + 7]
-        quat = quat / math.sqrt(quat @ quat)  # np.linalg.norm of a vector, without its wrapper
-        q[3:6] = quat[1:4]
-        q[6] = quat[0]
-        q[self.pin_q_idx] = qpos[self.mj_qpos_idx]
+        q = qpos[self._gathers[0]]
+        quat = qpos[self.mj_base_qpos + 3 : self.mj_base_qpos + 7]
+        q[3:7] /= math.sqrt(quat @ quat)  # np.linalg.norm of a vector, without its wrapper
         return q
 
     def mujoco_to_pin_v(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
         """MuJoCo ``qvel`` (world-frame base linear velocity) -> Pinocchio ``v`` (base-frame)."""
-        v = np.zeros(self.pin_v_idx.size + 6)
+        v = qvel[self._gathers[1]]
         b, d = self.mj_base_qpos, self.mj_base_dof
-        rot = _quat_wxyz_to_matrix(qpos[b + 3 : b + 7])
-        v[0:3] = rot.T @ qvel[d : d + 3]
-        v[3:6] = qvel[d + 3 : d + 6]
-        v[self.pin_v_idx] = qvel[self.mj_dof_idx]
+        v[0:3] = _quat_wxyz_to_matrix(qpos[b + 3 : b + 7]).T @ qvel[d : d + 3]
         return v
 
     def pin_to_mujoco_qvel(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
