@@ -390,7 +390,7 @@ class WalkMetrics:
         ticks, cop = self.ticks, measurement.contacts.cop
         if cop is not None:
             ticks.add_excursion(cop, polygon)
-            if track and len(measurement.soles_in_contact()) == 1:  # the LIPM's CoP is real
+            if track and measurement.contacts.left != measurement.contacts.right:  # one sole: the LIPM's CoP
                 ticks.add_gap("cop", cop, reference.cop)
         ticks.add_gap("com", measurement.com[:2], reference.com[:2])
         if track:

@@ -69,7 +69,8 @@ class Sensors:
 
     def sole_centres(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """Measured (x, y) of the centres of the left and right sole boxes (world)."""
-        return mj_data.geom_xpos[self._soles[0], :2].copy(), mj_data.geom_xpos[self._soles[1], :2].copy()
+        left, right = mj_data.geom_xpos[self._soles, :2]  # rows of one copy
+        return left, right
 
     def sole_yaws(self, mj_data: mujoco.MjData) -> tuple[float, float]:
         """Measured yaws [rad] of the left and right sole boxes (world)."""
