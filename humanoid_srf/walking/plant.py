@@ -74,9 +74,11 @@ class TalosPlant:
     def actuate(self, q_previous: np.ndarray, q: np.ndarray) -> None:
         """One control period: the actuator targets ramp from ``q_previous`` to ``q`` (Pinocchio
         configurations) over the physics steps, since a jump of one IK step makes torque spikes."""
+        model, data = self.mj_model, self.mj_data
+        targets = data.ctrl  # a view of MuJoCo's buffer, fetched once
         for ctrl in self.joint_map.interpolated_ctrl(q_previous, q, self.physics_steps):
-            self.mj_data.ctrl[:] = ctrl
-            mujoco.mj_step(self.mj_model, self.mj_data)
+            targets[:] = ctrl
+            mujoco.mj_step(model, data)
 
     def apply_wrench(self, wrench: np.ndarray) -> None:
         """Set the external wrench (6,: force then torque, world frame) on the pushed body."""
