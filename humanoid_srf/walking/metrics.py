@@ -218,18 +218,20 @@ class TickStatistics:
         reference_list.append(reference)
 
     def _evaluate(self) -> None:
+        # The running extrema take the batch's values one by one with Python's max and min, as the
+        # tick-by-tick updates did (a NaN tick is passed over, not spread over its batch).
         for pairs in self._excursions.values():
             points, polygons = np.array([c for c, _ in pairs]), np.array([p for _, p in pairs])
-            self._max_cop = max(self._max_cop, float(outside_distances(points, polygons).max()))
+            self._max_cop = max(self._max_cop, *outside_distances(points, polygons).tolist())
         if self._feet:
             left, right = np.array([f[0] for f in self._feet]), np.array([f[1] for f in self._feet])
-            self._min_feet = min(self._min_feet, float(polygon_distances(left, right).min()))
+            self._min_feet = min(self._min_feet, *polygon_distances(left, right).tolist())
         for kind, (measured, reference) in self._gaps.items():
             if not measured:
                 continue
             errors = _norms(measured, reference)
             if kind == "com":
-                self._max_com_error = max(self._max_com_error, max(errors))
+                self._max_com_error = max(self._max_com_error, *errors)
             else:
                 (self._cop_errors if kind == "cop" else self._dcm_errors).extend(errors)
             measured.clear()
