@@ -94,20 +94,31 @@ def mujoco_alone(simulated: float) -> Timing:
     return Timing(steps * model.opt.timestep, *elapsed)
 
 
-def walk_timing(settings: WalkSettings) -> Timing:
-    """One walk without recording (it must not fall), timed over its ticks (``loop._run``)."""
-    run, elapsed = loop._run, []
-
-    def timed_run(*args: Any) -> None:
-        with _clocks() as clocks:
-            run(*args)
-        elapsed.extend(clocks)
-
-    loop._run = timed_run
+@contextlib.contextmanager
+def _ticks_wrapped(wrap: Callable[[Callable[..., None]], Callable[..., None]]) -> Iterator[None]:
+    """Within the block, the walk's ticks (``loop._run``) run through ``wrap`` of themselves."""
+    run = loop._run
+    loop._run = wrap(run)
     try:
-        summary = loop.walk(talos(), settings)
+        yield
     finally:
         loop._run = run
+
+
+def walk_timing(settings: WalkSettings) -> Timing:
+    """One walk without recording (it must not fall), timed over its ticks (``loop._run``)."""
+    elapsed: list[float] = []
+
+    def timed(run: Callable[..., None]) -> Callable[..., None]:
+        def timed_run(*args: Any) -> None:
+            with _clocks() as clocks:
+                run(*args)
+            elapsed.extend(clocks)
+
+        return timed_run
+
+    with _ticks_wrapped(timed):
+        summary = loop.walk(talos(), settings)
     if summary.fell:
         raise RuntimeError(f"the benchmark walk fell: {summary.fall_reason}")
     return Timing(summary.simulated_s, *elapsed)
@@ -166,20 +177,18 @@ def instrumented(timer: ExclusiveTimer) -> Iterator[None]:
 def breakdown(settings: WalkSettings) -> tuple[dict[str, float], int]:
     """Seconds per component of one instrumented walk, and its number of control ticks."""
     timer = ExclusiveTimer()
-    run = loop._run
 
-    def timed_run(*args: Any) -> None:
-        timer.seconds.clear()
-        timer._mark = time.perf_counter()
-        run(*args)
-        timer._charge()
+    def charged(run: Callable[..., None]) -> Callable[..., None]:
+        def charged_run(*args: Any) -> None:
+            timer.seconds.clear()
+            timer._mark = time.perf_counter()
+            run(*args)
+            timer._charge()
 
-    loop._run = timed_run
-    try:
-        with instrumented(timer):
-            loop.walk(talos(), settings)
-    finally:
-        loop._run = run
+        return charged_run
+
+    with _ticks_wrapped(charged), instrumented(timer):
+        loop.walk(talos(), settings)
     ticks = round((settings.weight_shift + settings.duration) * settings.ik_rate)
     return timer.seconds, ticks
 
