@@ -5,7 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from humanoid_srf.walking.geometry import convex_hull, outside_distance, sole_rectangle, support_polygon
+from humanoid_srf.walking.geometry import (
+    convex_hull,
+    outside_distance,
+    outside_distances,
+    polygon_distance,
+    polygon_distances,
+    sole_axes,
+    sole_rectangle,
+    support_polygon,
+)
 
 HL, HW = 0.1, 0.05  # half length, half width of the soles used here
 
@@ -83,3 +92,114 @@ def test_outside_distance_near_a_corner_is_the_largest_edge_distance():
     square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
     assert outside_distance(np.array([2.0, 2.0]), square) == pytest.approx(1.0, abs=1e-15)
     assert outside_distance(np.array([1.5, 3.0]), square) == pytest.approx(2.0, abs=1e-15)
+
+
+# The per-edge formulas the vectorised functions replaced, one vertex and one edge at a time: the
+# functions must give the same numbers to the last bit (the golden walk depends on them).
+def _reference_polygon_distance(a: np.ndarray, b: np.ndarray) -> float:
+    for poly, other in ((a, b), (b, a)):
+        edges = np.roll(poly, -1, axis=0) - poly
+        normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
+        if any(np.all((other - p) @ n > 0.0) for n, p in zip(normals, poly, strict=True)):
+            break
+    else:
+        return 0.0
+
+    def point_segment(p: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> float:
+        d = s1 - s0
+        t = float(np.clip((p - s0) @ d / (d @ d), 0.0, 1.0))
+        return float(np.linalg.norm(p - (s0 + t * d)))
+
+    return min(
+        point_segment(p, s0, s1)
+        for poly, other in ((a, b), (b, a))
+        for p in poly
+        for s0, s1 in zip(other, np.roll(other, -1, axis=0), strict=True)
+    )
+
+
+def _reference_outside_distance(point: np.ndarray, polygon: np.ndarray) -> float:
+    worst = -np.inf
+    for a, b in zip(polygon, np.roll(polygon, -1, axis=0), strict=True):
+        edge = b - a
+        normal = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)
+        worst = max(worst, float(normal @ (point[:2] - a)))
+    return max(worst, 0.0)
+
+
+def _random_polygons(rng: np.random.Generator, count: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Pairs of convex polygons: turned sole rectangles (overlapping or not) and hulls of random points."""
+    pairs = []
+    for i in range(count):
+        if i % 2:
+            yaws = rng.uniform(-1.0, 1.0, 2) if i % 3 else (0.0, 0.0)
+            centres = rng.normal(scale=0.15, size=(2, 2))
+            pairs.append(tuple(sole_rectangle(c, 0.11, 0.067, y) for c, y in zip(centres, yaws, strict=True)))
+        else:
+            shift = rng.normal(scale=0.5, size=2)
+            a = convex_hull(rng.normal(size=(rng.integers(3, 9), 2)))
+            pairs.append((a, convex_hull(rng.normal(size=(rng.integers(3, 9), 2)) + shift)))
+    return pairs
+
+
+def test_polygon_distance_is_the_per_edge_formula_to_the_last_bit():
+    rng = np.random.default_rng(0)
+    separated = 0
+    for a, b in _random_polygons(rng, 600):
+        expected = _reference_polygon_distance(a, b)
+        assert polygon_distance(a, b) == expected
+        separated += expected > 0.0
+    assert 100 < separated < 550  # both cases were exercised
+
+
+def test_polygon_distance_by_hand():
+    square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+    assert polygon_distance(square, square + np.array([3.0, 0.0])) == pytest.approx(1.0, abs=1e-15)
+    assert polygon_distance(square, square + np.array([3.0, 3.0])) == pytest.approx(np.sqrt(2.0), abs=1e-15)
+    assert polygon_distance(square, square + np.array([1.5, 0.5])) == 0.0
+
+
+def test_outside_distance_is_the_per_edge_formula_to_the_last_bit():
+    rng = np.random.default_rng(1)
+    for a, b in _random_polygons(rng, 300):
+        hull = convex_hull(np.vstack([a, b]))
+        for point in rng.normal(scale=0.4, size=(4, 2)):
+            assert outside_distance(point, hull) == _reference_outside_distance(point, hull)
+
+
+def test_the_clamps_mean_and_edge_lengths_are_numpys_to_the_last_bit():
+    """clamp_to_polygon spells out polygon.mean(axis=0) and np.linalg.norm(edges, axis=1) (their
+    wrappers cost more than the clamp's arithmetic): the same reductions, the same numbers."""
+    rng = np.random.default_rng(2)
+    for a, _ in _random_polygons(rng, 200):
+        edges = np.roll(a, -1, axis=0) - a
+        np.testing.assert_array_equal(np.add.reduce(a, axis=0) / len(a), a.mean(axis=0))
+        lengths = np.sqrt(np.add.reduce(edges * edges, axis=1, keepdims=True))
+        np.testing.assert_array_equal(lengths, np.linalg.norm(edges, axis=1, keepdims=True))
+
+
+def test_sole_axes_are_the_rotation_rows_and_keep_the_sign_of_zero():
+    for yaw in (0.3, -1.2, 0.0, -0.0):
+        c, s = np.cos(yaw), np.sin(yaw)
+        np.testing.assert_array_equal(sole_axes(yaw), np.array([[c, s], [-s, c]]))
+    assert np.signbit(sole_axes(-0.0)[0, 1]) and not np.signbit(sole_axes(0.0)[0, 1])
+    with pytest.raises(ValueError):
+        sole_axes(0.3)[0, 0] = 1.0  # shared: read-only
+
+
+def test_the_batched_distances_are_those_of_each_pair_to_the_last_bit():
+    """polygon_distances and outside_distances over a batch (one shape: the walk's soles, and
+    polygons of different vertex counts) give each item's number of the one-pair functions."""
+    rng = np.random.default_rng(3)
+    pairs = _random_polygons(rng, 400)
+    soles = [(a, b) for a, b in pairs if a.shape == b.shape == (4, 2)]
+    left, right = np.array([a for a, _ in soles]), np.array([b for _, b in soles])
+    expected = [_reference_polygon_distance(a, b) for a, b in soles]
+    np.testing.assert_array_equal(polygon_distances(left, right), expected)
+    square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+    triangles = np.array([[[3.0, 0.0], [4.0, 0.0], [3.0, 1.0]], [[0.0, 0.0], [4.0, 0.0], [3.0, 1.0]]])
+    mixed = polygon_distances(np.array([square, square]), triangles)
+    np.testing.assert_array_equal(mixed, [_reference_polygon_distance(square, t) for t in triangles])
+    points = rng.normal(scale=0.3, size=(len(soles), 2))
+    one_by_one = [_reference_outside_distance(p, a) for p, (a, _) in zip(points, soles, strict=True)]
+    np.testing.assert_array_equal(outside_distances(points, left), one_by_one)

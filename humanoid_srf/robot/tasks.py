@@ -7,6 +7,8 @@ tasks (``equality = True``) become hard constraints of the QP.
 
 from __future__ import annotations
 
+import functools
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,7 +23,7 @@ MAX_ANGULAR_SPEED = 3.0
 
 def clip_norm(vec: np.ndarray, limit: float) -> np.ndarray:
     """``vec`` scaled down so that its Euclidean norm is at most ``limit``."""
-    norm = float(np.sqrt(vec @ vec))
+    norm = math.sqrt(vec @ vec)
     return vec if norm <= limit else vec * (limit / norm)
 
 
@@ -39,7 +41,8 @@ class Kinematics:
     def __post_init__(self) -> None:
         pin.computeJointJacobians(self.model, self.data, self.q)
         pin.updateFramePlacements(self.model, self.data)
-        self.com_jacobian = pin.jacobianCenterOfMass(self.model, self.data, self.q, False)
+        # From the kinematics just computed (the variant taking q runs them again: the same numbers).
+        self.com_jacobian = pin.jacobianCenterOfMass(self.model, self.data, False)
         self.com = self.data.com[0].copy()
 
     def frame_jacobian(self, frame_id: int) -> np.ndarray:
@@ -86,8 +89,9 @@ class FramePoseTask:
 
     def rows(self, kin: Kinematics) -> tuple[np.ndarray, np.ndarray]:
         pose = kin.pose(self.frame_id)
-        err = pin.log6(pose.actInv(self.target)).vector
-        J = pin.Jlog6(pose.actInv(self.target)) @ kin.frame_jacobian(self.frame_id)
+        relative = pose.actInv(self.target)
+        err = pin.log6(relative).vector
+        J = pin.Jlog6(relative) @ kin.frame_jacobian(self.frame_id)
         e = self.gain * err / kin.dt
         e[:3] = clip_norm(e[:3], MAX_LINEAR_SPEED)
         e[3:] = clip_norm(e[3:], MAX_ANGULAR_SPEED)
@@ -125,10 +129,18 @@ class PostureTask:
     equality: bool = False
 
     def rows(self, kin: Kinematics) -> tuple[np.ndarray, np.ndarray]:
-        nv = kin.model.nv
-        J = np.eye(nv)[6:]
+        J = actuated_rows(kin.model.nv)
         e = self.gain * (self.q_ref[7:] - kin.q[7:]) / kin.dt
         return J, e
+
+
+@functools.lru_cache(maxsize=4)
+def actuated_rows(nv: int) -> np.ndarray:
+    """The rows (nv - 6, nv) of the identity that select the actuated joints of ``v`` (read-only: the
+    posture task's Jacobian, the same at every step)."""
+    rows = np.eye(nv)[6:]
+    rows.flags.writeable = False
+    return rows
 
 
 Task = ComTask | FramePoseTask | OrientationTask | PostureTask

@@ -54,7 +54,11 @@ class WalkingController:
         self.record_every = max(1, round(settings.ik_rate / settings.record_rate))
         #: Share of the CoP-implied acceleration in the MPC's initial state (fixed for the walk).
         self.acceleration_share = settings.acceleration_share(config)
-        self.ik = WholeBodyIK(plant.robot, self.ik_dt)
+        # One Pinocchio data for the estimator, the IK and the controller's own queries of the IK's model
+        # (its CoM, its soles): each computes what it reads from scratch, and one copy of the kinematics
+        # stays in the cache instead of three (``model.createData()`` also costs more than a tick).
+        self.kinematics = plant.sensors.data
+        self.ik = WholeBodyIK(plant.robot, self.ik_dt, data=self.kinematics)
         errors = settings.model_errors
         noise = (errors.velocity_noise, errors.noise_seed) if errors is not None else (0.0, 0)
         self.estimator = StateEstimator(plant.sensors, *noise)
@@ -90,7 +94,7 @@ class WalkingController:
     def shift_weight(self) -> str:
         """The initial weight shift over the first support foot (double support); returns the fall
         reason ("" when the robot stands)."""
-        com_start = self.plant.robot.com(self.q)
+        com_start = self.plant.robot.com(self.q, self.kinematics)
         for tick in range(round(self.settings.weight_shift * self.settings.ik_rate)):
             self._actuate(self.tracker.weight_shift_targets(tick, com_start))
             self.fall = fall_reason(self.measurement)
@@ -156,7 +160,7 @@ class WalkingController:
         if mode is WalkMode.STANDING and not was_standing:
             tracker.start_settling(t, measurement)
         if self.settings.feedback and mode is not WalkMode.STANDING:
-            tracker.update_lag(measurement.com, self.plant.robot.com(self.q))
+            tracker.update_lag(measurement.com, self.plant.robot.com(self.q, self.kinematics))
         settings = self.settings
         state = planner.initial_state(
             measurement,
@@ -186,8 +190,8 @@ class WalkingController:
         measured = self.measurement.sole(support)
         robot, q = self.plant.robot, self.q
         self.tracker.reanchor(
-            ik_sole_centre(robot, q, Side.LEFT),
-            ik_sole_centre(robot, q, Side.RIGHT),
+            ik_sole_centre(robot, q, Side.LEFT, self.kinematics),
+            ik_sole_centre(robot, q, Side.RIGHT, self.kinematics),
             support,
             measured,
             self.planner.gait.support_yaw,

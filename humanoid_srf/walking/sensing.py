@@ -58,19 +58,25 @@ class Sensors:
         self._data = self.robot.model.createData()
         self._floor = mujoco.mj_name2id(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, "floor")
         self._soles = [mujoco.mj_name2id(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, g) for g in SOLE_BOX_GEOMS]
+        self._sole_foot = {geom: foot for foot, geom in enumerate(self._soles)}
         self._force = np.zeros(6)
+
+    @property
+    def data(self) -> pin.Data:
+        """The Pinocchio data the CoM is computed in (from scratch at every call: users that also compute
+        what they read before reading it may share it)."""
+        return self._data
 
     def sole_centres(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """Measured (x, y) of the centres of the left and right sole boxes (world)."""
-        return mj_data.geom_xpos[self._soles[0], :2].copy(), mj_data.geom_xpos[self._soles[1], :2].copy()
+        left, right = mj_data.geom_xpos[self._soles, :2]  # rows of one copy
+        return left, right
 
     def sole_yaws(self, mj_data: mujoco.MjData) -> tuple[float, float]:
         """Measured yaws [rad] of the left and right sole boxes (world)."""
-        yaws = []
-        for geom in self._soles:
-            xmat = mj_data.geom_xmat[geom]  # row-major 3 x 3 rotation
-            yaws.append(float(np.arctan2(xmat[3], xmat[0])))
-        return yaws[0], yaws[1]
+        xmat = mj_data.geom_xmat[self._soles]  # row-major 3 x 3 rotations
+        left, right = np.arctan2(xmat[:, 3], xmat[:, 0]).tolist()  # element by element the scalar arctan2
+        return left, right
 
     def configuration(self, mj_data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
         """Pinocchio ``(q, v)`` of the simulated robot."""
@@ -86,37 +92,69 @@ class Sensors:
 
     def contacts(self, mj_data: mujoco.MjData) -> ContactState:
         """CoP of the floor contact forces (``sum f_z p / sum f_z``), per foot and for both, the force of
-        each foot, and which geoms touch the floor."""
-        forces = [np.zeros(3), np.zeros(3)]
-        moments = [np.zeros(2), np.zeros(2)]
-        touching = [False, False]
+        each foot, and which geoms touch the floor.  The contact list is read as arrays (a
+        ``mj_data.contact[i]`` costs more than the force it leads to) and the forces of all sole
+        contacts are rotated to the world at once; each foot's sums run contact by contact, in
+        MuJoCo's order (:func:`_sum_in_order`)."""
+        feet, others = self._floor_contacts(mj_data)
+        rows = feet[0] + feet[1]
+        # Per foot: the world force (3) and the moment f_z p (2) of its contacts, summed.
+        sums = [np.zeros(5), np.zeros(5)]
+        if rows:
+            contact = mj_data.contact
+            local = np.empty((len(rows), 6))
+            for wrench, i in zip(local, rows, strict=True):
+                mujoco.mj_contactForce(self.mj_model, mj_data, i, wrench)
+            frames = contact.frame[rows].reshape(-1, 3, 3)
+            world = np.empty((len(rows), 5))
+            world[:, :3] = (frames.transpose(0, 2, 1) @ local[:, :3, None])[..., 0]
+            world[:, 2] = np.abs(world[:, 2])
+            world[:, 3:] = world[:, 2:3] * contact.pos[rows, :2]
+            left = len(feet[0])
+            sums = [_sum_in_order(world[:left]), _sum_in_order(world[left:])]
+        sole = [FootContact(f[:3], f[3:] / f[2] if f[2] > 1e-6 else None) for f in sums]
+        total = sums[0][2] + sums[1][2]
+        cop = (sums[0][3:] + sums[1][3:]) / total if total > 1e-6 else None
+        return ContactState(cop, total, bool(feet[0]), bool(feet[1]), others, sole[0], sole[1])
+
+    def _floor_contacts(self, mj_data: mujoco.MjData) -> tuple[tuple[list[int], list[int]], tuple[str, ...]]:
+        """The indices of the contacts of the (left, right) sole boxes with the floor, and the names of
+        the other geoms that touch the floor."""
+        contact, floor = mj_data.contact, self._floor
+        feet: tuple[list[int], list[int]] = ([], [])
         others = []
-        for i in range(mj_data.ncon):
-            contact = mj_data.contact[i]
-            pair = {contact.geom1, contact.geom2}
-            if self._floor not in pair:
+        for i, (first, second) in enumerate(zip(contact.geom1.tolist(), contact.geom2.tolist(), strict=True)):
+            if first == floor:
+                geom = second
+            elif second == floor:
+                geom = first
+            else:
                 continue
-            geom = (pair - {self._floor}).pop() if len(pair) == 2 else self._floor
-            if geom not in self._soles:
+            foot = self._sole_foot.get(geom)
+            if foot is None:
                 others.append(mujoco.mj_id2name(self.mj_model, mujoco.mjtObj.mjOBJ_GEOM, geom) or str(geom))
-                continue
-            foot = self._soles.index(geom)
-            touching[foot] = True
-            mujoco.mj_contactForce(self.mj_model, mj_data, i, self._force)
-            world = np.asarray(contact.frame).reshape(3, 3).T @ self._force[:3]
-            world[2] = abs(world[2])
-            forces[foot] += world
-            moments[foot] += world[2] * np.asarray(contact.pos[:2])
-        feet = [
-            FootContact(f, m / f[2] if f[2] > 1e-6 else None) for f, m in zip(forces, moments, strict=True)
-        ]
-        total = forces[0][2] + forces[1][2]
-        cop = (moments[0] + moments[1]) / total if total > 1e-6 else None
-        return ContactState(cop, total, touching[0], touching[1], tuple(others), feet[0], feet[1])
+            else:
+                feet[foot].append(i)
+        return feet, tuple(others)
+
+
+def _sum_in_order(rows: np.ndarray) -> np.ndarray:
+    """``0 + rows[0] + rows[1] + ...`` (k, n) -> (n,), added left to right as a loop of ``+=`` from zero
+    would (``add.accumulate`` is sequential; ``sum`` may pair the terms differently)."""
+    total = np.zeros(rows.shape[1])
+    return total + np.add.accumulate(rows, axis=0)[-1] if len(rows) else total
 
 
 def trunk_tilt(mj_data: mujoco.MjData) -> float:
     """Angle [rad] between the base's z axis and the vertical."""
-    _, x, y, _ = mj_data.qpos[3:7]
-    z_axis_z = 1.0 - 2.0 * (x * x + y * y)
-    return float(np.arccos(np.clip(z_axis_z, -1.0, 1.0)))
+    _, x, y, _ = mj_data.qpos[3:7].tolist()
+    return float(np.arccos(_clip(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0)))
+
+
+def _clip(x: float, lo: float, hi: float) -> float:
+    """``np.clip(x, lo, hi)`` of a float without its wrapper, as numpy clips: NaN stays NaN, then the
+    larger of ``x`` and ``lo``, then the smaller of that and ``hi`` (the bound on a tie)."""
+    if x != x:
+        return x
+    x = x if x > lo else lo
+    return x if x < hi else hi

@@ -43,10 +43,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from humanoid_srf.lipm import capture_point, state_capture_point, state_cop
 from humanoid_srf.params import TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH
 from humanoid_srf.walking.distribution import distribute_wrench, pressure_ratio
-from humanoid_srf.walking.geometry import clamp_to_polygon, sole_rectangle
+from humanoid_srf.walking.geometry import clamp_to_polygon, sole_axes, sole_rectangle
 
 if TYPE_CHECKING:  # the estimator imports MuJoCo; the settings (and the CLI) import these gains
     from humanoid_srf.walking.estimator import Measurement
@@ -159,9 +158,14 @@ def sole_torque(force: float, cop: np.ndarray, centre: np.ndarray, yaw: float) -
     """Contact torque (2,) [N m] about the sole centre ``centre``, in the frame of a sole turned by
     ``yaw`` [rad], of a normal force ``force`` [N] at ``cop`` (world): ``(f d_y, -f d_x)``, ``d`` the
     CoP's offset from the centre in the sole frame."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    d = np.array([[c, s], [-s, c]]) @ (np.asarray(cop) - centre)
-    return force * np.array([d[1], -d[0]])
+    return np.array(_sole_torque(force, cop, centre, yaw))
+
+
+def _sole_torque(force: float, cop: np.ndarray, centre: np.ndarray, yaw: float) -> tuple[float, float]:
+    """:func:`sole_torque` as two floats: the offset rotated into the sole frame by numpy, the products
+    in Python floats (the same operations as on the array ``(d_y, -d_x)``)."""
+    dx, dy = (sole_axes(yaw) @ (np.asarray(cop) - centre)).tolist()
+    return force * dy, force * -dx
 
 
 @dataclass
@@ -195,24 +199,22 @@ class Stabilizer:
         the last one, ``polygon`` its support polygon, ``planned_contacts`` the (left, right) soles the
         IK holds on the ground; ``active=False`` (standing, weight shift) only lets the offsets return
         to zero."""
+        # The 2-vectors element by element in Python floats: the same IEEE operations, in the same
+        # order, as numpy's on arrays of two (lipm.cop, lipm.capture_point), without a call per operation.
         omega = self.omega
-        zmp_reference = state_cop(reference_state, omega)
-        dcm_reference = state_capture_point(reference_state, omega)
-        dcm_measured = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
+        cx, vx, ax, cy, vy, ay = reference_state.tolist()
+        (mx, my, _), (ux, uy, _) = measurement.com.tolist(), measurement.com_velocity.tolist()
+        zr = (cx - ax / omega**2, cy - ay / omega**2)
+        dr = (cx + vx / omega, cy + vy / omega)
+        dm = (mx + ux / omega, my + uy / omega)
+        zmp_reference, dcm_reference, dcm_measured = np.array(zr), np.array(dr), np.array(dm)
         if not self.gains.enabled:
             return StabilizerOutput(np.zeros(2), zmp_reference, zmp_reference, dcm_reference, dcm_measured)
         g = self.gains
-        zmp_desired = zmp_reference + g.dcm_gain * (dcm_measured - dcm_reference)
+        zmp_desired = np.array([z + g.dcm_gain * (m - d) for z, m, d in zip(zr, dm, dr, strict=True)])
         zmp_desired = clamp_to_polygon(zmp_desired, polygon, g.polygon_margin)
         self._filter(measurement)
-        if active and self.zmp_filtered is not None:
-            acceleration = g.zmp_admittance * omega**2 * (self.zmp_filtered - zmp_desired)
-        else:  # no contact, or not stabilizing: the offset returns to zero
-            acceleration = np.zeros(2)
-        w_n = g.return_frequency
-        acceleration = acceleration - 2.0 * w_n * self.rate - w_n**2 * self.offset
-        self.rate = self.rate + self.dt * acceleration
-        self.offset = np.clip(self.offset + self.dt * self.rate, -g.max_offset, g.max_offset)
+        self._com_admittance(zmp_desired, active)
         loaded = self._loaded(measurement, planned_contacts)
         forces, cops = self._foot_wrenches(measurement, zmp_desired, loaded)
         heights = self._force_difference(measurement, forces, active and all(loaded))
@@ -227,6 +229,27 @@ class Stabilizer:
             tilts,
             cops,
         )
+
+    def _com_admittance(self, zmp_desired: np.ndarray, active: bool) -> None:
+        """The CoM offset (module docstring, item 2): ``dc'' = k_zmp omega^2 (z_filtered - z_d) - 2 w_n
+        dc' - w_n^2 dc``, integrated over one tick and bounded (element by element in Python floats,
+        the operations of the array expressions in their order; the bound by numpy's clip)."""
+        g, dt = self.gains, self.dt
+        if active and self.zmp_filtered is not None:
+            gain = g.zmp_admittance * self.omega**2
+            pairs = zip(self.zmp_filtered.tolist(), zmp_desired.tolist(), strict=True)
+            acceleration = [gain * (f - z) for f, z in pairs]
+        else:  # no contact, or not stabilizing: the offset returns to zero
+            acceleration = [0.0, 0.0]
+        w_n = g.return_frequency
+        damping, stiffness = 2.0 * w_n, w_n**2
+        rate = [
+            r + dt * (a - damping * r - stiffness * o)
+            for a, r, o in zip(acceleration, self.rate.tolist(), self.offset.tolist(), strict=True)
+        ]
+        self.rate = np.array(rate)
+        offset = [o + dt * r for o, r in zip(self.offset.tolist(), rate, strict=True)]
+        self.offset = np.array(offset).clip(-g.max_offset, g.max_offset)
 
     @staticmethod
     def _loaded(measurement: Measurement, planned: tuple[bool, bool]) -> tuple[bool, bool]:
@@ -257,7 +280,10 @@ class Stabilizer:
             return np.array([total + difference, total - difference]) / 2.0, cops
         for foot in range(2):
             if loaded[foot]:
-                sole = sole_rectangle(centres[foot], *self.sole_half_size, yaws[foot])
+                if self.sole_half_size == measurement.sole_half_size:  # the measured boxes
+                    sole = measurement.sole_rectangles[foot]
+                else:
+                    sole = sole_rectangle(centres[foot], *self.sole_half_size, yaws[foot])
                 cops[foot] = clamp_to_polygon(zmp_desired, sole, self.gains.polygon_margin)
         return forces, cops
 
@@ -277,22 +303,29 @@ class Stabilizer:
         yaws = (measurement.left_yaw, measurement.right_yaw)
         blend = self.dt / (g.zmp_filter + self.dt) if g.zmp_filter > 0.0 else 1.0
         compliance = np.zeros((2, 2))
+        # Each sole's 2-vectors element by element in Python floats (the operations of the array
+        # expressions, in their order); the bounds by numpy's clip.
         for i, foot in enumerate(feet):
             if not planned[i]:  # in the air: the swing lands a flat sole
                 self.tilts[i] = 0.0
                 continue
-            rate = -self.tilts[i] / g.cop_leak
+            tilt = self.tilts[i].tolist()
+            rate = [-t / g.cop_leak for t in tilt]
             if loaded[i] and foot.cop is not None:
-                measured = sole_torque(foot.normal_force, foot.cop, centres[i], yaws[i])
-                self.torques_filtered[i] += blend * (measured - self.torques_filtered[i])
-                if active and not np.isnan(cops[i]).any():
-                    error = self.torques_filtered[i] - sole_torque(forces[i], cops[i], centres[i], yaws[i])
-                    rate = rate + g.cop_admittance * error
-                    compliance[i] = g.cop_compliance * error
+                measured = _sole_torque(foot.normal_force, foot.cop, centres[i], yaws[i])
+                pairs = zip(self.torques_filtered[i].tolist(), measured, strict=True)
+                filtered = [f + blend * (m - f) for f, m in pairs]
+                self.torques_filtered[i] = filtered
+                if active and cops[i, 0] == cops[i, 0] and cops[i, 1] == cops[i, 1]:  # no NaN
+                    desired = _sole_torque(forces[i], cops[i], centres[i], yaws[i])
+                    error = [f - d for f, d in zip(filtered, desired, strict=True)]
+                    rate = [r + g.cop_admittance * e for r, e in zip(rate, error, strict=True)]
+                    compliance[i] = [g.cop_compliance * e for e in error]
             else:
                 self.torques_filtered[i] = 0.0
-            self.tilts[i] = np.clip(self.tilts[i] + self.dt * rate, -g.max_foot_tilt, g.max_foot_tilt)
-        tilts = np.clip(self.tilts + compliance, -g.max_foot_tilt, g.max_foot_tilt)
+            tilted = [t + self.dt * r for t, r in zip(tilt, rate, strict=True)]
+            self.tilts[i] = np.array(tilted).clip(-g.max_foot_tilt, g.max_foot_tilt)
+        tilts = (self.tilts + compliance).clip(-g.max_foot_tilt, g.max_foot_tilt)
         return tilts[0], tilts[1]
 
     def _force_difference(

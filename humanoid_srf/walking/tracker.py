@@ -30,7 +30,7 @@ import pinocchio as pin
 
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
-from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
+from humanoid_srf.lipm import axis_dynamics, two_axis
 from humanoid_srf.mpc import MPCPlan
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.robot.constants import SOLE_CENTER_X
@@ -49,6 +49,15 @@ WEIGHT_SHIFT_MOTION = 0.8
 WEIGHT_SHIFT_FRACTION = 0.25
 
 
+_NO_HEIGHT = np.zeros(1)
+_NO_HEIGHT.flags.writeable = False
+
+
+def _horizontal(xy: np.ndarray) -> np.ndarray:
+    """``(x, y, 0)`` (3,) of a horizontal vector ``xy`` (2,) (``np.r_[xy, 0.0]`` without its cost)."""
+    return np.concatenate((xy, _NO_HEIGHT))
+
+
 def sole_pose(centre: np.ndarray, z: float = 0.0, yaw: float = 0.0) -> pin.SE3:
     """Flat pose, turned by ``yaw`` [rad], of the sole frame whose box centre is at ``centre`` (x, y)
     (the box centre lies ``SOLE_CENTER_X`` ahead of the frame along the foot)."""
@@ -58,9 +67,10 @@ def sole_pose(centre: np.ndarray, z: float = 0.0, yaw: float = 0.0) -> pin.SE3:
     return pose_from_xy_yaw(x, centre[1] - SOLE_CENTER_X * math.sin(yaw), yaw, z)
 
 
-def ik_sole_centre(robot: RobotModel, q: np.ndarray, side: Side) -> np.ndarray:
-    """(x, y) of the sole box centre in the IK's model at ``q``."""
-    pose = robot.frame_pose(q, robot.sole_id(side.value))
+def ik_sole_centre(robot: RobotModel, q: np.ndarray, side: Side, data: pin.Data | None = None) -> np.ndarray:
+    """(x, y) of the sole box centre in the IK's model at ``q`` (``data``: the Pinocchio data to
+    compute it in, a new one when None)."""
+    pose = robot.frame_pose(q, robot.sole_id(side.value), data)
     return (pose.translation + pose.rotation @ np.array([SOLE_CENTER_X, 0.0, 0.0]))[:2]
 
 
@@ -82,7 +92,7 @@ def stabilized_targets(targets: IKTargets, stabilized: StabilizerOutput) -> IKTa
     """The IK targets moved by the stabilizer's offsets: the CoM target, and the soles the IK holds on
     the ground (their height difference in double support, their roll and pitch about their own axes);
     a swing foot is left as the swing trajectory has it."""
-    com = targets.com + np.r_[stabilized.com_offset, 0.0]
+    com = targets.com + _horizontal(stabilized.com_offset)
     feet = [targets.left_foot, targets.right_foot]
     contacts = (targets.left_contact, targets.right_contact)
     for i, (held, tilt) in enumerate(zip(contacts, stabilized.foot_tilts, strict=True)):
@@ -185,6 +195,8 @@ class Tracker:
         self.settle: SettleStart | None = None
         #: The velocity reference (command + integral) is kept inside its border.
         self.envelope = envelope
+        self._tick_dynamics: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._held_poses: dict[Side, tuple[tuple[float, float, float], pin.SE3]] = {}
 
     # ------------------------------------------------------------------------- at an MPC sample
     def weight_shift_targets(self, tick: int, com_start: np.ndarray) -> IKTargets:
@@ -194,7 +206,9 @@ class Tracker:
         goal = np.r_[right + WEIGHT_SHIFT_FRACTION * (left - right), self.config.robot.com_height]
         n_ticks = round(self.settings.weight_shift * self.settings.ik_rate)
         blend, _ = minimum_jerk(min(1.0, (tick + 1) / (WEIGHT_SHIFT_MOTION * n_ticks)))
-        return IKTargets(com_start + blend * (goal - com_start), sole_pose(left), sole_pose(right))
+        return IKTargets(
+            com_start + blend * (goal - com_start), self._held_pose(Side.LEFT), self._held_pose(Side.RIGHT)
+        )
 
     def reanchor(
         self,
@@ -240,21 +254,38 @@ class Tracker:
         return reference
 
     # ---------------------------------------------------------------------------- at every tick
+    def _held_pose(self, side: Side) -> pin.SE3:
+        """A copy of :func:`sole_pose` of the foot held at ``ik_feet[side]``, ``foot_yaws[side]``, which
+        is built again only when these change (at a foot switch)."""
+        centre, yaw = self.ik_feet[side], self.foot_yaws[side]
+        key = (float(centre[0]), float(centre[1]), yaw)
+        held = self._held_poses.get(side)
+        if held is None or held[0] != key:
+            held = self._held_poses[side] = (key, sole_pose(centre, yaw=yaw))
+        return held[1].copy()
+
+    def _dynamics(self, sub: int) -> tuple[np.ndarray, np.ndarray]:
+        """The two-axis ``(A, B)`` of (15) over ``tau = (sub + 1) ik_dt + com_lead``, from the last MPC
+        sample to the end of tick ``sub``: computed once per ``sub`` (the same few every sample)."""
+        cached = self._tick_dynamics.get(sub)
+        if cached is None:
+            A_tau, B_tau = axis_dynamics((sub + 1) * self.ik_dt + self.settings.com_lead)
+            cached = self._tick_dynamics[sub] = (two_axis(A_tau), two_axis(B_tau))
+        return cached
+
     def reference(
         self, t: float, sub: int, plan: MPCPlan, x_plan: np.ndarray, gait: GaitState
     ) -> TrackingReference:
         """IK targets ``sub + 1`` IK steps after the last MPC sample (made at ``t - sub * ik_dt`` from
         ``x_plan``), and the CoM and CoP references."""
         tau = (sub + 1) * self.ik_dt
-        A_tau, B_tau = axis_dynamics(tau + self.settings.com_lead)
-        x_ref = two_axis(A_tau) @ x_plan + two_axis(B_tau) @ plan.jerk
+        A_tau, B_tau = self._dynamics(sub)
+        x_ref = A_tau @ x_plan + B_tau @ plan.jerk
         com_ref = np.array([x_ref[0], x_ref[3], self.config.robot.com_height])
         # The MPC plans from the measured CoM; the IK moves its own model by the planned increments (it
         # starts each sample where it is, not where the lagging robot is), hence the lag is subtracted.
         lag_weight = self.settings.lag_compensation
-        poses = {
-            side: sole_pose(self.ik_feet[side], yaw=self.foot_yaws[side]) for side in (Side.LEFT, Side.RIGHT)
-        }
+        poses = {side: self._held_pose(side) for side in (Side.LEFT, Side.RIGHT)}
         contact = {Side.LEFT: True, Side.RIGHT: True}
         velocity: dict[Side, np.ndarray | None] = {Side.LEFT: None, Side.RIGHT: None}
         if gait.standing and self.settle is not None:
@@ -268,18 +299,26 @@ class Tracker:
             self._swing(
                 gait, gait.phase.sample * self.config.mpc.sampling_time + tau, plan, poses, contact, velocity
             )
-        offset = np.r_[self.ik_offset - lag_weight * self.lag, 0.0]
+        # The IK's CoM target (the reference shifted into the IK's world, less the lag), its velocity and
+        # the plan's CoP (9) element by element in Python floats: the operations of the array
+        # expressions (``com_ref + (ik_offset - w lag, 0)``, lipm.cop), in their order.
+        x, (cx, cy, cz) = x_ref.tolist(), com_ref.tolist()
+        offset = [
+            o - lag_weight * lag for o, lag in zip(self.ik_offset.tolist(), self.lag.tolist(), strict=True)
+        ]
+        omega2 = self.config.robot.omega**2
         targets = IKTargets(
-            com=com_ref + offset,
+            com=np.array([cx + offset[0], cy + offset[1], cz + 0.0]),
             left_foot=poses[Side.LEFT],
             right_foot=poses[Side.RIGHT],
             left_contact=contact[Side.LEFT],
             right_contact=contact[Side.RIGHT],
-            com_velocity=np.array([x_ref[1], x_ref[4], 0.0]),
+            com_velocity=np.array([x[1], x[4], 0.0]),
             left_foot_velocity=velocity[Side.LEFT],
             right_foot_velocity=velocity[Side.RIGHT],
         )
-        return TrackingReference(targets, com_ref, state_cop(x_ref, self.config.robot.omega), x_ref)
+        cop_ref = np.array([x[0] - x[2] / omega2, x[3] - x[5] / omega2])
+        return TrackingReference(targets, com_ref, cop_ref, x_ref)
 
     def _swing(
         self,
