@@ -79,7 +79,7 @@ def _decoupled(repeat: int) -> None:
     for label, decouple in (("axis-wise (qhull per axis)", True), ("coupled method, decouple=False", False)):
         runs = []
         for _ in range(repeat):
-            cert = certify(config, decouple=decouple)
+            cert = certify(config, decouple=decouple, proof="vertices")
             runs.append(cert.seconds)
         print(
             f"talos cycle, {label}: holds={cert.holds}, {cert.lps} LPs, "

@@ -31,7 +31,7 @@ def main() -> None:
     config = preset(args.preset)
     phase = next(p for p in cycle_phases(config.mpc) if build_transition(config, p).new_step)
     transition = build_transition(config, phase)
-    exact = certify_transition(config, phase, method="exact")
+    exact = certify_transition(config, phase, method="exact", proof="vertices")
     print(f"{args.preset}, critical transition {phase.label()} ({transition.kind.value})")
     print(
         f"exact: {exact.n_vertices} vertices, {exact.facets} facets, dim {exact.dim}, {exact.lps} LPs, "
