@@ -11,9 +11,19 @@ a temporary name and renamed into place when complete (:func:`atomic_directory`)
 output can be written there (not a directory where a file is expected, the directory exists, a file
 can be created in it), raising :class:`OutputPathError` with a one-line reason otherwise.
 
-An existing special file (``/dev/stdout``, ``/dev/null``, a pipe) is written directly: it cannot be
-replaced, and a rename over it would replace the device node itself.  A symbolic link is followed:
-its target is replaced, not the link.
+**Nothing is replaced that is not an output file.**  An existing special file (``/dev/stdout``,
+``/dev/null``, a FIFO, a device) is written *in place*, never replaced: a rename over it would replace
+the device node or the pipe itself.  :func:`atomic_open` writes it directly (a reader of a pipe sees
+the output as it is written); a :class:`PendingFile` (a writer that needs a path) fills a temporary
+file in the system's temporary directory and copies it into the special file when committed.
+
+**Symbolic links are followed**, as the shell's ``>`` does: the file a link points to (through any
+chain of links) is the output.  When that file is a regular file, it is replaced atomically and the
+link is kept; when it is a special file it is written in place (above); when it is a directory the
+output is refused; when the link dangles, the file it names is created (its directory must exist).
+
+A write that fails once the work is done (a full disk, ``/dev/full``) raises :class:`OutputWriteError`,
+whose message names the path.
 
 Bottom layer: imports nothing of the package but the error root.
 """
@@ -42,6 +52,29 @@ class OutputPathError(HumanoidSRFError, ValueError):
         super().__init__(reason)
         self.path = Path(path)
         self.reason = reason
+
+
+class OutputWriteError(HumanoidSRFError, OSError):
+    """Writing an output failed (a full disk, a device that refuses the bytes); the message names the
+    path and the reason."""
+
+    def __init__(self, path: str | Path, error: OSError) -> None:
+        reason = error.strerror or str(error)
+        super().__init__(f"cannot write {str(path)!r}: {reason}")
+        self.path = Path(path)
+        self.errno = error.errno
+
+
+def _write_error(path: str | Path, error: OSError, *ours: str | Path) -> OSError:
+    """``error`` as an :class:`OutputWriteError` naming ``path`` when it comes from writing ``path``
+    (or one of ``ours``, its temporary file): no file name, or one of these.  A closed pipe stays a
+    ``BrokenPipeError`` (the reader went away: the command stops quietly)."""
+    if isinstance(error, OutputWriteError | BrokenPipeError):
+        return error
+    name = error.filename
+    if name is not None and str(name) not in {str(path), *map(str, ours)} and PARTIAL_SUFFIX not in str(name):
+        return error
+    return OutputWriteError(path, error)
 
 
 def _target(path: str | Path) -> Path:
@@ -129,30 +162,50 @@ def _new_file_mode(target: Path) -> int:
 
 
 class PendingFile:
-    """A temporary file next to ``target`` that a writer needing a *path* fills (a Rerun recording):
-    :meth:`commit` renames it over the target, :meth:`discard` removes it (a no-op once committed).
+    """A temporary file for a writer that needs a *path* (a Rerun recording), committed to ``target``.
 
-    Used as a context manager it commits on a normal exit and discards on an exception.
+    :meth:`commit` renames it over the target (a regular file, or none yet) or copies it into the
+    target when that is a special file (a FIFO, ``/dev/null``: the module docstring), then the
+    temporary file is gone; :meth:`discard` removes it (a no-op once committed).  The temporary file
+    lies next to the target, or in the system's temporary directory for a special target (``/dev`` is
+    no place for it).  Used as a context manager it commits on a normal exit and discards on an
+    exception.
+
+    Raises (:meth:`commit`):
+        OutputWriteError: the target could not be written (the message names it).
     """
 
     def __init__(self, target: str | Path) -> None:
         self.target = Path(target)
         real = _target(self.target)
         suffix = "".join(real.suffixes[-1:])
-        fd, name = tempfile.mkstemp(
-            dir=_directory_of(real), prefix=f".{real.name}.", suffix=f"{PARTIAL_SUFFIX}{suffix}"
-        )
+        directory = None if _is_special(real) else _directory_of(real)
+        try:
+            fd, name = tempfile.mkstemp(
+                dir=directory, prefix=f".{real.name}.", suffix=f"{PARTIAL_SUFFIX}{suffix}"
+            )
+        except OSError as error:
+            raise _write_error(self.target, error, real) from None
         os.close(fd)
         self._real = real
         self.path = Path(name)
         self.committed = False
 
     def commit(self) -> Path:
-        """Rename the temporary file over the target; returns the target."""
-        if not self.committed:
-            os.chmod(self.path, _new_file_mode(self._real))
-            os.replace(self.path, self._real)
-            self.committed = True
+        """Put the temporary file's content at the target (module docstring); returns the target."""
+        if self.committed:
+            return self.target
+        try:
+            if _is_special(self._real):
+                with open(self.path, "rb") as source, open(self._real, "wb") as sink:
+                    shutil.copyfileobj(source, sink)
+                os.unlink(self.path)
+            else:
+                os.chmod(self.path, _new_file_mode(self._real))
+                os.replace(self.path, self._real)
+        except OSError as error:
+            raise _write_error(self.target, error, self._real, self.path) from None
+        self.committed = True
         return self.target
 
     def discard(self) -> None:
@@ -175,25 +228,28 @@ class PendingFile:
 def atomic_open(path: str | Path, mode: str = "w", **kwargs: Any) -> Iterator[IO[Any]]:
     """``open(path, mode)`` (``"w"`` or ``"wb"``) that writes a temporary file and renames it over
     ``path`` when the block ends normally; on an exception the temporary file is removed and ``path``
-    is untouched.  An existing special file (``/dev/stdout``) is written directly."""
+    is untouched.  An existing special file (``/dev/stdout``, a FIFO) is written directly; a symbolic
+    link is followed (module docstring).
+
+    Raises:
+        OutputWriteError: writing failed (a full disk); the message names ``path``.
+    """
     if mode not in ("w", "wb"):
         raise ValueError(f"atomic_open writes with mode 'w' or 'wb', got {mode!r}")
     if "b" not in mode:
         kwargs.setdefault("encoding", "utf-8")
     target = _target(path)
-    if _is_special(target):
-        with open(target, mode, **kwargs) as fh:
-            yield fh
-        return
-    pending = PendingFile(path)
     try:
-        with open(pending.path, mode, **kwargs) as fh:
+        if _is_special(target):
+            with open(target, mode, **kwargs) as fh:
+                yield fh
+            return
+        with PendingFile(path) as pending, open(pending.path, mode, **kwargs) as fh:
             yield fh
             fh.flush()
             os.fsync(fh.fileno())
-        pending.commit()
-    finally:
-        pending.discard()
+    except OSError as error:
+        raise _write_error(path, error, target) from None
 
 
 def atomic_write_text(path: str | Path, text: str) -> None:
@@ -235,6 +291,7 @@ def atomic_directory(path: str | Path) -> Iterator[Path]:
 __all__ = [
     "PARTIAL_SUFFIX",
     "OutputPathError",
+    "OutputWriteError",
     "PendingFile",
     "atomic_directory",
     "atomic_open",

@@ -12,3 +12,14 @@ def certificate_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A certificate cache (``--cache-dir``) shared by the campaign tests of a session: the certificate
     of ``talos`` (tens of seconds) is computed by the first campaign and read by the others."""
     return tmp_path_factory.mktemp("certificates")
+
+
+@pytest.fixture(scope="session")
+def talos_cache(certificate_cache: Path) -> Path:
+    """:func:`certificate_cache` holding the certificate of ``talos`` (computed here when no test did
+    it before), for the tests that walk it."""
+    from humanoid_srf.params import talos
+    from humanoid_srf.walking.gate import walking_certificate
+
+    assert walking_certificate(talos(), certificate_cache).holds
+    return certificate_cache

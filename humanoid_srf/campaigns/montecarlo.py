@@ -41,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.executor import CaseFailure, Engine, run_cases
 from humanoid_srf.params import ConfigError, WalkingConfig
 from humanoid_srf.walking.commands import CommandTimeline, random_timeline
@@ -243,7 +244,7 @@ def run_campaign(
     for case in todo:
         timeline = timeline_path(out, case)
         timeline.parent.mkdir(parents=True, exist_ok=True)
-        timeline.write_text(case.commands.to_toml())
+        atomic_write_text(timeline, case.commands.to_toml())
     with open(path, "a") as fh:
         for count, (case, outcome) in enumerate(run_cases(run_case, todo, workers), start=1):
             row = _row(case, outcome, replay_command(case, config_path, timeline_path(out, case)))

@@ -40,6 +40,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from humanoid_srf.atomic_io import atomic_open, atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.executor import CaseFailure, Engine, RayEngine, run_cases
 from humanoid_srf.params import ConfigError, WalkingConfig
@@ -581,7 +582,8 @@ CSV_FIELDS = (
 
 
 def write_csv(result: PushCampaignResult, path: str | Path) -> None:
-    with open(path, "w", newline="") as fh:
+    """``pushes.csv``: a row per case (written atomically)."""
+    with atomic_open(path, "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=CSV_FIELDS)
         writer.writeheader()
         for r in result.results:
@@ -595,7 +597,8 @@ def write_csv(result: PushCampaignResult, path: str | Path) -> None:
 
 
 def write_json(result: PushCampaignResult, path: str | Path) -> None:
-    Path(path).write_text(json.dumps(result.to_json_dict(), indent=2))
+    """``pushes.json`` (written atomically)."""
+    atomic_write_text(path, json.dumps(result.to_json_dict(), indent=2))
 
 
 def write_png(result: PushCampaignResult, path: str | Path) -> bool:
@@ -629,7 +632,8 @@ def write_png(result: PushCampaignResult, path: str | Path) -> bool:
         fontsize=9,
     )
     axes.legend(loc="upper left", bbox_to_anchor=(1.05, 1.0), fontsize=8)
-    figure.savefig(path, dpi=120, bbox_inches="tight")
+    with atomic_open(path, "wb") as stream:
+        figure.savefig(stream, format="png", dpi=120, bbox_inches="tight")
     return True
 
 

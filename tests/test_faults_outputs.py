@@ -1,0 +1,131 @@
+"""Outputs that are not plain files, and two runs into one output directory.
+
+Special files (a FIFO, a device) are written in place, never replaced by a regular file, whichever
+writer fills them (:func:`~humanoid_srf.atomic_io.atomic_open` or a
+:class:`~humanoid_srf.atomic_io.PendingFile`, the recording's); a symbolic link is followed (the file
+it points to is the output, the link is kept); a write that fails names its path.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+import threading
+from pathlib import Path
+
+import pytest
+
+from humanoid_srf import atomic_io
+from humanoid_srf.cli import main
+
+#: The first bytes of a Rerun recording (``RRF2``).
+RRD_MAGIC = b"RRF2"
+
+
+class _Reader(threading.Thread):
+    """Reads a FIFO to its end (as ``cat fifo > copy`` would), so that writing it does not block."""
+
+    def __init__(self, fifo: Path) -> None:
+        super().__init__(daemon=True)
+        self.fifo, self.data = fifo, b""
+
+    def run(self) -> None:
+        with open(self.fifo, "rb") as fh:
+            self.data = fh.read()
+
+
+def _fifo(path: Path) -> Path:
+    os.mkfifo(path)
+    return path
+
+
+def _is_fifo(path: Path) -> bool:
+    return stat.S_ISFIFO(os.stat(path).st_mode)
+
+
+# --------------------------------------------------------------------------------- special files
+
+
+@pytest.mark.parametrize("through_link", [False, True], ids=["fifo", "link to a fifo"])
+def test_a_pending_file_is_copied_into_a_fifo_not_renamed_over_it(tmp_path: Path, through_link: bool) -> None:
+    fifo = _fifo(tmp_path / "fifo.rrd")
+    target = fifo
+    if through_link:
+        target = tmp_path / "link.rrd"
+        target.symlink_to(fifo)
+    reader = _Reader(fifo)
+    reader.start()
+    pending = atomic_io.PendingFile(target)
+    assert pending.path.parent != tmp_path  # the temporary file is not put beside a special file
+    pending.path.write_bytes(b"recorded bytes")
+    pending.commit()
+    reader.join(timeout=30)
+    assert reader.data == b"recorded bytes"
+    assert _is_fifo(fifo) and target.exists()
+    assert target.is_symlink() == through_link
+    assert not pending.path.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted({"fifo.rrd", target.name})
+
+
+def test_atomic_open_writes_into_a_fifo_through_a_link(tmp_path: Path) -> None:
+    fifo = _fifo(tmp_path / "fifo.json")
+    (tmp_path / "link.json").symlink_to(fifo)
+    reader = _Reader(fifo)
+    reader.start()
+    atomic_io.atomic_write_text(tmp_path / "link.json", '{"ok": true}\n')
+    reader.join(timeout=30)
+    assert reader.data == b'{"ok": true}\n' and _is_fifo(fifo)
+
+
+def test_a_symlinked_output_replaces_the_file_it_points_to_and_keeps_the_link(tmp_path: Path) -> None:
+    """The documented choice: a link is followed, its regular target replaced atomically (its mode
+    kept), the link left a link; a dangling link creates the file it names; a link to a directory is
+    refused."""
+    real = tmp_path / "data" / "real.rrd"
+    real.parent.mkdir()
+    real.write_bytes(b"old")
+    real.chmod(0o640)
+    link, chain = tmp_path / "link.rrd", tmp_path / "chain.rrd"
+    link.symlink_to(real)
+    chain.symlink_to(link)
+    with atomic_io.PendingFile(chain) as pending:
+        pending.path.write_bytes(b"new")
+    assert chain.is_symlink() and link.is_symlink() and real.read_bytes() == b"new"
+    assert stat.S_IMODE(real.stat().st_mode) == 0o640
+    assert sorted(p.name for p in real.parent.iterdir()) == ["real.rrd"]  # no temporary file left
+    dangling = tmp_path / "dangling.json"
+    dangling.symlink_to(tmp_path / "data" / "created.json")
+    atomic_io.atomic_write_text(dangling, "{}")
+    assert dangling.is_symlink() and (tmp_path / "data" / "created.json").read_text() == "{}"
+    (tmp_path / "to_dir.json").symlink_to(tmp_path / "data")
+    with pytest.raises(atomic_io.OutputPathError, match="is a directory"):
+        atomic_io.check_output_file(tmp_path / "to_dir.json")
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full")
+def test_a_full_device_is_named_in_the_error(tmp_path: Path, capsys) -> None:
+    """``config --out /dev/full``: exit 1, one line naming the path and the reason; a full device in a
+    PendingFile's commit is the same error."""
+    assert main(["config", "--out", "/dev/full"]) == 1
+    err = capsys.readouterr().err
+    assert "cannot write '/dev/full': No space left on device" in err
+    assert len(err.strip().splitlines()) == 1 and "internal error" not in err
+    (tmp_path / "full.rrd").symlink_to("/dev/full")
+    pending = atomic_io.PendingFile(tmp_path / "full.rrd")
+    pending.path.write_bytes(b"x" * 100_000)
+    with pytest.raises(atomic_io.OutputWriteError, match=r"full\.rrd"):
+        pending.commit()
+    pending.discard()
+    assert not pending.path.exists() and Path("/dev/full").is_char_device()
+
+
+def test_walk_out_into_a_fifo_streams_the_recording(tmp_path: Path, talos_cache: Path, capsys) -> None:
+    """``mkfifo fifo.rrd; walk --out fifo.rrd``: the recording goes through the FIFO, which stays one."""
+    fifo = _fifo(tmp_path / "fifo.rrd")
+    reader = _Reader(fifo)
+    reader.start()
+    args = ["walk", "--duration", "0.2", "--out", str(fifo), "--cache-dir", str(talos_cache)]
+    assert main(args) == 0, capsys.readouterr().err
+    reader.join(timeout=60)
+    assert _is_fifo(fifo) and reader.data.startswith(RRD_MAGIC)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo.rrd"]
