@@ -25,6 +25,10 @@ output is refused; when the link dangles, the file it names is created (its dire
 A write that fails once the work is done (a full disk, ``/dev/full``) raises :class:`OutputWriteError`,
 whose message names the path.
 
+:func:`locked_directory` holds an exclusive lock on an output directory for a run that fills it over
+time (a campaign appending rows): a second run into the same directory is refused at once
+(:class:`OutputBusyError`) instead of mixing its files with the first one's.
+
 Bottom layer: imports nothing of the package but the error root.
 """
 
@@ -41,8 +45,15 @@ from typing import IO, Any
 
 from humanoid_srf.errors import HumanoidSRFError
 
+try:
+    import fcntl
+except ImportError:  # pragma: no cover - not POSIX: output directories are not locked
+    fcntl = None  # type: ignore[assignment]
+
 #: Suffix of the temporary files and directories (``.<name>.<random>.partial``).
 PARTIAL_SUFFIX = ".partial"
+#: The lock file of a directory held by :func:`locked_directory` (it holds the holder's process id).
+LOCK_NAME = ".lock"
 
 
 class OutputPathError(HumanoidSRFError, ValueError):
@@ -52,6 +63,10 @@ class OutputPathError(HumanoidSRFError, ValueError):
         super().__init__(reason)
         self.path = Path(path)
         self.reason = reason
+
+
+class OutputBusyError(OutputPathError):
+    """An output directory locked by another running process (:func:`locked_directory`)."""
 
 
 class OutputWriteError(HumanoidSRFError, OSError):
@@ -288,8 +303,67 @@ def atomic_directory(path: str | Path) -> Iterator[Path]:
             shutil.rmtree(staging, ignore_errors=True)
 
 
+def _lock_holder(path: Path) -> str:
+    """``" (process 1234)"``: who holds the lock file ``path``, as it says ("" when unreadable)."""
+    try:
+        holder = path.read_text(encoding="ascii", errors="replace").strip()
+    except OSError:
+        return ""
+    return f" (process {holder})" if holder.isdigit() else ""
+
+
+def _take_lock(directory: Path) -> int:
+    """The open lock file of ``directory``, exclusively locked (``flock``: the kernel releases it when
+    the process ends, however it ends); :class:`OutputBusyError` when another process holds it."""
+    path = directory / LOCK_NAME
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o666 & ~_umask())
+    except OSError as error:
+        raise OutputPathError(directory, f"cannot lock {str(path)!r}: {error.strerror or error}") from None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        raise OutputBusyError(
+            directory,
+            f"{str(directory)!r} is in use by another run{_lock_holder(path)}: wait for it to end, "
+            "or choose another directory",
+        ) from None
+    os.ftruncate(fd, 0)
+    os.write(fd, f"{os.getpid()}\n".encode())
+    return fd
+
+
+@contextlib.contextmanager
+def locked_directory(path: str | Path) -> Iterator[Path]:
+    """Hold an exclusive lock on the output directory ``path`` (created when missing) while the block
+    runs: a second process asking for it meanwhile gets :class:`OutputBusyError` at once, naming the
+    holder's process id.  The lock is the file :data:`LOCK_NAME` in the directory (left there; the
+    lock itself dies with the process).  A directory this call created and the block left empty is
+    removed again.  Without ``fcntl`` (not POSIX) the directory is not locked.
+    """
+    directory = _target(path)
+    created = not directory.exists()
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise OutputPathError(path, f"cannot create {str(path)!r}: {error.strerror or error}") from None
+    fd = _take_lock(directory) if fcntl is not None else None
+    try:
+        yield directory
+    finally:
+        if created and {p.name for p in directory.iterdir()} <= {LOCK_NAME}:
+            with contextlib.suppress(OSError):
+                os.unlink(directory / LOCK_NAME)
+                os.rmdir(directory)
+        if fd is not None:
+            os.close(fd)
+
+
 __all__ = [
+    "LOCK_NAME",
     "PARTIAL_SUFFIX",
+    "OutputBusyError",
     "OutputPathError",
     "OutputWriteError",
     "PendingFile",
@@ -299,4 +373,5 @@ __all__ = [
     "atomic_write_text",
     "check_output_directory",
     "check_output_file",
+    "locked_directory",
 ]

@@ -3,21 +3,29 @@
 Special files (a FIFO, a device) are written in place, never replaced by a regular file, whichever
 writer fills them (:func:`~humanoid_srf.atomic_io.atomic_open` or a
 :class:`~humanoid_srf.atomic_io.PendingFile`, the recording's); a symbolic link is followed (the file
-it points to is the output, the link is kept); a write that fails names its path.
+it points to is the output, the link is kept); a write that fails names its path; an output
+directory filled over time is locked, so that a second campaign into it is refused instead of
+mixing its rows with the first one's.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import stat
+import subprocess
+import sys
 import threading
 from pathlib import Path
 
 import pytest
 
 from humanoid_srf import atomic_io
+from humanoid_srf.campaigns import montecarlo as mc
 from humanoid_srf.cli import main
+from humanoid_srf.walking.commands import CommandTimeline
 
+REPO = Path(__file__).resolve().parent.parent
 #: The first bytes of a Rerun recording (``RRF2``).
 RRD_MAGIC = b"RRF2"
 
@@ -129,3 +137,63 @@ def test_walk_out_into_a_fifo_streams_the_recording(tmp_path: Path, talos_cache:
     reader.join(timeout=60)
     assert _is_fifo(fifo) and reader.data.startswith(RRD_MAGIC)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fifo.rrd"]
+
+
+# ---------------------------------------------------------------------------- the output directory
+
+
+def test_a_locked_directory_refuses_a_second_holder(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    with atomic_io.locked_directory(out):
+        assert (out / atomic_io.LOCK_NAME).read_text().strip() == str(os.getpid())
+        script = f"from humanoid_srf import atomic_io\nwith atomic_io.locked_directory({str(out)!r}): pass\n"
+        other = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+        assert other.returncode == 1 and f"in use by another run (process {os.getpid()})" in other.stderr
+        (out / "row").write_text("1")
+    with atomic_io.locked_directory(out):  # free again once the holder left
+        pass
+    fresh = tmp_path / "fresh"
+    with atomic_io.locked_directory(fresh):
+        pass
+    assert not fresh.exists()  # created, left empty: removed
+
+
+def _environment() -> dict[str, str]:
+    """This process's environment, with this checkout first on the path (for a child process)."""
+    path = os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")]))
+    return os.environ | {"PYTHONPATH": path}
+
+
+def _campaign(out: Path, seed: int, cache: Path) -> list[str]:
+    args = ["--cases", "3", "--duration", "1", "--seed", str(seed), "--workers", "1"]
+    return ["campaign", *args, "--out", str(out), "--cache-dir", str(cache)]
+
+
+def test_two_campaigns_into_one_directory_do_not_mix(tmp_path: Path, talos_cache: Path, capsys) -> None:
+    """While a campaign runs in ``M`` (certified, its three cases to walk), another one into ``M``
+    exits 2 at once with one line naming ``--out`` and the lock, and writes nothing; the first one's
+    rows, settings, summary and replay commands are all of its own seed."""
+    out = tmp_path / "M"
+    env = _environment()
+    command = [sys.executable, "-m", "humanoid_srf.cli", *_campaign(out, 1, talos_cache)]
+    first = subprocess.Popen(command, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env)
+    assert first.stderr is not None
+    for line in first.stderr:  # until it is certified, about to walk its first case
+        if "to run" in line:
+            break
+    assert main(_campaign(out, 2, talos_cache)) == 2
+    err = capsys.readouterr().err
+    assert "--out" in err and "in use by another run" in err and len(err.strip().splitlines()) == 1
+    _, first_err = first.communicate(timeout=240)
+    assert first.returncode == 0, first_err
+    rows = [json.loads(line) for line in (out / mc.ROWS).read_text().splitlines()]
+    assert sorted(r["case_id"] for r in rows) == ["c00000", "c00001", "c00002"]
+    assert {r["seed"] for r in rows} == {1}
+    assert json.loads((out / mc.SETTINGS).read_text())["seed"] == 1
+    summary = json.loads((out / mc.SUMMARY).read_text())
+    assert summary["settings"]["seed"] == 1
+    for row in rows:
+        timeline = (out / "timelines" / f"{row['case_id']}.toml").resolve()
+        assert str(timeline) in row["replay"]
+        entries = [[e.time, e.vx, e.vy] for e in CommandTimeline.load(timeline).entries]
+        assert entries == row["parameters"]["commands"]  # the timeline of this seed's case

@@ -1,6 +1,7 @@
 """``humanoid-srf campaign``: the Monte Carlo campaign (:mod:`humanoid_srf.campaigns.montecarlo`) --
 certify once, then walk ``--cases`` random cases (commands, model errors, optional pushes) in a
 process pool, one row per case appended to ``DIR/cases.jsonl`` as it finishes, then ``summary.json``.
+``DIR`` is locked while the campaign runs (a second campaign into it is refused).
 
 MuJoCo and Pinocchio are imported inside :func:`cmd_campaign` only (as in ``walk``).
 """
@@ -27,12 +28,15 @@ from humanoid_srf.cli.common import (
     config_from_arguments,
     describe_engine,
     engine_from_arguments,
+    locked_output_dir,
     progress,
 )
 from humanoid_srf.params import ConfigError, to_toml
 
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
+    from humanoid_srf.executor import Engine
+    from humanoid_srf.params import WalkingConfig
 
 #: Where the campaign goes without ``--out``.
 DEFAULT_OUT = Path("campaign")
@@ -67,13 +71,20 @@ def _report(done: int, total: int, row: dict[str, Any]) -> None:
 
 def cmd_campaign(args: argparse.Namespace) -> int:
     """Certify, run the cases not yet in ``--out``, write the summary; exit 0 when every case ran (falls
-    included), 1 when the certificate is refused or a case failed (an error, not a fall)."""
-    from humanoid_srf.campaigns import montecarlo as mc
-    from humanoid_srf.walking.gate import CertificateRefusedError, require_certificate
-
+    included), 1 when the certificate is refused or a case failed (an error, not a fall).  ``--out`` is
+    locked for the whole run: a second campaign into it is refused (exit 2)."""
     check_arguments(args)
     config = config_from_arguments(args)
     engine = engine_from_arguments(args)
+    with locked_output_dir(args.out, "--out"):
+        return _campaign(args, config, engine)
+
+
+def _campaign(args: argparse.Namespace, config: WalkingConfig, engine: Engine) -> int:
+    """:func:`cmd_campaign` once ``--out`` is locked."""
+    from humanoid_srf.campaigns import montecarlo as mc
+    from humanoid_srf.walking.gate import CertificateRefusedError, require_certificate
+
     out: Path = args.out
     settings = {
         "robot": config.robot.name,
@@ -89,7 +100,6 @@ def cmd_campaign(args: argparse.Namespace) -> int:
         require_certificate(config, cache, progress)
     except CertificateRefusedError as refused:
         raise CommandError(str(refused), EXIT_FAIL) from None
-    out.mkdir(parents=True, exist_ok=True)
     config_path = (out / "config.toml").resolve()
     atomic_write_text(config_path, to_toml(config))
     atomic_write_text(out / mc.SETTINGS, json.dumps(settings, indent=2) + "\n")
@@ -104,18 +114,23 @@ def cmd_campaign(args: argparse.Namespace) -> int:
     ids = {c.case_id for c in cases}
     summary = mc.summarize([r for cid, r in rows.items() if cid in ids], settings)
     atomic_write_text(out / mc.SUMMARY, json.dumps(summary, indent=2) + "\n")
+    _print_summary(config.robot.name, summary)
+    print(f"wrote {out / mc.ROWS}, {out / mc.SUMMARY}", file=sys.stderr)
+    return EXIT_FAIL if summary["errors"] else EXIT_OK
+
+
+def _print_summary(robot: str, summary: dict[str, Any]) -> None:
+    """The fall rate and the worst cases with their replay commands, on stdout."""
     low, high = summary["wilson95"]
     rate = summary["fall_rate"]
     print(
-        f"{config.robot.name}: {summary['falls']} falls in {summary['cases']} cases, fall rate "
+        f"{robot}: {summary['falls']} falls in {summary['cases']} cases, fall rate "
         + ("-" if rate is None else f"{rate:.3f}")
         + f" (95 % Wilson interval {low:.3f}-{high:.3f}); {summary['errors']} errors"
     )
     for worst in summary["worst"]:
         state = f"fell at {worst['duration_s']:.2f} s" if worst["fell"] else "walked"
         print(f"  {worst['case_id']} {state}: {worst['replay']}")
-    print(f"wrote {out / mc.ROWS}, {out / mc.SUMMARY}", file=sys.stderr)
-    return EXIT_FAIL if summary["errors"] else EXIT_OK
 
 
 def register(subparsers: Subparsers) -> None:

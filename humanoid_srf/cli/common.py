@@ -23,6 +23,7 @@ from humanoid_srf.atomic_io import (
     atomic_write_text,
     check_output_directory,
     check_output_file,
+    locked_directory,
 )
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.executor import RAY_EXTRA, Engine, EngineError, RayEngine, connect_ray
@@ -223,6 +224,22 @@ def check_output_dir(path: Path | None, name: str) -> None:
         raise ConfigError(name, error.reason) from None
 
 
+@contextlib.contextmanager
+def locked_output_dir(path: Path | None, name: str) -> Iterator[None]:
+    """Hold the lock of the output directory ``path`` (created when missing) while the block runs, so
+    that two runs never fill one directory at once (:func:`~humanoid_srf.atomic_io.locked_directory`);
+    another run holding it is a ``ConfigError`` naming the option ``name`` (exit 2), before any work.
+    ``None`` (no output directory) locks nothing."""
+    stack = contextlib.ExitStack()
+    if path is not None:
+        try:
+            stack.enter_context(locked_directory(path))
+        except OutputPathError as error:
+            raise ConfigError(name, error.reason) from None
+    with stack:
+        yield
+
+
 def write_output(path: Path | None, text: str) -> None:
     """``text`` to standard output (``-``) or atomically to the file ``path`` (then ``wrote PATH`` on
     stderr); ``None`` writes nothing."""
@@ -380,6 +397,7 @@ __all__ = [
     "finish_recording",
     "is_stdout",
     "loaded_from_arguments",
+    "locked_output_dir",
     "overrides_from_arguments",
     "parse_levels",
     "pending_output",

@@ -23,6 +23,7 @@ from humanoid_srf.cli.common import (
     config_from_arguments,
     describe_engine,
     engine_from_arguments,
+    locked_output_dir,
     progress,
 )
 from humanoid_srf.params import ConfigError
@@ -82,7 +83,6 @@ def _report(done: int, total: int, result: PushResult) -> None:
 def _write(result: PushCampaignResult, out: Path) -> None:
     from humanoid_srf.campaigns.pushes import write_csv, write_json, write_png
 
-    out.mkdir(parents=True, exist_ok=True)
     write_json(result, out / "pushes.json")
     write_csv(result, out / "pushes.csv")
     written = [out / "pushes.json", out / "pushes.csv"]
@@ -98,7 +98,8 @@ def _write(result: PushCampaignResult, out: Path) -> None:
 
 def cmd_pushes(args: argparse.Namespace) -> int:
     """Certify, run the campaign, print the table, write the outputs; exit 0 when every case ran, 1
-    when the certificate is refused or a case failed (an error, not a fall)."""
+    when the certificate is refused or a case failed (an error, not a fall).  ``--out`` is locked for
+    the whole run (a second campaign into it is refused, exit 2)."""
     from humanoid_srf.campaigns.pushes import CampaignError, PushCampaign, run_campaign, table
     from humanoid_srf.walking.gate import CertificateRefusedError, require_certificate
 
@@ -116,24 +117,25 @@ def cmd_pushes(args: argparse.Namespace) -> int:
         start_impulse=args.start_impulse,
         max_impulse=args.max_impulse,
     ).validate(config)
-    cache = cache_from_arguments(args)
-    try:
-        require_certificate(config, cache, progress)
-    except CertificateRefusedError as refused:
-        raise CommandError(str(refused), EXIT_FAIL) from None
-    total = campaign.directions * campaign.phases
-    print(
-        f"push campaign: {campaign.directions} directions x {campaign.phases} phases = {total} cases "
-        f"on {describe_engine(engine)}",
-        file=sys.stderr,
-    )
-    try:
-        result = run_campaign(config, campaign, workers=engine, progress=_report)
-    except CampaignError as error:
-        raise CommandError(str(error), EXIT_FAIL) from None
-    print(table(result))
-    if args.out is not None:
-        _write(result, args.out)
+    with locked_output_dir(args.out, "--out"):
+        cache = cache_from_arguments(args)
+        try:
+            require_certificate(config, cache, progress)
+        except CertificateRefusedError as refused:
+            raise CommandError(str(refused), EXIT_FAIL) from None
+        total = campaign.directions * campaign.phases
+        print(
+            f"push campaign: {campaign.directions} directions x {campaign.phases} phases = {total} cases "
+            f"on {describe_engine(engine)}",
+            file=sys.stderr,
+        )
+        try:
+            result = run_campaign(config, campaign, workers=engine, progress=_report)
+        except CampaignError as error:
+            raise CommandError(str(error), EXIT_FAIL) from None
+        print(table(result))
+        if args.out is not None:
+            _write(result, args.out)
     return EXIT_FAIL if result.failures else EXIT_OK
 
 
