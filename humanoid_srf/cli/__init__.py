@@ -93,8 +93,8 @@ def _run(args: argparse.Namespace) -> int:
     try:
         code = int(args.func(args))
         if signals.received is not None:  # the command stopped on it, its outputs completed (walk)
-            print(f"humanoid-srf: {_SIGNAL_WORD.get(signals.received, 'interrupted')}", file=sys.stderr)
-        return signals.exit_code(code)
+            return _stopped(signals.received)
+        return code
     except ConfigError as error:
         print(f"humanoid-srf: error: {_printable(error)}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -105,9 +105,10 @@ def _run(args: argparse.Namespace) -> int:
         print(f"humanoid-srf: {error}", file=sys.stderr)
         return EXIT_FAIL
     except KeyboardInterrupt as error:
-        signum = getattr(error, "signum", signal.SIGINT)
-        print(f"humanoid-srf: {_SIGNAL_WORD.get(signum, 'interrupted')}", file=sys.stderr)
-        return EXIT_TERMINATED if signum == signal.SIGTERM else EXIT_INTERRUPTED
+        # The signal the handler received, whichever exception carried it up (a case re-raises a bare
+        # KeyboardInterrupt): SIGTERM is 143, never SIGINT's 130.
+        received = signals.received
+        return _stopped(received if received is not None else getattr(error, "signum", signal.SIGINT))
     except BrokenPipeError:
         # The reader of stdout went away (``| head``): stop quietly; Python would complain at exit
         # when flushing stdout, so point it at /dev/null.
@@ -126,6 +127,13 @@ def _run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return EXIT_FAIL
+
+
+def _stopped(signum: int) -> int:
+    """Say which signal stopped the command (one line on stderr); its exit code, 128 + the signal
+    (130 SIGINT, 143 SIGTERM), as a shell reports it."""
+    print(f"humanoid-srf: {_SIGNAL_WORD.get(signum, 'interrupted')}", file=sys.stderr)
+    return 128 + signum  # EXIT_INTERRUPTED, EXIT_TERMINATED
 
 
 def _printable(error: BaseException) -> str:

@@ -349,10 +349,6 @@ class InterruptSignals:
         """From now on, a signal is remembered but does not interrupt (the outputs are being written)."""
         self._deferred = True
 
-    def exit_code(self, code: int) -> int:
-        """``code``, or 128 + the signal number when a signal was received."""
-        return code if self.received is None else 128 + self.received
-
 
 #: The interrupt handling of the running command (installed by :func:`humanoid_srf.cli.main`).
 signals = InterruptSignals()
