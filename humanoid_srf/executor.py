@@ -36,6 +36,7 @@ This module is generic: it imports nothing of :mod:`humanoid_srf`.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import signal
 import traceback
@@ -158,7 +159,8 @@ def run_cases(
     results picklable.  ``progress(done, total, case, result)`` is called in this process
     before each pair is yielded.  Every case is yielded exactly once, its result being a
     :class:`CaseFailure` when it raised.  Closing the iterator early (``break``, an interrupt)
-    cancels the cases not started yet and waits for the running ones.
+    cancels the cases not started yet and stops the running ones (their worker processes are
+    terminated; on Ray their tasks cancelled) without waiting for them.
 
     Raises:
         ValueError: ``workers < 1``, or two cases with the same ``case_id``.
@@ -196,7 +198,21 @@ def _pool(function: Callable[[C], R], cases: list[C], workers: int) -> Iterator[
                 error = future.exception()  # a worker that died, a result that does not pickle, ...
                 yield case, _failure(case.case_id, error) if error is not None else future.result()
     finally:
+        if pending:  # closed early (an interrupt, a break): the running cases are abandoned, not awaited
+            _terminate_workers(pool)
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _terminate_workers(pool: ProcessPoolExecutor) -> None:
+    """Terminate (SIGTERM) the worker processes of ``pool`` now: a case they run is not waited for
+    (``ProcessPoolExecutor`` has ``terminate_workers`` from Python 3.14 only)."""
+    terminate = getattr(pool, "terminate_workers", None)
+    if terminate is not None:
+        terminate()
+        return
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        with contextlib.suppress(Exception):  # already gone
+            process.terminate()
 
 
 # -------------------------------------------------------------------------------------------- Ray

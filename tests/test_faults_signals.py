@@ -5,15 +5,21 @@ one line and exit 2 (a timeout in the code; the tests' timeouts are hang guards 
 
 from __future__ import annotations
 
+import json
 import os
 import signal
+import subprocess
+import sys
 import time
+from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
 
+from humanoid_srf import atomic_io
 from humanoid_srf.cli import main
 
+REPO = Path(__file__).resolve().parent.parent
 #: Seconds a child process may take to end once signalled before the test calls it a hang.
 HANG_GUARD = 120
 
@@ -45,3 +51,75 @@ def test_sigterm_in_a_serial_case_exits_143(args, tmp_path, talos_cache, monkeyp
     err = capsys.readouterr().err
     assert code == 143, err
     assert err.strip().splitlines()[-1] == "humanoid-srf: terminated"
+
+
+def _environment() -> dict[str, str]:
+    path = os.pathsep.join(filter(None, [str(REPO), os.environ.get("PYTHONPATH")]))
+    return os.environ | {"PYTHONPATH": path}
+
+
+def _default_signals() -> None:
+    """In the child: SIGINT and SIGTERM as a terminal gives them (see tests/test_faults.py)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _start(args: list[str], cwd: Path) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "humanoid_srf.cli", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=cwd,
+        env=_environment(),
+        preexec_fn=_default_signals,
+    )
+
+
+def _read_until(process: subprocess.Popen[str], text: str) -> list[str]:
+    lines = []
+    assert process.stderr is not None
+    for line in process.stderr:
+        lines.append(line)
+        if text in line:
+            return lines
+    raise AssertionError("".join(lines))
+
+
+#: A cheap push campaign: 3 directions, few walks per case (a coarse bisection, 0.5 s after the push).
+_CHEAP_PUSHES = [
+    "pushes",
+    "--directions",
+    "3",
+    "--phases",
+    "1",
+    "--steady-cycles",
+    "1",
+    "--survive",
+    "0.5",
+    "--resolution",
+    "64",
+    "--max-impulse",
+    "32",
+]
+
+
+def test_sigterm_with_two_workers_stops_them_and_keeps_the_finished_cases(tmp_path, talos_cache) -> None:
+    """``pushes --workers 2``: SIGTERM once a case finished ends the run without waiting for the
+    running case (its worker is terminated), exit 143, ``pushes.json`` holding the finished cases with
+    ``"interrupted": true`` and the others listed as not run; no temporary file left."""
+    out = tmp_path / "out"
+    args = [*_CHEAP_PUSHES, "--workers", "2", "--out", str(out), "--cache-dir", str(talos_cache)]
+    process = _start(args, tmp_path)
+    _read_until(process, "[1/3]")
+    process.send_signal(signal.SIGTERM)
+    stdout, stderr = process.communicate(timeout=HANG_GUARD)
+    assert process.returncode == 143, stderr
+    assert stderr.strip().splitlines()[-1] == "humanoid-srf: terminated"
+    assert "interrupted:" in stdout and "not run" in stdout  # the table of what finished
+    data = json.loads((out / "pushes.json").read_text())
+    assert data["interrupted"] is True
+    assert 1 <= len(data["cases"]) < 3 and len(data["cases"]) + len(data["not_run"]) == 3
+    assert all(case["max_impulse_Ns"] is not None for case in data["cases"])
+    assert (out / "pushes.csv").is_file()
+    assert not [p for p in tmp_path.rglob("*") if atomic_io.PARTIAL_SUFFIX in p.name]

@@ -413,6 +413,9 @@ class PushCampaignResult:
     #: The number of local workers, or where the cases ran on Ray (``"Ray at auto"``).
     workers: int | str
     seconds: float
+    #: Stopped by an interrupt: ``results`` holds the cases that finished before it, the others were
+    #: not run (:meth:`not_run`).
+    interrupted: bool = False
 
     @property
     def failures(self) -> tuple[PushResult, ...]:
@@ -430,8 +433,13 @@ class PushCampaignResult:
         worst = self.worst
         return None if worst is None else worst.max_impulse_Ns
 
-    def cell(self, direction: float, phase: PushPhase) -> PushResult:
-        return next(r for r in self.results if r.direction_deg == direction and r.phase == phase)
+    def cell(self, direction: float, phase: PushPhase) -> PushResult | None:
+        """The case of ``direction`` and ``phase`` (None: not run, the campaign was interrupted)."""
+        return next((r for r in self.results if r.direction_deg == direction and r.phase == phase), None)
+
+    def not_run(self) -> list[tuple[float, PushPhase]]:
+        """The (direction, phase) of the grid without a result (an interrupted campaign's)."""
+        return [(d, p) for d in self.directions_deg for p in self.phases if self.cell(d, p) is None]
 
     def worst_per_direction(self) -> list[float | None]:
         """The worst-phase impulse of each direction (None when no phase of it was measured)."""
@@ -459,6 +467,8 @@ class PushCampaignResult:
             "baseline": None if self.baseline is None else asdict(self.baseline),
             "failures": len(self.failures),
             "seconds": self.seconds,
+            "interrupted": self.interrupted,
+            "not_run": [{"direction_deg": d, "phase_index": p.index} for d, p in self.not_run()],
             "cases": [r.to_dict() for r in self.results],
         }
 
@@ -479,7 +489,9 @@ def run_campaign(
     """Run every case of ``campaign`` (the caller certifies ``config`` first: the gate's job).
 
     ``progress(done, total, result)`` is called as each case finishes.  With ``baseline``, one walk
-    without a push (as long as the longest case) is run first, in this process.
+    without a push (as long as the longest case) is run first, in this process.  An interrupt while
+    the cases run returns the cases finished so far, ``interrupted`` set (an interrupt during the
+    baseline walk propagates: nothing was measured).
 
     Raises:
         ConfigError: a bad campaign field.
@@ -494,12 +506,7 @@ def run_campaign(
         base = Trial(0.0, survived, reason)
         if not survived:
             raise CampaignError(f"the robot falls without any push ({reason}): nothing to measure")
-    done: dict[str, PushResult] = {}
-    for count, (case, outcome) in enumerate(run_cases(run_push_case, cases, workers), start=1):
-        result = _failed(case, outcome) if isinstance(outcome, CaseFailure) else outcome
-        done[case.case_id] = result
-        if progress is not None:
-            progress(count, len(cases), result)
+    done, interrupted = _run_cases(cases, workers, progress)
     directions, phases = campaign.grid(config)
     return PushCampaignResult(
         campaign,
@@ -508,11 +515,30 @@ def run_campaign(
         campaign.window_start(config),
         directions,
         phases,
-        tuple(done[case.case_id] for case in cases),
+        tuple(done[case.case_id] for case in cases if case.case_id in done),
         base,
         str(workers) if isinstance(workers, RayEngine) else workers,
         time.perf_counter() - started,
+        interrupted,
     )
+
+
+def _run_cases(
+    cases: list[PushCase], workers: Engine, progress: Callable[[int, int, PushResult], None] | None
+) -> tuple[dict[str, PushResult], bool]:
+    """The result of each case by id, and whether an interrupt (``KeyboardInterrupt``: SIGINT, or
+    SIGTERM as the command line raises it) stopped the run: then the cases that finished are kept and
+    the running ones abandoned (the executor stops their workers at once)."""
+    done: dict[str, PushResult] = {}
+    try:
+        for count, (case, outcome) in enumerate(run_cases(run_push_case, cases, workers), start=1):
+            result = _failed(case, outcome) if isinstance(outcome, CaseFailure) else outcome
+            done[case.case_id] = result
+            if progress is not None:
+                progress(count, len(cases), result)
+    except KeyboardInterrupt:
+        return done, True
+    return done, False
 
 
 # ------------------------------------------------------------------------------------------ outputs
@@ -522,7 +548,9 @@ def _impulse(value: float | None) -> str:
     return "-" if value is None else f"{value:.4g}"
 
 
-def _cell(result: PushResult) -> str:
+def _cell(result: PushResult | None) -> str:
+    if result is None:
+        return "not run"
     if result.error:
         return "error"
     text = _impulse(result.max_impulse_Ns)
@@ -561,6 +589,9 @@ def table(result: PushCampaignResult) -> str:
     )
     for failed in result.failures:
         lines.append(f"case {failed.case_id} failed: {failed.error}")
+    if result.interrupted:
+        missing = len(result.not_run())
+        lines.append(f"interrupted: {missing} case(s) not run, {len(result.results)} finished and kept")
     return "\n".join(lines)
 
 
@@ -620,7 +651,8 @@ def write_png(result: PushCampaignResult, path: str | Path) -> bool:
         return [*values, values[0]]
 
     for phase in result.phases:
-        values = [result.cell(d, phase).max_impulse_Ns for d in result.directions_deg]
+        cells = [result.cell(d, phase) for d in result.directions_deg]
+        values = [None if cell is None else cell.max_impulse_Ns for cell in cells]
         axes.plot(theta, closed(values), lw=0.8, alpha=0.6, marker=".", label=phase.short)
     axes.plot(theta, closed(result.worst_per_direction()), "k-o", lw=2.0, label="worst phase")
     measured = [r.max_impulse_Ns for r in result.results if r.max_impulse_Ns is not None]

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 from humanoid_srf.cli.common import (
     EXIT_FAIL,
+    EXIT_INTERRUPTED,
     EXIT_OK,
     CommandError,
     add_cache_arguments,
@@ -25,6 +26,7 @@ from humanoid_srf.cli.common import (
     engine_from_arguments,
     locked_output_dir,
     progress,
+    signals,
 )
 from humanoid_srf.params import ConfigError
 
@@ -99,7 +101,9 @@ def _write(result: PushCampaignResult, out: Path) -> None:
 def cmd_pushes(args: argparse.Namespace) -> int:
     """Certify, run the campaign, print the table, write the outputs; exit 0 when every case ran, 1
     when the certificate is refused or a case failed (an error, not a fall).  ``--out`` is locked for
-    the whole run (a second campaign into it is refused, exit 2)."""
+    the whole run (a second campaign into it is refused, exit 2).  Interrupted (SIGINT, SIGTERM) while
+    the cases run: the running cases are stopped, the finished ones printed and written
+    (``"interrupted": true``), exit 130 / 143."""
     from humanoid_srf.campaigns.pushes import CampaignError, PushCampaign, run_campaign, table
     from humanoid_srf.walking.gate import CertificateRefusedError, require_certificate
 
@@ -133,9 +137,13 @@ def cmd_pushes(args: argparse.Namespace) -> int:
             result = run_campaign(config, campaign, workers=engine, progress=_report)
         except CampaignError as error:
             raise CommandError(str(error), EXIT_FAIL) from None
+        if result.interrupted:  # the finished cases are written; a second signal waits for them
+            signals.defer()
         print(table(result))
         if args.out is not None:
             _write(result, args.out)
+    if result.interrupted:  # main reports the signal: 130 SIGINT, 143 SIGTERM
+        return EXIT_INTERRUPTED
     return EXIT_FAIL if result.failures else EXIT_OK
 
 
