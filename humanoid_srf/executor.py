@@ -37,8 +37,15 @@ This module is generic: it imports nothing of :mod:`humanoid_srf`.
 from __future__ import annotations
 
 import contextlib
+import logging
 import multiprocessing
+import os
 import signal
+import socket
+import sys
+import tempfile
+import threading
+import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -108,7 +115,17 @@ RAY_EXTRA = 'pip install -e ".[cluster]"'
 
 
 class EngineError(RuntimeError):
-    """Ray is not installed, or no cluster answers at the address (raised before any case runs)."""
+    """Ray is not installed, the address is malformed, or no cluster answers there (raised before any
+    case runs)."""
+
+
+#: Seconds a Ray head has to accept a TCP connection (:func:`connect_ray`): nothing listening is
+#: refused at once, an unreachable host after this.
+RAY_PROBE_TIMEOUT_S = 5.0
+#: Seconds ``ray.init`` has to attach to a head that accepted the connection.
+RAY_CONNECT_TIMEOUT_S = 30.0
+#: What the no-cluster errors suggest.
+_START_HINT = "start one with `ray start --head`, or give the head's HOST:PORT"
 
 
 #: ``progress(done, total, case, outcome)``, called in the parent after each finished case.
@@ -226,31 +243,179 @@ def _import_ray() -> ModuleType:
     return ray
 
 
+def parse_ray_address(address: str) -> tuple[str, int] | None:
+    """``None`` for ``"auto"`` (Ray's own lookup), else the ``(host, port)`` of ``"HOST:PORT"`` (an
+    IPv6 host in brackets, ``"[::1]:6379"``).
+
+    Raises:
+        EngineError: anything else, naming what is wrong (no port, a port that is not a number or
+            outside 1-65535, no host).
+    """
+    if address == "auto":
+        return None
+    expected = f"must be 'auto' or the head's HOST:PORT, got {address!r}"
+    host, colon, port = address.rpartition(":")
+    if not colon:
+        raise EngineError(f"{expected} (no ':PORT')")
+    if host.startswith("[") and host.endswith("]"):
+        host = host[1:-1]
+    if not host or any(c.isspace() or c in "/[]" for c in host):
+        raise EngineError(f"{expected} (no host)" if not host else f"{expected} (a bad host {host!r})")
+    if not (port.isascii() and port.isdigit()):
+        raise EngineError(f"{expected} (the port {port!r} is not a number)")
+    if not 1 <= int(port) <= 65535:
+        raise EngineError(f"{expected} (the port {int(port)} is not in 1-65535)")
+    return host, int(port)
+
+
+def _resolve_auto(ray: ModuleType) -> tuple[str, int] | None:
+    """Where ``auto`` points (``RAY_ADDRESS``, else the latest ``ray start`` on this machine), as Ray
+    itself resolves it; None when this Ray has no such lookup (then only the connection timeout
+    bounds the wait)."""
+    try:
+        lookup = ray._private.services.canonicalize_bootstrap_address
+    except AttributeError:
+        return None
+    try:
+        found = lookup("auto")
+    except ConnectionError as error:
+        raise EngineError(f"no Ray cluster at 'auto' ({error}); {_START_HINT}") from None
+    except ValueError as error:  # RAY_ADDRESS holds something that is not an address
+        raise EngineError(f"no Ray cluster at 'auto' (RAY_ADDRESS: {error}); {_START_HINT}") from None
+    return None if found is None else parse_ray_address(found)
+
+
+def _probe_head(address: str, head: tuple[str, int]) -> None:
+    """Refuse, within :data:`RAY_PROBE_TIMEOUT_S`, a head that does not accept a TCP connection
+    (nothing listening, an unreachable host): ``ray.init`` would retry for minutes."""
+    try:
+        with socket.create_connection(head, timeout=RAY_PROBE_TIMEOUT_S):
+            return
+    except OSError as error:
+        reason = "timed out" if isinstance(error, TimeoutError) else (error.strerror or str(error))
+    host, port = head
+    where = f"[{host}]:{port}" if ":" in host else f"{host}:{port}"
+    shown = address if where == address else f"{address} = {where}"
+    raise EngineError(f"no Ray cluster at {shown!r} ({reason}); {_START_HINT}")
+
+
+def _init_in_time(ray: ModuleType, address: str, options: dict[str, Any]) -> None:
+    """``ray.init(address, **options)`` in a helper thread, waited for at most
+    :data:`RAY_CONNECT_TIMEOUT_S` and in short slices, so that a signal acts at once (a thread blocked
+    in Ray's C++ client would hold it back) and a head that accepts connections but never answers
+    costs seconds, not Ray's minutes of retries."""
+    outcome: dict[str, BaseException | None] = {}
+
+    def attach() -> None:
+        try:
+            ray.init(address=address, **options)
+            outcome["error"] = None
+        except BaseException as error:  # handed to the main thread
+            outcome["error"] = error
+
+    worker = threading.Thread(target=attach, name="ray-connect", daemon=True)
+    quiet = logging.getLogger("ray._private.worker")  # "SIGTERM handler is not set ..." in a thread
+    level = quiet.level
+    quiet.setLevel(logging.ERROR)
+    try:
+        with _stderr_held() as held:
+            worker.start()
+            deadline = time.monotonic() + RAY_CONNECT_TIMEOUT_S
+            while worker.is_alive() and time.monotonic() < deadline:
+                worker.join(0.1)
+            held.release = "error" in outcome and outcome["error"] is None  # attached: what Ray said
+    finally:
+        quiet.setLevel(level)
+    if "error" not in outcome:
+        raise EngineError(
+            f"no Ray cluster at {address!r} (it accepts connections but did not answer within "
+            f"{RAY_CONNECT_TIMEOUT_S:g} s); {_START_HINT}"
+        )
+    error = outcome["error"]
+    if isinstance(error, ConnectionError | RuntimeError | ValueError):
+        raise EngineError(f"no Ray cluster at {address!r} ({_first_line(error)}); {_START_HINT}") from None
+    if error is not None:
+        raise error
+
+
+@dataclass
+class _Held:
+    """What :func:`_stderr_held` does with the bytes it held: write them out (``release``) or drop."""
+
+    release: bool = False
+
+
+@contextlib.contextmanager
+def _stderr_held() -> Iterator[_Held]:
+    """Hold what is written to file descriptor 2 meanwhile (Ray's C++ client logs its retries there,
+    a line every few seconds), then write it out if ``release`` was set, else drop it: a failed
+    connection is one line, the caller's."""
+    held = _Held()
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError):  # no usable stderr: nothing to hold
+        yield held
+        return
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield held
+        finally:
+            sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+            if held.release:
+                sink.seek(0)
+                _write_stderr(sink.read())
+
+
+def _write_stderr(data: bytes) -> None:
+    """``data`` to ``sys.stderr`` (its bytes, or decoded when it is a text stream without any)."""
+    buffer = getattr(sys.stderr, "buffer", None)
+    if buffer is not None:
+        buffer.write(data)
+    else:
+        sys.stderr.write(data.decode(errors="replace"))
+    sys.stderr.flush()
+
+
+def _first_line(error: BaseException) -> str:
+    text = str(error).strip()
+    return text.splitlines()[0] if text else type(error).__name__
+
+
 def connect_ray(engine: RayEngine) -> bool:
     """Attach this process to the engine's Ray (start a local one when ``address`` is None); returns
     whether this call did (False: it already was attached, that connection is kept).
 
-    The SIGTERM handler this process had is restored afterwards (``ray.init`` replaces it).
+    An address is checked first (:func:`parse_ray_address`), its head must accept a TCP connection
+    within :data:`RAY_PROBE_TIMEOUT_S` and Ray attach within :data:`RAY_CONNECT_TIMEOUT_S`: no cluster
+    there is an :class:`EngineError` in seconds, never Ray's minutes of retries.  The SIGTERM handler
+    this process had is restored afterwards (``ray.init`` replaces it).
 
     Raises:
-        EngineError: ``ray`` is not installed, or no cluster at the address (``auto``: none started
-            on this machine).
+        EngineError: ``ray`` is not installed, the address is malformed, or no cluster answers there
+            (``auto``: none started on this machine).
     """
+    head = None if engine.address is None else parse_ray_address(engine.address)
     ray = _import_ray()
     if ray.is_initialized():
         return False
     handler = signal.getsignal(signal.SIGTERM)
     options: dict[str, Any] = {"log_to_driver": False}  # a case's failure comes back as a CaseFailure
-    if engine.address is None:
-        # Ray runs its workers at nice 15 by default (RayConfig ``worker_niceness``): on a machine
-        # shared with other work that starves the cases, which are this run's main work.
-        system = {"worker_niceness": WORKER_NICENESS}
-        options |= {"num_cpus": engine.num_cpus, "include_dashboard": False, "_system_config": system}
     try:
-        ray.init(address=engine.address, **options)
-    except ConnectionError as error:
-        hint = "start one with `ray start --head`, or give the head's HOST:PORT"
-        raise EngineError(f"no Ray cluster at {engine.address!r} ({error}); {hint}") from None
+        if engine.address is None:
+            # Ray runs its workers at nice 15 by default (RayConfig ``worker_niceness``): on a machine
+            # shared with other work that starves the cases, which are this run's main work.
+            system = {"worker_niceness": WORKER_NICENESS}
+            options |= {"num_cpus": engine.num_cpus, "include_dashboard": False, "_system_config": system}
+            ray.init(**options)
+            return True
+        head = head or _resolve_auto(ray)
+        if head is not None:
+            _probe_head(engine.address, head)
+        _init_in_time(ray, engine.address, options)
     finally:
         if handler is not None:
             signal.signal(signal.SIGTERM, handler)
@@ -282,7 +447,9 @@ def _ray(
 
 
 __all__ = [
+    "RAY_CONNECT_TIMEOUT_S",
     "RAY_EXTRA",
+    "RAY_PROBE_TIMEOUT_S",
     "START_METHOD",
     "WORKER_NICENESS",
     "Case",
@@ -292,5 +459,6 @@ __all__ = [
     "Progress",
     "RayEngine",
     "connect_ray",
+    "parse_ray_address",
     "run_cases",
 ]

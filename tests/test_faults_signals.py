@@ -5,6 +5,7 @@ one line and exit 2 (a timeout in the code; the tests' timeouts are hang guards 
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 import signal
@@ -123,3 +124,82 @@ def test_sigterm_with_two_workers_stops_them_and_keeps_the_finished_cases(tmp_pa
     assert all(case["max_impulse_Ns"] is not None for case in data["cases"])
     assert (out / "pushes.csv").is_file()
     assert not [p for p in tmp_path.rglob("*") if atomic_io.PARTIAL_SUFFIX in p.name]
+
+
+# ------------------------------------------------------------------------------- --ray, nothing there
+
+needs_ray = pytest.mark.skipif(
+    importlib.util.find_spec("ray") is None, reason='ray is not installed (pip install -e ".[cluster]")'
+)
+#: The start of the one line of a malformed ``--ray``.
+MALFORMED = "humanoid-srf: error: --ray: must be 'auto' or the head's HOST:PORT, got"
+
+
+@needs_ray
+@pytest.mark.parametrize(
+    ("address", "reason"),
+    [
+        ("not-an-address", "no ':PORT'"),
+        ("host:notaport", "the port 'notaport' is not a number"),
+        (":6379", "no host"),
+        ("127.0.0.1:99999", "the port 99999 is not in 1-65535"),
+        ("ray://head:10001", "a bad host 'ray://head'"),
+    ],
+)
+def test_a_malformed_ray_address_is_one_line(address, reason, tmp_path, capsys) -> None:
+    out = tmp_path / "M"
+    code = main(["campaign", "--ray", address, "--cases", "2", "--duration", "1", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert (
+        err.strip()
+        == f"humanoid-srf: error: --ray: must be 'auto' or the head's HOST:PORT, got {address!r} ({reason})"
+    )
+    assert not out.exists()
+
+
+def _run_with_guard(script: str, tmp_path: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-c", script],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=_environment(),
+        timeout=HANG_GUARD,
+    )
+
+
+@needs_ray
+@pytest.mark.parametrize("address", ["127.0.0.1:1", "[::1]:1"])
+def test_nothing_listening_at_the_ray_address_is_exit_2(address, tmp_path) -> None:
+    """Ray itself retries for minutes (a signal took 23-26 s to act): refused, exit 2, one line."""
+    args = ["campaign", "--ray", address, "--cases", "2", "--duration", "1", "--out", "M"]
+    done = _run_with_guard(
+        f"import sys\nfrom humanoid_srf.cli import main\nsys.exit(main({args!r}))", tmp_path
+    )
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith(f"humanoid-srf: error: --ray: no Ray cluster at {address!r} (")
+    assert len(done.stderr.strip().splitlines()) == 1 and not (tmp_path / "M").exists()
+
+
+@needs_ray
+def test_a_head_that_accepts_but_never_answers_times_out(tmp_path) -> None:
+    """A port that accepts connections and says nothing (not a Ray head): Ray's retries are cut at
+    ``RAY_CONNECT_TIMEOUT_S`` (2 s here), one line, exit 2; Ray's own retry lines are not shown."""
+    import socket
+
+    with socket.socket() as silent:
+        silent.bind(("127.0.0.1", 0))
+        silent.listen(16)
+        address = f"127.0.0.1:{silent.getsockname()[1]}"
+        args = ["campaign", "--ray", address, "--cases", "2", "--duration", "1", "--out", "M"]
+        script = (
+            "import sys\nfrom humanoid_srf import executor\nfrom humanoid_srf.cli import main\n"
+            f"executor.RAY_CONNECT_TIMEOUT_S = 2.0\nsys.exit(main({args!r}))"
+        )
+        done = _run_with_guard(script, tmp_path)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.strip() == (
+        f"humanoid-srf: error: --ray: no Ray cluster at {address!r} (it accepts connections but did not "
+        "answer within 2 s); start one with `ray start --head`, or give the head's HOST:PORT"
+    )

@@ -109,8 +109,8 @@ def engine_from_arguments(args: argparse.Namespace) -> Engine:
     """The engine of ``--workers``/``--ray``, connected (``--ray``) before any work starts.
 
     Raises:
-        ConfigError: ``--workers`` below 1; ``--ray`` empty, ray not installed, or no cluster there
-            (exit 2).
+        ConfigError: ``--workers`` below 1; ``--ray`` empty or malformed, ray not installed, or no
+            cluster answering there within seconds (exit 2: see :func:`~humanoid_srf.executor.connect_ray`).
     """
     if args.ray is not None:
         if not args.ray.strip():
