@@ -431,7 +431,8 @@ def _ray(
     pending: dict[Any, int] = {task.remote(function, c): i for i, c in enumerate(cases)}
     try:
         while pending:
-            finished, _ = ray.wait(list(pending), num_returns=1)
+            # In slices: a signal then acts within one (Ray's wait holds it back while it blocks).
+            finished, _ = ray.wait(list(pending), num_returns=1, timeout=1.0)
             for ref in finished:
                 case = cases[pending.pop(ref)]
                 try:

@@ -23,6 +23,9 @@ from humanoid_srf.cli import main
 REPO = Path(__file__).resolve().parent.parent
 #: Seconds a child process may take to end once signalled before the test calls it a hang.
 HANG_GUARD = 120
+needs_ray = pytest.mark.skipif(
+    importlib.util.find_spec("ray") is None, reason='ray is not installed (pip install -e ".[cluster]")'
+)
 
 
 def _interrupted_walk(*args, **kwargs) -> SimpleNamespace:
@@ -105,13 +108,10 @@ _CHEAP_PUSHES = [
 ]
 
 
-def test_sigterm_with_two_workers_stops_them_and_keeps_the_finished_cases(tmp_path, talos_cache) -> None:
-    """``pushes --workers 2``: SIGTERM once a case finished ends the run without waiting for the
-    running case (its worker is terminated), exit 143, ``pushes.json`` holding the finished cases with
-    ``"interrupted": true`` and the others listed as not run; no temporary file left."""
-    out = tmp_path / "out"
-    args = [*_CHEAP_PUSHES, "--workers", "2", "--out", str(out), "--cache-dir", str(talos_cache)]
-    process = _start(args, tmp_path)
+def _check_interrupted_pushes(process: subprocess.Popen[str], out: Path) -> None:
+    """SIGTERM once a case finished: exit 143 without waiting for the running cases, ``pushes.json``
+    holding the finished cases with ``"interrupted": true`` and the others listed as not run, the
+    table printed, no temporary file left."""
     _read_until(process, "[1/3]")
     process.send_signal(signal.SIGTERM)
     stdout, stderr = process.communicate(timeout=HANG_GUARD)
@@ -123,14 +123,40 @@ def test_sigterm_with_two_workers_stops_them_and_keeps_the_finished_cases(tmp_pa
     assert 1 <= len(data["cases"]) < 3 and len(data["cases"]) + len(data["not_run"]) == 3
     assert all(case["max_impulse_Ns"] is not None for case in data["cases"])
     assert (out / "pushes.csv").is_file()
-    assert not [p for p in tmp_path.rglob("*") if atomic_io.PARTIAL_SUFFIX in p.name]
+    assert not [p for p in out.parent.rglob("*") if atomic_io.PARTIAL_SUFFIX in p.name]
+
+
+def test_sigterm_with_two_workers_stops_them_and_keeps_the_finished_cases(tmp_path, talos_cache) -> None:
+    """``pushes --workers 2`` (it took 34-41 s after SIGTERM and wrote nothing)."""
+    out = tmp_path / "out"
+    args = [*_CHEAP_PUSHES, "--workers", "2", "--out", str(out), "--cache-dir", str(talos_cache)]
+    _check_interrupted_pushes(_start(args, tmp_path), out)
+
+
+@needs_ray
+@pytest.mark.slow
+def test_sigterm_on_ray_cancels_the_tasks_and_keeps_the_finished_cases(tmp_path, talos_cache) -> None:
+    """The same on a local Ray of two CPUs (``--ray auto``): the running task is cancelled."""
+    out = tmp_path / "out"
+    args = [*_CHEAP_PUSHES, "--ray", "auto", "--out", str(out), "--cache-dir", str(talos_cache)]
+    script = (
+        "import sys\nfrom humanoid_srf.cli import main\nfrom humanoid_srf.executor import RayEngine, "
+        f"connect_ray\nconnect_ray(RayEngine(num_cpus=2))\nsys.exit(main({args!r}))"
+    )
+    process = subprocess.Popen(
+        [sys.executable, "-c", script],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=tmp_path,
+        env=_environment(),
+        preexec_fn=_default_signals,
+    )
+    _check_interrupted_pushes(process, out)
 
 
 # ------------------------------------------------------------------------------- --ray, nothing there
 
-needs_ray = pytest.mark.skipif(
-    importlib.util.find_spec("ray") is None, reason='ray is not installed (pip install -e ".[cluster]")'
-)
 #: The start of the one line of a malformed ``--ray``.
 MALFORMED = "humanoid-srf: error: --ray: must be 'auto' or the head's HOST:PORT, got"
 
