@@ -29,6 +29,7 @@ import numpy as np
 from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.errors import HumanoidSRFError
+from humanoid_srf.input_io import InputFileError, decode_text, read_bytes
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -901,29 +902,17 @@ def config_from_dict(data: dict[str, Any]) -> WalkingConfig:
 
 
 def _read_text(path: Path) -> str:
-    """The text of the configuration file ``path``; every way it cannot be read is a one-line
-    :class:`ConfigError` naming the file (missing, a directory, a device, unreadable, not UTF-8)."""
-    shown = str(path)
-    if not path.exists():
-        raise ConfigError("config", f"file {shown!r} does not exist")
-    if path.is_dir():
-        raise ConfigError("config", f"{shown!r} is a directory, not a configuration file")
+    """The text of the configuration file ``path`` (:mod:`humanoid_srf.input_io`, at most
+    :data:`MAX_CONFIG_BYTES`); every way it cannot be read is a one-line :class:`ConfigError` naming
+    the file (missing, a directory, a device, unreadable, too large, empty, not UTF-8)."""
     try:
-        with open(path, "rb") as fh:  # a pipe (--config <(...)) or a device is read like a file
-            raw = fh.read(MAX_CONFIG_BYTES + 1)
-    except OSError as error:
-        raise ConfigError("config", f"cannot read {shown!r}: {error.strerror or error}") from None
-    if len(raw) > MAX_CONFIG_BYTES:
-        raise ConfigError("config", f"{shown!r} is larger than {MAX_CONFIG_BYTES} bytes: not a configuration")
-    if not raw.strip():
-        kind = "file" if path.is_file() else "special file"
-        raise ConfigError("config", f"{shown!r} is an empty {kind}, not a configuration")
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError as error:
-        raise ConfigError(
-            "config", f"{shown!r} is not UTF-8 text (byte 0x{raw[error.start]:02x} at offset {error.start})"
-        ) from None
+        raw = read_bytes(path, MAX_CONFIG_BYTES)  # a pipe (--config <(...)) or a device is read like a file
+        if not raw.strip():
+            kind = "file" if path.is_file() else "special file"
+            raise ConfigError("config", f"{str(path)!r} is an empty {kind}, not a configuration")
+        return decode_text(raw, path)
+    except InputFileError as error:
+        raise ConfigError("config", error.reason) from None
 
 
 def read_config(path: str | Path) -> LoadedConfig:
@@ -932,7 +921,7 @@ def read_config(path: str | Path) -> LoadedConfig:
     text = _read_text(path)
     try:
         data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+    except ValueError as exc:  # TOMLDecodeError, or an integer of more digits than Python converts
         raise ConfigError("config", f"{path} is not valid TOML: {exc}") from None
     except RecursionError:
         raise ConfigError("config", f"{path} is not valid TOML: nested too deeply") from None

@@ -19,6 +19,7 @@ LAYERS: list[tuple[str, ...]] = [
         "humanoid_srf.records",
         "humanoid_srf.executor",
         "humanoid_srf.atomic_io",
+        "humanoid_srf.input_io",
         "humanoid_srf.disturbance",
         "humanoid_srf.dense_qp",
     ),

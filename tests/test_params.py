@@ -298,7 +298,7 @@ def test_reading_a_config_names_every_way_it_can_fail(tmp_path, monkeypatch):
         raise PermissionError(13, "Permission denied")
 
     (tmp_path / "locked.toml").write_text(to_toml(talos()))
-    monkeypatch.setattr("humanoid_srf.params.open", unreadable, raising=False)
+    monkeypatch.setattr("humanoid_srf.input_io.open", unreadable, raising=False)
     with pytest.raises(ConfigError, match=r"cannot read .*locked\.toml.*Permission denied"):
         load_config(tmp_path / "locked.toml")
 

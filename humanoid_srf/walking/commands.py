@@ -25,6 +25,8 @@ Files (:meth:`CommandTimeline.load`), by suffix:
 * CSV (``.csv``): a header naming the columns ``time,vx,vy[,yaw_rate]`` (any order), one entry per
   line; blank lines and lines starting with ``#`` are skipped.
 
+A file is at most :data:`MAX_TIMELINE_BYTES` (1 MiB) of UTF-8 text (a leading byte-order mark, as
+spreadsheet programs write, is dropped) with at most :data:`MAX_TIMELINE_ENTRIES` (10 000) entries.
 Times are >= 0 and strictly increasing; all values finite.  A file whose first entry comes after 0 s
 stands still until then: the entry ``(0, 0, 0)`` is implied (the walk starts from rest anyway).  Any
 other malformed input raises :class:`~humanoid_srf.params.ConfigError` naming the file, the entry (or
@@ -49,6 +51,7 @@ from typing import Any
 import numpy as np
 
 from humanoid_srf.envelope import CommandEnvelope
+from humanoid_srf.input_io import InputFileError, read_text
 from humanoid_srf.params import ConfigError
 
 if sys.version_info >= (3, 11):
@@ -59,6 +62,10 @@ else:  # pragma: no cover
 #: Entry times within this tolerance [s] of ``t`` are in force at ``t`` (a tick at 2.9999999 s takes
 #: the entry of 3 s).
 TIME_TOL = 1e-9
+#: Largest timeline file read, and most entries in it (a command every 0.1 s for 1000 s; a timeline
+#: of 1e6 rows took 41 s and 1.4 GB to load).
+MAX_TIMELINE_BYTES = 1 << 20
+MAX_TIMELINE_ENTRIES = 10_000
 #: The columns / keys of an entry: required ones, then the optional one.
 REQUIRED_FIELDS = ("time", "vx", "vy")
 OPTIONAL_FIELDS = ("yaw_rate",)
@@ -112,12 +119,10 @@ class CommandTimeline:
         path = Path(path)
         if path.suffix not in (".toml", ".csv"):
             raise ConfigError(f"{path}", "a command timeline is a .toml or .csv file")
-        if not path.is_file():
-            raise ConfigError(f"{path}", "file does not exist")
         try:
-            text = path.read_text()
-        except (OSError, UnicodeDecodeError) as error:
-            raise ConfigError(f"{path}", f"cannot be read: {error}") from None
+            text = read_text(path, MAX_TIMELINE_BYTES)
+        except InputFileError as error:
+            raise ConfigError("commands", error.reason) from None
         entries = _parse_toml(text, path) if path.suffix == ".toml" else _parse_csv(text, path)
         if not entries:
             raise ConfigError(f"{path}", "no command entry (an empty timeline)")
@@ -254,17 +259,27 @@ def _entry(values: dict[str, Any], where: str) -> CommandEntry:
     return CommandEntry(**numbers)
 
 
+def _check_count(entries: int, path: Path) -> None:
+    """Refuse more than :data:`MAX_TIMELINE_ENTRIES` entries before parsing any of them."""
+    if entries > MAX_TIMELINE_ENTRIES:
+        limit = f"MAX_TIMELINE_ENTRIES = {MAX_TIMELINE_ENTRIES}"
+        raise ConfigError(f"{path}", f"has {entries} entries, more than a timeline may have ({limit})")
+
+
 def _parse_toml(text: str, path: Path) -> list[tuple[str, CommandEntry]]:
     try:
         data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
+    except ValueError as error:  # TOMLDecodeError, or an integer of more digits than Python converts
         raise ConfigError(f"{path}", f"is not valid TOML: {error}") from None
+    except RecursionError:
+        raise ConfigError(f"{path}", "is not valid TOML: nested too deeply") from None
     unknown = sorted(set(data) - {"command"})
     if unknown:
         raise ConfigError(f"{path}: {unknown[0]}", "unknown key (a timeline is a list of [[command]] tables)")
     tables = data.get("command", [])
     if not isinstance(tables, list) or not all(isinstance(t, dict) for t in tables):
         raise ConfigError(f"{path}: command", "must be an array of tables, written [[command]]")
+    _check_count(len(tables), path)
     entries = []
     for n, table in enumerate(tables, start=1):
         where = f"{path}: [[command]] #{n}"
@@ -285,6 +300,7 @@ def _parse_csv(text: str, path: Path) -> list[tuple[str, CommandEntry]]:
     if not lines:
         raise ConfigError(f"{path}", "no header and no command entry (an empty timeline)")
     (header_line, header_text), rows = lines[0], lines[1:]
+    _check_count(len(rows), path)
     header = [name.strip() for name in next(csv.reader(io.StringIO(header_text)))]
     known = (*REQUIRED_FIELDS, *OPTIONAL_FIELDS)
     for name in header:
@@ -337,4 +353,4 @@ def random_timeline(
     return CommandTimeline(tuple(entries), ramp)
 
 
-__all__ = ["CommandEntry", "CommandTimeline", "random_timeline"]
+__all__ = ["MAX_TIMELINE_BYTES", "MAX_TIMELINE_ENTRIES", "CommandEntry", "CommandTimeline", "random_timeline"]
