@@ -27,6 +27,7 @@ import json
 import os
 import secrets
 import stat
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,6 +38,7 @@ from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.executor import Engine
 from humanoid_srf.feasibility import certify, summary_table
 from humanoid_srf.feasibility.turning import certify_turning, turning_schedule
+from humanoid_srf.input_io import InputFileError, InputTooLargeError, read_text
 from humanoid_srf.params import WalkingConfig, YawParameters
 from humanoid_srf.walking.loop import Sink, WalkSettings, WalkSummary, walk
 
@@ -126,28 +128,72 @@ def cache_entry_name(digest: str, version: str, prefix: str = "") -> str:
 def cache_key(cache_dir: Path, create: bool = True) -> bytes | None:
     """The per-user HMAC key ``<cache_dir>/.key``, created (mode 0600, exclusively) when missing and
     ``create``; ``None`` (the cache is not used) when it cannot be created or read, or is not a regular
-    file of this user with no group/other permissions (someone else could have chosen it)."""
-    path = Path(cache_dir) / KEY_NAME
-    if create and not os.path.lexists(path):
+    file of this user with no group/other permissions (someone else could have chosen it).  Why the
+    cache is not used, and the fix, is said once on stderr (:func:`_say_once`); a key that does not
+    exist yet with ``create`` False is no problem (nothing was cached)."""
+    key, problem = _load_key(Path(cache_dir), create)
+    if problem:
+        _say_once(f"certificate cache {str(cache_dir)!r} not used (every walk certifies again): {problem}")
+    return key
+
+
+#: The fix of a key that is not trusted: a new key, and the entries it signed certified again once.
+_NEW_KEY = "delete it: a new key is made (the cached verdicts are certified again, once)"
+#: The fix of a cache directory that cannot be used.
+_OTHER_DIR = "give --cache-dir DIR (or --no-cache)"
+
+
+def _load_key(cache_dir: Path, create: bool) -> tuple[bytes | None, str]:
+    """``(key, "")`` or ``(None, why the cache cannot be used and the fix)`` (``(None, "")``: no key
+    yet and ``create`` False); see :func:`cache_key`."""
+    path = cache_dir / KEY_NAME
+    if os.path.lexists(cache_dir) and not cache_dir.is_dir():
+        return None, f"it is not a directory; remove it, or {_OTHER_DIR}"
+    if not os.path.lexists(path):
+        if not create:
+            return None, ""
         try:
-            Path(cache_dir).mkdir(parents=True, exist_ok=True)
+            cache_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            return None, f"cannot create it: {error.strerror or error}; {_OTHER_DIR}"
+        try:
             fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0), 0o600)
             with os.fdopen(fd, "wb") as fh:
                 fh.write(secrets.token_bytes(KEY_BYTES))
         except FileExistsError:
             pass  # created concurrently: read it below
-        except OSError:
-            return None
+        except OSError as error:
+            reason = error.strerror or error
+            return None, f"cannot create its key {str(path)!r}: {reason}; make it writable, or {_OTHER_DIR}"
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
         with os.fdopen(fd, "rb") as fh:
             info = os.fstat(fh.fileno())
             key = fh.read(KEY_BYTES + 1)
-    except OSError:
-        return None
-    trusted = stat.S_ISREG(info.st_mode) and info.st_mode & 0o077 == 0
-    trusted = trusted and (not hasattr(os, "getuid") or info.st_uid == os.getuid())
-    return key if trusted and len(key) == KEY_BYTES else None
+    except OSError as error:
+        link = " (a symbolic link is not trusted)" if os.path.islink(path) else ""
+        return None, f"cannot read its key {str(path)!r}: {error.strerror or error}{link}; {_NEW_KEY}"
+    if not stat.S_ISREG(info.st_mode):
+        return None, f"its key {str(path)!r} is not a regular file; {_NEW_KEY}"
+    if hasattr(os, "getuid") and info.st_uid != os.getuid():
+        return None, f"its key {str(path)!r} belongs to another user (uid {info.st_uid}); {_NEW_KEY}"
+    if info.st_mode & 0o077:
+        mode = f"mode {stat.S_IMODE(info.st_mode):04o}: others could read it and sign entries"
+        return None, f"its key {str(path)!r} has {mode}; {_NEW_KEY}"
+    if len(key) != KEY_BYTES:
+        return None, f"its key {str(path)!r} is not a {KEY_BYTES}-byte key; {_NEW_KEY}"
+    return key, ""
+
+
+#: What :func:`_say_once` said in this process.
+_SAID: set[str] = set()
+
+
+def _say_once(message: str) -> None:
+    """``message`` on stderr, once per process (a campaign asks the cache for every run of it)."""
+    if message not in _SAID:
+        _SAID.add(message)
+        print(f"humanoid-srf: warning: {message}", file=sys.stderr, flush=True)
 
 
 def entry_mac(key: bytes, fields: dict[str, object]) -> str:
@@ -172,18 +218,29 @@ TURNING_LINE = "strong recursive feasibility (6) while turning:"
 TURNING_HOLDS_LINE = "strong recursive feasibility (6) while turning: HOLDS;"
 
 
+#: Largest cache entry read (an entry is a verdict and its summary table: a few kB); a larger one is a
+#: miss, read no further than this.
+MAX_CACHE_ENTRY_BYTES = 1 << 20
+
+
 def _read_cache(
     path: Path, certificate_hash: str, version: str, key: bytes | None
 ) -> WalkingCertificate | None:
     """The cached verdict at ``path``, or ``None`` (a cache miss: certify again) when there is no key,
-    the entry cannot be read, is not a JSON object with the fields of
+    the entry cannot be read or is larger than :data:`MAX_CACHE_ENTRY_BYTES` (not read further: said
+    once on stderr), is not a JSON object with the fields of
     :meth:`WalkingCertificate.to_json_dict` and their types plus a valid ``"hmac"`` (:func:`entry_mac`),
     was computed for other parameters or another code version, or its verdict contradicts its summary."""
     if key is None:
         return None
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError, RecursionError):  # unreadable, not UTF-8, not JSON, nested too deep
+        data = json.loads(read_text(path, MAX_CACHE_ENTRY_BYTES))
+    except InputTooLargeError as error:  # read no further than the cap
+        _say_once(f"certificate cache entry not read: {error.reason} (MAX_CACHE_ENTRY_BYTES)")
+        return None
+    except InputFileError:  # unreadable, not UTF-8
+        return None
+    except (ValueError, RecursionError):  # not JSON, nested too deep
         return None
     if not isinstance(data, dict):
         return None
@@ -211,14 +268,19 @@ def _summary_holds(summary: str) -> bool:
 def _write_cache(
     path: Path, verdict: WalkingCertificate, key: bytes, progress: Callable[[str], None] | None
 ) -> None:
-    """Store ``verdict`` with its HMAC (atomically); an unwritable cache only costs a re-certification."""
+    """Store ``verdict`` with its HMAC (atomically); an unwritable cache only costs a re-certification,
+    said through ``progress`` (else once on stderr) with the fix."""
     fields = verdict.to_json_dict()
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_text(path, json.dumps({**fields, "hmac": entry_mac(key, fields)}, indent=2))
     except OSError as error:
-        if progress:
-            progress(f"could not cache the certificate in {path}: {error}")
+        reason = error.strerror or str(error)
+        say = progress or _say_once
+        say(
+            f"could not cache the certificate in {str(path)!r} (the next walk certifies again): {reason}; "
+            f"make {str(path.parent)!r} writable, or {_OTHER_DIR}"
+        )
 
 
 def _cache_entry(cache_dir: Path | None, name: str, create: bool = True) -> tuple[Path | None, bytes | None]:
