@@ -109,9 +109,12 @@ def test_resume_runs_only_the_missing_cases(campaigns, capsys):
 
 def test_a_torn_last_row_is_dropped(tmp_path):
     path = tmp_path / mc.ROWS
-    path.write_text('{"case_id": "c00000", "error": ""}\n{"case_id": "c000')
-    assert list(mc.read_rows(path)) == ["c00000"]
-    assert path.read_text() == '{"case_id": "c00000", "error": ""}\n'
+    path.write_text('{"case_id": "c00000", "error": "boom"}\n{"case_id": "c000')
+    rows = mc.read_rows(path)
+    assert list(rows.by_id) == ["c00000"]
+    assert rows.dropped == ["line 2: not JSON (column 13: Unterminated string starting at); cut short"]
+    mc.keep_valid_rows(path, rows)
+    assert path.read_text() == '{"case_id": "c00000", "error": "boom"}\n'
 
 
 def test_wilson_interval_by_hand():

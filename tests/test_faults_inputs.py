@@ -1,18 +1,24 @@
-"""Inputs read with a bound, and a cache that says why it is not used.
+"""Inputs read with a bound, a cache that says why it is not used, and a campaign resumed from
+damaged files.
 
 A cache entry and a command timeline are read no further than their caps (:data:`MAX_CACHE_ENTRY_BYTES`,
 :data:`MAX_TIMELINE_BYTES` and :data:`MAX_TIMELINE_ENTRIES`, each named in the refusal); a timeline
 written with a byte-order mark reads as without; a certificate cache that cannot be used says so
-once on stderr, with the fix, instead of certifying again without a word.
+once on stderr, with the fix, instead of certifying again without a word; ``campaign --resume``
+keeps every valid row of ``cases.jsonl`` and says which lines it dropped, and refuses an unreadable
+``campaign.json`` naming it.
 """
 
 from __future__ import annotations
 
+import json
+import shutil
 import tracemalloc
 from pathlib import Path
 
 import pytest
 
+from humanoid_srf.campaigns import montecarlo as mc
 from humanoid_srf.cli import main
 from humanoid_srf.walking import gate
 from humanoid_srf.walking.commands import MAX_TIMELINE_BYTES, MAX_TIMELINE_ENTRIES, CommandTimeline
@@ -158,3 +164,85 @@ def test_an_entry_that_cannot_be_written_says_why(tmp_path: Path, monkeypatch, c
     assert "could not cache the certificate in" in err and "No space left on device" in err
     assert f"make {str(tmp_path)!r} writable" in err
     assert not (tmp_path / "H.json").exists()
+
+
+# ------------------------------------------------------------------------------ the campaign's files
+
+CAMPAIGN = ["campaign", "--cases", "4", "--duration", "0.5", "--seed", "3", "--workers", "1"]
+
+
+@pytest.fixture(scope="module")
+def finished_campaign(tmp_path_factory, talos_cache) -> Path:
+    """A finished campaign of 4 short cases, copied by each test before it edits the files."""
+    out = tmp_path_factory.mktemp("campaign") / "M"
+    assert main([*CAMPAIGN, "--out", str(out), "--cache-dir", str(talos_cache)]) == 0
+    return out
+
+
+def _copy(source: Path, tmp_path: Path) -> Path:
+    out = tmp_path / "M"
+    shutil.copytree(source, out)
+    return out
+
+
+def test_resume_keeps_every_valid_row_and_says_which_lines_it_dropped(
+    finished_campaign, talos_cache, tmp_path, capsys
+) -> None:
+    """Bad lines in the middle of ``cases.jsonl`` (not JSON, a non-UTF-8 byte, a row missing its
+    summary, another seed's row) are dropped one by one, each said, and their cases run again; the
+    valid rows after them are kept, byte for byte (the file used to be cut at the first bad line)."""
+    out = _copy(finished_campaign, tmp_path)
+    lines = (out / mc.ROWS).read_bytes().splitlines(keepends=True)
+    rows = {json.loads(line)["case_id"]: json.loads(line) for line in lines}
+    no_summary = {k: v for k, v in rows["c00002"].items() if k != "summary"}
+    other_seed = rows["c00002"] | {"seed": 9}
+    edited = [
+        lines[0],
+        b'{"case_id": "c00001", "fell": fal\n',
+        lines[1].replace(b'"fall_reason": ""', b'"fall_reason": "\xff"'),
+        json.dumps(no_summary).encode() + b"\n",
+        lines[3],
+        json.dumps(other_seed).encode() + b"\n",
+    ]
+    (out / mc.ROWS).write_bytes(b"".join(edited))
+    capsys.readouterr()
+    assert main([*CAMPAIGN, "--out", str(out), "--resume", "--cache-dir", str(talos_cache)]) == 0
+    err = capsys.readouterr().err
+    assert "2 to run" in err, err
+    for fragment in (
+        "dropped line 2: not JSON",
+        "dropped line 3: not UTF-8 (byte 0xff",
+        "dropped line 4: c00002: summary.duration_s missing",
+        "dropped line 6: c00002: the row of seed 9, this campaign's is 3",
+    ):
+        assert fragment in err, err
+    after = (out / mc.ROWS).read_bytes()
+    assert after.startswith(lines[0] + lines[3])  # the valid rows, in their order
+    assert sorted(json.loads(line)["case_id"] for line in after.splitlines()) == [
+        mc.case_id(i) for i in range(4)
+    ]
+    assert json.loads((out / mc.SUMMARY).read_text())["cases"] == 4
+
+
+@pytest.mark.parametrize(
+    ("content", "fragment"),
+    [
+        (b'{"robot": "talos", "seed": 3, "cases"', "is not valid JSON"),
+        (b'{"robot": "tal\xffos"}', "is not UTF-8 text (byte 0xff"),
+        (b"[3, 4]", "is not a JSON object"),
+    ],
+    ids=["truncated", "not UTF-8", "not an object"],
+)
+def test_resume_refuses_an_unreadable_campaign_json(
+    content, fragment, finished_campaign, talos_cache, tmp_path, capsys
+) -> None:
+    """The settings file tells whose rows the directory holds: unreadable, it is exit 2 naming it
+    (an internal error before), and nothing in the directory changes."""
+    out = _copy(finished_campaign, tmp_path)
+    (out / mc.SETTINGS).write_bytes(content)
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    assert main([*CAMPAIGN, "--out", str(out), "--resume", "--cache-dir", str(talos_cache)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("humanoid-srf: error: --resume: ") and fragment in err and mc.SETTINGS in err
+    assert len(err.strip().splitlines()) == 1 and "internal error" not in err
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before

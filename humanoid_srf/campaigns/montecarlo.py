@@ -20,7 +20,8 @@ A case is therefore the same whatever the number of workers and whichever cases 
 ``case_id``, ``index``, ``seed``, ``parameters`` (``commands``, ``model_errors``, ``pushes``),
 ``fell``, ``fall_reason``, ``summary`` (the walk summary), ``seconds``, ``error`` (a case that raised:
 not a fall, run again by ``--resume``), ``replay`` (the ``humanoid-srf walk`` command that walks it
-again).  The last row of a case id wins.
+again).  The last row of a case id wins.  ``--resume`` keeps every valid row and drops, saying which
+line and why, each line that is not one (:func:`read_rows`): its case runs again.
 
 **Summary** (:func:`summarize`): the fall rate over the cases that ran and its 95 % Wilson interval,
 the fall rate per factor in :data:`BINS` equal bins of the factor's range (latency: off / on), and the
@@ -41,8 +42,9 @@ from typing import Any
 
 import numpy as np
 
-from humanoid_srf.atomic_io import atomic_write_text
+from humanoid_srf.atomic_io import atomic_open, atomic_write_text
 from humanoid_srf.executor import CaseFailure, Engine, run_cases
+from humanoid_srf.input_io import InputFileError, Line, read_lines, read_text, size_text
 from humanoid_srf.params import ConfigError, WalkingConfig
 from humanoid_srf.walking.commands import CommandTimeline, random_timeline
 from humanoid_srf.walking.model_errors import ModelErrors
@@ -66,6 +68,10 @@ Z95 = 1.959963984540054
 ROWS = "cases.jsonl"
 SUMMARY = "summary.json"
 SETTINGS = "campaign.json"
+#: Longest line of ``cases.jsonl`` read (a row is a few kB: a walk summary); a longer one is dropped.
+MAX_ROW_BYTES = 1 << 20
+#: Largest ``campaign.json`` read (it holds six settings).
+MAX_SETTINGS_BYTES = 1 << 16
 
 
 @dataclass(frozen=True)
@@ -187,27 +193,100 @@ def replay_command(case: MonteCarloCase, config_path: Path, timeline: Path) -> s
 # --------------------------------------------------------------------------------------- the rows
 
 
-def read_rows(path: Path) -> dict[str, dict[str, Any]]:
-    """The rows of ``cases.jsonl`` by case id (the last one of an id wins); a torn last line (an
-    interrupted write) is dropped from the file so that appending goes on cleanly."""
-    if not path.exists():
-        return {}
-    text = path.read_text()
-    rows: dict[str, dict[str, Any]] = {}
-    good = 0
-    for line in text.splitlines(keepends=True):
-        try:
-            row = json.loads(line)
-        except json.JSONDecodeError:
-            break
-        if not line.endswith("\n") or not isinstance(row, dict) or "case_id" not in row:
-            break
-        rows[row["case_id"]] = row
-        good += len(line.encode())
-    if good < len(text.encode()):
-        with open(path, "r+b") as fh:
-            fh.truncate(good)
+@dataclass
+class Rows:
+    """The rows of ``cases.jsonl`` as :func:`read_rows` found them.
+
+    Attributes:
+        by_id: the valid rows by case id (the last one of an id wins).
+        lines: the valid lines, in the file's order (each with its end of line).
+        dropped: one ``"line N: why"`` per line that is not a valid row of this campaign.
+    """
+
+    by_id: dict[str, dict[str, Any]]
+    lines: list[bytes]
+    dropped: list[str]
+
+
+def read_rows(path: Path, cases: Iterable[MonteCarloCase] = ()) -> Rows:
+    """The rows of ``cases.jsonl``, read one line at a time (each at most :data:`MAX_ROW_BYTES`).
+
+    A line is dropped, and said in :attr:`Rows.dropped`, when it is not UTF-8, not JSON, not a row
+    (:func:`row_problem`) or, for the case ids of ``cases``, the row of another campaign's case (its
+    seed, index or parameters differ); every valid line is kept, wherever the bad ones are.  A last
+    line cut short (an interrupted write) is dropped the same way unless it is a whole row.
+
+    Raises:
+        InputFileError: ``path`` is a directory or cannot be read.
+    """
+    expected = {c.case_id: c for c in cases}
+    rows = Rows({}, [], [])
+    for line in read_lines(path, MAX_ROW_BYTES):
+        row, problem = _parse_row(line)
+        if not problem:
+            problem = row_problem(row, expected.get(row["case_id"]))
+        if problem:
+            rows.dropped.append(f"line {line.number}: {problem}")
+            continue
+        rows.by_id[row["case_id"]] = row
+        rows.lines.append(line.data if line.ended else line.data + b"\n")
     return rows
+
+
+def _parse_row(line: Line) -> tuple[Any, str]:
+    """The JSON value of one line of ``cases.jsonl``, or why it has none."""
+    if line.data is None:
+        return None, f"longer than {size_text(MAX_ROW_BYTES)} (MAX_ROW_BYTES)"
+    try:
+        text = line.data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        return None, f"not UTF-8 (byte 0x{line.data[error.start]:02x} at column {error.start + 1})"
+    try:
+        row = json.loads(text)
+    except json.JSONDecodeError as error:
+        cut = "" if line.ended else "; cut short"
+        return None, f"not JSON (column {error.colno}: {error.msg}){cut}"
+    except RecursionError:
+        return None, "not JSON (nested too deeply)"
+    if not isinstance(row, dict) or not isinstance(row.get("case_id"), str):
+        return None, "not a row (a JSON object with a case_id)"
+    return row, ""
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def row_problem(row: dict[str, Any], case: MonteCarloCase | None = None) -> str:
+    """Why ``row`` is not a row the campaign can use ("" when it is): a field missing or of the wrong
+    type (``error``; for a result ``fell``, ``fall_reason``, ``replay``, ``parameters`` and the
+    ``summary`` figures the summary reads), or, given the ``case`` of its id, another campaign's row."""
+    cid = row["case_id"]
+    if not isinstance(row.get("error"), str):
+        return f"{cid}: no error field"
+    if case is not None:
+        if row.get("seed") != case.seed or row.get("index") != case.index:
+            return f"{cid}: the row of seed {row.get('seed')!r}, this campaign's is {case.seed}"
+        if row.get("parameters") != json.loads(json.dumps(case.parameters())):
+            return f"{cid}: its parameters are not those of this campaign's case {cid}"
+    if row["error"]:
+        return ""  # a case that raised: kept, and run again
+    for field, kind in (("fell", bool), ("fall_reason", str), ("replay", str), ("parameters", dict)):
+        if not isinstance(row.get(field), kind):
+            return f"{cid}: {field} missing or not a {kind.__name__}"
+    summary = row.get("summary")
+    for field in ("duration_s", "max_com_error_m"):
+        if not (isinstance(summary, dict) and _is_number(summary.get(field))):
+            return f"{cid}: summary.{field} missing or not a finite number"
+    return ""
+
+
+def keep_valid_rows(path: Path, rows: Rows) -> None:
+    """Rewrite ``path`` (atomically) with the valid lines of ``rows`` alone when some were dropped, so
+    that the rows appended next follow whole lines."""
+    if rows.dropped:
+        with atomic_open(path, "wb") as fh:
+            fh.writelines(rows.lines)
 
 
 def finished(rows: dict[str, dict[str, Any]]) -> set[str]:
@@ -232,13 +311,17 @@ def run_campaign(
     config_path: Path,
     workers: Engine = 1,
     progress: Callable[[int, int, dict[str, Any]], None] | None = None,
+    existing: Rows | None = None,
 ) -> dict[str, dict[str, Any]]:
-    """Run the cases not yet finished in ``out/cases.jsonl``, appending one flushed row per case as it
-    finishes (in completion order: :func:`summarize` sorts); returns every row of the file by case id.
-    ``workers``: local processes or a :class:`~humanoid_srf.executor.RayEngine`.  The caller certifies
-    first (the gate)."""
+    """Run the cases not yet finished in ``out/cases.jsonl`` (``existing``: its rows as read by
+    :func:`read_rows` for these cases, else read here; the invalid lines are removed from the file),
+    appending one flushed row per case as it finishes (in completion order: :func:`summarize`
+    sorts); returns every row of the file by case id.  ``workers``: local processes or a
+    :class:`~humanoid_srf.executor.RayEngine`.  The caller certifies first (the gate)."""
     path = out / ROWS
-    rows = read_rows(path)
+    existing = existing if existing is not None else read_rows(path, cases)
+    keep_valid_rows(path, existing)
+    rows = dict(existing.by_id)
     done = finished(rows)
     todo = [c for c in cases if c.case_id not in done]
     for case in todo:
@@ -354,37 +437,70 @@ def summarize(rows: Iterable[dict[str, Any]], settings: dict[str, Any]) -> dict[
 
 def check_settings(out: Path, settings: dict[str, Any], resume: bool) -> None:
     """Refuse to mix campaigns in one directory: without ``resume`` the directory must hold no row;
-    with it, the stored settings (but ``cases``) must be these."""
+    with it, the stored settings (but ``cases``) must be these.  A ``campaign.json`` that cannot be
+    read (not UTF-8, not JSON: cut short, not an object, too large) is refused too, naming it: it is
+    what tells whose rows the directory holds.
+
+    Raises:
+        ConfigError: ``--out`` holds rows without ``resume``; ``--resume`` with other settings or an
+            unreadable ``campaign.json`` (exit 2).
+    """
     stored = out / SETTINGS
     rows = out / ROWS
     if not resume:
-        if rows.exists() and rows.stat().st_size > 0:
+        if rows.exists() and (rows.is_dir() or rows.stat().st_size > 0):
             raise ConfigError(
                 "--out", f"{str(out)!r} already holds {ROWS}: pass --resume or another directory"
             )
         return
-    if stored.exists():
-        previous = json.loads(stored.read_text())
-        for key, value in settings.items():
-            if key != "cases" and previous.get(key) != value:
-                raise ConfigError(
-                    "--resume",
-                    f"{key} was {previous.get(key)!r} in {str(stored)!r}, now {value!r}: another campaign",
-                )
+    if not stored.exists():
+        return
+    previous = _read_settings(stored)
+    for key, value in settings.items():
+        if key != "cases" and previous.get(key) != value:
+            raise ConfigError(
+                "--resume",
+                f"{key} was {previous.get(key)!r} in {str(stored)!r}, now {value!r}: another campaign",
+            )
+
+
+def _read_settings(stored: Path) -> dict[str, Any]:
+    """The settings in ``campaign.json`` (``ConfigError`` naming the file and the fix otherwise)."""
+    fix = "restore it, or run the campaign in another directory"
+    try:
+        data = json.loads(read_text(stored, MAX_SETTINGS_BYTES))
+    except InputFileError as error:
+        raise ConfigError("--resume", f"{error.reason}; it records the campaign's settings: {fix}") from None
+    except json.JSONDecodeError as error:
+        raise ConfigError(
+            "--resume", f"{str(stored)!r} is not valid JSON ({error.msg}: cut short?); {fix}"
+        ) from None
+    except RecursionError:
+        raise ConfigError(
+            "--resume", f"{str(stored)!r} is not valid JSON (nested too deeply); {fix}"
+        ) from None
+    if not isinstance(data, dict):
+        raise ConfigError("--resume", f"{str(stored)!r} is not a JSON object of settings; {fix}")
+    return data
 
 
 __all__ = [
     "BINS",
     "FACTORS",
+    "MAX_ROW_BYTES",
+    "MAX_SETTINGS_BYTES",
     "WORST",
     "MonteCarloCase",
+    "Rows",
     "check_settings",
     "draw_case",
     "draw_cases",
     "finished",
+    "keep_valid_rows",
     "per_factor",
     "read_rows",
     "replay_command",
+    "row_problem",
     "run_campaign",
     "run_case",
     "summarize",

@@ -31,9 +31,11 @@ from humanoid_srf.cli.common import (
     locked_output_dir,
     progress,
 )
+from humanoid_srf.input_io import InputFileError
 from humanoid_srf.params import ConfigError, to_toml
 
 if TYPE_CHECKING:
+    from humanoid_srf.campaigns.montecarlo import MonteCarloCase, Rows
     from humanoid_srf.cli.common import Subparsers
     from humanoid_srf.executor import Engine
     from humanoid_srf.params import WalkingConfig
@@ -104,19 +106,40 @@ def _campaign(args: argparse.Namespace, config: WalkingConfig, engine: Engine) -
     atomic_write_text(config_path, to_toml(config))
     atomic_write_text(out / mc.SETTINGS, json.dumps(settings, indent=2) + "\n")
     cases = mc.draw_cases(config, args.cases, args.seed, args.duration, args.pushes)
-    left = len(cases) - len(mc.finished(mc.read_rows(out / mc.ROWS)) & {c.case_id for c in cases})
+    existing = _existing_rows(out / mc.ROWS, cases)
+    left = len(cases) - len(mc.finished(existing.by_id) & {c.case_id for c in cases})
     print(
         f"campaign: {args.cases} cases of {args.duration:g} s (seed {args.seed}), {left} to run "
         f"on {describe_engine(engine)}; rows in {out / mc.ROWS}",
         file=sys.stderr,
     )
-    rows = mc.run_campaign(cases, out.resolve(), config_path, engine, _report)
+    rows = mc.run_campaign(cases, out.resolve(), config_path, engine, _report, existing)
     ids = {c.case_id for c in cases}
     summary = mc.summarize([r for cid, r in rows.items() if cid in ids], settings)
     atomic_write_text(out / mc.SUMMARY, json.dumps(summary, indent=2) + "\n")
     _print_summary(config.robot.name, summary)
     print(f"wrote {out / mc.ROWS}, {out / mc.SUMMARY}", file=sys.stderr)
     return EXIT_FAIL if summary["errors"] else EXIT_OK
+
+
+#: Dropped lines of ``cases.jsonl`` said one by one, the rest counted.
+_DROPPED_SHOWN = 10
+
+
+def _existing_rows(path: Path, cases: list[MonteCarloCase]) -> Rows:
+    """The valid rows of ``cases.jsonl`` for ``cases``, each dropped line said on stderr (the first
+    :data:`_DROPPED_SHOWN`, then how many more); a file that cannot be read is exit 2 naming it."""
+    from humanoid_srf.campaigns import montecarlo as mc
+
+    try:
+        rows = mc.read_rows(path, cases)
+    except InputFileError as error:
+        raise ConfigError("--out", error.reason) from None
+    for line in rows.dropped[:_DROPPED_SHOWN]:
+        progress(f"{path}: dropped {line}; its case runs again")
+    if len(rows.dropped) > _DROPPED_SHOWN:
+        progress(f"{path}: dropped {len(rows.dropped) - _DROPPED_SHOWN} more lines")
+    return rows
 
 
 def _print_summary(robot: str, summary: dict[str, Any]) -> None:
