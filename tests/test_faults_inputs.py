@@ -246,3 +246,32 @@ def test_resume_refuses_an_unreadable_campaign_json(
     assert err.startswith("humanoid-srf: error: --resume: ") and fragment in err and mc.SETTINGS in err
     assert len(err.strip().splitlines()) == 1 and "internal error" not in err
     assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before
+
+
+# ------------------------------------------------------------------------------------- hostile values
+
+
+def test_a_giant_push_is_a_fall_of_a_diverged_simulation(tmp_path, talos_cache, monkeypatch, capsys) -> None:
+    """``--push 2,1e9,0``: MuJoCo's accelerations blow up.  It used to print its own warning (and write
+    ``MUJOCO_LOG.TXT`` here) and reset the robot, so the summary said 0.0025 m walked; now the walk
+    falls with the reason, from the last state before the divergence."""
+    monkeypatch.chdir(tmp_path)
+    args = [
+        "walk",
+        "--duration",
+        "3",
+        "--push",
+        "2,1e9,0",
+        "--summary",
+        "s.json",
+        "--cache-dir",
+        str(talos_cache),
+    ]
+    assert main(args) == 1
+    out, err = capsys.readouterr()
+    summary = json.loads((tmp_path / "s.json").read_text())
+    assert summary["fell"] and summary["fall_reason"].startswith("the simulation diverged, MuJoCo: Nan, Inf")
+    assert summary["distance_m"] > 0.2  # about 0.37 m walked before the push
+    assert 2.0 <= summary["duration_s"] <= 2.1
+    assert "WARNING" not in err and "WARNING" not in out
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.json"]  # no MUJOCO_LOG.TXT

@@ -93,7 +93,7 @@ class WalkingController:
         com_start = self.plant.robot.com(self.q)
         for tick in range(round(self.settings.weight_shift * self.settings.ik_rate)):
             self._actuate(self.tracker.weight_shift_targets(tick, com_start))
-            self.fall = fall_reason(self.measurement)
+            self.fall = self._fall_reason()
             if self.fall:
                 break
         self.supervisor.mode = WalkMode.WALKING
@@ -131,7 +131,7 @@ class WalkingController:
         polygon = measurement.support_polygon()
         tracking = self.supervisor.mode is not WalkMode.STANDING
         self.metrics.record_tick(measurement, polygon, reference, tracking, self.config.robot.omega)
-        self.fall = fall_reason(measurement)
+        self.fall = self._fall_reason()
         if self.sink and (index % self.record_every == 0 or self.fall):
             timings = (self.metrics.mpc_ms[-1] if self.metrics.mpc_ms else 0.0, self.metrics.ik_ms[-1])
             push = pushes_force(self.settings.pushes, index * self.ik_dt)
@@ -141,6 +141,10 @@ class WalkingController:
                     self.time, self.plant, measurement, polygon, references, timings, self.config.robot.omega
                 )
             )
+
+    def _fall_reason(self) -> str:
+        """Why the robot fell ("" while it stands): the simulation diverged, or :func:`fall_reason`."""
+        return self.plant.divergence or fall_reason(self.measurement)
 
     def _sample(self, t: float, command: np.ndarray) -> None:
         """The MPC sample at walking time ``t``: gait advance, foot switch, mode, plan."""

@@ -2,11 +2,19 @@
 
 :class:`TalosPlant` holds the MuJoCo model and data and the Pinocchio model the controller uses on them;
 it knows nothing of walking: it takes joint targets and external wrenches and steps the physics.
+
+A simulation that diverges (a huge push: MuJoCo's accelerations or state not finite or huge) is not
+reset by MuJoCo to the initial pose (its auto-reset is off, since a reset robot would report the
+distance of a fresh start): the plant goes back to the state before the control period that diverged
+and says so in :attr:`TalosPlant.divergence`, which the walk reports as its fall.  MuJoCo's own warning
+handler, which prints the warning and writes ``MUJOCO_LOG.TXT`` in the working directory, is replaced
+by one that keeps a divergence for that report and prints any other warning on stderr.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import sys
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -18,6 +26,22 @@ from humanoid_srf.walking.sensing import Sensors
 
 #: The body a push acts on (the pelvis).
 PUSHED_BODY = "base_link"
+#: MuJoCo's warnings of a diverged simulation.
+DIVERGED = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+)
+#: The last warning MuJoCo gave in this process (:func:`_warning`).
+_last_warning: list[str] = [""]
+
+
+def _warning(message: str) -> None:
+    """MuJoCo's warning handler: keep the message (a divergence becomes the walk's fall reason), and
+    print the others on stderr, not into ``MUJOCO_LOG.TXT``."""
+    _last_warning[0] = message.strip()
+    if "Nan, Inf or huge value" not in message:
+        print(f"MuJoCo warning: {message.strip()}", file=sys.stderr)
 
 
 @dataclass
@@ -43,6 +67,8 @@ class TalosPlant:
     body_names: tuple[str, ...]
     body_ids: np.ndarray
     pushed_body: int
+    #: Why the simulation diverged ("" while it has not): the state is the last one before it.
+    divergence: str = field(default="", init=False)
 
     @classmethod
     def load(cls, control_period: float, errors: ModelErrors | None = None) -> TalosPlant:
@@ -50,6 +76,9 @@ class TalosPlant:
         edit the MuJoCo model only (payload, masses, friction, gains), never the Pinocchio one."""
         robot = load_robot_model()
         mj_model = load_mujoco_model()
+        mj_model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
+        if mujoco.get_mju_user_warning() is not _warning:
+            mujoco.set_mju_user_warning(_warning)
         mj_data = mujoco.MjData(mj_model)
         if errors is not None:
             apply_to_model(mj_model, errors)
@@ -73,10 +102,23 @@ class TalosPlant:
 
     def actuate(self, q_previous: np.ndarray, q: np.ndarray) -> None:
         """One control period: the actuator targets ramp from ``q_previous`` to ``q`` (Pinocchio
-        configurations) over the physics steps, since a jump of one IK step makes torque spikes."""
+        configurations) over the physics steps, since a jump of one IK step makes torque spikes.  A
+        period that diverges is undone (module docstring, :attr:`divergence`)."""
+        data = self.mj_data
+        before = (data.time, data.qpos.copy(), data.qvel.copy(), data.act.copy())
         for ctrl in self.joint_map.interpolated_ctrl(q_previous, q, self.physics_steps):
-            self.mj_data.ctrl[:] = ctrl
-            mujoco.mj_step(self.mj_model, self.mj_data)
+            data.ctrl[:] = ctrl
+            mujoco.mj_step(self.mj_model, data)
+        if not self.divergence and self._diverged():
+            said = _last_warning[0].split(". ")[0] or "a state that is not finite"
+            self.divergence = f"the simulation diverged, MuJoCo: {said}"
+            data.time, data.qpos[:], data.qvel[:], data.act[:] = before
+            mujoco.mj_forward(self.mj_model, data)
+
+    def _diverged(self) -> bool:
+        data = self.mj_data
+        warned = any(data.warning[int(w)].number for w in DIVERGED)
+        return warned or not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all())
 
     def apply_wrench(self, wrench: np.ndarray) -> None:
         """Set the external wrench (6,: force then torque, world frame) on the pushed body."""
