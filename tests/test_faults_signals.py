@@ -229,3 +229,49 @@ def test_a_head_that_accepts_but_never_answers_times_out(tmp_path) -> None:
         f"humanoid-srf: error: --ray: no Ray cluster at {address!r} (it accepts connections but did not "
         "answer within 2 s); start one with `ray start --head`, or give the head's HOST:PORT"
     )
+
+
+# ----------------------------------------------------------------------- a signal while models load
+
+
+def _interrupted_load(*args, **kwargs):
+    """Model loading that receives SIGTERM (a signal acts once MuJoCo's compiler returns)."""
+    os.kill(os.getpid(), signal.SIGTERM)
+    time.sleep(HANG_GUARD)  # the handler raises here
+    raise AssertionError("SIGTERM did not interrupt the loading")
+
+
+@pytest.mark.parametrize(
+    ("target", "recorded"),
+    [
+        ("humanoid_srf.walking.plant.TalosPlant.load", True),
+        ("humanoid_srf.recording.mujoco_meshes.talos_recorder", False),
+    ],
+    ids=["the robot", "the recording's meshes"],
+)
+def test_a_signal_while_the_models_load_still_writes_the_summary(
+    target, recorded, tmp_path, talos_cache, monkeypatch, capsys
+) -> None:
+    """The same summary shape as any interrupted walk: ``"interrupted": true``, 0 s walked; exit 143;
+    the recording, when it was started, closed and complete; no temporary file."""
+    monkeypatch.setattr(target, _interrupted_load)
+    args = [
+        "walk",
+        "--duration",
+        "1",
+        "--out",
+        str(tmp_path / "w.rrd"),
+        "--summary",
+        str(tmp_path / "w.json"),
+    ]
+    code = main([*args, "--cache-dir", str(talos_cache)])
+    out, err = capsys.readouterr()
+    assert code == 143, err
+    assert err.strip().splitlines()[-1] == "humanoid-srf: terminated"
+    summary = json.loads((tmp_path / "w.json").read_text())
+    assert summary["interrupted"] is True and summary["duration_s"] == 0.0 and summary["steps"] == 0
+    assert "interrupted at 0.0 s" in out
+    assert (tmp_path / "w.rrd").exists() == recorded
+    if recorded:
+        assert (tmp_path / "w.rrd").read_bytes().startswith(b"RRF2")
+    assert not [p for p in tmp_path.iterdir() if atomic_io.PARTIAL_SUFFIX in p.name]

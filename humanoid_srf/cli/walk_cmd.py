@@ -142,7 +142,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
         certified_turning,
         require_certificate,
     )
-    from humanoid_srf.walking.loop import WalkSettings, walk
+    from humanoid_srf.walking.loop import WalkSettings, WalkSummary, walk
 
     config = config_from_arguments(args)
     check_output(args.out, ".rrd", "--out")
@@ -180,6 +180,8 @@ def cmd_walk(args: argparse.Namespace) -> int:
             recorder = talos_recorder(recording.path, verdict.markdown())
         sink = None if recorder is None else recorder.add
         summary = walk(config, settings, sink, progress, certificate=verdict, turning_certified=theta)
+    except KeyboardInterrupt:  # while the recording's meshes load: no recording, the summary all the same
+        summary = WalkSummary.not_started()
     except (RobotDataNotFoundError, FileNotFoundError) as error:
         raise ConfigError("model", str(error)) from None
     finally:

@@ -55,12 +55,17 @@ def walk(
     This function does not certify: the gate that refuses uncertified parameters is
     :func:`humanoid_srf.walking.gate.certified_walk`, which passes its ``certificate`` on; the summary's
     ``certificate_holds`` is True only when a holding certificate was passed and, once a step turned,
-    ``turning_certified`` (Theta, from the gate's certificate of turning) covers its increments.
+    ``turning_certified`` (Theta, from the gate's certificate of turning) covers its increments.  An
+    interrupt (``KeyboardInterrupt``) stops the walk with its summary so far, ``interrupted`` set
+    (:meth:`WalkSummary.not_started` when it came while the models loaded).
     """
     settings.validate(config)
     envelope = command_envelope(config)
-    plant = TalosPlant.load(1.0 / settings.ik_rate, settings.model_errors)
-    controller = WalkingController(config, settings, plant, sink, envelope)
+    try:
+        plant = TalosPlant.load(1.0 / settings.ik_rate, settings.model_errors)
+        controller = WalkingController(config, settings, plant, sink, envelope)
+    except KeyboardInterrupt:  # while the models load: nothing walked, the summary all the same
+        return WalkSummary.not_started()
     if controller.command_clipped and progress:
         walked = ", ".join(f"({e.vx:.3f}, {e.vy:.3f})" for e in controller.timeline.entries)
         progress(

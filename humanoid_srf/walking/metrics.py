@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import MISSING, asdict, dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -113,6 +113,14 @@ class WalkSummary:
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
+
+    @classmethod
+    def not_started(cls) -> WalkSummary:
+        """The summary of a walk interrupted before its first tick (while the models load): the same
+        fields, nothing walked, ``interrupted`` set."""
+        zero = {"bool": False, "str": "", "int": 0, "float": 0.0}
+        required = [f for f in fields(cls) if f.default is MISSING and f.default_factory is MISSING]
+        return cls(**{f.name: zero[str(f.type)] for f in required}, interrupted=True)
 
 
 def _per_axis(errors: list[np.ndarray], statistic: Callable[..., np.ndarray]) -> dict[str, list[float]]:
