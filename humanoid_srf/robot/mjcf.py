@@ -24,6 +24,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.robot.constants import SOLE_CENTER_X, SOLE_HALF_LENGTH, SOLE_HALF_THICKNESS, SOLE_HALF_WIDTH
 from humanoid_srf.robot.paths import RobotDataNotFoundError, robots_dir, talos_srdf, talos_urdf
 from humanoid_srf.robot.srdf import read_group_state
@@ -168,9 +169,9 @@ def generate_xml(gains: ActuatorGains | None = None) -> str:
 
 
 def write_xml(path: Path = DEFAULT_MJCF_PATH, gains: ActuatorGains | None = None) -> Path:
-    """Generate the MJCF and write it to ``path``."""
+    """Generate the MJCF and write it to ``path`` (atomically)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(generate_xml(gains))
+    atomic_write_text(path, generate_xml(gains))
     return path
 
 
