@@ -382,13 +382,19 @@ def main_cli() -> int:
     start = time.perf_counter()
     report = fuzz(args.files, args.seed, args.walks, args.timeout, args.keep)
     print(f"{args.files} files, seed {args.seed}, {time.perf_counter() - start:.0f} s")
+    return print_report(report)
+
+
+def print_report(report: Report) -> int:
+    """The table of a fuzz run (runs and exit codes per command, the reasons of exit 1, every
+    problem); returns the exit code of the run: 1 when there was a problem."""
     for command, counts in report.codes.items():
         runs = sum(counts.values())
         by_code = ", ".join(f"exit {k}: {v}" for k, v in sorted(counts.items()))
-        print(f"  {command:<7} {runs:4d} runs ({report.seconds[command]:.0f} s): {by_code}")
+        print(f"  {command:<9} {runs:4d} runs ({report.seconds[command]:.0f} s): {by_code}")
         if command in report.reasons:
             why = ", ".join(f"{k} {v}" for k, v in report.reasons[command].most_common())
-            print(f"          exit 1: {why}")
+            print(f"            exit 1: {why}")
     print(
         f"  problems (tracebacks, internal errors, timeouts, exit 2 without one line): {len(report.problems)}"
     )

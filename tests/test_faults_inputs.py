@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import sys
 import tracemalloc
 from pathlib import Path
 
@@ -24,6 +25,7 @@ from humanoid_srf.walking import gate
 from humanoid_srf.walking.commands import MAX_TIMELINE_BYTES, MAX_TIMELINE_ENTRIES, CommandTimeline
 
 LINUX_PROC = Path("/proc/self").is_dir()
+REPO = Path(__file__).resolve().parent.parent
 TIMELINE = "time,vx,vy\n0,0.1,0\n2,0.2,0.05\n"
 
 # ------------------------------------------------------------------------------------- bounded reads
@@ -275,3 +277,19 @@ def test_a_giant_push_is_a_fall_of_a_diverged_simulation(tmp_path, talos_cache, 
     assert 2.0 <= summary["duration_s"] <= 2.1
     assert "WARNING" not in err and "WARNING" not in out
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.json"]  # no MUJOCO_LOG.TXT
+
+
+# -------------------------------------------------------------------------------------------- the fuzz
+
+
+def test_a_small_fuzz_run_of_the_input_readers_has_no_traceback(tmp_path, talos_cache) -> None:
+    """30 seeded timelines and damaged campaign copies through ``walk`` and ``campaign --resume``
+    (the full run is ``benchmarks/fuzz_inputs.py --files 500``)."""
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    try:
+        import fuzz_inputs
+    finally:
+        sys.path.pop(0)
+    report = fuzz_inputs.fuzz(30, 0, 120, tmp_path, talos_cache)
+    assert not report.problems, report.problems
+    assert report.codes["timeline"]["2"] >= 5 and report.codes["campaign"]["0"] >= 3
