@@ -102,8 +102,11 @@ def _mutate_csv(rows: list[list[str]], rng: np.random.Generator) -> str:
         return "columns reordered"
     if op == 4 and body:
         row = body[int(rng.integers(len(body)))]
-        (row.pop if rng.random() < 0.5 else row.append)(*(() if rng.random() < 0.5 else ("1",)))
-        return "a row with a cell more or less"
+        if rng.random() < 0.5:
+            row.pop()
+            return "a row with a cell less"
+        row.append("1")
+        return "a row with a cell more"
     if op == 5 and body:
         rows.insert(int(rng.integers(1, len(rows) + 1)), list(body[int(rng.integers(len(body)))]))
         return "a row duplicated (a repeated time)"
