@@ -115,6 +115,11 @@ def test_a_torn_last_row_is_dropped(tmp_path):
     assert rows.dropped == ["line 2: not JSON (column 13: Unterminated string starting at); cut short"]
     mc.keep_valid_rows(path, rows)
     assert path.read_text() == '{"case_id": "c00000", "error": "boom"}\n'
+    path.write_text('{"case_id": "c00000", "error": "boom"}\n{"case_id": "c00001", "error": "boom"}')
+    rows = mc.read_rows(path)  # a whole last row without its end of line: kept, the end of line added
+    assert list(rows.by_id) == ["c00000", "c00001"] and not rows.dropped
+    mc.keep_valid_rows(path, rows)
+    assert path.read_text().endswith('"boom"}\n') and len(path.read_text().splitlines()) == 2
 
 
 def test_wilson_interval_by_hand():

@@ -201,11 +201,14 @@ class Rows:
         by_id: the valid rows by case id (the last one of an id wins).
         lines: the valid lines, in the file's order (each with its end of line).
         dropped: one ``"line N: why"`` per line that is not a valid row of this campaign.
+        rewrite: the file must be rewritten with :attr:`lines` before rows are appended (a line
+            was dropped, or the last one lacks its end of line).
     """
 
     by_id: dict[str, dict[str, Any]]
     lines: list[bytes]
     dropped: list[str]
+    rewrite: bool = False
 
 
 def read_rows(path: Path, cases: Iterable[MonteCarloCase] = ()) -> Rows:
@@ -225,6 +228,7 @@ def read_rows(path: Path, cases: Iterable[MonteCarloCase] = ()) -> Rows:
         row, problem = _parse_row(line)
         if not problem:
             problem = row_problem(row, expected.get(row["case_id"]))
+        rows.rewrite |= bool(problem) or not line.ended
         if problem:
             rows.dropped.append(f"line {line.number}: {problem}")
             continue
@@ -282,9 +286,10 @@ def row_problem(row: dict[str, Any], case: MonteCarloCase | None = None) -> str:
 
 
 def keep_valid_rows(path: Path, rows: Rows) -> None:
-    """Rewrite ``path`` (atomically) with the valid lines of ``rows`` alone when some were dropped, so
-    that the rows appended next follow whole lines."""
-    if rows.dropped:
+    """Rewrite ``path`` (atomically) with the valid lines of ``rows`` alone when some were dropped or
+    the last one lacks its end of line (:attr:`Rows.rewrite`), so that the rows appended next follow
+    whole lines."""
+    if rows.rewrite:
         with atomic_open(path, "wb") as fh:
             fh.writelines(rows.lines)
 
