@@ -68,9 +68,10 @@ def _default_signals() -> None:
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
-def _start(args: list[str], cwd: Path) -> subprocess.Popen[str]:
+def _start(python_args: list[str], cwd: Path) -> subprocess.Popen[str]:
+    """``python PYTHON_ARGS`` in ``cwd``, with this checkout on the path and the default signals."""
     return subprocess.Popen(
-        [sys.executable, "-m", "humanoid_srf.cli", *args],
+        [sys.executable, *python_args],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -130,7 +131,7 @@ def test_sigterm_with_two_workers_stops_them_and_keeps_the_finished_cases(tmp_pa
     """``pushes --workers 2`` (it took 34-41 s after SIGTERM and wrote nothing)."""
     out = tmp_path / "out"
     args = [*_CHEAP_PUSHES, "--workers", "2", "--out", str(out), "--cache-dir", str(talos_cache)]
-    _check_interrupted_pushes(_start(args, tmp_path), out)
+    _check_interrupted_pushes(_start(["-m", "humanoid_srf.cli", *args], tmp_path), out)
 
 
 @needs_ray
@@ -143,16 +144,7 @@ def test_sigterm_on_ray_cancels_the_tasks_and_keeps_the_finished_cases(tmp_path,
         "import sys\nfrom humanoid_srf.cli import main\nfrom humanoid_srf.executor import RayEngine, "
         f"connect_ray\nconnect_ray(RayEngine(num_cpus=2))\nsys.exit(main({args!r}))"
     )
-    process = subprocess.Popen(
-        [sys.executable, "-c", script],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        cwd=tmp_path,
-        env=_environment(),
-        preexec_fn=_default_signals,
-    )
-    _check_interrupted_pushes(process, out)
+    _check_interrupted_pushes(_start(["-c", script], tmp_path), out)
 
 
 # ------------------------------------------------------------------------------- --ray, nothing there

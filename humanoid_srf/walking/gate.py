@@ -164,7 +164,8 @@ def _load_key(cache_dir: Path, create: bool) -> tuple[bytes | None, str]:
             pass  # created concurrently: read it below
         except OSError as error:
             reason = error.strerror or error
-            return None, f"cannot create its key {str(path)!r}: {reason}; make it writable, or {_OTHER_DIR}"
+            fix = f"make {str(cache_dir)!r} writable, or {_OTHER_DIR}"
+            return None, f"cannot create its key {str(path)!r}: {reason}; {fix}"
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
         with os.fdopen(fd, "rb") as fh:
