@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -41,6 +43,29 @@ def dies(case: Case) -> int:
 
 
 CASES = [Case(f"c{i}", seed=1000 + i) for i in range(6)]
+
+
+@dataclass(frozen=True)
+class Slow:
+    """A case that writes its worker's pid into ``folder``, then sleeps ``sleep`` seconds."""
+
+    case_id: str
+    folder: str
+    sleep: float
+
+
+def pid_then_sleep(case: Slow) -> int:
+    Path(case.folder, f"{case.case_id}.pid").write_text(str(os.getpid()))
+    time.sleep(case.sleep)
+    return os.getpid()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
 
 
 def _values(pairs) -> dict[str, float]:
@@ -86,6 +111,27 @@ def test_a_dead_worker_is_a_failure_and_the_run_ends():
     assert set(results) == {"dies", "a", "b"}
     assert isinstance(results["dies"], CaseFailure)
     assert "BrokenProcessPool" in results["dies"].error
+
+
+def test_closing_the_stream_early_stops_the_running_workers(tmp_path):
+    """An interrupt (or a ``break``) while a case runs in a worker: the worker is terminated, not
+    waited for (SIGTERM to ``pushes --workers 2`` took 34-41 s to act); the timeouts are hang guards."""
+    cases = [Slow("fast", str(tmp_path), 0.0), Slow("slow", str(tmp_path), 600.0)]
+    stream = run_cases(pid_then_sleep, cases, workers=2)
+    case, _ = next(stream)
+    assert case.case_id == "fast"
+    deadline = time.monotonic() + 60
+    while not (tmp_path / "slow.pid").exists():
+        assert time.monotonic() < deadline, "the slow case never started"
+        time.sleep(0.05)
+    closer = threading.Thread(target=stream.close, daemon=True)
+    closer.start()
+    closer.join(60)
+    assert not closer.is_alive(), "closing waited for the running case"
+    pid = int((tmp_path / "slow.pid").read_text())
+    while _alive(pid):
+        assert time.monotonic() < deadline + 60, f"worker {pid} still runs"
+        time.sleep(0.05)
 
 
 def test_bad_arguments_are_refused_before_running():

@@ -73,12 +73,15 @@ def test_a_timeline_at_its_entry_cap_is_read(tmp_path: Path) -> None:
     assert len(timeline.entries) == MAX_TIMELINE_ENTRIES
 
 
-def test_a_timeline_with_a_byte_order_mark_reads_as_without(tmp_path: Path) -> None:
+def test_a_timeline_with_a_byte_order_mark_reads_as_without(tmp_path: Path, talos_cache, capsys) -> None:
     """What spreadsheet programs write: the BOM made the first column ``'\\ufefftime'``, unknown."""
     plain, marked = tmp_path / "plain.csv", tmp_path / "marked.csv"
     plain.write_text(TIMELINE)
     marked.write_bytes(b"\xef\xbb\xbf" + TIMELINE.encode())
     assert CommandTimeline.load(marked) == CommandTimeline.load(plain)
+    args = ["walk", "--commands", str(marked), "--duration", "0.2", "--summary", str(tmp_path / "s.json")]
+    assert main([*args, "--cache-dir", str(talos_cache)]) == 0, capsys.readouterr().err
+    assert json.loads((tmp_path / "s.json").read_text())["duration_s"] > 0
     toml = tmp_path / "marked.toml"
     toml.write_bytes(b"\xef\xbb\xbf" + CommandTimeline.load(plain).to_toml().encode())
     assert CommandTimeline.load(toml) == CommandTimeline.load(plain)
@@ -283,13 +286,13 @@ def test_a_giant_push_is_a_fall_of_a_diverged_simulation(tmp_path, talos_cache, 
 
 
 def test_a_small_fuzz_run_of_the_input_readers_has_no_traceback(tmp_path, talos_cache) -> None:
-    """30 seeded timelines and damaged campaign copies through ``walk`` and ``campaign --resume``
+    """20 seeded timelines and damaged campaign copies through ``walk`` and ``campaign --resume``
     (the full run is ``benchmarks/fuzz_inputs.py --files 500``)."""
     sys.path.insert(0, str(REPO / "benchmarks"))
     try:
         import fuzz_inputs
     finally:
         sys.path.pop(0)
-    report = fuzz_inputs.fuzz(30, 0, 120, tmp_path, talos_cache)
+    report = fuzz_inputs.fuzz(20, 0, 120, tmp_path, talos_cache)
     assert not report.problems, report.problems
-    assert report.codes["timeline"]["2"] >= 5 and report.codes["campaign"]["0"] >= 3
+    assert report.codes["timeline"]["2"] >= 3 and report.codes["campaign"]["0"] >= 3

@@ -127,8 +127,39 @@ def _check_interrupted_pushes(process: subprocess.Popen[str], out: Path) -> None
     assert not [p for p in out.parent.rglob("*") if atomic_io.PARTIAL_SUFFIX in p.name]
 
 
+def test_an_interrupt_keeps_the_push_cases_that_finished(tmp_path, talos_cache, monkeypatch, capsys) -> None:
+    """SIGTERM while the second of three cases runs: the first is kept (table, ``pushes.json`` with
+    ``"interrupted": true``, the others listed as not run), exit 143.  In this process, with walks of
+    no physics; the same with real walks on two workers and on Ray below (slow)."""
+    from humanoid_srf.campaigns import pushes
+
+    def run(case):
+        if case.case_id.startswith("d0:"):
+            return pushes.PushResult(
+                case.case_id, case.direction_deg, case.phase, case.push_time_s, 20.0, 21.0, "x", 2
+            )
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(HANG_GUARD)  # the handler raises here
+        raise AssertionError("SIGTERM did not interrupt the case")
+
+    monkeypatch.setattr(pushes, "survives", lambda case, impulse: (True, ""))  # the baseline walk
+    monkeypatch.setattr(pushes, "run_push_case", run)
+    out = tmp_path / "out"
+    args = ["pushes", "--directions", "3", "--phases", "1", "--workers", "1", "--out", str(out)]
+    assert main([*args, "--cache-dir", str(talos_cache)]) == 143
+    captured = capsys.readouterr()
+    assert captured.err.strip().splitlines()[-1] == "humanoid-srf: terminated"
+    assert "interrupted: 2 case(s) not run, 1 finished and kept" in captured.out
+    data = json.loads((out / "pushes.json").read_text())
+    assert data["interrupted"] is True and [c["max_impulse_Ns"] for c in data["cases"]] == [20.0]
+    assert [n["direction_deg"] for n in data["not_run"]] == [120.0, 240.0]
+    assert (out / "pushes.csv").is_file()
+    assert not [p for p in tmp_path.rglob("*") if atomic_io.PARTIAL_SUFFIX in p.name]
+
+
+@pytest.mark.slow
 def test_sigterm_with_two_workers_stops_them_and_keeps_the_finished_cases(tmp_path, talos_cache) -> None:
-    """``pushes --workers 2`` (it took 34-41 s after SIGTERM and wrote nothing)."""
+    """``pushes --workers 2`` with real walks (it took 34-41 s after SIGTERM and wrote nothing)."""
     out = tmp_path / "out"
     args = [*_CHEAP_PUSHES, "--workers", "2", "--out", str(out), "--cache-dir", str(talos_cache)]
     _check_interrupted_pushes(_start(["-m", "humanoid_srf.cli", *args], tmp_path), out)
@@ -188,22 +219,29 @@ def _run_with_guard(script: str, tmp_path: Path) -> subprocess.CompletedProcess[
 
 
 @needs_ray
-@pytest.mark.parametrize("address", ["127.0.0.1:1", "[::1]:1"])
-def test_nothing_listening_at_the_ray_address_is_exit_2(address, tmp_path) -> None:
-    """Ray itself retries for minutes (a signal took 23-26 s to act): refused, exit 2, one line."""
-    args = ["campaign", "--ray", address, "--cases", "2", "--duration", "1", "--out", "M"]
-    done = _run_with_guard(
-        f"import sys\nfrom humanoid_srf.cli import main\nsys.exit(main({args!r}))", tmp_path
+def test_nothing_listening_at_the_ray_address_is_exit_2(tmp_path) -> None:
+    """``127.0.0.1:1`` and ``[::1]:1``: Ray itself retries for minutes (a signal took 23-26 s to act);
+    refused, exit 2, one line each, nothing written (both in one child process: Ray imports once)."""
+    addresses = ["127.0.0.1:1", "[::1]:1"]
+    script = (
+        "import sys\nfrom humanoid_srf.cli import main\n"
+        f"for address in {addresses!r}:\n"
+        "    args = ['campaign', '--ray', address, '--cases', '2', '--duration', '1', '--out', 'M']\n"
+        "    print(main(args), flush=True)\n"
     )
-    assert done.returncode == 2, done.stderr
-    assert done.stderr.startswith(f"humanoid-srf: error: --ray: no Ray cluster at {address!r} (")
-    assert len(done.stderr.strip().splitlines()) == 1 and not (tmp_path / "M").exists()
+    done = _run_with_guard(script, tmp_path)
+    assert done.stdout.split() == ["2", "2"], done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 2, done.stderr
+    for address, line in zip(addresses, lines, strict=True):
+        assert line.startswith(f"humanoid-srf: error: --ray: no Ray cluster at {address!r} (")
+    assert not (tmp_path / "M").exists()
 
 
 @needs_ray
 def test_a_head_that_accepts_but_never_answers_times_out(tmp_path) -> None:
     """A port that accepts connections and says nothing (not a Ray head): Ray's retries are cut at
-    ``RAY_CONNECT_TIMEOUT_S`` (2 s here), one line, exit 2; Ray's own retry lines are not shown."""
+    ``RAY_CONNECT_TIMEOUT_S`` (1 s here), one line, exit 2; Ray's own retry lines are not shown."""
     import socket
 
     with socket.socket() as silent:
@@ -213,13 +251,13 @@ def test_a_head_that_accepts_but_never_answers_times_out(tmp_path) -> None:
         args = ["campaign", "--ray", address, "--cases", "2", "--duration", "1", "--out", "M"]
         script = (
             "import sys\nfrom humanoid_srf import executor\nfrom humanoid_srf.cli import main\n"
-            f"executor.RAY_CONNECT_TIMEOUT_S = 2.0\nsys.exit(main({args!r}))"
+            f"executor.RAY_CONNECT_TIMEOUT_S = 1.0\nsys.exit(main({args!r}))"
         )
         done = _run_with_guard(script, tmp_path)
     assert done.returncode == 2, done.stderr
     assert done.stderr.strip() == (
         f"humanoid-srf: error: --ray: no Ray cluster at {address!r} (it accepts connections but did not "
-        "answer within 2 s); start one with `ray start --head`, or give the head's HOST:PORT"
+        "answer within 1 s); start one with `ray start --head`, or give the head's HOST:PORT"
     )
 
 

@@ -171,8 +171,13 @@ def register(subparsers: Subparsers) -> None:
         "--out",
         type=Path,
         default=DEFAULT_OUT,
-        help="directory of cases.jsonl and summary.json (default campaign)",
+        help="directory of cases.jsonl and summary.json (default campaign); locked while the campaign runs: "
+        "a second campaign into it is refused",
     )
-    p.add_argument("--resume", action="store_true", help="skip the cases already finished in --out")
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="skip the cases already finished in --out (valid rows kept, every other line dropped and said)",
+    )
     add_cache_arguments(p)
     p.set_defaults(func=cmd_campaign)

@@ -172,6 +172,10 @@ def register(subparsers: Subparsers) -> None:
         "--max-impulse", type=float, default=256.0, help="largest impulse tried [N s] (default 256)"
     )
     add_engine_arguments(p)
-    p.add_argument("--out", type=Path, help="directory for pushes.json, pushes.csv and pushes.png")
+    p.add_argument(
+        "--out",
+        type=Path,
+        help="directory for pushes.json, pushes.csv and pushes.png; locked while the campaign runs",
+    )
     add_cache_arguments(p)
     p.set_defaults(func=cmd_pushes)
