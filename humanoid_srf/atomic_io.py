@@ -352,8 +352,8 @@ def locked_directory(path: str | Path) -> Iterator[Path]:
     try:
         yield directory
     finally:
-        if created and {p.name for p in directory.iterdir()} <= {LOCK_NAME}:
-            with contextlib.suppress(OSError):
+        with contextlib.suppress(OSError):  # the directory may be gone already
+            if created and {p.name for p in directory.iterdir()} <= {LOCK_NAME}:
                 os.unlink(directory / LOCK_NAME)
                 os.rmdir(directory)
         if fd is not None:
