@@ -169,6 +169,23 @@ def _campaign(out: Path, seed: int, cache: Path) -> list[str]:
     return ["campaign", *args, "--out", str(out), "--cache-dir", str(cache)]
 
 
+@pytest.mark.parametrize("command", ["campaign", "pushes"])
+def test_a_directory_in_use_is_refused_before_any_work(command, tmp_path: Path, capsys) -> None:
+    """Another run holds ``--out``: exit 2, one line naming ``--out`` and the holder, nothing written
+    (in this process; two real campaigns below)."""
+    out = tmp_path / "M"
+    args = ["--cases", "3"] if command == "campaign" else ["--directions", "1", "--phases", "1"]
+    with atomic_io.locked_directory(out):
+        assert main([command, *args, "--workers", "1", "--out", str(out), "--no-cache"]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == (
+        f"humanoid-srf: error: --out: {str(out)!r} is in use by another run (process {os.getpid()}): wait "
+        "for it to end, or choose another directory"
+    )
+    assert not out.exists()  # the holder created it, left it empty: removed
+
+
+@pytest.mark.slow
 def test_two_campaigns_into_one_directory_do_not_mix(tmp_path: Path, talos_cache: Path, capsys) -> None:
     """While a campaign runs in ``M`` (certified, its three cases to walk), another one into ``M``
     exits 2 at once with one line naming ``--out`` and the lock, and writes nothing; the first one's

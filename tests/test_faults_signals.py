@@ -239,6 +239,7 @@ def test_nothing_listening_at_the_ray_address_is_exit_2(tmp_path) -> None:
 
 
 @needs_ray
+@pytest.mark.slow
 def test_a_head_that_accepts_but_never_answers_times_out(tmp_path) -> None:
     """A port that accepts connections and says nothing (not a Ray head): Ray's retries are cut at
     ``RAY_CONNECT_TIMEOUT_S`` (1 s here), one line, exit 2; Ray's own retry lines are not shown."""
