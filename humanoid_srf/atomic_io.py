@@ -43,7 +43,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
 
-from humanoid_srf.errors import HumanoidSRFError
+from humanoid_srf.errors import HumanoidSRFError, PathError
 
 try:
     import fcntl
@@ -56,13 +56,8 @@ PARTIAL_SUFFIX = ".partial"
 LOCK_NAME = ".lock"
 
 
-class OutputPathError(HumanoidSRFError, ValueError):
+class OutputPathError(PathError, ValueError):
     """An output path that cannot be written; the message says why (and names the path)."""
-
-    def __init__(self, path: str | Path, reason: str) -> None:
-        super().__init__(reason)
-        self.path = Path(path)
-        self.reason = reason
 
 
 class OutputBusyError(OutputPathError):

@@ -10,9 +10,22 @@ The concrete errors live next to the code that raises them (``ConfigError`` in
 
 from __future__ import annotations
 
+from pathlib import Path
+
 
 class HumanoidSRFError(Exception):
     """Root of every error raised on purpose by :mod:`humanoid_srf`."""
 
 
-__all__ = ["HumanoidSRFError"]
+class PathError(HumanoidSRFError):
+    """An error about one file or directory: ``path``, and ``reason``, one line that names it
+    (the root of :class:`~humanoid_srf.atomic_io.OutputPathError` and
+    :class:`~humanoid_srf.input_io.InputFileError`)."""
+
+    def __init__(self, path: str | Path, reason: str) -> None:
+        super().__init__(reason)
+        self.path = Path(path)
+        self.reason = reason
+
+
+__all__ = ["HumanoidSRFError", "PathError"]

@@ -19,7 +19,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-from humanoid_srf.errors import HumanoidSRFError
+from humanoid_srf.errors import PathError
 
 #: The UTF-8 byte-order mark.
 BOM = b"\xef\xbb\xbf"
@@ -27,13 +27,8 @@ BOM = b"\xef\xbb\xbf"
 _CHUNK = 1 << 16
 
 
-class InputFileError(HumanoidSRFError, ValueError):
+class InputFileError(PathError, ValueError):
     """An input file that cannot be read as asked; ``reason`` says why and names the file."""
-
-    def __init__(self, path: str | Path, reason: str) -> None:
-        super().__init__(reason)
-        self.path = Path(path)
-        self.reason = reason
 
 
 class InputTooLargeError(InputFileError):
