@@ -59,6 +59,7 @@ nav:
   - The robot:
       - Walking: walking.md
       - Campaigns and Ray: campaigns.md
+      - Faults and hostile input: faults.md
       - Benchmarks: benchmarks.md
   - Reference:
       - Command line: reference/cli.md

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 from humanoid_srf.atomic_io import atomic_directory
 from humanoid_srf.cli.common import (
     EXIT_FAIL,
+    EXIT_INTERRUPTED,
     EXIT_OK,
     NO_MATPLOTLIB,
     CommandError,
@@ -27,8 +28,10 @@ from humanoid_srf.cli.common import (
     counting,
     describe_engine,
     engine_from_arguments,
+    locked_output_dir,
     messages,
     progress_bar,
+    signals,
 )
 from humanoid_srf.params import ConfigError
 
@@ -103,7 +106,10 @@ def _write(result: PushCampaignResult, out: Path) -> None:
 
 def cmd_pushes(args: argparse.Namespace) -> int:
     """Certify, run the campaign, print the table, write the outputs; exit 0 when every case ran, 1
-    when the certificate is refused or a case failed (an error, not a fall)."""
+    when the certificate is refused or a case failed (an error, not a fall).  ``--out`` is locked for
+    the whole run (a second campaign into it is refused, exit 2).  Interrupted (SIGINT, SIGTERM) while
+    the cases run: the running cases are stopped, the finished ones printed and written
+    (``"interrupted": true``), exit 130 / 143."""
     from humanoid_srf.campaigns.pushes import CampaignError, PushCampaign, run_campaign, table
     from humanoid_srf.walking.gate import CertificateRefusedError, require_certificate
 
@@ -121,25 +127,30 @@ def cmd_pushes(args: argparse.Namespace) -> int:
         start_impulse=args.start_impulse,
         max_impulse=args.max_impulse,
     ).validate(config)
-    cache = cache_from_arguments(args)
-    try:
-        require_certificate(config, cache, messages(args))
-    except CertificateRefusedError as refused:
-        raise CommandError(str(refused), EXIT_FAIL) from None
-    total = campaign.directions * campaign.phases
-    with progress_bar(args, total, "pushes", "cases") as bar:
-        bar.note(
-            f"push campaign: {campaign.directions} directions x {campaign.phases} phases = {total} cases "
-            f"on {describe_engine(engine)}",
-            indent=False,
-        )
+    with locked_output_dir(args.out, "--out"):
+        cache = cache_from_arguments(args)
         try:
-            result = run_campaign(config, campaign, workers=engine, progress=counting(bar, _case_line))
-        except CampaignError as error:
-            raise CommandError(str(error), EXIT_FAIL) from None
-    print(table(result))
-    if args.out is not None:
-        _write(result, args.out)
+            require_certificate(config, cache, messages(args))
+        except CertificateRefusedError as refused:
+            raise CommandError(str(refused), EXIT_FAIL) from None
+        total = campaign.directions * campaign.phases
+        with progress_bar(args, total, "pushes", "cases") as bar:
+            bar.note(
+                f"push campaign: {campaign.directions} directions x {campaign.phases} phases = {total} "
+                f"cases on {describe_engine(engine)}",
+                indent=False,
+            )
+            try:
+                result = run_campaign(config, campaign, workers=engine, progress=counting(bar, _case_line))
+            except CampaignError as error:
+                raise CommandError(str(error), EXIT_FAIL) from None
+        if result.interrupted:  # the finished cases are written; a second signal waits for them
+            signals.defer()
+        print(table(result))
+        if args.out is not None:
+            _write(result, args.out)
+    if result.interrupted:  # main reports the signal: 130 SIGINT, 143 SIGTERM
+        return EXIT_INTERRUPTED
     return EXIT_FAIL if result.failures else EXIT_OK
 
 
@@ -168,7 +179,11 @@ def register(subparsers: Subparsers) -> None:
         "--max-impulse", type=float, default=256.0, help="largest impulse tried [N s] (default 256)"
     )
     add_engine_arguments(p)
-    p.add_argument("--out", type=Path, help="directory for pushes.json, pushes.csv and pushes.png")
+    p.add_argument(
+        "--out",
+        type=Path,
+        help="directory for pushes.json, pushes.csv and pushes.png; locked while the campaign runs",
+    )
     add_cache_arguments(p)
     add_progress_arguments(p)
     p.set_defaults(func=cmd_pushes)

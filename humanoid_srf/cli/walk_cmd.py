@@ -149,7 +149,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
         certified_turning,
         require_certificate,
     )
-    from humanoid_srf.walking.loop import WalkSettings, walk
+    from humanoid_srf.walking.loop import WalkSettings, WalkSummary, walk
 
     config = config_from_arguments(args)
     check_output(args.out, ".rrd", "--out")
@@ -192,6 +192,8 @@ def cmd_walk(args: argparse.Namespace) -> int:
             summary = walk(
                 config, settings, sink, bar.note, verdict, turning_certified=theta, clock=bar.advance_to
             )
+    except KeyboardInterrupt:  # while the recording's meshes load: no recording, the summary all the same
+        summary = WalkSummary.not_started()
     except (RobotDataNotFoundError, FileNotFoundError) as error:
         raise ConfigError("model", str(error)) from None
     finally:
