@@ -76,12 +76,14 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: a behaviour change: re-record them in the same commit and say so (the values of earlier versions of
 #: the controller are in CHANGELOG.md).
 GOLDEN_4S = {
-    "distance_m": (1.0191530, 1e-3),
-    "lateral_m": (-0.0308169, 1e-3),
-    "cop_tracking_median_m": (0.0138622, 1e-4),
-    "cop_tracking_p95_m": (0.0301828, 1e-4),
-    "max_com_error_m": (0.0028605, 1e-4),
-    "final_com_speed_mps": (0.4250111, 1e-3),
+    "distance_m": (1.0180446, 1e-3),
+    "lateral_m": (-0.0271239, 1e-3),
+    "cop_tracking_median_m": (0.0343399, 1e-4),
+    "cop_tracking_p95_m": (0.0621343, 1e-4),
+    "tracked_cop_median_m": (0.0112849, 1e-4),
+    "tracked_cop_p95_m": (0.0270878, 1e-4),
+    "max_com_error_m": (0.0024298, 1e-4),
+    "final_com_speed_mps": (0.4338492, 1e-3),
 }
 
 
@@ -116,15 +118,24 @@ def test_the_stabilizer_reduces_the_cop_tracking_error(short_walk) -> None:
 
 def test_the_foot_cop_admittance_reduces_the_cop_tracking_error(short_walk) -> None:
     """Same 4 s walk without the foot-CoP admittance (damping and compliance off, the rest of the
-    stabilizer on): the CoP misses the plan's by more (recorded: 28.4 against 14.5 mm median, 71.7
-    against 31.0 mm p95), and so does the DCM."""
+    stabilizer on): the CoP misses the ZMP the stabilizer tracks by more, and the DCM its reference."""
     stabilized, _, _ = short_walk
     gains = StabilizerGains(cop_admittance=0.0, cop_compliance=0.0)
     without = walk(talos(), WalkSettings(duration=4.0, stabilizer=gains))
     assert not without.fell
-    assert stabilized.cop_tracking_median_m < 0.7 * without.cop_tracking_median_m
-    assert stabilized.cop_tracking_p95_m < 0.7 * without.cop_tracking_p95_m
+    assert stabilized.tracked_cop_median_m < 0.7 * without.tracked_cop_median_m
+    assert stabilized.tracked_cop_p95_m < 0.7 * without.tracked_cop_p95_m
     assert stabilized.dcm_tracking_median_m < without.dcm_tracking_median_m
+
+
+def test_the_angular_momentum_shift_shrinks_the_forward_one_step_error(short_walk) -> None:
+    """Same 4 s walk without the angular-momentum shift: the CoM leaves the LIPM's prediction by more
+    along x (the swing leg's momentum), the phase-locked error robust SRF has to cover."""
+    shifted, _, _ = short_walk
+    without = walk(talos(), WalkSettings(duration=4.0, stabilizer=StabilizerGains(angular_momentum=0.0)))
+    assert not without.fell
+    assert shifted.disturbance_max["x"][1] < 0.75 * without.disturbance_max["x"][1]
+    assert shifted.tracked_cop_median_m < without.tracked_cop_median_m
 
 
 def test_open_loop_plans_from_its_own_prediction() -> None:

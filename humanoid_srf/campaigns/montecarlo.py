@@ -415,6 +415,31 @@ def _severity(row: dict[str, Any]) -> tuple[Any, ...]:
     )
 
 
+def coverage_summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """How many cases the robust certificate covered: the cases (falls included) whose every walking
+    sample's one-step error stayed inside D, their share with its 95 % Wilson interval, the samples
+    outside per coordinate summed over the cases, and the coordinate most often outside
+    (:mod:`humanoid_srf.walking.coverage`)."""
+    inside = [r["summary"].get("samples_outside_disturbance", 0) == 0 for r in rows]
+    low, high = wilson(sum(inside), len(inside))
+    by_coordinate: dict[str, int] = {}
+    for row in rows:
+        for name, n in row["summary"].get("outside_by_coordinate", {}).items():
+            by_coordinate[name] = by_coordinate.get(name, 0) + n
+    samples = sum(r["summary"].get("samples", 0) for r in rows)
+    outside = sum(r["summary"].get("samples_outside_disturbance", 0) for r in rows)
+    worst = max(by_coordinate, key=lambda name: by_coordinate[name]) if outside else ""
+    return {
+        "cases_inside": sum(inside),
+        "share_inside": sum(inside) / len(inside) if inside else None,
+        "wilson95": [low, high],
+        "samples": samples,
+        "samples_outside": outside,
+        "outside_by_coordinate": by_coordinate,
+        "worst_coordinate": worst,
+    }
+
+
 def summarize(rows: Iterable[dict[str, Any]], settings: dict[str, Any]) -> dict[str, Any]:
     """The campaign summary (``summary.json``) of the rows that have a result."""
     rows = sorted(rows, key=lambda r: r["case_id"])
@@ -424,6 +449,7 @@ def summarize(rows: Iterable[dict[str, Any]], settings: dict[str, Any]) -> dict[
         "settings": settings,
         "errors": len(rows) - len(ran),
         **_rate([r["fell"] for r in ran]),
+        "coverage": coverage_summary(ran),
         "per_factor": per_factor(ran),
         "worst": [
             {

@@ -157,6 +157,15 @@ def _print_summary(robot: str, summary: dict[str, Any]) -> None:
         + ("-" if rate is None else f"{rate:.3f}")
         + f" (95 % Wilson interval {low:.3f}-{high:.3f}); {summary['errors']} errors"
     )
+    coverage = summary["coverage"]
+    if coverage["share_inside"] is not None:
+        low, high = coverage["wilson95"]
+        worst = f", most often {coverage['worst_coordinate']}" if coverage["worst_coordinate"] else ""
+        print(
+            f"  every one-step error inside D: {coverage['cases_inside']} of {summary['cases']} cases, "
+            f"{coverage['share_inside']:.3f} (95 % Wilson interval {low:.3f}-{high:.3f}); "
+            f"{coverage['samples_outside']} of {coverage['samples']} samples outside{worst}"
+        )
     for worst in summary["worst"]:
         state = f"fell at {worst['duration_s']:.2f} s" if worst["fell"] else "walked"
         print(f"  {worst['case_id']} {state}: {worst['replay']}")

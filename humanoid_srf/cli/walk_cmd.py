@@ -134,10 +134,13 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
         n_standing = summary.standing_projections
         standing = f", {n_standing} of them standing" if n_standing else ""
         if not config.disturbance.is_zero:
-            errors = f"one-step errors outside the certified D: {summary.samples_outside_disturbance} of"
+            errors = f"one-step errors: {summary.coverage().describe()}"
         else:
-            errors = "the certificate is nominal (D = 0): it covers no one-step error of the"
-        print(f"  {errors} {summary.samples} walking samples; {summary.projections} projections{standing}")
+            errors = (
+                "the certificate is nominal (D = 0): it covers no one-step error of the "
+                f"{summary.samples} walking samples"
+            )
+        print(f"  {errors}; {summary.projections} projections{standing}")
 
 
 def cmd_walk(args: argparse.Namespace) -> int:

@@ -7,8 +7,9 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
     every T:  PlannerStep.advance ── foot switch? ─► Tracker.reanchor, PlannerStep.land (measured sole)
               Supervisor.update(t, gait) ── STANDING? ─► Tracker.start_settling
               Measurement ─► lipm_state ─► PlannerStep.solve(state, Tracker.velocity_reference) ─► plan
-    Tracker.reference(t, sub, plan, gait) ─► IK targets ─► Stabilizer.update ─► stabilized_targets
-        ─► WholeBodyIK ─► TalosPlant.actuate (physics)
+    Tracker.reference(t, sub, plan, gait) ─► IK targets ─► Stabilizer.update (+ the ZMP shift) ─►
+        stabilized_targets ─► WholeBodyIK ─► AngularMomentumFeedforward.update (the next tick's shift)
+        ─► TalosPlant.actuate (physics)
     StateEstimator.measure ─► Measurement ─► WalkMetrics, fall_reason, frame record
 """
 
@@ -24,6 +25,7 @@ from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import StateEstimator
 from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary, turning_covered
+from humanoid_srf.walking.momentum import AngularMomentumFeedforward
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.plant import TalosPlant
 from humanoid_srf.walking.settings import WalkSettings, pushes_force, pushes_wrench
@@ -84,6 +86,10 @@ class WalkingController:
         self.metrics = WalkMetrics(disturbance=config.disturbance)
         half_sole = (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)  # the sole box MuJoCo simulates
         self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt, half_sole)
+        gains = settings.stabilizer
+        self.momentum = AngularMomentumFeedforward(
+            plant.robot.model, self.ik_dt, gains.angular_momentum, gains.angular_momentum_filter
+        )
         self.last_stabilizer: StabilizerOutput | None = None
         self.time = 0.0
         """Walking time reached [s] (after the weight shift)."""
@@ -122,6 +128,7 @@ class WalkingController:
             self.measurement.support_polygon(),
             active=self.supervisor.mode in _STABILIZED,
             planned_contacts=(reference.targets.left_contact, reference.targets.right_contact),
+            zmp_shift=self.momentum.shift if self.momentum.share > 0.0 else None,
         )
         self.last_stabilizer = stabilized
         self._actuate(stabilized_targets(reference.targets, stabilized))
@@ -134,7 +141,8 @@ class WalkingController:
         measurement = self.measurement
         polygon = measurement.support_polygon()
         tracking = self.supervisor.mode is not WalkMode.STANDING
-        self.metrics.record_tick(measurement, polygon, reference, tracking, self.config.robot.omega)
+        tracked = None if self.last_stabilizer is None else self.last_stabilizer.zmp_tracked
+        self.metrics.record_tick(measurement, polygon, reference, tracking, self.config.robot.omega, tracked)
         self.fall = self._fall_reason()
         if self.sink and (index % self.record_every == 0 or self.fall):
             timings = (self.metrics.mpc_ms[-1] if self.metrics.mpc_ms else 0.0, self.metrics.ik_ms[-1])
@@ -207,6 +215,8 @@ class WalkingController:
         """IK step to ``targets``, one control period of physics, then measure."""
         q_previous = self.q
         self.q, _, info = self.ik.solve(self.q, targets)
+        if self.momentum.share > 0.0:
+            self.momentum.update(q_previous, self.q)
         self.metrics.ik_ms.append(info.solve_time * 1e3)
         self.plant.actuate(q_previous, self.q)
         self.simulated += self.ik_dt

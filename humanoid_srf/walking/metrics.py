@@ -11,6 +11,7 @@ import numpy as np
 from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.lipm import capture_point
 from humanoid_srf.mpc import StateProjection
+from humanoid_srf.walking.coverage import DisturbanceCoverage, disturbance_coverage
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.geometry import outside_distances, polygon_distances
 from humanoid_srf.walking.tracker import TrackingReference
@@ -31,29 +32,35 @@ class WalkSummary:
     ``max_cop_margin_violation_m``: worst distance of the measured CoP (contact forces) outside the
     support polygon of the soles in contact; ``max_com_error_m``: worst horizontal distance between the
     measured CoM and the planned one; ``cop_tracking_*``: distance between the measured CoP and the plan's
-    CoP (9) in single support; ``projected_states``: MPC samples whose measured state was moved into X by
-    more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move; ``certificate_holds``: the
-    walk was gated by a certificate that holds (:func:`~humanoid_srf.walking.gate.certified_walk`) and
-    covers every step walked (False for an ungated :func:`walk`, and once a step turned: see
-    ``turning_certificate``); ``samples``, ``disturbance_max``, ``disturbance_p99``: the one-step errors
-    ``w_t = x(t+1) - (A x(t) + B kappa(t))`` of the MPC samples while walking, per axis (``"x"``, ``"y"``)
-    and coordinate (c [m], c' [m/s], c'' [m/s^2]), in the support frame the MPC plans in (``standing_*``:
-    the stand-still after a stop, apart); ``projections``: every sample whose state the projector moved
-    (by more than 1e-9; ``standing_projections`` those of the stand-still after a stop, a double support
-    the certificate does not cover), ``max_projection_position_m`` / ``_velocity_mps`` its largest shifts;
-    ``dcm_tracking_*``: distance between the measured capture point (14) and the reference one while
-    walking; ``command_clipped``: the command was outside the command envelope and was saturated to it,
-    ``applied_command`` the (vx, vy) [m/s] actually commanded (the last entry of a timeline); ``pushes``:
-    the pushes applied (time, fx, fy, duration, impulse); ``interrupted``: the walk was stopped by an
-    interrupt (SIGINT/SIGTERM) at ``duration_s``; ``disturbance_box``: the box D of the configuration
-    (half-widths per axis, c, c', c'', and ``"switch"``, the same for its switch box when it has one),
-    which its MPC is tightened and certified for; ``switch_samples`` / ``switch_disturbance_max``: the
-    samples right after a foot switch (whose error holds the landing error) and the max of their ``|w|``;
-    ``samples_outside_disturbance``: the walking samples whose one-step error left the box of their
-    transition (some ``|w_i| > h_i``, the switch box after a foot switch: the certificate does not cover
-    those steps; with D = 0 every sample with an error counts); ``disturbance_max_by_sample``: the max
-    of ``|w|`` per sample of the step (index 0: right after a switch), the errors being phase-locked
-    (``docs/robust.md``, Sizing D).
+    CoP (9) in single support, ``tracked_cop_*`` to the ZMP the stabilizer tracked (the plan's CoP plus
+    the shift of the whole body's angular momentum, :mod:`~humanoid_srf.walking.momentum`: the CoP with
+    which the CoM accelerates as planned); ``projected_states``: MPC samples whose measured state was
+    moved into X by more than 1 mm (or 1 cm/s), ``max_projection_m`` the largest such move;
+    ``certificate_holds``: the walk was gated by a certificate that holds
+    (:func:`~humanoid_srf.walking.gate.certified_walk`) and covers every step walked (False for an ungated
+    :func:`walk`, and once a step turned: see ``turning_certificate``); ``samples``, ``disturbance_max``,
+    ``disturbance_p99``: the one-step errors ``w_t = x(t+1) - (A x(t) + B kappa(t))`` of the MPC samples
+    while walking, per axis (``"x"``, ``"y"``) and coordinate (c [m], c' [m/s], c'' [m/s^2]), in the
+    support frame the MPC plans in (``standing_*``: the stand-still after a stop, apart); ``projections``:
+    every sample whose state the projector moved (by more than 1e-9; ``standing_projections`` those of the
+    stand-still after a stop, a double support the certificate does not cover),
+    ``max_projection_position_m`` / ``_velocity_mps`` its largest shifts; ``dcm_tracking_*``: distance
+    between the measured capture point (14) and the reference one while walking; ``command_clipped``: the
+    command was outside the command envelope and was saturated to it, ``applied_command`` the (vx, vy)
+    [m/s] actually commanded (the last entry of a timeline); ``pushes``: the pushes applied (time, fx, fy,
+    duration, impulse); ``interrupted``: the walk was stopped by an interrupt (SIGINT/SIGTERM) at
+    ``duration_s``; ``disturbance_box``: the box D of the configuration (half-widths per axis, c, c', c'',
+    and ``"switch"``, the same for its switch box when it has one), which its MPC is tightened and
+    certified for; ``switch_samples`` / ``switch_disturbance_max``: the samples right after a foot switch
+    (whose error holds the landing error) and the max of their ``|w|``; ``samples_outside_disturbance``:
+    the walking samples whose one-step error left the box of their transition (some ``|w_i| > h_i``, the
+    switch box after a foot switch: the certificate does not cover those steps; with D = 0 every sample
+    with an error counts), ``outside_by_coordinate`` of them per coordinate (``x.c`` ... ``y.a``),
+    ``outside_by_sample`` per sample of the step, ``disturbance_scale_needed`` the smallest scale of D
+    that holds every error (None: none does) and ``worst_coordinate`` the coordinate that sets it
+    (:mod:`~humanoid_srf.walking.coverage`); ``disturbance_max_by_sample``: the max of ``|w|`` per sample
+    of the step (index 0: right after a switch), the errors being phase-locked (``docs/robust.md``, Sizing
+    D).
 
     Turning: ``heading_change_rad`` is the change of the heading (the circular mean of the measured
     sole yaws, unwrapped tick by tick) over the walk, ``mean_yaw_rate_radps`` that change over
@@ -85,6 +92,8 @@ class WalkSummary:
     simulated_s: float
     dcm_tracking_median_m: float = 0.0
     dcm_tracking_p95_m: float = 0.0
+    tracked_cop_median_m: float = 0.0
+    tracked_cop_p95_m: float = 0.0
     samples: int = 0
     disturbance_max: dict[str, list[float]] = field(default_factory=dict)
     disturbance_p99: dict[str, list[float]] = field(default_factory=dict)
@@ -102,6 +111,10 @@ class WalkSummary:
     switch_samples: int = 0
     switch_disturbance_max: dict[str, list[float]] = field(default_factory=dict)
     samples_outside_disturbance: int = 0
+    outside_by_coordinate: dict[str, int] = field(default_factory=dict)
+    outside_by_sample: list[int] = field(default_factory=list)
+    disturbance_scale_needed: float | None = 0.0
+    worst_coordinate: str = ""
     disturbance_max_by_sample: list[dict[str, list[float]]] = field(default_factory=list)
     heading_change_rad: float = 0.0
     mean_yaw_rate_radps: float = 0.0
@@ -112,6 +125,17 @@ class WalkSummary:
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
+
+    def coverage(self) -> DisturbanceCoverage:
+        """The coverage of the walk's one-step errors by D, from the summary's fields."""
+        return DisturbanceCoverage(
+            self.samples,
+            self.samples_outside_disturbance,
+            self.outside_by_coordinate,
+            self.outside_by_sample,
+            self.disturbance_scale_needed,
+            self.worst_coordinate,
+        )
 
     @classmethod
     def not_started(cls) -> WalkSummary:
@@ -198,12 +222,13 @@ class TickStatistics:
     _max_com_error: float = 0.0
     _cop_errors: list[float] = field(default_factory=list)
     _dcm_errors: list[float] = field(default_factory=list)
+    _tracked_cop_errors: list[float] = field(default_factory=list)
     #: (CoP, support polygon) per tick, by the polygon's number of vertices (a batch needs one shape).
     _excursions: dict[int, list[tuple[np.ndarray, np.ndarray]]] = field(default_factory=dict)
     _feet: list[tuple[np.ndarray, np.ndarray]] = field(default_factory=list)
     #: (measured, reference) pairs of each error: CoP (single support), CoM, DCM (while tracking).
     _gaps: dict[str, tuple[list[np.ndarray], list[np.ndarray]]] = field(
-        default_factory=lambda: {"cop": ([], []), "com": ([], []), "dcm": ([], [])}
+        default_factory=lambda: {"cop": ([], []), "tracked_cop": ([], []), "com": ([], []), "dcm": ([], [])}
     )
     _pending: int = 0
 
@@ -219,8 +244,8 @@ class TickStatistics:
             self._evaluate()
 
     def add_gap(self, kind: str, measured: np.ndarray, reference: np.ndarray) -> None:
-        """A tick's measured and reference vectors (2,) of the error ``kind`` (``"cop"``, ``"com"``,
-        ``"dcm"``)."""
+        """A tick's measured and reference vectors (2,) of the error ``kind`` (``"cop"``,
+        ``"tracked_cop"``, ``"com"``, ``"dcm"``)."""
         measured_list, reference_list = self._gaps[kind]
         measured_list.append(measured)
         reference_list.append(reference)
@@ -241,7 +266,8 @@ class TickStatistics:
             if kind == "com":
                 self._max_com_error = max(self._max_com_error, *errors)
             else:
-                (self._cop_errors if kind == "cop" else self._dcm_errors).extend(errors)
+                lists = {"cop": self._cop_errors, "tracked_cop": self._tracked_cop_errors}
+                lists.get(kind, self._dcm_errors).extend(errors)
             measured.clear()
             reference.clear()
         self._excursions.clear()
@@ -271,6 +297,13 @@ class TickStatistics:
         """Distance [m] between the measured CoP and the plan's, each tracked single-support tick."""
         self._evaluate()
         return self._cop_errors
+
+    @property
+    def tracked_cop_errors(self) -> list[float]:
+        """Distance [m] between the measured CoP and the ZMP the stabilizer tracked (the plan's CoP plus
+        the angular-momentum shift), each tracked single-support tick."""
+        self._evaluate()
+        return self._tracked_cop_errors
 
     @property
     def dcm_errors(self) -> list[float]:
@@ -322,6 +355,11 @@ class WalkMetrics:
     def cop_errors(self) -> list[float]:
         """CoP tracking error [m] of each tracked single-support tick, in order."""
         return self.ticks.cop_errors
+
+    @property
+    def tracked_cop_errors(self) -> list[float]:
+        """CoP error [m] against the ZMP the stabilizer tracked, each tracked single-support tick."""
+        return self.ticks.tracked_cop_errors
 
     @property
     def dcm_errors(self) -> list[float]:
@@ -380,10 +418,13 @@ class WalkMetrics:
 
     def samples_outside_disturbance(self) -> int:
         """Walking samples whose one-step error left the box of their transition (some ``|w_i| > h_i``)."""
-        boxes = {kind: self.disturbance.at_transition(kind).vector for kind in (False, True)}
-        return sum(
-            bool(np.any(w > boxes[kind]))
-            for w, kind in zip(self.one_step_errors, self.error_at_switch, strict=True)
+        return self.coverage().outside
+
+    def coverage(self) -> DisturbanceCoverage:
+        """The walking samples' one-step errors against D (:func:`~humanoid_srf.walking.coverage.
+        disturbance_coverage`)."""
+        return disturbance_coverage(
+            self.one_step_errors, self.error_at_switch, self.error_phase_samples, self.disturbance
         )
 
     def record_tick(
@@ -393,15 +434,18 @@ class WalkMetrics:
         reference: TrackingReference,
         track: bool,
         omega: float,
+        tracked_cop: np.ndarray | None = None,
     ) -> None:
         """One control tick: CoP excursion outside ``polygon``, CoM error against ``reference``, and
         (``track``: walking, not settling) the DCM tracking error and, in single support, the CoP
-        tracking error against the plan's CoP."""
+        tracking error against the plan's CoP and against ``tracked_cop``, the ZMP the stabilizer
+        tracked (the plan's CoP plus the angular-momentum shift; the plan's CoP when None)."""
         ticks, cop = self.ticks, measurement.contacts.cop
         if cop is not None:
             ticks.add_excursion(cop, polygon)
             if track and measurement.contacts.left != measurement.contacts.right:  # one sole: the LIPM's CoP
                 ticks.add_gap("cop", cop, reference.cop)
+                ticks.add_gap("tracked_cop", cop, reference.cop if tracked_cop is None else tracked_cop)
         ticks.add_gap("com", measurement.com[:2], reference.com[:2])
         if track:
             dcm = capture_point(measurement.com[:2], measurement.com_velocity[:2], omega)
@@ -427,6 +471,7 @@ class WalkMetrics:
         the steps took and whether the yaw command was clipped; ``turning_certified``: Theta when the
         gate certified turning for it."""
         distance, lateral = (float(v) for v in displacement)
+        coverage = self.coverage()
         heading = 0.0 if self.heading is None else self.heading - self.heading_start
         increments, yaw_clipped = turning
         return WalkSummary(
@@ -447,6 +492,8 @@ class WalkMetrics:
             max_com_error_m=self.max_com_error,
             cop_tracking_median_m=_median(self.cop_errors),
             cop_tracking_p95_m=_p95(self.cop_errors),
+            tracked_cop_median_m=_median(self.tracked_cop_errors),
+            tracked_cop_p95_m=_p95(self.tracked_cop_errors),
             realtime_factor=simulated / wall if wall > 0 else 0.0,
             certificate_holds=certificate_holds,
             mpc_ms_median=_median(self.mpc_ms),
@@ -472,6 +519,10 @@ class WalkMetrics:
                 [w for w, kind in zip(self.one_step_errors, self.error_at_switch, strict=True) if kind],
                 np.max,
             ),
-            samples_outside_disturbance=self.samples_outside_disturbance(),
+            samples_outside_disturbance=coverage.outside,
+            outside_by_coordinate=coverage.outside_by_coordinate,
+            outside_by_sample=coverage.outside_by_sample,
+            disturbance_scale_needed=coverage.scale_needed,
+            worst_coordinate=coverage.worst_coordinate,
             disturbance_max_by_sample=self._max_by_sample(),
         )

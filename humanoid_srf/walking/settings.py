@@ -288,6 +288,8 @@ def _validate_stabilizer(gains: StabilizerGains) -> None:
         "cop_admittance",
         "cop_compliance",
         "max_foot_tilt",
+        "angular_momentum",
+        "angular_momentum_filter",
     ):
         value = getattr(gains, name)
         if not (math.isfinite(value) and value >= 0.0):
@@ -296,3 +298,7 @@ def _validate_stabilizer(gains: StabilizerGains) -> None:
         value = getattr(gains, name)
         if not value > 0.0:  # inf is allowed (no leak); nan is not
             raise ConfigError(f"walk.stabilizer.{name}", f"must be > 0 s, got {value}")
+    if gains.angular_momentum > 1.0:
+        raise ConfigError(
+            "walk.stabilizer.angular_momentum", f"is a share in [0, 1], got {gains.angular_momentum}"
+        )

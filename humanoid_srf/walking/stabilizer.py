@@ -6,7 +6,9 @@ The stabilizer closes that loop from measured quantities (Kajita et al. 2010, Ca
 documentation's walking page, ``docs/walking.md``, gives the gains and their measurements):
 
 1. **DCM feedback** (capture point (14), ``xi = c + c'/omega``): the desired ZMP is
-   ``z_d = z_ref + k_dcm (xi - xi_ref)`` (``k_dcm > 1``: the DCM diverges from the ZMP,
+   ``z_d = z_ref + s + k_dcm (xi - xi_ref)``, ``s`` the shift of the whole body's angular momentum
+   (:mod:`~humanoid_srf.walking.momentum`: the ZMP with which the CoM accelerates as the LIPM plans,
+   ``StabilizerGains.angular_momentum`` of it) (``k_dcm > 1``: the DCM diverges from the ZMP,
    ``xi' = omega (xi - z)``, so a ZMP ahead of the reference pulls a DCM that is ahead back).
    ``z_d`` is clamped into the measured support polygon, ``polygon_margin`` inside its edges.
 2. **ZMP admittance through the CoM** (the CoM admittance of a position-controlled robot): an offset
@@ -95,6 +97,17 @@ class StabilizerGains:
             uses its forces, the CoP admittance its CoPs); False: the point-foot pressure ratio
             (:func:`desired_force_difference`) and no CoP admittance in double support (CoP 1.9 mm
             worse at 0.3 m/s, 4.3 mm at 0.4 m/s).
+        angular_momentum: share [-] of the angular-momentum shift added to the tracked ZMP
+            (:mod:`~humanoid_srf.walking.momentum`; 0: the LIPM's CoP, 1: the ZMP with which the whole
+            body's CoM accelerates as the plan's).  1: 20 s of ``talos_robust`` at 0.3 m/s, the largest
+            x velocity one-step error is 43.8 / 27.4 / 17.9 mm/s with 0 / 0.5 / 1 (with the filter
+            below), and the median distance of the measured CoP to the ZMP tracked 15.7 / 11.0 / 10.7
+            mm; 0.45 m/s: 58 mm/s with 0, 24 with 1.  Sideways (0.15 m/s) it changes the lateral
+            errors by under 3 mm/s (``docs/walking.md``, Angular momentum).
+        angular_momentum_filter: time constant [s] of the low-pass on the momentum rate (0: none).
+            0.02 s, the ZMP filter's: the rate of the IK's configurations is exact but rings at lift-off
+            and touch-down; at 0.3 m/s the largest x velocity error is 27.4 / 17.9 / 25.3 mm/s with 0 /
+            0.02 / 0.05 s.
     """
 
     enabled: bool = True
@@ -112,6 +125,8 @@ class StabilizerGains:
     cop_leak: float = 0.5
     max_foot_tilt: float = 0.05
     wrench_distribution: bool = True
+    angular_momentum: float = 1.0
+    angular_momentum_filter: float = 0.02
 
 
 def desired_force_difference(
@@ -136,6 +151,8 @@ class StabilizerOutput:
         foot_tilts: (roll, pitch) offsets (2,) of the (left, right) soles' IK targets, about the sole's
             own x and y axes [rad] (foot-CoP admittance).
         foot_cops: the desired CoPs (2, 2) of the (left, right) soles [m] (NaN: not loaded).
+        zmp_tracked: the ZMP the DCM feedback starts from [m]: the plan's CoP plus the angular-momentum
+            shift (the plan's CoP without one).
     """
 
     com_offset: np.ndarray
@@ -146,6 +163,7 @@ class StabilizerOutput:
     foot_heights: tuple[float, float] = (0.0, 0.0)
     foot_tilts: tuple[np.ndarray, np.ndarray] = field(default_factory=lambda: (np.zeros(2), np.zeros(2)))
     foot_cops: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))
+    zmp_tracked: np.ndarray | None = None
 
 
 #: A sole carrying less than this normal force [N] is not loaded (no admittance, no share in the
@@ -194,11 +212,14 @@ class Stabilizer:
         polygon: np.ndarray,
         active: bool = True,
         planned_contacts: tuple[bool, bool] = (True, True),
+        zmp_shift: np.ndarray | None = None,
     ) -> StabilizerOutput:
         """One control tick: ``reference_state`` (6,) is the plan's state now (world), ``measurement``
         the last one, ``polygon`` its support polygon, ``planned_contacts`` the (left, right) soles the
         IK holds on the ground; ``active=False`` (standing, weight shift) only lets the offsets return
-        to zero."""
+        to zero.  ``zmp_shift`` (2,) [m] moves the ZMP tracked off the plan's CoP: the angular-momentum
+        term of :class:`~humanoid_srf.walking.momentum.AngularMomentumFeedforward` (item 1 of the module
+        docstring; None: no shift)."""
         # The 2-vectors element by element in Python floats: the same IEEE operations, in the same
         # order, as numpy's on arrays of two (lipm.cop, lipm.capture_point), without a call per operation.
         omega = self.omega
@@ -211,7 +232,8 @@ class Stabilizer:
         if not self.gains.enabled:
             return StabilizerOutput(np.zeros(2), zmp_reference, zmp_reference, dcm_reference, dcm_measured)
         g = self.gains
-        zmp_desired = np.array([z + g.dcm_gain * (m - d) for z, m, d in zip(zr, dm, dr, strict=True)])
+        zf = zr if zmp_shift is None else (zr[0] + zmp_shift[0], zr[1] + zmp_shift[1])
+        zmp_desired = np.array([z + g.dcm_gain * (m - d) for z, m, d in zip(zf, dm, dr, strict=True)])
         zmp_desired = clamp_to_polygon(zmp_desired, polygon, g.polygon_margin)
         self._filter(measurement)
         self._com_admittance(zmp_desired, active)
@@ -228,6 +250,7 @@ class Stabilizer:
             heights,
             tilts,
             cops,
+            np.array(zf),
         )
 
     def _com_admittance(self, zmp_desired: np.ndarray, active: bool) -> None:
