@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -36,7 +38,7 @@ def test_the_momentum_rate_matches_pinocchio_s_time_variation(robot, seed: int) 
     dt, model = 1e-3, robot.model
     feedforward = AngularMomentumFeedforward(model, dt)
     q = [pin.integrate(model, robot.q_ref, v0 * t + 0.5 * a * t * t) for t in dt * np.arange(4)]
-    for previous, current in zip(q, q[1:], strict=False):
+    for previous, current in itertools.pairwise(q):
         feedforward.update(previous, current)
     t_mid = 2.0 * dt  # the rate of periods [dt, 2dt] and [2dt, 3dt]: the velocity at 1.5 dt and 2.5 dt
     v_mid = v0 + a * t_mid
@@ -65,7 +67,7 @@ def test_no_share_no_shift_and_the_filter_lags(robot) -> None:
     plain = AngularMomentumFeedforward(model, dt)
     filtered = AngularMomentumFeedforward(model, dt, time_constant=0.02)
     for ff in (none, plain, filtered):
-        for previous, current in zip(q, q[1:], strict=False):
+        for previous, current in itertools.pairwise(q):
             ff.update(previous, current)
     assert np.all(none.shift == 0.0) and np.any(plain.shift != 0.0)
     # One period of a first-order filter from rest: dt / (tau + dt) of the raw rate.
@@ -86,4 +88,4 @@ def test_the_stabilizer_tracks_the_shifted_zmp() -> None:
         outputs.append(stabilizer.update(state, measurement, polygon, zmp_shift=shift))
     plain, shifted = outputs
     assert np.allclose(shifted.zmp_desired - plain.zmp_desired, [0.02, -0.01])
-    assert np.allclose(shifted.zmp_tracked, plain.zmp_reference + [0.02, -0.01])
+    assert np.allclose(shifted.zmp_tracked, plain.zmp_reference + np.array([0.02, -0.01]))
