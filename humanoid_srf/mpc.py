@@ -8,8 +8,13 @@ Cost (weights in :class:`~humanoid_srf.params.CostWeights`), per axis, over the 
     + jerk/2   * sum ||u_k||^2                     smooth CoM motion
     + footstep/2 * sum_j ||s_j - s_{j-1} - n_j||^2  a weak pull towards the nominal step n_j
 
-with ``n_j = (v_x t_s, +-delta + v_y t_s)``.  The constraints are exactly those of
-:func:`humanoid_srf.constraints.build_constraints`, so the certified set is the solved set.
+with ``n_j = (v_x t_s, +-delta + v_y t_s)``, and, over the last samples of a step (:class:`StepCommitment`),
+
+    + commitment/2 * ||s_1 - f||^2                 pin the landing step to where the foot is landing
+
+(``f`` given at each solve: the swing sole when it touched down, else the last plan's step).  The
+constraints are exactly those of :func:`humanoid_srf.constraints.build_constraints`, so the certified
+set is the solved set: the cost only chooses a point of it.
 
 Turning (:mod:`humanoid_srf.yaw`): with the yaw increments of the predicted steps given, everything is
 in the frame of the (turned) current support foot; the velocity reference ``v_ref`` is a command in
@@ -201,6 +206,35 @@ def _new_solver(n: int, n_eq: int, n_in: int, eps_abs: float = 1e-8) -> proxsuit
     return solver
 
 
+@dataclass(frozen=True)
+class StepCommitment:
+    """The cost's pin of the landing step over the last ``samples`` samples of each step.
+
+    A step the MPC moves once the swing foot is landing (its last sample of swing, or on the ground in
+    the double support before the switch) is one the foot cannot follow: the foot lands where it lands,
+    the next frame is the measured sole (:meth:`~humanoid_srf.walking.planner_step.PlannerStep.land`),
+    and the move becomes a landing error in the one-step error ``w``.  The term
+    ``weight/2 ||s_1 - f||^2`` keeps ``s_1`` at the given ``f``; a cost term, not a constraint.
+
+    Attributes:
+        weight: [1/m^2 in the cost's units, as ``CostWeights.footstep``] (0: no commitment).
+        samples: the last samples of a step the pin acts in (0: none).
+    """
+
+    weight: float = 0.0
+    samples: int = 0
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.weight) and self.weight >= 0.0):
+            raise ValueError(f"commitment weight must be a finite number >= 0, got {self.weight}")
+        if not (isinstance(self.samples, int) and self.samples >= 0):
+            raise ValueError(f"commitment samples must be an int >= 0, got {self.samples!r}")
+
+    def applies(self, phase: Phase, samples_per_step: int) -> bool:
+        """Whether the pin acts at ``phase`` (a step to land, in the last ``samples`` of the step)."""
+        return self.weight > 0.0 and phase.steps >= 1 and phase.sample >= samples_per_step - self.samples
+
+
 @dataclass
 class _PhaseQP:
     """QP data of one phase: ``min 1/2 U'HU + g'U`` with ``g = G_x x + G_v v + g_0``, where ``g_0`` is
@@ -218,6 +252,8 @@ class _PhaseQP:
     feet: np.ndarray
     #: Yaws of the m predicted steps in the support frame (:func:`~humanoid_srf.yaw.relative_yaws`).
     thetas: tuple[float, ...]
+    #: ``g`` gets ``G_c f`` for the committed step ``f`` (support frame); None: no commitment here.
+    G_c: np.ndarray | None = None
 
 
 #: Default weights of the state projection on (c, c', c'') per axis: a metre of position error costs as
@@ -394,6 +430,8 @@ class _PhaseCost:
             towards ``n_j`` along axis a (``s_j - s_{j-1} - Rbar_j n_j``, ``Rbar_j`` the mean rotation of
             feet j-1 and j).
         signs: (m,) the lateral side (+-1) of step j (``n_j = (v_x t_s, +-s + v_y t_s)``).
+        commitment: (n_U, 2), the gradient of the committed step ``f`` (``-weight`` on the columns of
+            ``s_1``): ``g`` gets ``commitment @ f`` (None: the phase has no commitment).
     """
 
     H: np.ndarray
@@ -401,6 +439,7 @@ class _PhaseCost:
     velocity: np.ndarray
     steps: np.ndarray
     signs: np.ndarray
+    commitment: np.ndarray | None = None
 
     def gradients(
         self, thetas: tuple[float, ...], step_duration: float, lateral_step_gain: float = 1.0
@@ -433,14 +472,22 @@ class WalkingMPC:
             :func:`humanoid_srf.simulation.lateral_step_gain` computes the k with which the LIPM closed
             loop walks its lateral command (the walk's default).  Only the cost changes, never the
             constraints: the certificate does not depend on k.
+        commitment: the cost's pin of the landing step over the last samples of a step
+            (:class:`StepCommitment`; None: none).  A cost term: the certificate does not depend on it.
     """
 
     def __init__(
-        self, config: WalkingConfig, warm_start: bool = True, lateral_step_gain: float = 1.0
+        self,
+        config: WalkingConfig,
+        warm_start: bool = True,
+        lateral_step_gain: float = 1.0,
+        commitment: StepCommitment | None = None,
     ) -> None:
         if not (math.isfinite(lateral_step_gain) and lateral_step_gain > 0.0):
             raise ValueError(f"lateral_step_gain must be a finite number > 0, got {lateral_step_gain}")
         self.config = config
+        #: The pin of the landing step (:class:`StepCommitment`; none by default).
+        self.commitment = commitment or StepCommitment()
         self.warm_start = warm_start
         self.lateral_step_gain = float(lateral_step_gain)
         self._phases: dict[tuple[Phase, tuple[float, ...]], _PhaseQP] = {}
@@ -487,6 +534,7 @@ class WalkingMPC:
             qp=DenseQP(cost.H, constraints.F_eq, constraints.F),
             feet=_read_only(foot_indices(phase, cfg.mpc)),
             thetas=thetas,
+            G_c=cost.commitment,
         )
 
     def _phase_cost(self, phase: Phase) -> _PhaseCost:
@@ -523,10 +571,21 @@ class WalkingMPC:
                 R.append(np.zeros((1, 6)))
                 W.append(np.array([w.footstep]))
                 steps[j - 1, :, axis] = w.footstep * q[0]
+        commitment = None
+        if self.commitment.applies(phase, cfg.mpc.samples_per_step):
+            commitment = np.zeros((layout.size, 2))
+            for axis in range(2):
+                q = np.zeros((1, layout.size))
+                q[0, layout.step_columns(1)[axis]] = 1.0
+                Q.append(q)
+                R.append(np.zeros((1, 6)))
+                W.append(np.array([self.commitment.weight]))
+                commitment[:, axis] = -self.commitment.weight * q[0]
         Qm, Rm, Wv = np.vstack(Q), np.vstack(R), np.concatenate(W)
         signs = np.array([side.sign for side in foot_sides(phase, m + 1)[1:]], dtype=float)
         H = Qm.T @ (Wv[:, None] * Qm)
-        return _PhaseCost(H=H, G_x=Qm.T @ (Wv[:, None] * Rm), velocity=velocity, steps=steps, signs=signs)
+        G_x = Qm.T @ (Wv[:, None] * Rm)
+        return _PhaseCost(H=H, G_x=G_x, velocity=velocity, steps=steps, signs=signs, commitment=commitment)
 
     # ------------------------------------------------------------------------------------- solve
     def reset(self) -> None:
@@ -548,6 +607,7 @@ class WalkingMPC:
         support_yaw: float = 0.0,
         increments: tuple[float, ...] | None = None,
         probe: bool = False,
+        committed_step: np.ndarray | None = None,
     ) -> MPCPlan:
         """Solve the MPC at ``phase`` from the CoM state ``x_world`` (6,) with the support foot at
         ``support_foot`` (2,), tracking the CoM velocity command ``velocity`` (2,), the nominal steps
@@ -561,9 +621,12 @@ class WalkingMPC:
         that solve is not accepted (the error's ``groups`` are then empty; the caller takes its fault
         path).  Otherwise a solve not accepted is retried with proxsuite, cold, to the acceptance
         tolerance, and an infeasible QP is diagnosed by an LP (:func:`infeasible_groups`).
+        ``committed_step`` (2,) is the world point the landing step is pinned to at a phase of the
+        :class:`StepCommitment` (ignored at the others).
 
         Raises:
             InfeasibleMPCError: when no U satisfies (10)-(13) from this state.
+            ValueError: a phase with a commitment without ``committed_step``.
         """
         start = time.perf_counter()
         if not (np.all(np.isfinite(x_world)) and np.all(np.isfinite(velocity))):
@@ -574,6 +637,10 @@ class WalkingMPC:
         cs = data.constraints
         offset = data.g_0 if separation is None else data.G_s * separation
         g = data.G_x @ x + data.G_v @ np.asarray(velocity, dtype=float) + offset
+        if data.G_c is not None:
+            if committed_step is None:
+                raise ValueError(f"phase {phase.label()} pins the landing step: give committed_step")
+            g = g + data.G_c @ (rotation(support_yaw).T @ (np.asarray(committed_step) - support_foot))
         upper = cs.d - cs.E @ x
         b_eq = cs.d_eq - cs.E_eq @ x
         solution = data.qp.solve(g, b_eq, upper, warm=self.warm_start)

@@ -8,7 +8,7 @@ import pytest
 
 from humanoid_srf.constraints import build_constraints, com_region, sole_region, step_region
 from humanoid_srf.lipm import capture_point_row, cop_row, simulate
-from humanoid_srf.mpc import FeasibleStateProjector, InfeasibleMPCError, WalkingMPC
+from humanoid_srf.mpc import FeasibleStateProjector, InfeasibleMPCError, StepCommitment, WalkingMPC
 from humanoid_srf.params import hrp2, talos
 from humanoid_srf.schedule import Phase, Side, foot_indices
 from humanoid_srf.simulation import VelocityCommand, simulate_lipm
@@ -305,3 +305,54 @@ def test_the_calibrated_lateral_step_gain_walks_the_largest_lateral_command() ->
     assert lateral_walking_ratio(config, v, k) == pytest.approx(1.0, abs=0.03)
     assert lateral_walking_ratio(config, -v, k) == pytest.approx(1.0, abs=0.05)  # started on the right foot
     assert lateral_step_gain(hrp2()) == 1.0
+
+
+# ------------------------------------------------------------------------- the landing step's pin
+
+COMMITTED = StepCommitment(weight=1e4, samples=1)
+
+
+def test_the_pin_is_the_documented_cost_term():
+    """At a phase of the commitment, ``1/2 U'HU + g'U`` is the documented cost plus
+    ``weight/2 ||s_1 - f||^2``; at the other phases the cost is the one without the pin."""
+    phase, other = Phase(7, Side.RIGHT, 2), Phase(6, Side.RIGHT, 2)
+    plain, pinned = WalkingMPC(CONFIG), WalkingMPC(CONFIG, commitment=COMMITTED)
+    assert pinned._phase_qp(other).G_c is None
+    np.testing.assert_array_equal(pinned._phase_qp(other).H, plain._phase_qp(other).H)
+    qp, base = pinned._phase_qp(phase), plain._phase_qp(phase)
+    f = np.array([0.31, -0.22])
+    N, m = CONFIG.mpc.horizon, CONFIG.mpc.steps
+    rng = np.random.default_rng(3)
+    x, v = rng.normal(scale=[0.05, 0.3, 1.0, 0.05, 0.3, 1.0]), np.array([0.3, 0.0])
+    U1, U2 = rng.normal(size=qp.H.shape[0]), rng.normal(size=qp.H.shape[0])
+
+    def cost(data, U, pin):
+        g = data.G_x @ x + data.G_v @ v + data.g_0 + (data.G_c @ f if pin else 0.0)
+        return 0.5 * U @ data.H @ U + g @ U
+
+    def step_1(U):
+        return np.array([U[2 * N], U[2 * N + m]])
+
+    difference = cost(qp, U1, True) - cost(qp, U2, True)
+    expected = cost(base, U1, False) - cost(base, U2, False)
+    expected += COMMITTED.weight / 2 * (np.sum((step_1(U1) - f) ** 2) - np.sum((step_1(U2) - f) ** 2))
+    assert difference == pytest.approx(expected, rel=1e-9)
+
+
+def test_the_pin_holds_the_landing_step_and_asks_for_its_point():
+    """From a state where the plan's step would be elsewhere, the pinned plan's first step is at the
+    committed point (within the cost's compromise: a weight 1e4 against the rest), and the constraints
+    hold; the phase of the pin refuses a solve without a point."""
+    phase, v = Phase(7, Side.RIGHT, 2), np.array([0.3, 0.0])
+    start = np.array([0.0, 0.3, 0.0, 0.0, 0.0, 0.0])
+    x = WalkingMPC(CONFIG).plan(start, np.zeros(2), Phase(0, Side.RIGHT, 2), v).states[7]  # a state of X
+    free = WalkingMPC(CONFIG).plan(x, np.zeros(2), phase, v)
+    target = free.footsteps[0] + np.array([-0.02, 0.015])
+    pinned = WalkingMPC(CONFIG, commitment=COMMITTED).plan(x, np.zeros(2), phase, v, committed_step=target)
+    assert np.linalg.norm(pinned.footsteps[0] - target) < 2e-3 < np.linalg.norm(free.footsteps[0] - target)
+    cs = build_constraints(CONFIG, phase)
+    assert np.all(cs.d - cs.E @ x + TOL >= cs.F @ pinned.U)
+    with pytest.raises(ValueError, match="pins the landing step"):
+        WalkingMPC(CONFIG, commitment=COMMITTED).plan(x, np.zeros(2), phase, v)
+    x_3 = WalkingMPC(CONFIG).plan(start, np.zeros(2), Phase(0, Side.RIGHT, 2), v).states[3]
+    WalkingMPC(CONFIG, commitment=COMMITTED).plan(x_3, np.zeros(2), Phase(3, Side.RIGHT, 2), v)  # no point

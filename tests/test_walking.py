@@ -76,14 +76,14 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: a behaviour change: re-record them in the same commit and say so (the values of earlier versions of
 #: the controller are in CHANGELOG.md).
 GOLDEN_4S = {
-    "distance_m": (1.0180446, 1e-3),
-    "lateral_m": (-0.0271239, 1e-3),
-    "cop_tracking_median_m": (0.0343399, 1e-4),
-    "cop_tracking_p95_m": (0.0621343, 1e-4),
-    "tracked_cop_median_m": (0.0112849, 1e-4),
-    "tracked_cop_p95_m": (0.0270878, 1e-4),
-    "max_com_error_m": (0.0024298, 1e-4),
-    "final_com_speed_mps": (0.4338492, 1e-3),
+    "distance_m": (1.0173706, 1e-3),
+    "lateral_m": (-0.0286097, 1e-3),
+    "cop_tracking_median_m": (0.0329557, 1e-4),
+    "cop_tracking_p95_m": (0.0643522, 1e-4),
+    "tracked_cop_median_m": (0.0112172, 1e-4),
+    "tracked_cop_p95_m": (0.0265641, 1e-4),
+    "max_com_error_m": (0.0027370, 1e-4),
+    "final_com_speed_mps": (0.4385256, 1e-3),
 }
 
 
@@ -393,10 +393,10 @@ def test_the_robust_walk_stays_inside_its_certified_disturbance_box() -> None:
     assert summary.samples > 190 and summary.switch_samples >= 20
     assert summary.samples_outside_disturbance == 0
     assert summary.projections == 0
-    # the switch box is needed: the landing error leaves D's ordinary 3 mm at the switches
-    assert summary.switch_disturbance_max["x"][0] > config.disturbance.x[0]
-    # per sample of the step: sample 0 is the sample right after a switch
+    # per sample of the step: sample 0 is the sample right after a switch, whose position error holds
+    # the landing error, the largest of the step
     by_sample = summary.disturbance_max_by_sample
     assert len(by_sample) == config.mpc.samples_per_step
+    assert summary.switch_disturbance_max["x"][0] > max(s["x"][0] for s in by_sample[1:])
     assert by_sample[0] == summary.switch_disturbance_max
     assert max(s["x"][1] for s in by_sample) == summary.disturbance_max["x"][1]

@@ -73,7 +73,12 @@ class WalkingController:
         left, right = self.measurement.left_sole, self.measurement.right_sole
         gait = GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy())
         self.planner = PlannerStep(
-            config, gait, settings.yaw, settings.project_every_sample, settings.step_gain(config)
+            config,
+            gait,
+            settings.yaw,
+            settings.project_every_sample,
+            settings.step_gain(config),
+            settings.step_commitment(config),
         )
         self.tracker = Tracker(config, settings, left, right, envelope)
         timeline = settings.timeline()
@@ -190,7 +195,9 @@ class WalkingController:
         reference = tracker.velocity_reference(
             command, measurement.com_velocity, stopping, planner.gait.support_yaw
         )
-        output = planner.solve(state, reference)
+        swing = planner.gait.phase.support.other
+        touching = measurement.contacts.left if swing is Side.LEFT else measurement.contacts.right
+        output = planner.solve(state, reference, measurement.sole(swing) if touching else None)
         self.metrics.record_plan(output.projection, output.milliseconds, standing=mode is WalkMode.STANDING)
         if self.sink:
             self.sink(plan_record(t, output.plan, self.config.robot.com_height))

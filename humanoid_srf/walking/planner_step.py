@@ -3,7 +3,9 @@
 1. advance the gait by one sample (:func:`~humanoid_srf.gait.advance_gait`); at a foot switch the new
    support foot is where the sole *really* landed (:meth:`PlannerStep.land`), so the MPC keeps planning
    from reality;
-2. solve the MPC (:class:`~humanoid_srf.mpc.WalkingMPC`) from the measured state;
+2. solve the MPC (:class:`~humanoid_srf.mpc.WalkingMPC`) from the measured state; over the last
+   sample of a step its cost pins the landing step where the swing sole touched down
+   (:class:`~humanoid_srf.mpc.StepCommitment`: a step moved then is one the foot cannot follow);
 3. only when it cannot (the measured state left X: the full robot is not a LIPM, and a push or a
    one-step error outside the certified box D can take it out), the fault path: project the measured
    state onto X (5) (:class:`~humanoid_srf.mpc.FeasibleStateProjector`) and plan from its closest
@@ -35,6 +37,7 @@ from humanoid_srf.mpc import (
     InfeasibleMPCError,
     MPCPlan,
     StateProjection,
+    StepCommitment,
     WalkingMPC,
     support_frame_state,
 )
@@ -78,6 +81,7 @@ class PlannerStep:
         yaw: YawParameters | None = None,
         project_every_sample: bool = False,
         lateral_step_gain: float = 1.0,
+        commitment: StepCommitment | None = None,
     ) -> None:
         self.config = config
         #: Plan from the projection of every measured state (True), or only on the fault path (False).
@@ -91,7 +95,7 @@ class PlannerStep:
         self.command_heading = gait.support_yaw
         #: Every increment the schedule gave a step (for the summary).
         self.increments_used: set[float] = set()
-        self.mpc = WalkingMPC(config, lateral_step_gain=lateral_step_gain)
+        self.mpc = WalkingMPC(config, lateral_step_gain=lateral_step_gain, commitment=commitment)
         self.projector = FeasibleStateProjector(config)
         self.gait = gait
         self.plan: MPCPlan | None = None
@@ -242,19 +246,37 @@ class PlannerStep:
             return self.x_plan.copy()
         return self._A @ self.x_plan + self._B @ self.plan.jerk
 
-    def _probe(self, state: np.ndarray, args: tuple) -> StateProjection | None:
+    def _committed_step(self, landed_sole: np.ndarray | None) -> np.ndarray | None:
+        """The point the landing step is pinned to at this phase (None where the MPC pins nothing):
+        ``landed_sole`` when given, else the last plan's first step."""
+        mpc = self.mpc
+        if not mpc.commitment.applies(self.gait.phase, self.config.mpc.samples_per_step):
+            return None
+        if landed_sole is not None:
+            return np.asarray(landed_sole, dtype=float)
+        if self.plan is None:
+            raise RuntimeError("the landing step is pinned before the first plan")
+        return self.plan.footsteps[0]
+
+    def _probe(self, state: np.ndarray, args: tuple, committed: np.ndarray | None) -> StateProjection | None:
         """The normal path of :meth:`solve`: plan from ``state`` itself (the identity projection), or
         None when the probe solve fails (the fault path)."""
         try:
-            self.plan = self.mpc.plan(state, self.gait.support_foot, *args, probe=True)
+            self.plan = self.mpc.plan(
+                state, self.gait.support_foot, *args, probe=True, committed_step=committed
+            )
         except InfeasibleMPCError:
             return None
         return StateProjection(np.array(state, dtype=float), 0.0, 0.0, 0.0)
 
-    def solve(self, state: np.ndarray, velocity_reference: np.ndarray) -> PlannerOutput:
+    def solve(
+        self, state: np.ndarray, velocity_reference: np.ndarray, landed_sole: np.ndarray | None = None
+    ) -> PlannerOutput:
         """Plan from ``state`` (world, 6,); only when the MPC cannot plan from it (the measured state
         left X, which the certificate then does not cover) plan from its projection onto X;
-        ``velocity_reference`` (2,) is in the frame of the support foot.
+        ``velocity_reference`` (2,) is in the frame of the support foot.  At a phase of the MPC's
+        :class:`~humanoid_srf.mpc.StepCommitment` the landing step is pinned to ``landed_sole`` (world,
+        the swing sole when it touches the floor), else to the last plan's step.
 
         The normal path is one probe solve of the MPC (:meth:`~humanoid_srf.mpc.WalkingMPC.plan`,
         ``probe=True``); the projection it returns is the identity (zero shifts).  The fault path, the
@@ -270,11 +292,12 @@ class PlannerStep:
         increments = self.increments
         separation = self.mpc.nominal_separation(velocity_reference[1])
         args = (gait.phase, velocity_reference, separation, gait.support_yaw, increments)
-        projection = None if self.project_every_sample else self._probe(state, args)
+        committed = self._committed_step(landed_sole)
+        projection = None if self.project_every_sample else self._probe(state, args, committed)
         if projection is None:  # the projector's path: every sample, or a fault
             projection = self.projector.project(
                 state, gait.support_foot, gait.phase, gait.support_yaw, increments
             )
-            self.plan = self.mpc.plan(projection.state, gait.support_foot, *args)
+            self.plan = self.mpc.plan(projection.state, gait.support_foot, *args, committed_step=committed)
         self.x_plan = projection.state
         return PlannerOutput(self.plan, projection, (time.perf_counter() - start) * 1e3)

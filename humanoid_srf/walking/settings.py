@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from humanoid_srf.mpc import StepCommitment
 from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
 from humanoid_srf.simulation import lateral_step_gain
 from humanoid_srf.walking.commands import CommandTimeline
@@ -145,6 +146,17 @@ class WalkSettings:
             gives that acceleration [m] (1 cm: constraint (10) wants it in the sole at sample 0).
         feedback: plan from the measured CoM state (True, the closed loop) or from the MPC's own
             prediction (False: open loop, a diagnostic of the tracking alone).
+        landing_commitment: weight of the MPC's pin of the landing step (:class:`~humanoid_srf.mpc.
+            StepCommitment`, the units of ``CostWeights.footstep``) over the last samples of a step: the
+            step is held where the swing sole touched down (else at the last plan's step), since a step
+            moved once the foot is landing becomes a landing error.  A cost term: the certificate does
+            not depend on it.  1e4 (the footstep weight 10 times 1000): 20 s of ``talos_robust`` at
+            (0.3, 0.1) m/s, the switch's position error (the landing error) is 11.9 / 3.1 / 2.9 / 2.8
+            mm along x and 15.4 / 5.7 / 5.5 / 5.5 mm along y with 0 / 1e3 / 1e4 / 1e5, the samples
+            outside D 23 / 13 / 13 / 13 of 199; 0.15 m/s sideways 36 / 36 / 24 / 24; 2 samples instead
+            of 1 change neither (``docs/walking.md``, Landing where the step is)
+        landing_commitment_samples: the last samples of a step the pin acts in (None: those that end in
+            the double support before the switch, ``round(double_support / T)``, 1 by default).
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.
@@ -177,6 +189,8 @@ class WalkSettings:
     model_errors: ModelErrors | None = None
     yaw_rate: float = 0.0
     yaw: YawParameters = field(default_factory=YawParameters)
+    landing_commitment: float = 1e4
+    landing_commitment_samples: int | None = None
 
     def timeline(self) -> CommandTimeline:
         """The command timeline of this walk (the constant ``(speed, lateral)`` unless ``commands``)."""
@@ -197,6 +211,15 @@ class WalkSettings:
             return 0.0
         return MEASURED_ACCELERATION
 
+    def step_commitment(self, config: WalkingConfig) -> StepCommitment:
+        """The MPC's pin of the landing step (:class:`~humanoid_srf.mpc.StepCommitment`):
+        ``landing_commitment`` over ``landing_commitment_samples`` samples (None: those that end in
+        the double support before a switch, ``round(double_support / T)``)."""
+        samples = self.landing_commitment_samples
+        if samples is None:
+            samples = round(self.double_support / config.mpc.sampling_time)
+        return StepCommitment(self.landing_commitment, samples)
+
     def step_gain(self, config: WalkingConfig) -> float:
         """The MPC's lateral step gain (``lateral_step_gain`` when given, else the LIPM's calibration
         :func:`~humanoid_srf.simulation.lateral_step_gain` for ``config``)."""
@@ -214,7 +237,14 @@ class WalkSettings:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise ConfigError(f"walk.{name}", f"must be a finite number > 0, got {value}")
-        for name in ("ramp", "com_lead", "settle", "velocity_integral_gain", "max_velocity_correction"):
+        for name in (
+            "ramp",
+            "com_lead",
+            "settle",
+            "velocity_integral_gain",
+            "max_velocity_correction",
+            "landing_commitment",
+        ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
@@ -222,6 +252,14 @@ class WalkSettings:
         if self.measured_acceleration is not None and not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"
+            )
+        samples = self.landing_commitment_samples
+        per_step = config.mpc.samples_per_step
+        if samples is not None and (
+            isinstance(samples, bool) or not isinstance(samples, int) or not 0 <= samples < per_step
+        ):
+            raise ConfigError(
+                "walk.landing_commitment_samples", f"must be an integer in [0, {per_step}), got {samples!r}"
             )
         gain = self.lateral_step_gain
         if gain is not None and not (math.isfinite(gain) and gain > 0.0):
