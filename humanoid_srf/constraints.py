@@ -205,6 +205,8 @@ def build_constraints(
     thetas = (0.0, *relative_yaws(increments))
     blocks, (E_eq, F_eq, eq_groups), layout = _phase_blocks(config, phase)
     margins = stage_margins(config, phase)
+    # The yaw of the frame each transition's error is measured in: the support foot of its sample.
+    frames = np.array([thetas[foot] for foot in foot_indices(phase, config.mpc)])
     rows_E, rows_F, rows_d = [], [], []
     groups: list[str] = []
     samples: list[int] = []
@@ -216,7 +218,7 @@ def build_constraints(
         if theta != 0.0:  # the region turns with its foot: A R^T
             A = A @ rotation(theta).T
         if margins is not None and not block.step:  # (10)-(11) tightened for D
-            b = b - margins.row_margins(block.name, block.index, A)
+            b = b - margins.row_margins(block.name, block.index, A, frames[1 : block.index + 1])
         rows_E.append(A @ block.Ex)
         rows_F.append(A @ block.Fu)
         rows_d.append(b)

@@ -206,8 +206,10 @@ def _serial(function: Callable[[C], R], cases: list[C]) -> Iterator[tuple[C, R |
 def _pool(function: Callable[[C], R], cases: list[C], workers: int) -> Iterator[tuple[C, R | CaseFailure]]:
     context = multiprocessing.get_context(START_METHOD)
     pool = ProcessPoolExecutor(max_workers=min(workers, len(cases)), mp_context=context)
+    pending: dict[Future[Any], int] = {}
     try:
-        pending: dict[Future[Any], int] = {pool.submit(_call, function, c): i for i, c in enumerate(cases)}
+        for i, c in enumerate(cases):  # a pool broken while submitting still shuts down below
+            pending[pool.submit(_call, function, c)] = i
         while pending:
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in sorted(finished, key=pending.__getitem__):  # ties in input order

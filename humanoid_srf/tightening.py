@@ -31,6 +31,15 @@ The design argument
     (:mod:`humanoid_srf.feasibility.robust`), which also reports the certified radius (up to
     :data:`DESIGN_FACTOR` when the tightening is exactly as large as needed).
 
+Turning
+    With turned steps (:mod:`humanoid_srf.yaw`), the error of transition i is measured in the frame of
+    the support foot of sample i (turned by ``theta_i`` from the frame at t), where D is a box; its
+    response lives in that frame too (the LIPM's axes are alike, so a turned error has the turned
+    response).  A row of normal ``n`` (in the frame at t, the row's own foot turned in) therefore pays
+    ``h_(D_i)`` on the turned normal ``R(-theta_i) n``: ``mu_k(n) = sum_i |R(-theta_i) n| . part_i(k)``
+    (:meth:`StageMargins.row_margins`), which is ``|n| . mu_k`` for straight walking.  The shift
+    identity holds transition by transition: the rows of t+1 are those of t expressed in t+1's frame.
+
 The response
     For each state coordinate ``i`` (c, c', c''), the response to the unit error ``e_i`` minimises
     ``sum_j |p(delta_j)| + POSITION_WEIGHT sum_j |c(delta_j)|`` (an LP): the CoP excursion it costs,
@@ -154,15 +163,37 @@ def _response_jerks(
 class StageMargins:
     """``mu`` of the module docstring per group, prediction sample ``k = 0..N`` and axis:
     ``cop[k, a]`` and ``com[k, a]`` [m] (the margin of a row with normal ``n`` is
-    ``|n_x| mu[k, 0] + |n_y| mu[k, 1]``)."""
+    ``|n_x| mu[k, 0] + |n_y| mu[k, 1]`` when every error is measured in the frame of the rows), and
+    the part of each transition: ``cop_parts[i - 1, k, a]`` (``com_parts``), the term
+    ``h_(D_i)(a' R L_(k-i))`` of transition ``i = 1..N`` (zero for ``k < i``)."""
 
     cop: np.ndarray
     com: np.ndarray
+    cop_parts: np.ndarray
+    com_parts: np.ndarray
 
-    def row_margins(self, group: str, k: int, normals: np.ndarray) -> np.ndarray:
-        """Margins of the rows with 2-D normals ``normals`` (r, 2) of ``group`` at sample ``k``."""
-        table = self.cop if group == "cop" else self.com
-        return np.abs(normals) @ table[k]
+    def row_margins(
+        self, group: str, k: int, normals: np.ndarray, frames: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Margins of the rows with 2-D normals ``normals`` (r, 2) of ``group`` at sample ``k``.
+
+        ``frames`` (k,): the yaws [rad] of the frames the errors of transitions ``1..k`` are measured
+        in (the support foot at each sample), relative to the frame of ``normals`` (module docstring,
+        Turning): the error of transition i is a box in its frame, so its part is the support of that
+        turned box, ``|R(-theta_i) n| . part_i``.  None (or all zero): one frame, ``|n| . mu_k``."""
+        if frames is None or not np.any(frames):
+            return np.abs(normals) @ (self.cop if group == "cop" else self.com)[k]
+        parts = (self.cop_parts if group == "cop" else self.com_parts)[:k, k]  # (k, 2)
+        cos, sin = np.cos(frames), np.sin(frames)
+        # R(-theta_i) n for every transition i (rows) and normal r: (k, r, 2)
+        turned = np.stack(
+            [
+                cos[:, None] * normals[:, 0] + sin[:, None] * normals[:, 1],
+                -sin[:, None] * normals[:, 0] + cos[:, None] * normals[:, 1],
+            ],
+            axis=-1,
+        )
+        return np.einsum("irc,ic->r", np.abs(turned), parts)
 
 
 def switch_samples(phase: Phase, mpc: MPCParameters) -> tuple[bool | None, ...]:
@@ -207,15 +238,17 @@ def _margins(
     n = min(RESPONSE_SAMPLES, horizon)
     response = disturbance_response(sampling_time, omega, n)  # (3, n+1, 3)
     boxes = transition_boxes(box)
-    tables = []
+    tables, parts = [], []
     for row in (cop_row(omega)[0], np.array([1.0, 0.0, 0.0])):
         lag_gain = np.abs(response @ row).T  # (n+1, coordinate): |a' R L_j e_i| per lag j
         per_lag = {kind: _lag_support(lag_gain, b, horizon) for kind, b in boxes.items()}
-        table = np.zeros((horizon + 1, 2))
-        for k in range(1, horizon + 1):  # mu_k = sum_(i=1..k) h_(D_i)(a' R L_(k-i))
-            table[k] = sum(per_lag[switches[i - 1]][k - i] for i in range(1, k + 1))
-        tables.append(table)
-    return StageMargins(cop=tables[0], com=tables[1])
+        part = np.zeros((horizon, horizon + 1, 2))
+        for i in range(1, horizon + 1):  # transition i's term of mu_k: h_(D_i)(a' R L_(k-i)), k >= i
+            part[i - 1, i:] = per_lag[switches[i - 1]][: horizon + 1 - i]
+        part.setflags(write=False)
+        tables.append(part.sum(axis=0))
+        parts.append(part)
+    return StageMargins(cop=tables[0], com=tables[1], cop_parts=parts[0], com_parts=parts[1])
 
 
 def _lag_support(lag_gain: np.ndarray, box: DisturbanceBox, horizon: int) -> np.ndarray:

@@ -73,6 +73,29 @@ def test_margins_start_at_zero_and_sample_1_pays_the_error_itself():
     np.testing.assert_allclose(margins.cop[1], expected)
 
 
+def test_turned_transitions_pay_the_support_of_their_turned_box():
+    """A row's margin sums each transition's part on the normal turned into that transition's frame:
+    unturned it is ``|n| . mu_k``; a quarter turn of every frame swaps the axes."""
+    config = preset("talos_robust")
+    margins = stage_margins(config, Phase(3, Side.RIGHT, config.mpc.steps))
+    assert margins is not None
+    k = 6
+    np.testing.assert_allclose(margins.cop_parts.sum(axis=0), margins.cop, atol=1e-15)
+    normals = np.array([[1.0, 0.0], [0.0, 1.0], [0.6, -0.8]])
+    straight = margins.row_margins("cop", k, normals)
+    np.testing.assert_allclose(margins.row_margins("cop", k, normals, np.zeros(k)), straight)
+    np.testing.assert_allclose(straight, np.abs(normals) @ margins.cop[k])
+    quarter = margins.row_margins("com", k, normals, np.full(k, np.pi / 2))
+    np.testing.assert_allclose(quarter, np.abs(normals[:, ::-1]) @ margins.com[k], atol=1e-15)
+    # one transition turned: only its part moves, to |R(-theta) n|
+    theta = np.zeros(k)
+    theta[2] = 0.3
+    c, s = np.cos(0.3), np.sin(0.3)
+    turned_x = np.array([c, -s])  # R(-0.3) (1, 0)
+    expected = margins.cop[k, 0] - margins.cop_parts[2, k, 0] + np.abs(turned_x) @ margins.cop_parts[2, k]
+    assert margins.row_margins("cop", k, normals[:1], theta)[0] == pytest.approx(expected, abs=1e-15)
+
+
 @pytest.mark.parametrize("walking", [True, False], ids=["walking", "stopping"])
 def test_the_margins_shift_by_the_support_of_the_next_transitions_box(walking):
     """The design identity of the module docstring, at every phase of the cycle (and of a stop):
