@@ -1,6 +1,6 @@
 """What the walking loop costs against the physics alone, measured in one run on one machine.
 
-1. **MuJoCo alone**: the MJCF the plant loads (:meth:`TalosPlant.load`, keyframe 0, its time step),
+1. **MuJoCo alone**: the MJCF the plant loads (:meth:`RobotPlant.load` of Talos, keyframe 0, its time step),
    the actuators holding the initial pose (the targets the loop starts from, ``q_ref``), stepped for
    as long as a walk simulates.  Its real-time factor is what the machine allows at best.
 2. **The loop**: :func:`humanoid_srf.walking.loop.walk` of Talos at 0.3 m/s without recording, timed
@@ -32,12 +32,12 @@ from typing import Any
 
 import mujoco
 
-from humanoid_srf.params import talos
+from humanoid_srf.params import builtin_spec, talos
 from humanoid_srf.robot.ik import WholeBodyIK
 from humanoid_srf.walking import controller, loop
 from humanoid_srf.walking.controller import WalkingController
 from humanoid_srf.walking.estimator import Measurement, StateEstimator
-from humanoid_srf.walking.plant import TalosPlant
+from humanoid_srf.walking.plant import RobotPlant
 from humanoid_srf.walking.settings import WalkSettings
 from humanoid_srf.walking.stabilizer import Stabilizer
 from humanoid_srf.walking.tracker import Tracker
@@ -53,7 +53,7 @@ COMPONENTS: dict[str, tuple[tuple[Any, str], ...]] = {
     ),
     "stabilizer": ((Stabilizer, "update"), (Stabilizer, "new_sample")),
     "IK": ((WholeBodyIK, "solve"),),
-    "physics": ((TalosPlant, "actuate"), (TalosPlant, "apply_wrench")),
+    "physics": ((RobotPlant, "actuate"), (RobotPlant, "apply_wrench")),
     "metrics": ((WalkingController, "_observe"),),
 }
 #: Computed once per measurement, when first asked (by the stabilizer or the metrics): the estimator's.
@@ -84,7 +84,7 @@ def _clocks() -> Iterator[list[float]]:
 
 def mujoco_alone(simulated: float) -> Timing:
     """``mj_step`` alone on the plant's model, holding the initial pose, for ``simulated`` seconds."""
-    plant = TalosPlant.load(0.01)
+    plant = RobotPlant.load(builtin_spec("talos"), 0.01)
     plant.mj_data.ctrl[:] = plant.joint_map.pin_q_to_ctrl(plant.robot.q_ref)
     model, data = plant.mj_model, plant.mj_data
     steps = round(simulated / model.opt.timestep)
@@ -212,7 +212,7 @@ def main() -> None:
 
 def _report(settings: WalkSettings, alone: list[Timing], walked: list[Timing]) -> None:
     """Print the real-time factors and their ratio, over wall and CPU time (module docstring)."""
-    model = TalosPlant.load(1.0 / settings.ik_rate).mj_model
+    model = RobotPlant.load(builtin_spec("talos"), 1.0 / settings.ik_rate).mj_model
     print(
         f"Talos, {settings.duration:g} s walk at {settings.speed:g} m/s (+{settings.weight_shift:g} s "
         f"weight shift), MuJoCo time step {model.opt.timestep * 1e3:g} ms, {len(alone)} runs of each, "

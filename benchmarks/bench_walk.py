@@ -15,14 +15,14 @@ import tempfile
 import time
 from pathlib import Path
 
-from humanoid_srf.params import talos
-from humanoid_srf.recording.mujoco_meshes import talos_recorder
+from humanoid_srf.params import builtin_spec, talos
+from humanoid_srf.recording.mujoco_meshes import robot_recorder
 from humanoid_srf.walking.loop import WalkSettings, walk
 
 
 def one_run(settings: WalkSettings, out: Path | None) -> tuple[float, float, int]:
     """(real-time factor, wall seconds, file bytes) of one walk."""
-    recorder = None if out is None else talos_recorder(out)
+    recorder = None if out is None else robot_recorder(builtin_spec("talos"), out)
     start = time.perf_counter()
     summary = walk(talos(), settings, sink=None if recorder is None else recorder.add)
     if recorder is not None:

@@ -13,8 +13,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from humanoid_srf.params import ConfigError, talos
-from humanoid_srf.recording.mujoco_meshes import talos_recorder
+from humanoid_srf.params import ConfigError, check_walkable, preset
+from humanoid_srf.recording.mujoco_meshes import robot_recorder
 from humanoid_srf.walking.gate import CertificateRefusedError, certified_walk
 from humanoid_srf.walking.loop import WalkSettings
 
@@ -32,16 +32,24 @@ def demo_arguments(name: str, description: str, duration: float) -> argparse.Nam
     return parser.parse_args()
 
 
-def run_demo(name: str, description: str, settings: Callable[[float], WalkSettings], duration: float) -> int:
-    """Certify, walk ``settings(duration)`` (``duration`` overridden by ``--duration``) and record it.
+def run_demo(
+    name: str,
+    description: str,
+    settings: Callable[[float], WalkSettings],
+    duration: float,
+    preset_name: str = "talos",
+) -> int:
+    """Certify the preset ``preset_name``, walk ``settings(duration)`` (``duration`` overridden by
+    ``--duration``) with its robot and record it.
 
     Returns the exit code: 0 walked, 1 refused or fell, 2 bad input.
     """
     args = demo_arguments(name, description, duration)
-    recorder = talos_recorder(args.out)
+    config = preset(preset_name)
+    recorder = robot_recorder(check_walkable(config), args.out)
     try:
         summary, verdict = certified_walk(
-            talos(), settings(args.duration), recorder.add, progress=print, cache_dir=args.cache_dir
+            config, settings(args.duration), recorder.add, progress=print, cache_dir=args.cache_dir
         )
         recorder.set_certificate(verdict.markdown())
     except CertificateRefusedError as refused:

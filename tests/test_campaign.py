@@ -11,7 +11,7 @@ import pytest
 
 from humanoid_srf.campaigns import montecarlo as mc
 from humanoid_srf.cli import main
-from humanoid_srf.params import ConfigError, preset
+from humanoid_srf.params import ConfigError, builtin_spec, preset
 from humanoid_srf.walking.model_errors import FRICTION_GEOMS, ModelErrors
 from humanoid_srf.walking.settings import WalkSettings
 
@@ -151,10 +151,10 @@ def test_a_bad_model_error_flag_exits_2_naming_it(capsys):
 
 
 def test_model_errors_act_on_the_plant():
-    from humanoid_srf.walking.plant import TalosPlant
+    from humanoid_srf.walking.plant import RobotPlant
 
     def stand(errors):
-        plant = TalosPlant.load(0.01, errors)
+        plant = RobotPlant.load(builtin_spec("talos"), 0.01, errors)
         q = plant.robot.q_ref
         for _ in range(30):
             plant.actuate(q, q)
@@ -181,18 +181,20 @@ def test_model_errors_act_on_the_plant():
 def test_velocity_noise_is_seeded_and_latency_delays_the_measurement():
     from humanoid_srf.walking.controller import WalkingController
     from humanoid_srf.walking.estimator import StateEstimator
-    from humanoid_srf.walking.plant import TalosPlant
+    from humanoid_srf.walking.plant import RobotPlant
 
-    plant = TalosPlant.load(0.01)
+    plant = RobotPlant.load(builtin_spec("talos"), 0.01)
     clean = StateEstimator(plant.sensors).measure(plant.mj_data).com_velocity
     noisy = [StateEstimator(plant.sensors, 0.05, 3).measure(plant.mj_data).com_velocity for _ in range(2)]
     np.testing.assert_array_equal(noisy[0], noisy[1])
     assert np.abs(noisy[0][:2] - clean[:2]).max() > 1e-4 and noisy[0][2] == clean[2]
     config = preset("talos")
     late = WalkingController(
-        config, WalkSettings(model_errors=ModelErrors(latency=True)), TalosPlant.load(0.01)
+        config,
+        WalkSettings(model_errors=ModelErrors(latency=True)),
+        RobotPlant.load(builtin_spec("talos"), 0.01),
     )
-    now = WalkingController(config, WalkSettings(), TalosPlant.load(0.01))
+    now = WalkingController(config, WalkSettings(), RobotPlant.load(builtin_spec("talos"), 0.01))
     for controller in (late, now):
         seen = []
         for tick in range(3):

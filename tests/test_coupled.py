@@ -15,7 +15,7 @@ from humanoid_srf.feasibility import Verdict, certify, certify_transition, expor
 from humanoid_srf.feasibility.exact import VertexSet
 from humanoid_srf.feasibility.exact_dd import ExactPolytope
 from humanoid_srf.feasibility.polytope import decompose
-from humanoid_srf.params import TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH, load_config, talos, talos_hexagonal
+from humanoid_srf.params import builtin_spec, load_config, talos, talos_hexagonal
 from humanoid_srf.schedule import cycle_phases
 
 DATA = Path(__file__).parent / "data"
@@ -128,7 +128,7 @@ def test_rotated_config_regions_are_the_rotated_talos_regions():
     """tests/data/talos_rotated.toml: the talos sole rotated by 0.1 rad, against hand-computed corners."""
     config = load_config(DATA / "talos_rotated.toml")
     c, s = math.cos(0.1), math.sin(0.1)
-    half = np.array([TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH]) / 2
+    half = np.array(builtin_spec("talos").sole.half_size)
     corners = [
         np.array([c * x - s * y, s * x + c * y]) for x in (-half[0], half[0]) for y in (-half[1], half[1])
     ]

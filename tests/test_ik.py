@@ -7,7 +7,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from humanoid_srf.robot.constants import WALKING_COM_HEIGHT
+from humanoid_srf.params import builtin_spec
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.robot.mjcf import FLOOR_GEOM, load_mujoco_model
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
@@ -17,9 +17,13 @@ from humanoid_srf.robot.tasks import ComTask, FramePoseTask, Kinematics, Orienta
 IK_DT = 0.01
 
 
+TALOS = builtin_spec("talos")
+WALKING_COM_HEIGHT = TALOS.walking.com_height
+
+
 @pytest.fixture(scope="module")
 def robot() -> RobotModel:
-    return load_robot_model()
+    return load_robot_model(TALOS)
 
 
 def _within_limits(robot: RobotModel, q: np.ndarray, tol: float = 1e-9) -> bool:
@@ -136,7 +140,7 @@ def test_swing_trajectory_shape() -> None:
 
 def test_mujoco_shift_and_lift(robot: RobotModel) -> None:
     """IK at 100 Hz drives the position servos: CoM over the left foot, right foot up 5 cm, no fall."""
-    mj_model = load_mujoco_model()
+    mj_model = load_mujoco_model(TALOS)
     jmap = JointMap.from_models(robot, mj_model)
     data = mujoco.MjData(mj_model)
     mujoco.mj_resetDataKeyframe(mj_model, data, mj_model.key("half_sitting").id)

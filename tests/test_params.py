@@ -7,12 +7,10 @@ import numpy as np
 import pytest
 
 from humanoid_srf.params import (
-    TALOS_COM_HEIGHT,
-    TALOS_SOLE_LENGTH,
-    TALOS_SOLE_WIDTH,
     ConfigError,
     MPCParameters,
     Polygon,
+    builtin_spec,
     config_from_dict,
     hrp2,
     load_config,
@@ -160,8 +158,9 @@ def test_mirror_maps_y_to_minus_y(polygon):
 def test_talos_preset_uses_the_talos_constants():
     robot = talos().robot
     assert robot.sole == Polygon.centred_rectangle(0.2208, 0.1344)
-    assert robot.sole == Polygon.centred_rectangle(TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH)
-    assert robot.com_height == TALOS_COM_HEIGHT == 0.85
+    spec = builtin_spec("talos")
+    assert robot.sole == Polygon.centred_rectangle(spec.sole.length, spec.sole.width)
+    assert robot.com_height == spec.walking.com_height == 0.85
 
 
 # ------------------------------------------------------------------ base presets, strict keys, names
@@ -200,7 +199,7 @@ def test_a_base_preset_fills_the_missing_keys_and_says_which():
     # An almost empty file is the base preset itself.
     assert read_config_dict({"base": "hrp2"}).config == hrp2()
     # 20 robot and mpc leaves, and disturbance.x, disturbance.y
-    assert len(read_config_dict({"base": "hrp2"}).from_base) == 22
+    assert len(read_config_dict({"base": "hrp2"}).from_base) == 23  # robot.model too
 
 
 @pytest.mark.parametrize("base", ["hrp2", "talos"])
@@ -298,7 +297,7 @@ def test_reading_a_config_names_every_way_it_can_fail(tmp_path, monkeypatch):
         raise PermissionError(13, "Permission denied")
 
     (tmp_path / "locked.toml").write_text(to_toml(talos()))
-    monkeypatch.setattr("humanoid_srf.params.open", unreadable, raising=False)
+    monkeypatch.setattr("humanoid_srf.params.tables.open", unreadable, raising=False)
     with pytest.raises(ConfigError, match=r"cannot read .*locked\.toml.*Permission denied"):
         load_config(tmp_path / "locked.toml")
 
@@ -311,7 +310,7 @@ def test_save_config_is_atomic(tmp_path, monkeypatch):
     def broken(config, base=None):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr("humanoid_srf.params.to_toml", broken)
+    monkeypatch.setattr("humanoid_srf.params.toml_io.to_toml", broken)
     with pytest.raises(RuntimeError):
         save_config(talos(), path)
     assert path.read_text() == before

@@ -23,7 +23,7 @@ from humanoid_srf.cli.reference import (
     undocumented_flags,
     undocumented_keys,
 )
-from humanoid_srf.params import _SCHEMA, PRESETS, preset
+from humanoid_srf.params import PRESETS, WalkingConfig, preset, schema
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -74,7 +74,7 @@ def test_every_exit_code_is_listed() -> None:
 def test_every_configuration_key_is_documented() -> None:
     keys = config_keys()
     leaves = {k.path for k in keys if k.kind != "table"}
-    assert leaves == _leaves(_SCHEMA) == _leaves(preset("talos_robust").to_dict())
+    assert leaves == _leaves(schema(WalkingConfig)) == _leaves(preset("talos_robust").to_dict())
     assert undocumented_keys(keys) == []
     text = config_reference()
     for key in keys:

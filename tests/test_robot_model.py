@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import mujoco
@@ -9,31 +10,30 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from humanoid_srf.params import Polygon, talos
-from humanoid_srf.robot.constants import SOLE_LENGTH, SOLE_WIDTH, WALKING_COM_HEIGHT
+from humanoid_srf.params import Polygon, builtin_spec, talos
 from humanoid_srf.robot.mjcf import (
-    DEFAULT_MJCF_PATH,
     FLOOR_GEOM,
     MESHDIR_PLACEHOLDER,
     SOLE_BOX_GEOMS,
-    SOLE_CENTER_X,
-    SOLE_HALF_LENGTH,
-    SOLE_HALF_WIDTH,
     generate_xml,
     load_mujoco_model,
 )
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
 from humanoid_srf.robot.paths import ROBOTS_ENV_VAR, RobotDataNotFoundError, robots_dir
 
+TALOS = builtin_spec("talos")
+SOLE_HALF_LENGTH, SOLE_HALF_WIDTH = TALOS.sole.half_size
+SOLE_CENTER_X = TALOS.sole.center_x
+
 
 @pytest.fixture(scope="module")
 def robot() -> RobotModel:
-    return load_robot_model()
+    return load_robot_model(TALOS)
 
 
 @pytest.fixture(scope="module")
 def mj_model() -> mujoco.MjModel:
-    return load_mujoco_model()
+    return load_mujoco_model(TALOS)
 
 
 @pytest.fixture(scope="module")
@@ -41,19 +41,21 @@ def joint_map(robot: RobotModel, mj_model: mujoco.MjModel) -> JointMap:
     return JointMap.from_models(robot, mj_model)
 
 
-def test_committed_mjcf_is_up_to_date() -> None:
-    committed = DEFAULT_MJCF_PATH.read_text()
-    assert generate_xml() == committed, "run `python -m humanoid_srf.robot.mjcf` and commit the result"
+@pytest.mark.parametrize("name", ["talos", "g1"])
+def test_committed_mjcf_is_up_to_date(name: str) -> None:
+    spec = builtin_spec(name)
+    committed = spec.mjcf_path.read_text()
+    assert generate_xml(spec) == committed, "run `python -m humanoid_srf.robot.mjcf` and commit the result"
     assert f'meshdir="{MESHDIR_PLACEHOLDER}"' in committed
     assert str(robots_dir()) not in committed
 
 
 def test_missing_files_give_clear_errors(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     with pytest.raises(FileNotFoundError, match="MJCF model not found"):
-        load_mujoco_model(tmp_path / "nope.xml")
+        load_mujoco_model(dataclasses.replace(TALOS, source=tmp_path / "robot.toml"))
     monkeypatch.setenv(ROBOTS_ENV_VAR, str(tmp_path / "no_robots_here"))
     with pytest.raises(RobotDataNotFoundError, match="no_robots_here"):
-        load_mujoco_model()
+        load_mujoco_model(TALOS)
 
 
 def test_model_structure(robot: RobotModel, mj_model: mujoco.MjModel) -> None:
@@ -172,5 +174,5 @@ def test_mpc_sole_is_the_simulated_sole_box(mj_model: mujoco.MjModel) -> None:
         half_length, half_width, _ = mj_model.geom_size[mj_model.geom(name).id]
         assert config.robot.sole == Polygon.centred_rectangle(2 * half_length, 2 * half_width)
     assert (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH) == (0.1104, 0.0672)
-    assert (SOLE_LENGTH, SOLE_WIDTH) == (2 * SOLE_HALF_LENGTH, 2 * SOLE_HALF_WIDTH) == (0.2208, 0.1344)
-    assert config.robot.com_height == WALKING_COM_HEIGHT == 0.85
+    assert (TALOS.sole.length, TALOS.sole.width) == (0.2208, 0.1344)
+    assert config.robot.com_height == TALOS.walking.com_height == 0.85

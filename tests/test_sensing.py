@@ -12,10 +12,14 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from humanoid_srf.robot.mjcf import SOLE_BOX_GEOMS, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, load_mujoco_model
+from humanoid_srf.params import builtin_spec
+from humanoid_srf.robot.mjcf import SOLE_BOX_GEOMS, load_mujoco_model
 from humanoid_srf.robot.model import JointMap, load_robot_model
 from humanoid_srf.walking.geometry import outside_distance, sole_rectangle, support_polygon
 from humanoid_srf.walking.sensing import Sensors
+
+TALOS = builtin_spec("talos")
+SOLE_HALF_LENGTH, SOLE_HALF_WIDTH = TALOS.sole.half_size
 
 SETTLE_STEPS = 1000  # 2 s of physics at 2 ms
 
@@ -23,8 +27,8 @@ SETTLE_STEPS = 1000  # 2 s of physics at 2 ms
 @pytest.fixture(scope="module")
 def rig():
     """The robot as ``walking.loop._load_robot`` builds it: Pinocchio model, MJCF, joint map, sensors."""
-    robot = load_robot_model()
-    mj_model = load_mujoco_model()
+    robot = load_robot_model(TALOS)
+    mj_model = load_mujoco_model(TALOS)
     joint_map = JointMap.from_models(robot, mj_model)
     return robot, mj_model, joint_map, Sensors(robot, joint_map, mj_model)
 

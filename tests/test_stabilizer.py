@@ -12,13 +12,22 @@ from humanoid_srf.walking.sensing import ContactState, FootContact
 from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerGains, desired_force_difference
 
 OMEGA = np.sqrt(9.81 / 0.85)
+#: Talos's sole box, half length and half width [m].
+HALF_SOLE = (0.1104, 0.0672)
 SOLE = sole_rectangle(np.zeros(2), 0.11, 0.067)
 
 
 def _measurement(com=(0.0, 0.0), velocity=(0.0, 0.0), cop=(0.0, 0.0)) -> Measurement:
     contacts = ContactState(np.array(cop, dtype=float), 900.0, True, False, ())
     return Measurement(
-        np.r_[com, 0.85], np.r_[velocity, 0.0], np.zeros(2), np.array([0.0, -0.2]), contacts, 0.95, 0.0
+        np.r_[com, 0.85],
+        np.r_[velocity, 0.0],
+        np.zeros(2),
+        np.array([0.0, -0.2]),
+        contacts,
+        0.95,
+        0.0,
+        sole_half_size=HALF_SOLE,
     )
 
 
@@ -37,7 +46,7 @@ def test_clamp_to_polygon() -> None:
 
 
 def test_disabled_stabilizer_passes_the_plan_through() -> None:
-    stabilizer = Stabilizer(StabilizerGains(enabled=False), OMEGA, 0.01)
+    stabilizer = Stabilizer(StabilizerGains(enabled=False), OMEGA, 0.01, HALF_SOLE)
     x_ref = _reference(c=(0.01, 0.0), v=(0.3, 0.0), a=(0.5, 0.0))
     out = stabilizer.update(x_ref, _measurement(cop=(0.05, 0.0)), SOLE)
     np.testing.assert_array_equal(out.com_offset, np.zeros(2))
@@ -47,7 +56,7 @@ def test_disabled_stabilizer_passes_the_plan_through() -> None:
 
 def test_dcm_feedback_moves_the_desired_zmp_with_the_dcm_error() -> None:
     gains = StabilizerGains(enabled=True, dcm_gain=2.0, zmp_admittance=0.0, polygon_margin=0.0)
-    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01, HALF_SOLE)
     ahead = _measurement(com=(0.01, 0.0), velocity=(0.0, 0.0))  # DCM 1 cm ahead of the reference
     out = stabilizer.update(_reference(), ahead, SOLE)
     np.testing.assert_allclose(out.dcm_measured - out.dcm_reference, [0.01, 0.0])
@@ -60,7 +69,7 @@ def test_dcm_feedback_moves_the_desired_zmp_with_the_dcm_error() -> None:
 def test_a_zmp_ahead_of_the_desired_one_accelerates_the_com_target_forward(sign: float) -> None:
     """``dc'' = k omega^2 (z_measured - z_desired)``: a forward CoM acceleration moves the real ZMP back."""
     gains = StabilizerGains(enabled=True, zmp_admittance=1.0, return_frequency=0.0, zmp_filter=0.0)
-    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01, HALF_SOLE)
     offsets = [
         stabilizer.update(_reference(), _measurement(cop=(sign * 0.03, 0.0)), SOLE).com_offset
         for _ in range(3)
@@ -82,7 +91,7 @@ def test_reset_at_sample_restarts_the_offset_and_the_bound_holds() -> None:
     )
     gains_reset = StabilizerGains(**{**gains.__dict__, "reset_at_sample": True})
     for g, reset in ((gains, False), (gains_reset, True)):
-        stabilizer = Stabilizer(g, OMEGA, 0.01)
+        stabilizer = Stabilizer(g, OMEGA, 0.01, HALF_SOLE)
         for _ in range(50):
             out = stabilizer.update(_reference(), _measurement(cop=(0.05, 0.0)), SOLE)
         assert out.com_offset[0] == pytest.approx(0.002)  # saturated
@@ -92,7 +101,7 @@ def test_reset_at_sample_restarts_the_offset_and_the_bound_holds() -> None:
 
 def test_inactive_stabilizer_only_returns_to_zero() -> None:
     gains = StabilizerGains(enabled=True, zmp_admittance=1.0, return_frequency=4.0, zmp_filter=0.0)
-    stabilizer = Stabilizer(gains, OMEGA, 0.01, offset=np.array([0.01, -0.01]))
+    stabilizer = Stabilizer(gains, OMEGA, 0.01, HALF_SOLE, offset=np.array([0.01, -0.01]))
     for _ in range(300):
         out = stabilizer.update(_reference(), _measurement(cop=(0.05, 0.0)), SOLE, active=False)
     np.testing.assert_allclose(out.com_offset, np.zeros(2), atol=1e-5)
@@ -100,7 +109,7 @@ def test_inactive_stabilizer_only_returns_to_zero() -> None:
 
 def test_the_measured_zmp_is_low_passed() -> None:
     gains = StabilizerGains(enabled=True, zmp_filter=0.02)
-    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01, HALF_SOLE)
     stabilizer.update(_reference(), _measurement(cop=(0.0, 0.0)), SOLE)
     stabilizer.update(_reference(), _measurement(cop=(0.03, 0.0)), SOLE)
     np.testing.assert_allclose(stabilizer.zmp_filtered, [0.01, 0.0])  # dt / (tau + dt) = 1/3
@@ -126,14 +135,14 @@ def _double_support(com=(0.0, 0.0)) -> Measurement:
         FootContact(np.array([0.0, 0.0, 450.0]), feet[0].copy()),
         FootContact(np.array([0.0, 0.0, 450.0]), feet[1].copy()),
     )
-    return Measurement(np.r_[com, 0.85], np.zeros(3), *feet, contacts, 0.95, 0.0)
+    return Measurement(np.r_[com, 0.85], np.zeros(3), *feet, contacts, 0.95, 0.0, sole_half_size=HALF_SOLE)
 
 
 def test_force_difference_control_lowers_the_foot_that_needs_more_load() -> None:
     """Double support, desired ZMP on the left foot, measured load shared evenly: the left foot target
     goes down (and the right one up) until the leak balances the error."""
     gains = StabilizerGains(force_difference_admittance=1e-5, force_difference_leak=0.1, dcm_gain=0.0)
-    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01, HALF_SOLE)
     m = _double_support(com=(0.0, 0.1))
     x_ref = _reference(c=(0.0, 0.1))  # the plan's ZMP on the left sole
     polygon = np.array([[0.1, -0.17], [0.1, 0.17], [-0.1, 0.17], [-0.1, -0.17]])
@@ -149,7 +158,14 @@ def _stance(cop: tuple[float, float], force: float = 900.0) -> Measurement:
     left = FootContact(np.array([0.0, 0.0, force]), np.array(cop, dtype=float))
     contacts = ContactState(np.array(cop, dtype=float), force, True, False, (), left)
     return Measurement(
-        np.r_[0.0, 0.0, 0.85], np.zeros(3), np.zeros(2), np.array([0.0, -0.2]), contacts, 0.95, 0.0
+        np.r_[0.0, 0.0, 0.85],
+        np.zeros(3),
+        np.zeros(2),
+        np.array([0.0, -0.2]),
+        contacts,
+        0.95,
+        0.0,
+        sole_half_size=HALF_SOLE,
     )
 
 
@@ -165,7 +181,7 @@ def test_a_cop_ahead_of_the_desired_one_lifts_the_toes(sign: float) -> None:
     """CoP 2 cm ahead of (behind) the desired one under 900 N: the measured torque about y is 18 N m
     below (above) the desired one, so the sole's pitch goes negative (positive), toes up (down), which
     moves the CoP back (forward); the roll stays; the rate is A (tau_m - tau_d) on the first tick."""
-    stabilizer = Stabilizer(ADMITTANCE, OMEGA, 0.01)
+    stabilizer = Stabilizer(ADMITTANCE, OMEGA, 0.01, HALF_SOLE)
     out = stabilizer.update(_reference(), _stance((sign * 0.02, 0.0)), SOLE, planned_contacts=(True, False))
     roll, pitch = out.foot_tilts[0]
     assert roll == 0.0
@@ -184,7 +200,7 @@ def test_a_cop_left_of_the_desired_one_lifts_the_left_edge(sign: float) -> None:
     """CoP 1 cm to the left (right) of the desired one: roll positive (negative) lifts the left (right)
     edge of the sole; with the compliance term the tilt answers on the same tick by C (tau_m - tau_d)."""
     gains = StabilizerGains(**{**ADMITTANCE.__dict__, "cop_admittance": 0.0, "cop_compliance": 1e-4})
-    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01, HALF_SOLE)
     out = stabilizer.update(_reference(), _stance((0.0, sign * 0.01)), SOLE, planned_contacts=(True, False))
     roll, pitch = out.foot_tilts[0]
     assert roll == pytest.approx(sign * 1e-4 * 900.0 * 0.01)
@@ -193,7 +209,7 @@ def test_a_cop_left_of_the_desired_one_lifts_the_left_edge(sign: float) -> None:
 
 def test_the_tilt_is_bounded_leaks_back_and_restarts_flat_in_the_air() -> None:
     gains = StabilizerGains(**{**ADMITTANCE.__dict__, "cop_admittance": 1.0, "max_foot_tilt": 0.01})
-    stabilizer = Stabilizer(gains, OMEGA, 0.01)
+    stabilizer = Stabilizer(gains, OMEGA, 0.01, HALF_SOLE)
     ahead = _stance((0.05, 0.0))
     for _ in range(5):
         out = stabilizer.update(_reference(), ahead, SOLE, planned_contacts=(True, False))
@@ -213,9 +229,9 @@ def test_in_double_support_each_sole_follows_its_share_of_the_desired_zmp() -> N
     sole is asked for a CoP 3 cm ahead of its centre, and both pitch forward (toes down)."""
     polygon = np.array([[0.11, -0.17], [0.11, 0.17], [-0.11, 0.17], [-0.11, -0.17]])
     m = _double_support()
-    out = Stabilizer(ADMITTANCE, OMEGA, 0.01).update(_reference(c=(0.0, 0.1)), m, polygon)
+    out = Stabilizer(ADMITTANCE, OMEGA, 0.01, HALF_SOLE).update(_reference(c=(0.0, 0.1)), m, polygon)
     np.testing.assert_allclose(out.foot_tilts, np.zeros((2, 2)), atol=1e-9)
-    out = Stabilizer(ADMITTANCE, OMEGA, 0.01).update(_reference(c=(0.03, 0.0)), m, polygon)
+    out = Stabilizer(ADMITTANCE, OMEGA, 0.01, HALF_SOLE).update(_reference(c=(0.03, 0.0)), m, polygon)
     np.testing.assert_allclose(out.foot_cops, [[0.03, 0.1], [0.03, -0.1]], atol=1e-6)
     for roll, pitch in out.foot_tilts:
         assert roll == pytest.approx(0.0, abs=1e-9)

@@ -10,7 +10,7 @@ import pytest
 from humanoid_srf.gait import GaitState
 from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
 from humanoid_srf.mpc import InfeasibleMPCError, StateProjection, WalkingMPC
-from humanoid_srf.params import talos
+from humanoid_srf.params import builtin_spec, talos
 from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import Measurement, lipm_state
@@ -32,6 +32,12 @@ from humanoid_srf.walking.tracker import (
 LEFT, RIGHT = np.array([0.0, 0.1]), np.array([0.0, -0.1])
 
 
+#: Half length and half width [m] of Talos's sole box.
+TALOS_HALF_SOLE = builtin_spec("talos").sole.half_size
+#: Where Talos's sole box centre lies ahead of its sole frame [m].
+CENTER_X = builtin_spec("talos").sole.center_x
+
+
 def _measurement(
     com=(0.0, 0.0, 0.85),
     velocity=(0.0, 0.0, 0.0),
@@ -44,7 +50,14 @@ def _measurement(
 ) -> Measurement:
     contacts = ContactState(None if cop is None else np.array(cop), 900.0, left, right, tuple(others))
     return Measurement(
-        np.array(com), np.array(velocity), LEFT.copy(), RIGHT.copy(), contacts, base_height, tilt
+        np.array(com),
+        np.array(velocity),
+        LEFT.copy(),
+        RIGHT.copy(),
+        contacts,
+        base_height,
+        tilt,
+        sole_half_size=TALOS_HALF_SOLE,
     )
 
 
@@ -117,7 +130,7 @@ def test_supervisor_modes_follow_the_stop_and_the_gait() -> None:
     ],
 )
 def test_fall_reason(changes: dict, fragment: str) -> None:
-    reason = fall_reason(_measurement(**changes))
+    reason = fall_reason(_measurement(**changes), FallLimits())
     assert (fragment in reason) if fragment else reason == ""
 
 
@@ -136,7 +149,7 @@ def test_lipm_state_layout_is_that_of_equation_16() -> None:
 
 
 def test_support_polygon_is_the_sole_in_contact() -> None:
-    from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
+    SOLE_HALF_LENGTH, SOLE_HALF_WIDTH = TALOS_HALF_SOLE
 
     polygon = _measurement(left=False).support_polygon()
     np.testing.assert_allclose(polygon.min(axis=0), RIGHT - np.array([SOLE_HALF_LENGTH, SOLE_HALF_WIDTH]))
@@ -273,7 +286,7 @@ def test_velocity_integral_leaks_with_its_time_constant() -> None:
 def _planner_and_tracker(settings: WalkSettings) -> tuple[PlannerStep, Tracker]:
     config = talos()
     planner = PlannerStep(config, GaitState(Phase(0, Side.RIGHT, config.mpc.steps), RIGHT.copy()))
-    tracker = Tracker(config, settings, LEFT, RIGHT)
+    tracker = Tracker(config, settings, LEFT, RIGHT, sole_center_x=CENTER_X)
     x0 = np.zeros(6)
     x0[[0, 3]] = RIGHT + 0.25 * (LEFT - RIGHT)
     planner.solve(x0, np.array([0.2, 0.0]))
@@ -346,7 +359,7 @@ def test_stabilized_targets_move_the_com_and_tilt_only_the_held_soles() -> None:
     """The stabilizer's CoM offset is added; a held sole turns by its (roll, pitch) about its own axes
     (a turned foot keeps its yaw); the swing foot and its pose stay as the swing trajectory has them;
     the height offsets act only in double support."""
-    left, right = sole_pose(LEFT, yaw=0.4), sole_pose(RIGHT, z=0.03)
+    left, right = sole_pose(LEFT, CENTER_X, yaw=0.4), sole_pose(RIGHT, CENTER_X, z=0.03)
     targets = IKTargets(np.array([0.0, 0.0, 0.85]), left, right, left_contact=True, right_contact=False)
     out = StabilizerOutput(
         np.array([0.01, -0.02]),

@@ -20,11 +20,12 @@ from humanoid_srf.feasibility import Verdict
 from humanoid_srf.feasibility.verify import certify_transition
 from humanoid_srf.mpc import WalkingMPC, support_frame_state, world_frame_state
 from humanoid_srf.params import (
-    TALOS_HIP_YAW_INWARD,
-    TALOS_HIP_YAW_OUTWARD,
+    YAW_INWARD_LIMIT,
     ConfigError,
     Polygon,
     YawParameters,
+    builtin_spec,
+    spec_names,
     talos,
 )
 from humanoid_srf.schedule import Phase, Side, cycle_phases, foot_sides
@@ -129,18 +130,23 @@ def test_yaw_parameters_are_validated() -> None:
     assert YawParameters(outward_limit=0.0).max_rate(0.8) == pytest.approx(0.05 / 0.8)
 
 
-def test_the_hip_yaw_limits_are_those_of_the_talos_model() -> None:
+@pytest.mark.parametrize("name", spec_names())
+def test_the_default_inward_limit_is_within_each_robots_hip_yaw_limits(name: str) -> None:
+    """Every robot of ``models/`` turns a toe inward by :data:`YAW_INWARD_LIMIT` and outward by the
+    default outward limit within its hip yaw joints' ranges (Talos: exactly its inward limit)."""
     pytest.importorskip("pinocchio")
     from humanoid_srf.robot.model import load_robot_model
 
-    model = load_robot_model().model
-    left = model.joints[model.getJointId("leg_left_1_joint")].idx_q
-    right = model.joints[model.getJointId("leg_right_1_joint")].idx_q
+    spec = builtin_spec(name)
+    model = load_robot_model(spec).model
+    left, right = (model.joints[model.getJointId(j)].idx_q for j in spec.joints.hip_yaw)
     # Left hip yaw > 0 turns the left toe outward (counter-clockwise); the right leg mirrors it.
-    assert model.lowerPositionLimit[left] == pytest.approx(-TALOS_HIP_YAW_INWARD)
-    assert model.upperPositionLimit[left] == pytest.approx(TALOS_HIP_YAW_OUTWARD)
-    assert model.upperPositionLimit[right] == pytest.approx(TALOS_HIP_YAW_INWARD)
-    assert model.lowerPositionLimit[right] == pytest.approx(-TALOS_HIP_YAW_OUTWARD)
+    inward = min(-model.lowerPositionLimit[left], model.upperPositionLimit[right])
+    outward = min(model.upperPositionLimit[left], -model.lowerPositionLimit[right])
+    assert inward >= YAW_INWARD_LIMIT - 1e-12
+    assert outward >= YawParameters().outward_limit
+    if name == "talos":
+        assert inward == pytest.approx(YAW_INWARD_LIMIT)
 
 
 # -------------------------------------------------------------------------- the rotated builder

@@ -7,7 +7,7 @@ of Talos under random commands, model errors and (optionally) pushes, and how of
 * a command timeline inside the command envelope (:func:`~humanoid_srf.walking.commands.random_timeline`,
   each command held 3-5 s);
 * the model errors (:class:`~humanoid_srf.walking.model_errors.ModelErrors`): a payload of
-  U(0, 10) kg on ``torso_2_link`` at an offset x, y in U(-0.1, 0.1) m, z in U(0, 0.3) m; link masses
+  U(0, 10) kg on the torso at an offset x, y in U(-0.1, 0.1) m, z in U(0, 0.3) m; link masses
   scaled by U(0.9, 1.1); floor friction U(0.4, 1.0); actuator gains scaled by U(0.8, 1.2); CoM
   velocity noise of standard deviation U(0, 0.03) m/s (its own seed drawn too); one control period of
   latency with probability 1/2;

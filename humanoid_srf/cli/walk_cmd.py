@@ -1,5 +1,5 @@
-"""``humanoid-srf walk``: certify the MPC, then walk Talos in MuJoCo (headless), optionally recording
-a Rerun ``.rrd`` file and a JSON summary.
+"""``humanoid-srf walk``: certify the MPC, then walk the configuration's robot (``robot.model``) in
+MuJoCo (headless), optionally recording a Rerun ``.rrd`` file and a JSON summary.
 
 MuJoCo, Pinocchio and Rerun are imported inside :func:`cmd_walk` only, so that the other commands
 (``verify`` and ``sweep`` in particular) never load them.
@@ -37,7 +37,7 @@ from humanoid_srf.cli.common import (
     report_stream,
     write_output,
 )
-from humanoid_srf.params import ConfigError
+from humanoid_srf.params import ConfigError, check_walkable
 from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.model_errors import PAYLOAD_BODIES, ModelErrors
 from humanoid_srf.walking.settings import Push, check_yaw_rate
@@ -141,8 +141,10 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
 
 
 def cmd_walk(args: argparse.Namespace) -> int:
-    """Refuse (exit 1) unless the certificate holds, then walk; exit 1 if the robot fell, else 0."""
-    from humanoid_srf.recording.mujoco_meshes import talos_recorder
+    """Refuse (exit 2) a configuration that its robot cannot walk (:func:`~humanoid_srf.params.spec.
+    check_walkable`) and (exit 1) one whose certificate fails, then walk; exit 1 if the robot fell,
+    else 0."""
+    from humanoid_srf.recording.mujoco_meshes import robot_recorder
     from humanoid_srf.robot.paths import RobotDataNotFoundError
     from humanoid_srf.walking.gate import (
         CertificateRefusedError,
@@ -152,6 +154,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
     from humanoid_srf.walking.loop import WalkSettings, walk
 
     config = config_from_arguments(args)
+    spec = check_walkable(config)  # before any work: the robot must be the configuration's
     check_output(args.out, ".rrd", "--out")
     check_output(args.summary, ".json", "--summary", stdout=True)
     check_output(args.disturbance_plot, ".png", "--disturbance-plot")
@@ -186,7 +189,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
     recorder, recording = None, pending_output(args.out)  # a temporary .rrd, renamed when closed
     try:
         if recording is not None:
-            recorder = talos_recorder(recording.path, verdict.markdown())
+            recorder = robot_recorder(spec, recording.path, verdict.markdown())
         sink = None if recorder is None else recorder.add
         with progress_bar(args, settings.duration, "walk", "s") as bar:  # simulated seconds
             summary = walk(
@@ -230,7 +233,9 @@ def _write_disturbance_plot(path: Path | None, summary: WalkSummary, name: str) 
 
 def register(subparsers: Subparsers) -> None:
     """Add the ``walk`` command."""
-    p = subparsers.add_parser("walk", help="certify the MPC, then walk Talos in MuJoCo (headless)")
+    p = subparsers.add_parser(
+        "walk", help="certify the MPC, then walk its robot (robot.model) in MuJoCo (headless)"
+    )
     add_config_arguments(p)
     p.add_argument("--duration", type=float, default=20.0, help="walking time [s] (default 20)")
     p.add_argument(
@@ -310,7 +315,9 @@ def _add_model_error_arguments(p: argparse.ArgumentParser) -> None:
         "--payload-offset", type=parse_offset, metavar="X,Y,Z", help="payload position in its body [m]"
     )
     g.add_argument(
-        "--payload-body", choices=PAYLOAD_BODIES, help="body carrying the payload (default torso_2_link)"
+        "--payload-body",
+        choices=PAYLOAD_BODIES,
+        help="body carrying the payload: the robot's torso (default) or its pelvis",
     )
     g.add_argument("--mass-scale", type=float, metavar="F", help="factor on every link mass and inertia")
     g.add_argument("--friction", type=float, metavar="MU", help="floor friction coefficient (default 1)")

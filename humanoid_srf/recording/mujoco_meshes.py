@@ -1,5 +1,5 @@
 """Visual meshes of a compiled MuJoCo model as :class:`~humanoid_srf.records.MeshGeometry`, and the
-recorder of a Talos walk built from them.
+recorder of a robot's walk built from them.
 
 Taken from ``mesh_vert`` / ``mesh_face`` with each geom's pose in its body, so no package path is
 needed (the meshes were resolved when the model was compiled).
@@ -12,9 +12,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from humanoid_srf.params.spec import RobotSpec
 from humanoid_srf.recording.rerun_log import WalkRecorder
 from humanoid_srf.records import MeshGeometry, SceneConfig
-from humanoid_srf.robot.mjcf import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, load_mujoco_model
+from humanoid_srf.robot.mjcf import load_mujoco_model
 
 #: Geom group of the visual meshes in the walking model (collision boxes are in group 3).
 VISUAL_GROUP = 1
@@ -49,7 +50,9 @@ def visual_meshes(model: mujoco.MjModel, group: int = VISUAL_GROUP) -> list[Mesh
     return meshes
 
 
-def talos_recorder(path: str | Path, certificate_text: str = "") -> WalkRecorder:
-    """A :class:`WalkRecorder` for the Talos walking model: its visual meshes, soles drawn at size."""
-    scene = SceneConfig(2 * SOLE_HALF_LENGTH, 2 * SOLE_HALF_WIDTH)
-    return WalkRecorder(path, visual_meshes(load_mujoco_model()), scene, certificate_text=certificate_text)
+def robot_recorder(spec: RobotSpec, path: str | Path, certificate_text: str = "") -> WalkRecorder:
+    """A :class:`WalkRecorder` for the walking model of ``spec``: its visual meshes, soles drawn at size."""
+    scene = SceneConfig(spec.sole.length, spec.sole.width)
+    return WalkRecorder(
+        path, visual_meshes(load_mujoco_model(spec)), scene, certificate_text=certificate_text
+    )

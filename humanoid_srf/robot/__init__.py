@@ -1,7 +1,8 @@
-"""Robot layer: Talos models (Pinocchio + MuJoCo), joint mapping, whole-body IK and swing trajectories.
+"""Robot layer: the models of a robot spec (Pinocchio + MuJoCo), joint mapping, whole-body IK and
+swing trajectories.
 
 Independent of the MPC: it takes numbers (CoM targets, foot poses) and returns configurations.
-The MuJoCo model helpers (``load_mujoco_model``, ``DEFAULT_MJCF_PATH``) live in
+The MuJoCo model helpers (``load_mujoco_model``, ``load_mujoco_spec``) live in
 :mod:`humanoid_srf.robot.mjcf` and are imported lazily here.
 """
 
@@ -9,13 +10,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from humanoid_srf.robot.constants import SOLE_CENTER_X, SOLE_LENGTH, SOLE_WIDTH, WALKING_COM_HEIGHT
 from humanoid_srf.robot.ik import IKInfo, IKTargets, IKWeights, WholeBodyIK
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
 from humanoid_srf.robot.paths import RobotDataNotFoundError, robots_dir
 from humanoid_srf.robot.swing import SwingSample, pose_from_xy_yaw, swing_foot_trajectory
 
-_LAZY_MJCF = ("DEFAULT_MJCF_PATH", "load_mujoco_model", "load_mujoco_spec")
+_LAZY_MJCF = ("load_mujoco_model", "load_mujoco_spec")
 
 
 def __getattr__(name: str) -> Any:
@@ -28,11 +28,6 @@ def __getattr__(name: str) -> Any:
 
 
 __all__ = [
-    "DEFAULT_MJCF_PATH",
-    "SOLE_CENTER_X",
-    "SOLE_LENGTH",
-    "SOLE_WIDTH",
-    "WALKING_COM_HEIGHT",
     "IKInfo",
     "IKTargets",
     "IKWeights",

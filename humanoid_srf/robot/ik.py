@@ -1,4 +1,4 @@
-"""Whole-body differential IK for Talos: one QP over the generalised velocity v (nv = 38) per step.
+"""Whole-body differential IK: one QP over the generalised velocity v (6 + one per joint) per step.
 
     min_v   sum_k w_k ||J_k v - e_k||^2 + damping ||v||^2
     s.t.    J_stance v = e_stance                      (stance sole(s) fixed, 6 rows each)
@@ -20,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 import proxsuite
 
+from humanoid_srf.params.gains import IKWeights
 from humanoid_srf.robot.model import RobotModel
 from humanoid_srf.robot.tasks import ComTask, FramePoseTask, Kinematics, OrientationTask, PostureTask, Task
 
@@ -52,23 +53,6 @@ class IKTargets:
     pelvis_rotation: np.ndarray | None = None
     torso_rotation: np.ndarray | None = None
     posture: np.ndarray | None = None
-
-
-@dataclass(frozen=True)
-class IKWeights:
-    """Cost weights and error gains (fraction of the error corrected per step) of the walking tasks."""
-
-    com: float = 1000.0
-    com_gain: float = 0.5
-    swing: float = 300.0
-    swing_gain: float = 0.5
-    stance_gain: float = 0.5
-    pelvis: float = 30.0
-    torso: float = 30.0
-    orientation_gain: float = 0.3
-    posture: float = 0.5
-    posture_gain: float = 0.05
-    damping: float = 1e-4
 
 
 @dataclass
@@ -108,14 +92,15 @@ class WholeBodyIK:
     Args:
         robot: the Pinocchio robot model.
         dt: IK step [s]; ``solve`` returns ``q_next = q (+) v dt``.
-        weights: task weights and gains.
+        weights: task weights and gains (default: the robot spec's).
         velocity_scale: fraction of the URDF velocity limits allowed.
         data: the Pinocchio data to compute in (see the attribute).
     """
 
     robot: RobotModel
     dt: float
-    weights: IKWeights = field(default_factory=IKWeights)
+    weights: IKWeights | None = None
+    """Task weights and gains (None: the robot spec's ``[ik]``)."""
     velocity_scale: float = 1.0
     eps_abs: float = 1e-7
     data: pin.Data | None = field(default=None, repr=False)
@@ -133,6 +118,8 @@ class WholeBodyIK:
     _cost_rows: dict[int, tuple[np.ndarray, np.ndarray]] = field(init=False, repr=False, default_factory=dict)
 
     def __post_init__(self) -> None:
+        if self.weights is None:
+            self.weights = self.robot.spec.ik
         model = self.robot.model
         self._data = model.createData() if self.data is None else self.data
         self._lo = np.asarray(model.lowerPositionLimit[7:], dtype=float).copy()

@@ -1,54 +1,42 @@
-"""Build (and load) the MuJoCo MJCF of Talos used for walking.
+"""Build (and load) the MuJoCo MJCF a robot spec walks in, generated from its URDF.
 
-The model is generated from ``talos_data/robots/talos_reduced.urdf`` (example-robot-data):
+For a spec (:class:`~humanoid_srf.params.spec.RobotSpec`) the generator makes:
 
-* free joint on ``base_link``;
-* visual meshes kept (group 1, no collision); all URDF collision meshes removed;
-* one collision box under each sole (``left_sole_link``/``right_sole_link``), bottom flush with the sole
-  frame, colliding with the floor only (Talos's collision meshes overlap between links);
-* a position actuator on each of the 32 actuated joints (kp = 100 x effort limit, kv = 2.2 x effort on legs,
-  half of both elsewhere), armature 0.1 (the SRDF rotor inertia x gear ratio^2), joint damping;
-* ``implicitfast`` integrator, 2 ms timestep, floor plane, light, ``half_sitting`` keyframe (from the SRDF).
+* a free joint on the pelvis link;
+* visual meshes kept (group 1, no collision); all URDF collision geoms removed;
+* one collision box under each foot (:data:`SOLE_BOX_GEOMS`, the spec's ``[sole]``), bottom in the sole
+  plane, colliding with the floor only (Talos's collision meshes overlap between links; G1's are four
+  spheres per foot);
+* a position actuator on each hinge joint (``[actuators]``: kp and kv per N m of effort limit on the
+  legs, a fraction of both elsewhere), armature, joint damping;
+* ``implicitfast`` integrator, 2 ms timestep, floor plane, light, the reference posture as keyframe.
 
-The committed XML has a placeholder ``meshdir``; :func:`load_mujoco_model` resolves it to the installed robots
-folder. Regenerate with ``python -m humanoid_srf.robot.mjcf``.
+The committed XML has a placeholder ``meshdir``; :func:`load_mujoco_model` resolves it to the installed
+robots folder.  Regenerate with ``python -m humanoid_srf.robot.mjcf`` (every robot of ``models/``;
+``--check``: exit 1 if one is out of date).
 """
 
 from __future__ import annotations
 
 import argparse
 import re
-from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from humanoid_srf.robot.constants import SOLE_CENTER_X, SOLE_HALF_LENGTH, SOLE_HALF_THICKNESS, SOLE_HALF_WIDTH
-from humanoid_srf.robot.paths import RobotDataNotFoundError, robots_dir, talos_srdf, talos_urdf
+from humanoid_srf.params.spec import RobotSpec, builtin_spec, spec_names
+from humanoid_srf.robot.model import load_robot_model
+from humanoid_srf.robot.paths import RobotDataNotFoundError, robot_file, robots_dir
 from humanoid_srf.robot.srdf import read_group_state
 
 MESHDIR_PLACEHOLDER = "EXAMPLE_ROBOT_DATA_ROBOTS"
 """Value of ``<compiler meshdir=...>`` in the committed XML, replaced by the robots folder at load time."""
 
 PACKAGE_PREFIX = "package://example-robot-data/robots/"
-REPO_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_MJCF_PATH = REPO_ROOT / "models" / "talos" / "talos_walk.xml"
 
-SOLE_BODIES = ("left_sole_link", "right_sole_link")
 SOLE_BOX_GEOMS = ("left_sole_box", "right_sole_box")
 FLOOR_GEOM = "floor"
-
-
-@dataclass(frozen=True)
-class ActuatorGains:
-    """Position-servo gains as multiples of each joint's URDF effort limit."""
-
-    kp_per_effort_legs: float = 100.0
-    kv_per_effort_legs: float = 2.2
-    upper_body_scale: float = 0.5
-    armature: float = 0.1
-    min_damping: float = 1.0
 
 
 def _urdf_with_mujoco_options(urdf_text: str) -> str:
@@ -65,12 +53,11 @@ def _is_collision_geom(geom: mujoco.MjsGeom) -> bool:
     return not (geom.contype == 0 and geom.conaffinity == 0)
 
 
-def build_spec(gains: ActuatorGains | None = None) -> mujoco.MjSpec:
-    """Build the Talos walking model as an (uncompiled) :class:`mujoco.MjSpec` with meshdir set to the
-    installed robots folder."""
-    gains = gains or ActuatorGains()
-    spec = mujoco.MjSpec.from_string(_urdf_with_mujoco_options(talos_urdf().read_text()))
-    spec.modelname = "talos_walk"
+def build_spec(robot: RobotSpec) -> mujoco.MjSpec:
+    """Build the walking model of ``robot`` as an (uncompiled) :class:`mujoco.MjSpec` with meshdir set
+    to the installed robots folder."""
+    spec = mujoco.MjSpec.from_string(_urdf_with_mujoco_options(robot_file(robot.model.urdf).read_text()))
+    spec.modelname = robot.model.modelname
     spec.meshdir = str(robots_dir())
     spec.option.timestep = 0.002
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
@@ -84,23 +71,8 @@ def build_spec(gains: ActuatorGains | None = None) -> mujoco.MjSpec:
         if mesh.name not in used:
             spec.delete(mesh)
 
-    spec.body("base_link").add_freejoint(name="root_joint")
-
-    # Sole boxes: collide with the floor only (contype 1 / conaffinity 0 vs floor contype 0 / conaffinity 1).
-    for body_name, geom_name in zip(SOLE_BODIES, SOLE_BOX_GEOMS, strict=True):
-        box = spec.body(body_name).add_geom()
-        box.name = geom_name
-        box.type = mujoco.mjtGeom.mjGEOM_BOX
-        box.size = [SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, SOLE_HALF_THICKNESS]
-        box.pos = [SOLE_CENTER_X, 0.0, SOLE_HALF_THICKNESS]  # bottom face in the sole frame's z = 0 plane
-        box.contype = 1
-        box.conaffinity = 0
-        box.condim = 3
-        box.friction = [1.0, 0.005, 0.0001]
-        box.density = 0.0
-        box.group = 3
-        box.rgba = [0.8, 0.3, 0.2, 0.5]
-
+    spec.body(robot.frames.pelvis).add_freejoint(name="root_joint")
+    _add_sole_boxes(spec, robot)
     world = spec.worldbody
     floor = world.add_geom()
     floor.name = FLOOR_GEOM
@@ -116,11 +88,39 @@ def build_spec(gains: ActuatorGains | None = None) -> mujoco.MjSpec:
     light.dir = [0.3, 0.2, -1.0]
     light.diffuse = [0.8, 0.8, 0.8]
 
+    _add_actuators(spec, robot)
+    return spec
+
+
+def _add_sole_boxes(spec: mujoco.MjSpec, robot: RobotSpec) -> None:
+    """One box per foot (:data:`SOLE_BOX_GEOMS`): bottom face in the sole plane, colliding with the floor
+    only (contype 1 / conaffinity 0 against the floor's contype 0 / conaffinity 1)."""
+    sole = robot.sole
+    bodies = (robot.frames.left_foot, robot.frames.right_foot)
+    for body_name, geom_name in zip(bodies, SOLE_BOX_GEOMS, strict=True):
+        box = spec.body(body_name).add_geom()
+        box.name = geom_name
+        box.type = mujoco.mjtGeom.mjGEOM_BOX
+        box.size = [sole.length / 2, sole.width / 2, sole.thickness / 2]
+        box.pos = [sole.center_x, 0.0, robot.frames.sole_height + sole.thickness / 2]
+        box.contype = 1
+        box.conaffinity = 0
+        box.condim = 3
+        box.friction = [sole.friction, 0.005, 0.0001]
+        box.density = 0.0
+        box.group = 3
+        box.rgba = [0.8, 0.3, 0.2, 0.5]
+
+
+def _add_actuators(spec: mujoco.MjSpec, robot: RobotSpec) -> None:
+    """A position servo on every hinge joint (``robot.actuators``), ctrl range = joint range, force
+    range = the URDF's effort limit; armature and least damping on the joint."""
+    gains = robot.actuators
     for joint in spec.joints:
         if joint.type != mujoco.mjtJoint.mjJNT_HINGE:
             continue
         effort = float(joint.actfrcrange[1])
-        scale = 1.0 if joint.name.startswith("leg_") else gains.upper_body_scale
+        scale = 1.0 if joint.name.startswith(robot.joints.legs) else gains.upper_body_scale
         joint.armature = gains.armature
         joint.damping = np.maximum(np.asarray(joint.damping), [gains.min_damping, 0.0, 0.0])
         act = spec.add_actuator()
@@ -134,30 +134,37 @@ def build_spec(gains: ActuatorGains | None = None) -> mujoco.MjSpec:
         act.ctrlrange = joint.range
         act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
         act.forcerange = [-effort, effort]
-    return spec
 
 
-def _half_sitting_qpos(model: mujoco.MjModel) -> np.ndarray:
-    """MuJoCo ``qpos`` of the SRDF ``half_sitting`` state (joints by name, quaternion reordered to wxyz)."""
-    ref = read_group_state(talos_srdf(), "half_sitting")
+def _reference_qpos(robot: RobotSpec, model: mujoco.MjModel) -> np.ndarray:
+    """MuJoCo ``qpos`` of the reference posture: the SRDF state as the file gives it, or the spec's
+    joint angles on the base height of :func:`~humanoid_srf.robot.model.reference_configuration`
+    (joints by name, quaternion reordered to wxyz)."""
+    if robot.posture.srdf_state:
+        ref = read_group_state(robot_file(robot.model.srdf), robot.posture.srdf_state)
+        base_xyz, quat_xyzw, joints = ref.base_xyz, ref.base_quat_xyzw, ref.joints
+    else:
+        q = load_robot_model(robot).q_ref
+        base_xyz, quat_xyzw = q[0:3], q[3:7]
+        joints = dict(zip(robot.posture.joints, robot.posture.angles, strict=True))
     qpos = model.qpos0.copy()
-    qpos[0:3] = ref.base_xyz
-    x, y, z, w = ref.base_quat_xyzw
+    qpos[0:3] = base_xyz
+    x, y, z, w = quat_xyzw
     qpos[3:7] = [w, x, y, z]
-    for name, value in ref.joints.items():
+    for name, value in joints.items():
         jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name)
         if jid >= 0:
             qpos[model.jnt_qposadr[jid]] = value
     return qpos
 
 
-def generate_xml(gains: ActuatorGains | None = None) -> str:
+def generate_xml(robot: RobotSpec) -> str:
     """Return the MJCF text to commit (meshdir replaced by :data:`MESHDIR_PLACEHOLDER`)."""
-    spec = build_spec(gains)
+    spec = build_spec(robot)
     model = spec.compile()
-    qpos = _half_sitting_qpos(model)
+    qpos = _reference_qpos(robot, model)
     key = spec.add_key()
-    key.name = "half_sitting"
+    key.name = robot.posture.srdf_state or "reference"
     key.qpos = qpos
     key.ctrl = qpos[model.jnt_qposadr[model.actuator_trnid[:, 0]]]
     xml = spec.to_xml()
@@ -167,21 +174,22 @@ def generate_xml(gains: ActuatorGains | None = None) -> str:
     return xml
 
 
-def write_xml(path: Path = DEFAULT_MJCF_PATH, gains: ActuatorGains | None = None) -> Path:
-    """Generate the MJCF and write it to ``path``."""
+def write_xml(robot: RobotSpec, path: Path | None = None) -> Path:
+    """Generate the MJCF of ``robot`` and write it to ``path`` (default: beside its spec)."""
+    path = robot.mjcf_path if path is None else path
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(generate_xml(gains))
+    path.write_text(generate_xml(robot))
     return path
 
 
-def load_mujoco_spec(path: Path | str = DEFAULT_MJCF_PATH) -> mujoco.MjSpec:
-    """Parse the committed MJCF and point its meshdir at the installed robots folder.
+def load_mujoco_spec(robot: RobotSpec) -> mujoco.MjSpec:
+    """Parse the committed MJCF of ``robot`` and point its meshdir at the installed robots folder.
 
     Raises:
         FileNotFoundError: the MJCF file is missing.
-        RobotDataNotFoundError: the example-robot-data robots folder (mesh dir) is missing.
+        RobotDataNotFoundError: the robot's mesh folder is missing.
     """
-    path = Path(path)
+    path = robot.mjcf_path
     if not path.is_file():
         raise FileNotFoundError(
             f"MJCF model not found: {path} (regenerate with `python -m humanoid_srf.robot.mjcf`)"
@@ -189,28 +197,35 @@ def load_mujoco_spec(path: Path | str = DEFAULT_MJCF_PATH) -> mujoco.MjSpec:
     spec = mujoco.MjSpec.from_file(str(path))
     if spec.meshdir in ("", MESHDIR_PLACEHOLDER) or not Path(spec.meshdir).is_dir():
         meshdir = robots_dir()
-        if not (meshdir / "talos_data" / "meshes").is_dir():
-            raise RobotDataNotFoundError("Talos mesh folder", [meshdir / "talos_data" / "meshes"])
+        if not (meshdir / robot.model.meshes).is_dir():
+            raise RobotDataNotFoundError(f"{robot.name} mesh folder", [meshdir / robot.model.meshes])
         spec.meshdir = str(meshdir)
     return spec
 
 
-def load_mujoco_model(path: Path | str = DEFAULT_MJCF_PATH) -> mujoco.MjModel:
-    """Compile the committed Talos MJCF with meshes resolved from the installed robots folder."""
-    return load_mujoco_spec(path).compile()
+def load_mujoco_model(robot: RobotSpec) -> mujoco.MjModel:
+    """Compile the committed MJCF of ``robot`` with meshes resolved from the installed robots folder."""
+    return load_mujoco_spec(robot).compile()
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Command line: regenerate the committed MJCF (or check it with ``--check``)."""
+    """Command line: regenerate the committed MJCF of each robot (or check them with ``--check``)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=DEFAULT_MJCF_PATH)
-    parser.add_argument("--check", action="store_true", help="exit 1 if the file differs from a fresh build")
+    parser.add_argument(
+        "--robot", action="append", choices=spec_names(), help="a robot of models/ (default: every one)"
+    )
+    parser.add_argument("--check", action="store_true", help="exit 1 if a file differs from a fresh build")
     args = parser.parse_args(argv)
+    robots = [builtin_spec(name) for name in (args.robot or spec_names())]
     if args.check:
-        same = args.out.is_file() and args.out.read_text() == generate_xml()
-        print(f"{args.out}: {'up to date' if same else 'OUT OF DATE'}")
-        raise SystemExit(0 if same else 1)
-    print(f"wrote {write_xml(args.out)}")
+        stale = [
+            r for r in robots if not (r.mjcf_path.is_file() and r.mjcf_path.read_text() == generate_xml(r))
+        ]
+        for robot in robots:
+            print(f"{robot.mjcf_path}: {'OUT OF DATE' if robot in stale else 'up to date'}")
+        raise SystemExit(1 if stale else 0)
+    for robot in robots:
+        print(f"wrote {write_xml(robot)}")
 
 
 if __name__ == "__main__":

@@ -1,12 +1,12 @@
-"""Pinocchio model of Talos (free-flyer root) and the name-based map to the MuJoCo model.
+"""Pinocchio model of a robot spec (free-flyer root) and the name-based map to the MuJoCo model.
 
 Conventions (verified, see ``tests/test_robot_model.py``):
 
 * Pinocchio ``q[3:7]`` is the base quaternion (x, y, z, w); MuJoCo ``qpos[3:7]`` is (w, x, y, z).
 * Pinocchio ``v[0:3]`` is the base linear velocity in the base frame; MuJoCo ``qvel[0:3]`` is in the world
   frame. Angular velocity ``[3:6]`` is in the base frame in both.
-* Joint orders differ (Pinocchio: legs, torso, arms, head; MuJoCo: torso, head, arms, legs): everything is
-  mapped by joint name.
+* Joint orders may differ (Talos: Pinocchio legs, torso, arms, head; MuJoCo torso, head, arms, legs):
+  everything is mapped by joint name.
 """
 
 from __future__ import annotations
@@ -19,23 +19,25 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from humanoid_srf.robot.paths import talos_srdf, talos_urdf
+from humanoid_srf.params.spec import RobotSpec
+from humanoid_srf.params.types import ConfigError
+from humanoid_srf.robot.paths import robot_file
 
-LEFT_SOLE_FRAME = "left_sole_link"
-RIGHT_SOLE_FRAME = "right_sole_link"
-TORSO_FRAME = "torso_2_link"
-PELVIS_FRAME = "base_link"
-REFERENCE_POSTURE = "half_sitting"
+#: Names of the sole frames added under the foot links when the sole plane is below their origin.
+ADDED_SOLE_FRAMES = ("left_sole", "right_sole")
+#: Relative tolerance on the URDF's total mass against the spec's.
+MASS_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
 class RobotModel:
-    """Pinocchio Talos model plus the frame ids and reference posture the walking stack uses.
+    """Pinocchio model of a robot plus the frame ids and reference posture the walking stack uses.
 
     Build it with :func:`load_robot_model`. ``model`` must be treated as read-only; create per-user
     ``pin.Data`` with ``model.createData()``.
     """
 
+    spec: RobotSpec
     model: pin.Model
     q_ref: np.ndarray
     left_sole_id: int
@@ -77,25 +79,81 @@ class RobotModel:
         return pin.SE3(data.oMf[frame_id])
 
 
-def load_robot_model(posture: str = REFERENCE_POSTURE) -> RobotModel:
-    """Build the Talos (``talos_reduced.urdf``) Pinocchio model with a free-flyer root and SRDF postures.
+def load_robot_model(spec: RobotSpec) -> RobotModel:
+    """Build the Pinocchio model of ``spec`` (its URDF with a free-flyer root), its sole frames and its
+    reference posture (:func:`reference_configuration`).
 
-    Rotor inertias from the SRDF give ``model.armature`` = 0.1 on actuated joints, as in the MJCF.
+    With an SRDF, its rotor inertias give ``model.armature`` (Talos: 0.1 on actuated joints, as in the
+    MJCF); without, the spec's ``actuators.armature``.
+
+    Raises:
+        ConfigError: the URDF's mass is not the spec's ``mass``.
     """
-    model = pin.buildModelFromUrdf(str(talos_urdf()), pin.JointModelFreeFlyer())
-    pin.loadReferenceConfigurations(model, str(talos_srdf()), False)
-    pin.loadRotorParameters(model, str(talos_srdf()), False)
-    q_ref = np.array(model.referenceConfigurations[posture], dtype=float)
+    model = pin.buildModelFromUrdf(str(robot_file(spec.model.urdf)), pin.JointModelFreeFlyer())
+    mass = float(sum(inertia.mass for inertia in model.inertias))
+    if abs(mass - spec.mass) > MASS_TOLERANCE * spec.mass:
+        raise ConfigError("mass", f"the URDF of {spec.name} weighs {mass} kg, the spec says {spec.mass} kg")
+    if spec.model.srdf:
+        pin.loadReferenceConfigurations(model, str(robot_file(spec.model.srdf)), False)
+        pin.loadRotorParameters(model, str(robot_file(spec.model.srdf)), False)
+    else:
+        model.armature[6:] = spec.actuators.armature
+    sole_ids = [
+        _sole_frame(model, link, name, spec.frames.sole_height)
+        for link, name in zip((spec.frames.left_foot, spec.frames.right_foot), ADDED_SOLE_FRAMES, strict=True)
+    ]
     names = tuple(str(n) for n in model.names[2:])
     return RobotModel(
+        spec=spec,
         model=model,
-        q_ref=q_ref,
-        left_sole_id=int(model.getFrameId(LEFT_SOLE_FRAME)),
-        right_sole_id=int(model.getFrameId(RIGHT_SOLE_FRAME)),
-        torso_id=int(model.getFrameId(TORSO_FRAME)),
-        pelvis_id=int(model.getFrameId(PELVIS_FRAME)),
+        q_ref=reference_configuration(spec, model, sole_ids[0]),
+        left_sole_id=sole_ids[0],
+        right_sole_id=sole_ids[1],
+        torso_id=_frame_id(model, spec.frames.torso, "frames.torso"),
+        pelvis_id=_frame_id(model, spec.frames.pelvis, "frames.pelvis"),
         joint_names=names,
     )
+
+
+def _frame_id(model: pin.Model, name: str, field_name: str) -> int:
+    """The id of the frame ``name`` (a :class:`ConfigError` naming ``field_name`` when it is missing)."""
+    if not model.existFrame(name):
+        raise ConfigError(field_name, f"{name!r} is not a link of the URDF")
+    return int(model.getFrameId(name))
+
+
+def _sole_frame(model: pin.Model, link: str, name: str, height: float) -> int:
+    """The frame of a sole: the foot link itself when the sole plane is its origin, else a frame
+    ``name`` added ``height`` [m] along its z axis."""
+    parent = _frame_id(
+        model, link, "frames.left_foot" if name == ADDED_SOLE_FRAMES[0] else "frames.right_foot"
+    )
+    if height == 0.0:
+        return parent
+    frame = model.frames[parent]
+    placement = frame.placement * pin.SE3(np.eye(3), np.array([0.0, 0.0, height]))
+    return int(model.addFrame(pin.Frame(name, frame.parentJoint, parent, placement, pin.FrameType.OP_FRAME)))
+
+
+def reference_configuration(spec: RobotSpec, model: pin.Model, sole_id: int) -> np.ndarray:
+    """The reference posture ``q`` of ``spec``: the SRDF state it names, or its ``[posture]`` joint
+    angles with the base upright at the height that puts the soles on the floor (z = 0)."""
+    posture = spec.posture
+    if posture.srdf_state:
+        if posture.srdf_state not in model.referenceConfigurations:
+            raise ConfigError(
+                "posture.srdf_state", f"{posture.srdf_state!r} is not a group state of the SRDF"
+            )
+        return np.array(model.referenceConfigurations[posture.srdf_state], dtype=float)
+    q = pin.neutral(model)
+    for joint, angle in zip(posture.joints, posture.angles, strict=True):
+        if not model.existJointName(joint):
+            raise ConfigError("posture.joints", f"{joint!r} is not a joint of the URDF")
+        q[model.joints[model.getJointId(joint)].idx_q] = angle
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    q[2] -= float(data.oMf[sole_id].translation[2])
+    return q
 
 
 @dataclass(frozen=True)
@@ -169,7 +227,7 @@ class JointMap:
         )
 
     def pin_to_mujoco_qpos(self, q: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-        """Pinocchio ``q`` (nq = 39, quaternion xyzw) -> MuJoCo ``qpos`` (quaternion wxyz)."""
+        """Pinocchio ``q`` (7 + one per joint, quaternion xyzw) -> MuJoCo ``qpos`` (quaternion wxyz)."""
         qpos = np.zeros(self.nq_mj) if out is None else out
         b = self.mj_base_qpos
         qpos[b : b + 3] = q[0:3]

@@ -2,7 +2,7 @@
 
 ``example-robot-data`` >= 4.4 installs only data files, under
 ``<site-packages>/cmeel.prefix/share/example-robot-data/robots``. This module finds that folder with
-``sysconfig``/``site`` search paths and names the Talos files the robot layer uses.
+``sysconfig``/``site`` search paths; a robot spec names its files relative to it.
 """
 
 from __future__ import annotations
@@ -18,8 +18,6 @@ from humanoid_srf.errors import HumanoidSRFError
 
 ROBOTS_SUBDIR = Path("cmeel.prefix") / "share" / "example-robot-data" / "robots"
 ROBOTS_ENV_VAR = "EXAMPLE_ROBOT_DATA_ROBOTS"
-TALOS_URDF_REL = Path("talos_data") / "robots" / "talos_reduced.urdf"
-TALOS_SRDF_REL = Path("talos_data") / "srdf" / "talos.srdf"
 
 
 class RobotDataNotFoundError(HumanoidSRFError, FileNotFoundError):
@@ -83,13 +81,3 @@ def robot_file(rel: Path | str) -> Path:
     if not path.exists():
         raise RobotDataNotFoundError(f"robot file {rel}", [path])
     return path
-
-
-def talos_urdf() -> Path:
-    """Path of ``talos_data/robots/talos_reduced.urdf``."""
-    return robot_file(TALOS_URDF_REL)
-
-
-def talos_srdf() -> Path:
-    """Path of ``talos_data/srdf/talos.srdf``."""
-    return robot_file(TALOS_SRDF_REL)

@@ -8,7 +8,7 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
               Supervisor.update(t, gait) ── STANDING? ─► Tracker.start_settling
               Measurement ─► lipm_state ─► PlannerStep.solve(state, Tracker.velocity_reference) ─► plan
     Tracker.reference(t, sub, plan, gait) ─► IK targets ─► Stabilizer.update ─► stabilized_targets
-        ─► WholeBodyIK ─► TalosPlant.actuate (physics)
+        ─► WholeBodyIK ─► RobotPlant.actuate (physics)
     StateEstimator.measure ─► Measurement ─► WalkMetrics, fall_reason, frame record
 """
 
@@ -19,13 +19,12 @@ import numpy as np
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
 from humanoid_srf.params import WalkingConfig
-from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import StateEstimator
 from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary, turning_covered
 from humanoid_srf.walking.planner_step import PlannerStep
-from humanoid_srf.walking.plant import TalosPlant
+from humanoid_srf.walking.plant import RobotPlant
 from humanoid_srf.walking.settings import WalkSettings, pushes_force, pushes_wrench
 from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerOutput
 from humanoid_srf.walking.supervisor import Supervisor, WalkMode, fall_reason
@@ -44,7 +43,7 @@ class WalkingController:
         self,
         config: WalkingConfig,
         settings: WalkSettings,
-        plant: TalosPlant,
+        plant: RobotPlant,
         sink: Sink | None = None,
         envelope: CommandEnvelope | None = None,
     ) -> None:
@@ -73,7 +72,9 @@ class WalkingController:
         self.planner = PlannerStep(
             config, gait, settings.yaw, settings.project_every_sample, settings.step_gain(config)
         )
-        self.tracker = Tracker(config, settings, left, right, envelope)
+        spec = plant.robot.spec
+        self.fall_limits = spec.fall
+        self.tracker = Tracker(config, settings, left, right, envelope, sole_center_x=spec.sole.center_x)
         timeline = settings.timeline()
         self.command_clipped = False
         if envelope is not None:
@@ -82,8 +83,9 @@ class WalkingController:
         self.timeline = timeline
         self.supervisor = Supervisor(settings, self.ik_dt, timeline)
         self.metrics = WalkMetrics(disturbance=config.disturbance)
-        half_sole = (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)  # the sole box MuJoCo simulates
-        self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt, half_sole)
+        gains = spec.walk.stabilizer if settings.stabilizer is None else settings.stabilizer
+        # The half sizes of the sole box MuJoCo simulates (the configuration's sole spans it: the gate).
+        self.stabilizer = Stabilizer(gains, config.robot.omega, self.ik_dt, spec.sole.half_size)
         self.last_stabilizer: StabilizerOutput | None = None
         self.time = 0.0
         """Walking time reached [s] (after the weight shift)."""
@@ -97,7 +99,7 @@ class WalkingController:
         com_start = self.plant.robot.com(self.q, self.kinematics)
         for tick in range(round(self.settings.weight_shift * self.settings.ik_rate)):
             self._actuate(self.tracker.weight_shift_targets(tick, com_start))
-            self.fall = fall_reason(self.measurement)
+            self.fall = fall_reason(self.measurement, self.fall_limits)
             if self.fall:
                 break
         self.supervisor.mode = WalkMode.WALKING
@@ -135,7 +137,7 @@ class WalkingController:
         polygon = measurement.support_polygon()
         tracking = self.supervisor.mode is not WalkMode.STANDING
         self.metrics.record_tick(measurement, polygon, reference, tracking, self.config.robot.omega)
-        self.fall = fall_reason(measurement)
+        self.fall = fall_reason(measurement, self.fall_limits)
         if self.sink and (index % self.record_every == 0 or self.fall):
             timings = (self.metrics.mpc_ms[-1] if self.metrics.mpc_ms else 0.0, self.metrics.ik_ms[-1])
             push = pushes_force(self.settings.pushes, index * self.ik_dt)

@@ -9,13 +9,11 @@ measurements, never the simulator.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
-from typing import ClassVar
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
-from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
 from humanoid_srf.schedule import Side
 from humanoid_srf.walking.geometry import clamp_to_polygon, convex_hull, sole_rectangle
 from humanoid_srf.walking.sensing import ContactState, Sensors, trunk_tilt
@@ -32,6 +30,8 @@ class Measurement:
         base_height: height of the floating base [m].
         trunk_tilt: angle between the base's z axis and the vertical [rad].
         left_yaw, right_yaw: yaws of the sole boxes [rad] (counter-clockwise from the x axis).
+        sole_half_size: half length and half width [m] of the sole boxes (those of
+            :attr:`sole_rectangles`, the robot spec's).
     """
 
     com: np.ndarray
@@ -43,6 +43,7 @@ class Measurement:
     trunk_tilt: float
     left_yaw: float = 0.0
     right_yaw: float = 0.0
+    sole_half_size: tuple[float, float] = field(kw_only=True)
 
     def sole_yaw(self, side: Side) -> float:
         """Yaw [rad] of the sole of ``side``."""
@@ -61,9 +62,6 @@ class Measurement:
         """Convex hull of the soles in contact (of both soles when none touches), counter-clockwise;
         computed once per measurement (the stabilizer and the metrics of two ticks both ask)."""
         return self._support_polygon
-
-    #: Half length and half width [m] of the sole boxes (those of :attr:`sole_rectangles`).
-    sole_half_size: ClassVar[tuple[float, float]] = (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)
 
     @functools.cached_property
     def sole_rectangles(self) -> tuple[np.ndarray, np.ndarray]:
@@ -90,6 +88,7 @@ class StateEstimator:
 
     def __init__(self, sensors: Sensors, velocity_noise: float = 0.0, noise_seed: int = 0) -> None:
         self.sensors = sensors
+        self.sole_half_size = sensors.robot.spec.sole.half_size
         self.velocity_noise = float(velocity_noise)
         self._rng = np.random.default_rng(noise_seed) if velocity_noise > 0.0 else None
 
@@ -110,6 +109,7 @@ class StateEstimator:
             trunk_tilt=trunk_tilt(mj_data),
             left_yaw=left_yaw,
             right_yaw=right_yaw,
+            sole_half_size=self.sole_half_size,
         )
 
 
@@ -122,10 +122,18 @@ def lipm_state(measurement: Measurement, acceleration: np.ndarray) -> np.ndarray
 
 
 def cop_acceleration(
-    com: np.ndarray, cop: np.ndarray, support_foot: np.ndarray, omega: float, margin: float, yaw: float = 0.0
+    com: np.ndarray,
+    cop: np.ndarray,
+    support_foot: np.ndarray,
+    omega: float,
+    margin: float,
+    yaw: float = 0.0,
+    *,
+    half_size: tuple[float, float],
 ) -> np.ndarray:
     """The horizontal CoM acceleration (2,) that a CoP ``cop`` implies by (9), ``c'' = omega^2 (c - p)``,
     with the CoP first clamped into the support sole centred at ``support_foot``, ``margin`` inside its
-    edges (where constraint (10) wants it at sample 0); the sole turned by ``yaw`` [rad]."""
-    sole = sole_rectangle(support_foot, SOLE_HALF_LENGTH, SOLE_HALF_WIDTH, yaw)
+    edges (where constraint (10) wants it at sample 0); the sole, of half length and half width
+    ``half_size`` [m], turned by ``yaw`` [rad]."""
+    sole = sole_rectangle(support_foot, *half_size, yaw)
     return omega**2 * (np.asarray(com)[:2] - clamp_to_polygon(cop, sole, margin))

@@ -93,9 +93,10 @@ def code_fingerprint() -> str:
     (:data:`SOLVER_PACKAGES`): a cached verdict is stale as soon as any of them changes."""
     digest = hashlib.sha256()
     feasibility = Path(__file__).resolve().parent.parent / "feasibility"
-    modules = (params, lipm, schedule, yaw, disturbance, tightening, constraints)
+    modules = (lipm, schedule, yaw, disturbance, tightening, constraints)
     files = [Path(__file__).resolve(), *(Path(m.__file__) for m in modules)]
-    for path in [*files, *sorted(feasibility.glob("*.py"))]:
+    packages = (Path(params.__file__).parent, feasibility)  # every file of each
+    for path in [*files, *(p for package in packages for p in sorted(package.glob("*.py")))]:
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
     for name in SOLVER_PACKAGES:

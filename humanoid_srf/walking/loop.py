@@ -1,10 +1,11 @@
-"""Closed-loop walking of Talos in MuJoCo, in one call: :func:`walk`.
+"""Closed-loop walking of a humanoid in MuJoCo, in one call: :func:`walk`.
 
 The MPC plans every T from the *measured* CoM state, the whole-body IK runs at 100 Hz, MuJoCo at its own
 time step.  The loop is made of small components (see :mod:`humanoid_srf.walking.controller` for the
 per-tick data flow):
 
-* :mod:`~humanoid_srf.walking.plant` -- Talos in MuJoCo (actuators, pushes);
+* :mod:`~humanoid_srf.walking.plant` -- the robot of the configuration's spec in MuJoCo (actuators,
+  pushes);
 * :mod:`~humanoid_srf.walking.estimator` -- the measurement of each tick;
 * :mod:`~humanoid_srf.walking.planner_step` -- gait advance, foot switch, projection onto X, MPC;
 * :mod:`~humanoid_srf.walking.tracker` -- IK targets from the plan (swing foot, lag, velocity integral,
@@ -24,10 +25,10 @@ from collections.abc import Callable
 from typing import Protocol
 
 from humanoid_srf.envelope import command_envelope
-from humanoid_srf.params import WalkingConfig
+from humanoid_srf.params import WalkingConfig, check_walkable
 from humanoid_srf.walking.controller import WalkingController
 from humanoid_srf.walking.metrics import PROJECTION_REPORT, WalkSummary
-from humanoid_srf.walking.plant import TalosPlant
+from humanoid_srf.walking.plant import RobotPlant
 from humanoid_srf.walking.settings import Push, WalkSettings
 from humanoid_srf.walking.telemetry import Sink
 
@@ -51,7 +52,9 @@ def walk(
     turning_certified: tuple[float, ...] | None = None,
     clock: Callable[[float], None] | None = None,
 ) -> WalkSummary:
-    """Walk Talos in MuJoCo with the MPC of ``config``; returns the summary (``fell`` when it fell).
+    """Walk the robot of ``config`` (``robot.model``, whose geometry must be the configuration's:
+    :func:`~humanoid_srf.params.spec.check_walkable`) in MuJoCo with the MPC of ``config``; returns the
+    summary (``fell`` when it fell).
 
     ``progress`` receives the walk's messages, and a line every :data:`PROGRESS_PERIOD` seconds of
     walking unless ``clock`` is given: ``clock`` is then called after every tick with the walking time
@@ -62,9 +65,10 @@ def walk(
     ``certificate_holds`` is True only when a holding certificate was passed and, once a step turned,
     ``turning_certified`` (Theta, from the gate's certificate of turning) covers its increments.
     """
+    spec = check_walkable(config)
     settings.validate(config)
     envelope = command_envelope(config)
-    plant = TalosPlant.load(1.0 / settings.ik_rate, settings.model_errors)
+    plant = RobotPlant.load(spec, 1.0 / settings.ik_rate, settings.model_errors)
     controller = WalkingController(config, settings, plant, sink, envelope)
     if controller.command_clipped and progress:
         walked = ", ".join(f"({e.vx:.3f}, {e.vy:.3f})" for e in controller.timeline.entries)

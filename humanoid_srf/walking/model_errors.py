@@ -3,13 +3,13 @@
 :class:`ModelErrors` is plain data (a frozen dataclass, picklable, JSON-able with
 :func:`dataclasses.asdict`).  Each error is applied where it belongs, by a small hook:
 
-* the plant (:meth:`humanoid_srf.walking.plant.TalosPlant.load`, :func:`apply_to_model`): a payload
-  (a point mass at an offset from the origin of ``torso_2_link`` or of the pelvis ``base_link``; the
-  body's mass, CoM and inertia are combined with it), a scaling of every link mass (and inertia), the
-  floor friction coefficient (set on the floor and both sole boxes: MuJoCo takes the largest of the
-  two geoms in contact), a scaling of the position actuators' gains (kp in ``gainprm[0]`` and
-  ``-biasprm[1]``, kv in ``-biasprm[2]``: both scaled by the same factor, so kv / kp stays what
-  :mod:`humanoid_srf.robot.mjcf` set);
+* the plant (:meth:`humanoid_srf.walking.plant.RobotPlant.load`, :func:`apply_to_model`): a payload
+  (a point mass at an offset from the origin of the torso or of the pelvis, the robot spec's
+  ``frames.torso`` and ``frames.pelvis``; the body's mass, CoM and inertia are combined with it), a
+  scaling of every link mass (and inertia), the floor friction coefficient (set on the floor and both
+  sole boxes: MuJoCo takes the largest of the two geoms in contact), a scaling of the position
+  actuators' gains (kp in ``gainprm[0]`` and ``-biasprm[1]``, kv in ``-biasprm[2]``: both scaled by
+  the same factor, so kv / kp stays what :mod:`humanoid_srf.robot.mjcf` set);
 * the estimator (:class:`~humanoid_srf.walking.estimator.StateEstimator`): Gaussian noise of standard
   deviation ``velocity_noise`` on the horizontal measured CoM velocity, from ``noise_seed``;
 * the controller (:class:`~humanoid_srf.walking.controller.WalkingController`): with ``latency``, the
@@ -33,8 +33,11 @@ from humanoid_srf.params import ConfigError
 if TYPE_CHECKING:  # MuJoCo is imported by the functions that edit a model only (light CLI imports)
     import mujoco
 
-#: Bodies a payload may be attached to (the upper torso, the pelvis).
-PAYLOAD_BODIES = ("torso_2_link", "base_link")
+    from humanoid_srf.params.spec import RobotSpec
+
+#: Bodies a payload may be attached to: the robot spec's torso (``frames.torso``) or pelvis
+#: (``frames.pelvis``).
+PAYLOAD_BODIES = ("torso", "pelvis")
 #: Geoms whose friction is the floor friction (MuJoCo uses the larger coefficient of a contact pair).
 FRICTION_GEOMS = ("floor", "left_sole_box", "right_sole_box")
 #: Largest payload [kg] and offset [m] accepted (a sanity bound, not a physical claim).
@@ -49,7 +52,7 @@ class ModelErrors:
     Attributes:
         payload_mass: mass of the payload [kg] (0: none).
         payload_offset: its position (x, y, z) [m] in the frame of ``payload_body``.
-        payload_body: ``"torso_2_link"`` (default) or ``"base_link"`` (the pelvis).
+        payload_body: ``"torso"`` (default, the spec's ``frames.torso``) or ``"pelvis"``.
         mass_scale: factor on every link mass and inertia (1: none).
         friction: floor (and sole) sliding friction coefficient (None: the model's, 1.0).
         gain_scale: factor on kp and kv of every position actuator (1: none).
@@ -60,7 +63,7 @@ class ModelErrors:
 
     payload_mass: float = 0.0
     payload_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    payload_body: str = "torso_2_link"
+    payload_body: str = "torso"
     mass_scale: float = 1.0
     friction: float | None = None
     gain_scale: float = 1.0
@@ -132,9 +135,10 @@ def _add_point_mass(model: mujoco.MjModel, body: int, mass: float, offset: np.nd
     model.body_iquat[body] = quat
 
 
-def apply_to_model(model: mujoco.MjModel, errors: ModelErrors) -> None:
-    """Edit ``model`` in place with the plant's errors (mass scale first, then the payload, friction,
-    gains).  The caller resets the data and runs ``mj_setConst`` / ``mj_forward`` afterwards."""
+def apply_to_model(model: mujoco.MjModel, errors: ModelErrors, spec: RobotSpec) -> None:
+    """Edit ``model`` (of ``spec``) in place with the plant's errors (mass scale first, then the
+    payload, friction, gains).  The caller resets the data and runs ``mj_setConst`` / ``mj_forward``
+    afterwards."""
     import mujoco
 
     errors.validate()
@@ -142,7 +146,8 @@ def apply_to_model(model: mujoco.MjModel, errors: ModelErrors) -> None:
         model.body_mass[1:] *= errors.mass_scale
         model.body_inertia[1:] *= errors.mass_scale
     if errors.payload_mass > 0.0:
-        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, errors.payload_body)
+        link = spec.frames.torso if errors.payload_body == "torso" else spec.frames.pelvis
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, link)
         _add_point_mass(model, body, errors.payload_mass, np.asarray(errors.payload_offset, dtype=float))
     if errors.friction is not None:
         for name in FRICTION_GEOMS:

@@ -231,7 +231,13 @@ class PlannerStep:
             omega = self.config.robot.omega
             gait = self.gait
             measured = cop_acceleration(
-                measurement.com, cop, gait.support_foot, omega, cop_margin, gait.support_yaw
+                measurement.com,
+                cop,
+                gait.support_foot,
+                omega,
+                cop_margin,
+                gait.support_yaw,
+                half_size=measurement.sole_half_size,
             )
             acceleration = acceleration + measured_acceleration * (measured - acceleration)
         return lipm_state(measurement, acceleration)

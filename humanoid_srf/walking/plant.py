@@ -1,6 +1,6 @@
-"""The simulated robot: Talos in MuJoCo, driven through its position actuators.
+"""The simulated robot: a robot spec in MuJoCo, driven through its position actuators.
 
-:class:`TalosPlant` holds the MuJoCo model and data and the Pinocchio model the controller uses on them;
+:class:`RobotPlant` holds the MuJoCo model and data and the Pinocchio model the controller uses on them;
 it knows nothing of walking: it takes joint targets and external wrenches and steps the physics.
 """
 
@@ -11,18 +11,16 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from humanoid_srf.params.spec import RobotSpec
 from humanoid_srf.robot.mjcf import load_mujoco_model
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
 from humanoid_srf.walking.model_errors import ModelErrors, apply_to_model
 from humanoid_srf.walking.sensing import Sensors
 
-#: The body a push acts on (the pelvis).
-PUSHED_BODY = "base_link"
-
 
 @dataclass
-class TalosPlant:
-    """Talos in MuJoCo, at the keyframe pose, and the models the controller uses on it.
+class RobotPlant:
+    """A robot in MuJoCo, at the keyframe pose, and the models the controller uses on it.
 
     Attributes:
         robot: the Pinocchio model (the IK's and the sensors').
@@ -31,7 +29,7 @@ class TalosPlant:
         sensors: reads the simulation into Pinocchio quantities.
         physics_steps: MuJoCo steps per control period (the IK period over ``mj_model.opt.timestep``).
         body_names, body_ids: the bodies the recording draws (all but the world).
-        pushed_body: id of :data:`PUSHED_BODY`.
+        pushed_body: id of the body a push acts on (the spec's ``frames.pushed``).
     """
 
     robot: RobotModel
@@ -45,14 +43,15 @@ class TalosPlant:
     pushed_body: int
 
     @classmethod
-    def load(cls, control_period: float, errors: ModelErrors | None = None) -> TalosPlant:
-        """Load the models (installed packages and ``models/``) and reset to keyframe 0; ``errors``
-        edit the MuJoCo model only (payload, masses, friction, gains), never the Pinocchio one."""
-        robot = load_robot_model()
-        mj_model = load_mujoco_model()
+    def load(cls, spec: RobotSpec, control_period: float, errors: ModelErrors | None = None) -> RobotPlant:
+        """Load the models of ``spec`` (installed packages and its folder of ``models/``) and reset to
+        keyframe 0; ``errors`` edit the MuJoCo model only (payload, masses, friction, gains), never the
+        Pinocchio one."""
+        robot = load_robot_model(spec)
+        mj_model = load_mujoco_model(spec)
         mj_data = mujoco.MjData(mj_model)
         if errors is not None:
-            apply_to_model(mj_model, errors)
+            apply_to_model(mj_model, errors, spec)
             mujoco.mj_setConst(mj_model, mj_data)
         mujoco.mj_resetDataKeyframe(mj_model, mj_data, 0)
         mujoco.mj_forward(mj_model, mj_data)
@@ -68,7 +67,7 @@ class TalosPlant:
             physics_steps=max(1, round(control_period / mj_model.opt.timestep)),
             body_names=names,
             body_ids=body_ids,
-            pushed_body=mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_BODY, PUSHED_BODY),
+            pushed_body=mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_BODY, spec.frames.pushed),
         )
 
     def actuate(self, q_previous: np.ndarray, q: np.ndarray) -> None:

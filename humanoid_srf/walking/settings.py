@@ -8,10 +8,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
+from humanoid_srf.params.gains import StabilizerGains
 from humanoid_srf.simulation import lateral_step_gain
 from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.model_errors import ModelErrors
-from humanoid_srf.walking.stabilizer import StabilizerGains
 
 #: Tolerance [s] on push times (ticks are multiples of the control period).
 _TIME_TOL = 1e-9
@@ -117,7 +117,8 @@ class WalkSettings:
             the correction), while a stale correction fades after a command change.  Sensitivity, 20 s
             at 0.3 m/s: inf 5.41 m, 60 s 5.35 m, 30 s 5.31 m, 10 s 5.19 m walked.
         pushes: horizontal pushes on the pelvis (they may overlap: their forces add).
-        stabilizer: gains of the ZMP stabilizer between plan and IK (:mod:`~humanoid_srf.walking.stabilizer`).
+        stabilizer: gains of the ZMP stabilizer between plan and IK (:mod:`~humanoid_srf.walking.stabilizer`);
+            None: the robot spec's ``[walk.stabilizer]``.
         project_every_sample: plan from the projection of every measured state onto X (True), or
             from the measured state itself with the projector only on the fault path (False, the
             default; :meth:`~humanoid_srf.walking.planner_step.PlannerStep.solve`), so that the MPC
@@ -169,7 +170,7 @@ class WalkSettings:
     velocity_integral_gain: float = 0.5
     max_velocity_correction: float = 0.1
     velocity_integral_leak: float = 60.0
-    stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
+    stabilizer: StabilizerGains | None = None
     measured_acceleration: float | None = None
     project_every_sample: bool = False
     acceleration_cop_margin: float = 0.01
@@ -218,7 +219,8 @@ class WalkSettings:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
-        _validate_stabilizer(self.stabilizer)
+        if self.stabilizer is not None:
+            self.stabilizer.validate()
         if self.measured_acceleration is not None and not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"
@@ -273,26 +275,3 @@ class WalkSettings:
                 "walk.double_support", f"must be in [0, t_s / 2 = {config.mpc.step_duration / 2} s)"
             )
         return self
-
-
-def _validate_stabilizer(gains: StabilizerGains) -> None:
-    """Raise :class:`~humanoid_srf.params.ConfigError` naming the first bad gain (``walk.stabilizer.*``)."""
-    for name in (
-        "dcm_gain",
-        "zmp_admittance",
-        "return_frequency",
-        "zmp_filter",
-        "max_offset",
-        "polygon_margin",
-        "force_difference_admittance",
-        "cop_admittance",
-        "cop_compliance",
-        "max_foot_tilt",
-    ):
-        value = getattr(gains, name)
-        if not (math.isfinite(value) and value >= 0.0):
-            raise ConfigError(f"walk.stabilizer.{name}", f"must be a finite number >= 0, got {value}")
-    for name in ("force_difference_leak", "cop_leak"):
-        value = getattr(gains, name)
-        if not value > 0.0:  # inf is allowed (no leak); nan is not
-            raise ConfigError(f"walk.stabilizer.{name}", f"must be > 0 s, got {value}")

@@ -43,75 +43,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from humanoid_srf.params import TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH
+from humanoid_srf.params.gains import StabilizerGains
 from humanoid_srf.walking.distribution import distribute_wrench, pressure_ratio
 from humanoid_srf.walking.geometry import clamp_to_polygon, sole_axes, sole_rectangle
 
 if TYPE_CHECKING:  # the estimator imports MuJoCo; the settings (and the CLI) import these gains
     from humanoid_srf.walking.estimator import Measurement
-
-
-@dataclass(frozen=True)
-class StabilizerGains:
-    """Gains of :class:`Stabilizer`; the reasons and the measurements behind each default are in the
-    stabilizer section of ``docs/walking.md`` (walks of talos, one gain changed at a time).
-
-    Attributes:
-        enabled: False passes the plan through (the IK target is the plan's CoM).
-        dcm_gain: ``k_dcm`` [-], ZMP shift per metre of DCM error; the DCM error then decays at the rate
-            ``(k_dcm - 1) omega``.  1.25: in ``1 / (0.25 omega)`` = 1.18 s, 8 % of it within a sample
-            (0.1 s, after which the MPC replans from the measured DCM).  With the CoP following ``z_d``
-            (foot-CoP admittance) a larger gain pulls the CoP off the plan more than it catches up on
-            the DCM: 20 s at 0.3 m/s, CoP median 13.4 / 13.9 / 15.0 mm and DCM 5.1 / 5.2 / 5.2 mm with
-            1.0 / 1.25 / 1.5 (2.0: CoP 17.6 mm).  1.0 (the error neither grows nor decays within a
-            sample) tracks the CoP best but leaves the DCM to the MPC alone; 1.25 keeps a decay (the push and
-            Monte Carlo campaigns of ``docs/campaigns.md`` are measured with it).
-        zmp_admittance: ``k_zmp`` [-], CoM acceleration per ZMP error, in units of ``omega^2``.
-        return_frequency: ``w_n`` [rad/s] of the spring-damper returning the CoM offset to zero.
-        zmp_filter: time constant [s] of the low-pass on the measured ZMP (and on each sole's torque).
-        max_offset: bound [m] on each component of the CoM offset.
-        polygon_margin: ``z_d`` is kept this far inside the support polygon [m].
-        reset_at_sample: restart the CoM offset at each MPC sample (the plan restarts from the measured
-            state, which holds what the offset did).
-        force_difference_admittance: foot force difference control in double support [m/(N s)]: the
-            feet's height difference moves at this rate per newton of error of ``f_L - f_R`` (0: off).
-        force_difference_leak: time constant [s] with which that height difference returns to zero.
-        cop_admittance: ``A_cop`` [rad/(N m s)] of the foot-CoP admittance: roll/pitch rate of a loaded
-            sole's target per N m of torque error (0: off).  0.002: a 2 cm CoP error under the weight
-            (900 N, 18 N m) tilts the sole by 0.36 mrad per 10 ms tick, ~4 mrad (the median tilt
-            walking) in a step's 0.1 s sample.  Halved or doubled it tracks the CoP 1-2 mm worse; off,
-            4.4 mm worse (median) and 14 mm (p95) at 0.3 m/s.
-        cop_compliance: ``C_cop`` [rad/(N m)]: roll/pitch of a loaded sole's target per N m of torque
-            error, at once (0: off).  1e-4: 1.8 mrad for the 2 cm error above, the part of the answer
-            the damping term would take ~50 ms to build; 1.6 mm (median) better than without, 2e-4 is
-            2.3 mm worse.
-        cop_leak: time constant [s] with which a sole's tilt returns to flat.  0.5 s: long against
-            the CoP errors (a 0.1 s sample), short against a stance (0.6 s), so that a stance does not
-            end on a tilt left by an old error; 0.25 and 1 s change the CoP tracking by under 2 mm.
-        max_foot_tilt: bound [rad] on each of a sole's roll and pitch offsets.  0.05: a safety bound,
-            4.5 x the largest tilt walking 15 s at 0.4 m/s (11 mrad).
-        wrench_distribution: in double support, the desired force and CoP of each sole come from
-            :func:`~humanoid_srf.walking.distribution.distribute_wrench` (the force difference control
-            uses its forces, the CoP admittance its CoPs); False: the point-foot pressure ratio
-            (:func:`desired_force_difference`) and no CoP admittance in double support (CoP 1.9 mm
-            worse at 0.3 m/s, 4.3 mm at 0.4 m/s).
-    """
-
-    enabled: bool = True
-    dcm_gain: float = 1.25
-    zmp_admittance: float = 1.0
-    return_frequency: float = 0.0
-    zmp_filter: float = 0.02
-    max_offset: float = 0.05
-    polygon_margin: float = 0.01
-    reset_at_sample: bool = True
-    force_difference_admittance: float = 0.0
-    force_difference_leak: float = 0.1
-    cop_admittance: float = 0.002
-    cop_compliance: float = 1e-4
-    cop_leak: float = 0.5
-    max_foot_tilt: float = 0.05
-    wrench_distribution: bool = True
 
 
 def desired_force_difference(
@@ -148,12 +85,6 @@ class StabilizerOutput:
     foot_cops: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))
 
 
-#: A sole carrying less than this normal force [N] is not loaded (no admittance, no share in the
-#: distribution): 2 % of Talos's weight, what a sole carries for a tick or two at touch-down and
-#: lift-off, when its CoP (a torque over a small force) is mostly noise.
-MIN_FOOT_FORCE = 20.0
-
-
 def sole_torque(force: float, cop: np.ndarray, centre: np.ndarray, yaw: float) -> np.ndarray:
     """Contact torque (2,) [N m] about the sole centre ``centre``, in the frame of a sole turned by
     ``yaw`` [rad], of a normal force ``force`` [N] at ``cop`` (world): ``(f d_y, -f d_x)``, ``d`` the
@@ -176,8 +107,8 @@ class Stabilizer:
     gains: StabilizerGains
     omega: float
     dt: float
-    sole_half_size: tuple[float, float] = (TALOS_SOLE_LENGTH / 2, TALOS_SOLE_WIDTH / 2)
-    """Half length and half width [m] of a sole (its CoP bounds)."""
+    sole_half_size: tuple[float, float]
+    """Half length and half width [m] of a sole (its CoP bounds: the robot spec's sole box)."""
     offset: np.ndarray = field(default_factory=lambda: np.zeros(2))
     rate: np.ndarray = field(default_factory=lambda: np.zeros(2))
     zmp_filtered: np.ndarray | None = None
@@ -251,12 +182,12 @@ class Stabilizer:
         offset = [o + dt * r for o, r in zip(self.offset.tolist(), rate, strict=True)]
         self.offset = np.array(offset).clip(-g.max_offset, g.max_offset)
 
-    @staticmethod
-    def _loaded(measurement: Measurement, planned: tuple[bool, bool]) -> tuple[bool, bool]:
-        """The soles that are held on the ground by the IK and carry at least :data:`MIN_FOOT_FORCE`."""
+    def _loaded(self, measurement: Measurement, planned: tuple[bool, bool]) -> tuple[bool, bool]:
+        """The soles that are held on the ground by the IK and carry at least ``gains.min_foot_force``."""
         feet = (measurement.contacts.left_foot, measurement.contacts.right_foot)
+        least = self.gains.min_foot_force
         return tuple(  # type: ignore[return-value]
-            p and foot.cop is not None and foot.normal_force >= MIN_FOOT_FORCE
+            p and foot.cop is not None and foot.normal_force >= least
             for p, foot in zip(planned, feet, strict=True)
         )
 

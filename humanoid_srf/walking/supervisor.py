@@ -9,10 +9,10 @@ settles between both feet).  :func:`fall_reason` ends any of them.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
 
 import numpy as np
 
+from humanoid_srf.params.gains import FallLimits
 from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.settings import WalkSettings
@@ -30,24 +30,9 @@ class WalkMode(enum.Enum):
     STANDING = "standing"
 
 
-@dataclass(frozen=True)
-class FallLimits:
-    """When the robot has fallen.
-
-    Attributes:
-        min_base_height: the floating base below this height [m] (0.6 m: Talos's pelvis stands at
-            about 1.0 m and at 0.9 m with the knees bent for walking; 0.6 m is a collapse).
-        max_trunk_tilt: the base's z axis further than this from the vertical [rad] (0.5 rad = 29°;
-            the walking trunk stays within a few degrees).
-    """
-
-    min_base_height: float = 0.6
-    max_trunk_tilt: float = 0.5
-
-
-def fall_reason(measurement: Measurement, limits: FallLimits = FallLimits()) -> str:
-    """Why the robot is considered fallen ("" when it is not): base too low, trunk too tilted, or any
-    geom other than a sole touching the floor."""
+def fall_reason(measurement: Measurement, limits: FallLimits) -> str:
+    """Why the robot is considered fallen ("" when it is not) under ``limits`` (the robot spec's
+    ``[fall]``): base too low, trunk too tilted, or any geom other than a sole touching the floor."""
     if measurement.base_height < limits.min_base_height:
         return f"base height {measurement.base_height:.2f} m"
     if measurement.trunk_tilt > limits.max_trunk_tilt:

@@ -11,7 +11,7 @@ from humanoid_srf.lipm import capture_point
 from humanoid_srf.mpc import MPCPlan
 from humanoid_srf.records import FrameRecord, PlanRecord
 from humanoid_srf.walking.estimator import Measurement
-from humanoid_srf.walking.plant import TalosPlant
+from humanoid_srf.walking.plant import RobotPlant
 from humanoid_srf.walking.stabilizer import StabilizerOutput
 
 Sink = Callable[[FrameRecord | PlanRecord], None]
@@ -33,7 +33,7 @@ def plan_record(t: float, plan: MPCPlan, com_height: float) -> PlanRecord:
 
 def frame_record(
     t: float,
-    plant: TalosPlant,
+    plant: RobotPlant,
     measurement: Measurement,
     polygon: np.ndarray,
     references: tuple[np.ndarray, np.ndarray, StabilizerOutput | None, np.ndarray | None],

@@ -33,7 +33,6 @@ from humanoid_srf.gait import GaitState
 from humanoid_srf.lipm import axis_dynamics, two_axis
 from humanoid_srf.mpc import MPCPlan
 from humanoid_srf.params import WalkingConfig
-from humanoid_srf.robot.constants import SOLE_CENTER_X
 from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.robot.model import RobotModel
 from humanoid_srf.robot.swing import minimum_jerk, pose_from_xy_yaw, swing_foot_trajectory
@@ -58,20 +57,21 @@ def _horizontal(xy: np.ndarray) -> np.ndarray:
     return np.concatenate((xy, _NO_HEIGHT))
 
 
-def sole_pose(centre: np.ndarray, z: float = 0.0, yaw: float = 0.0) -> pin.SE3:
+def sole_pose(centre: np.ndarray, center_x: float, z: float = 0.0, yaw: float = 0.0) -> pin.SE3:
     """Flat pose, turned by ``yaw`` [rad], of the sole frame whose box centre is at ``centre`` (x, y)
-    (the box centre lies ``SOLE_CENTER_X`` ahead of the frame along the foot)."""
+    (the box centre lies ``center_x`` [m], the spec's ``sole.center_x``, ahead of the frame along the
+    foot)."""
     if yaw == 0.0:
-        return pose_from_xy_yaw(centre[0] - SOLE_CENTER_X, centre[1], 0.0, z)
-    x = centre[0] - SOLE_CENTER_X * math.cos(yaw)
-    return pose_from_xy_yaw(x, centre[1] - SOLE_CENTER_X * math.sin(yaw), yaw, z)
+        return pose_from_xy_yaw(centre[0] - center_x, centre[1], 0.0, z)
+    x = centre[0] - center_x * math.cos(yaw)
+    return pose_from_xy_yaw(x, centre[1] - center_x * math.sin(yaw), yaw, z)
 
 
 def ik_sole_centre(robot: RobotModel, q: np.ndarray, side: Side, data: pin.Data | None = None) -> np.ndarray:
     """(x, y) of the sole box centre in the IK's model at ``q`` (``data``: the Pinocchio data to
     compute it in, a new one when None)."""
     pose = robot.frame_pose(q, robot.sole_id(side.value), data)
-    return (pose.translation + pose.rotation @ np.array([SOLE_CENTER_X, 0.0, 0.0]))[:2]
+    return (pose.translation + pose.rotation @ np.array([robot.spec.sole.center_x, 0.0, 0.0]))[:2]
 
 
 def settle_path(
@@ -177,9 +177,13 @@ class Tracker:
         left: np.ndarray,
         right: np.ndarray,
         envelope: CommandEnvelope | None = None,
+        *,
+        sole_center_x: float,
     ):
         self.config = config
         self.settings = settings
+        #: Where the sole box centre lies ahead of the sole frame [m] (the spec's ``sole.center_x``).
+        self.sole_center_x = sole_center_x
         self.ik_dt = 1.0 / settings.ik_rate
         #: Sole centres in the IK's world, where the stance feet are held.
         self.ik_feet = {Side.LEFT: np.array(left, dtype=float), Side.RIGHT: np.array(right, dtype=float)}
@@ -261,7 +265,7 @@ class Tracker:
         key = (float(centre[0]), float(centre[1]), yaw)
         held = self._held_poses.get(side)
         if held is None or held[0] != key:
-            held = self._held_poses[side] = (key, sole_pose(centre, yaw=yaw))
+            held = self._held_poses[side] = (key, sole_pose(centre, self.sole_center_x, yaw=yaw))
         return held[1].copy()
 
     def _dynamics(self, sub: int) -> tuple[np.ndarray, np.ndarray]:
@@ -344,10 +348,11 @@ class Tracker:
                 self.settings.swing_height,
             )
             poses[swing] = sample.pose
-            if sample.pose.rotation[1, 0] == 0.0:  # not turned: the frame is SOLE_CENTER_X behind along x
-                poses[swing].translation[0] -= SOLE_CENTER_X
+            center_x = self.sole_center_x
+            if sample.pose.rotation[1, 0] == 0.0:  # not turned: the frame is center_x behind along x
+                poses[swing].translation[0] -= center_x
             else:
-                poses[swing].translation[:2] -= SOLE_CENTER_X * sample.pose.rotation[:2, 0]
+                poses[swing].translation[:2] -= center_x * sample.pose.rotation[:2, 0]
             velocity[swing] = sample.velocity
         elif t_step >= t_s - ds:
-            poses[swing] = sole_pose(target, yaw=target_yaw)
+            poses[swing] = sole_pose(target, self.sole_center_x, yaw=target_yaw)

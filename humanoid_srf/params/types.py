@@ -1,4 +1,4 @@
-"""Parameters of the walking MPC: robot geometry, MPC settings, presets, TOML input/output.
+"""The parameter types of the walking MPC: regions, robot geometry, MPC settings, the configuration.
 
 Every region is a convex polygon in H-form ``A p <= b`` (:class:`Polygon`), so that a non-rectangular
 region needs no rewrite of the constraint builder.  Regions are written for **support on the right
@@ -18,22 +18,14 @@ import dataclasses
 import hashlib
 import json
 import math
-import sys
 import unicodedata
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.errors import HumanoidSRFError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 GRAVITY = 9.81
 #: Tolerance used when comparing a multiple of the sampling time (t_s = P T).
@@ -50,26 +42,14 @@ MAX_POLYGON_EDGES = 64
 MAX_NAME_LENGTH = 100
 #: Largest configuration file read (a configuration is about 1 kB).
 MAX_CONFIG_BYTES = 1 << 20
+#: Longest ``robot.model`` (a robot name or the path of its spec file).
+MAX_PATH_LENGTH = 4096
 
-# The Talos numbers, typed once here (this bottom layer must not import :mod:`humanoid_srf.robot`, whose
-# package imports Pinocchio); :mod:`humanoid_srf.robot.constants` derives the MJCF sole box from them.
-TALOS_SOLE_LENGTH = 0.2208
-"""Length [m] of the Talos sole along x: the collision box under ``*_sole_link`` of the generated MJCF,
-which spans the footprint of ``ankle_X_collision.stl`` (see the comments of
-:mod:`humanoid_srf.robot.constants`)."""
-TALOS_SOLE_WIDTH = 0.1344
-"""Width [m] of the Talos sole along y (the same collision box, ``y in [-0.0672, 0.0672]``)."""
-TALOS_COM_HEIGHT = 0.85
-"""Constant LIPM CoM height [m] Talos walks at: the IK keeps the stance knee near 1.04 rad and half
-its torque limit in single support (measurements in ``models/README.md``)."""
-
-
-TALOS_HIP_YAW_INWARD = 0.349065850399
-"""Inward limit [rad] of Talos's hip yaw (``leg_left_1_joint`` lower / ``leg_right_1_joint`` upper bound
-of ``talos_reduced.urdf``, checked against the model in tests/test_yaw.py): the toe of a leg turning
-towards the other leg."""
-TALOS_HIP_YAW_OUTWARD = 1.57079632679
-"""Outward limit [rad] of Talos's hip yaw (the other bound of the same joints)."""
+#: Default inward limit [rad per step] of a yaw increment (:attr:`YawParameters.inward_limit`): the
+#: tightest hip-yaw inward joint limit of the robots in ``models/`` (Talos's ``leg_left_1_joint`` lower
+#: bound, 20 degrees; G1's is 2.76 rad), checked against each spec in ``tests/test_yaw.py``: with the
+#: pelvis at the mean heading of the feet each hip carries about half of an increment, a factor 2.
+YAW_INWARD_LIMIT = 0.349065850399
 #: Default set Theta of yaw increments per step [rad]: the quantisation the walk applies to the yaw
 #: command, and the set a turning certificate has to cover.
 YAW_LEVELS = (-0.3, -0.2, -0.1, 0.0, 0.1, 0.2, 0.3)
@@ -191,6 +171,11 @@ class RobotGeometry:
         step_region: no-crossing region S_j of (12): left footstep relative to the right one [m].
         feet_separation: delta, lateral distance between the foot centres when standing [m].
         gravity: g [m/s^2].
+        model: the robot spec of the humanoid that walks this configuration [-]: the name of a folder
+            of ``models/`` (``"talos"``, ``"g1"``), or the path of a spec file (``robot.toml``);
+            ``walk`` refuses a configuration whose geometry is not that robot's.  Empty, or a robot
+            without a spec (``"hrp2"``): the MPC alone (``verify``, ``simulate``, ``sweep``).  Not
+            part of the certificate's hash: the certificate is of the MPC, whichever robot runs it.
     """
 
     name: str
@@ -200,6 +185,7 @@ class RobotGeometry:
     step_region: Polygon
     feet_separation: float
     gravity: float = GRAVITY
+    model: str = ""
 
     @property
     def omega(self) -> float:
@@ -208,6 +194,10 @@ class RobotGeometry:
 
     def validate(self) -> None:
         _check_name(self.name)
+        if not isinstance(self.model, str) or len(self.model) > MAX_PATH_LENGTH:
+            raise ConfigError(
+                "robot.model", f"must be a robot name or a spec path of at most {MAX_PATH_LENGTH} characters"
+            )
         _positive("robot.com_height", self.com_height)
         _positive("robot.gravity", self.gravity)
         _positive("robot.feet_separation", self.feet_separation)
@@ -406,7 +396,7 @@ class WalkingConfig:
 
     def certificate_hash(self) -> str:
         """SHA-256 of the canonical JSON of the parameters that decide the certificate: all of them but
-        the cost weights (the key of cached certificates).
+        the cost weights and the name of the simulated robot (the key of cached certificates).
 
         Strong recursive feasibility (Definition 1) is a property of the constraints (10)-(13) and of
         the terminal constraint alone: the cost only picks one point of the feasible set, so retuning
@@ -414,6 +404,7 @@ class WalkingConfig:
         """
         fields = self.to_dict()
         fields["mpc"] = {k: v for k, v in fields["mpc"].items() if k != "weights"}
+        fields["robot"] = {k: v for k, v in fields["robot"].items() if k != "model"}
         return _canonical_hash(fields)
 
 
@@ -433,7 +424,7 @@ class YawParameters:
         levels: Theta, the finite set of yaw increments per step [rad] the command is quantised to;
             sorted, distinct, containing 0 (default :data:`YAW_LEVELS`).
         inward_limit: largest yaw increment [rad per step] of a new foot turning its toe towards the
-            stance foot.  Default :data:`TALOS_HIP_YAW_INWARD`: with the pelvis at the mean heading of the
+            stance foot.  Default :data:`YAW_INWARD_LIMIT`: with the pelvis at the mean heading of the
             feet each hip carries about half of the feet's relative yaw, so this keeps a factor 2 on
             the hip yaw joint limit (for the pelvis lagging the feet and the swing).
         outward_limit: the same for the toe turning away [rad per step].  Default 0.2 rad, set by the
@@ -448,7 +439,7 @@ class YawParameters:
     """
 
     levels: tuple[float, ...] = YAW_LEVELS
-    inward_limit: float = TALOS_HIP_YAW_INWARD
+    inward_limit: float = YAW_INWARD_LIMIT
     outward_limit: float = 0.2
     dither: bool = True
 
@@ -495,144 +486,8 @@ class YawParameters:
         return min(best(1.0), best(-1.0)) / step_duration
 
 
-# ---------------------------------------------------------------------------------------------- presets
-
-
-def hrp2() -> WalkingConfig:
-    """Table I of the paper (HRP-2).  Regions derived from L = 0.3 m and delta = 0.2 m:
-
-    * C: the square of side L centred on the support foot (contains the 0.24 x 0.14 m foot);
-    * S: forward/backward reach +-L/2, lateral offset from the sole width f_w (no-crossing bound: the
-      soles never overlap) to 2 delta - f_w (symmetric about delta).
-    """
-    length, width, reach, delta = 0.24, 0.14, 0.3, 0.2
-    robot = RobotGeometry(
-        name="hrp2",
-        com_height=0.8,
-        sole=Polygon.centred_rectangle(length, width),
-        com_region=Polygon.centred_rectangle(reach, reach),
-        step_region=Polygon.rectangle(-reach / 2, reach / 2, width, 2 * delta - width),
-        feet_separation=delta,
-    )
-    mpc = MPCParameters(sampling_time=0.1, horizon=16, steps=2, step_duration=0.8)
-    return WalkingConfig(robot, mpc).validate()
-
-
-#: Lateral reach of the talos step region S [m] (offset of the new sole from the support sole): the
-#: command envelope's sideways border is ``(0.45 - 0.1544) / (2 t_s) = 0.185`` m/s, so that 0.15 m/s
-#: sideways lies inside its walk fraction (0.166 m/s).  ``docs/walking.md``, Regions that fit Talos.
-TALOS_STEP_LATERAL = 0.45
-#: Lateral half-width of the talos CoM region C [m]: with S's reach, C caps the sideways border of the
-#: envelope at 0.136 m/s with 0.15 (below 0.15 m/s), 0.180 with 0.18 (0.162 at the walk fraction), and
-#: S caps it (0.185) with 0.2: 0.18 is the narrower C that walks 0.15 m/s sideways inside the envelope.
-TALOS_COM_LATERAL = 0.18
-
-
-def talos() -> WalkingConfig:
-    """Talos of example-robot-data (``talos_reduced.urdf``) at the CoM height the demo walks at.
-
-    Sole :data:`TALOS_SOLE_LENGTH` x :data:`TALOS_SOLE_WIDTH` (0.2208 x 0.1344 m, the collision box
-    under ``*_sole_link``); CoM height :data:`TALOS_COM_HEIGHT` (0.85 m), where the IK keeps the stance
-    knee at about 1.04 rad and half its torque limit in single support.
-
-    Regions (``docs/walking.md``, Regions that fit Talos): S reaches 0.35 m forward and 0.2 m back (the HRP-2
-    construction with a longer forward reach, so that 0.3 m/s is walked with 0.8 s steps), and laterally
-    from the no-crossing bound (sole width + 2 cm) to :data:`TALOS_STEP_LATERAL` (0.45 m); C is +-0.18 m
-    both ways (:data:`TALOS_COM_LATERAL`).  The envelope then reaches 0.18 m/s sideways (C caps it), and
-    walking 0.15 m/s sideways the IK's hip roll reaches 0.35 rad of its 0.52 rad limit (the knees stay in
-    0.86-1.32 rad).  Forward and backward wider regions certify too but the robot does not yet track the
-    plans they allow (it fell at 0.45 m/s with S reaching 0.45 m forward).
-    """
-    length, width, delta = TALOS_SOLE_LENGTH, TALOS_SOLE_WIDTH, 0.2
-    robot = RobotGeometry(
-        name="talos",
-        com_height=TALOS_COM_HEIGHT,
-        sole=Polygon.centred_rectangle(length, width),
-        com_region=Polygon.centred_rectangle(0.36, 2 * TALOS_COM_LATERAL),
-        step_region=Polygon.rectangle(-0.2, 0.35, width + 0.02, TALOS_STEP_LATERAL),
-        feet_separation=delta,
-    )
-    # CoP weight 10 (not 1e-2) keeps the planned CoP near the sole centre (the full robot's CoP
-    # departs from the LIPM's by a few cm, which a plan riding the sole edges cannot absorb); footstep
-    # weight 10 makes the steps follow the nominal step of the command (lateral walking); 30 or 100
-    # follow it better sideways but take step adjustment away from balance (falls after a stop).
-    mpc = MPCParameters(
-        sampling_time=0.1,
-        horizon=16,
-        steps=2,
-        step_duration=0.8,
-        terminal="rest",
-        weights=CostWeights(cop=10.0, footstep=10.0),
-    )
-    return WalkingConfig(robot, mpc).validate()
-
-
-#: The disturbance box of :func:`talos_robust` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
-#: its own for the transitions at a foot switch (whose error holds the landing error of the new
-#: foot).  Sized from the one-step errors of 20 s walks at 0.3 m/s and at 0.45 m/s (saturated to
-#: 0.394), per transition kind (``humanoid-srf walk --preset talos_robust --duration 20 [--speed
-#: 0.45] --summary s.json``: ``switch_disturbance_max`` and ``disturbance_max``).  Largest |w| after a
-#: switch: x 8.2 / 10.9 mm, 25 / 32 mm/s; y 2.3 / 4.6 mm, 17 / 14 mm/s; at the other samples: x 2.8 /
-#: 3.5 mm, 44 / 58 mm/s; y 1.8 / 1.6 mm, 24 / 19 mm/s (c'' 0: the loop plans from the plan's own
-#: acceleration).  Each half-width is above both, as far as the tightened MPC still certifies robust
-#: SRF; the lateral axis binds (with y's velocity at 27 mm/s, or the switch box's y position at 5.5
-#: mm, the certified radius drops below 1).  ``docs/robust.md``, Sizing D.
-TALOS_DISTURBANCE = DisturbanceBox(
-    x=(0.004, 0.06, 0.0),
-    y=(0.002, 0.026, 0.0),
-    switch=DisturbanceBox(x=(0.012, 0.04, 0.0), y=(0.005, 0.018, 0.0)),
-)
-
-
-def talos_robust() -> WalkingConfig:
-    """:func:`talos` with its MPC tightened for, and certified against, :data:`TALOS_DISTURBANCE`, and
-    the paper's terminal constraint (13) (``"capture_point"``) instead of ``"rest"``: with the CoM at
-    rest at N, the phase whose last step carries one sample before N has no lateral room left for the
-    tightening (a lateral box of (1 mm, 12 mm/s) empties W there), while (13) asks only for the capture
-    point on the last foot.  (13) alone is not invariant (the nominal ``talos`` with it fails (6) by
-    3e-7 m); the tightening's margins absorb that, and the certificate proves it at every transition."""
-    base = talos()
-    robot = dataclasses.replace(base.robot, name="talos_robust")
-    mpc = dataclasses.replace(base.mpc, terminal="capture_point")
-    return WalkingConfig(robot, mpc, TALOS_DISTURBANCE).validate()
-
-
-#: Chamfer [m] of the two toe corners of :func:`talos_hexagonal` (along each edge).
-TALOS_TOE_CHAMFER = 0.03
-
-
-def talos_hexagonal() -> WalkingConfig:
-    """:func:`talos` with a hexagonal sole: the two toe corners chamfered by :data:`TALOS_TOE_CHAMFER`
-    (rows ``x +- y <= L/2 + W/2 - chamfer``), so that the CoP constraint (10) couples x and y and the
-    verifier cannot split W_kappa by axis (its coupled, exact method certifies it).  Everything else is
-    the talos preset."""
-    base = talos()
-    half_l, half_w = TALOS_SOLE_LENGTH / 2, TALOS_SOLE_WIDTH / 2
-    toe = half_l + half_w - TALOS_TOE_CHAMFER
-    sole = Polygon(
-        A=((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0), (1.0, 1.0), (1.0, -1.0)),
-        b=(half_l, half_l, half_w, half_w, toe, toe),
-    )
-    robot = dataclasses.replace(base.robot, name="talos_hexagonal", sole=sole)
-    return WalkingConfig(robot, base.mpc).validate()
-
-
-PRESETS = {
-    "hrp2": hrp2,
-    "talos": talos,
-    "talos_robust": talos_robust,
-    "talos_hexagonal": talos_hexagonal,
-}
-
-
-def preset(name: str) -> WalkingConfig:
-    try:
-        return PRESETS[name]()
-    except KeyError:
-        raise ConfigError("preset", f"unknown preset {name!r}; known: {', '.join(sorted(PRESETS))}") from None
-
-
-# ------------------------------------------------------------------------------------------------ TOML
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 def _positive(name: str, value: Any) -> None:
@@ -655,48 +510,6 @@ def _to_plain(obj: Any) -> Any:
     return obj
 
 
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, float)):
-        return repr(value)
-    if isinstance(value, str):
-        return json.dumps(value)
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise TypeError(f"cannot write {value!r} to TOML")
-
-
-def to_toml(config: WalkingConfig, base: str | None = None) -> str:
-    """The configuration as a TOML document that :func:`load_config` reads back unchanged.
-
-    Every field is written; ``base`` (a preset name) is written too, as ``base = "..."``, so that the
-    file says which preset it started from (and a field deleted from it is filled from that preset).
-    """
-    lines = [
-        "# humanoid_srf walking configuration (regions in H-form A p <= b, for support on the right foot)"
-    ]
-    if base is not None:
-        if base not in PRESETS:
-            raise ConfigError("base", f"unknown preset {base!r}; known: {', '.join(sorted(PRESETS))}")
-        lines.append("# a key missing from this file is taken from the preset named by base")
-        lines.append(f"base = {_toml_value(base)}")
-
-    def emit(table: str, data: dict[str, Any]) -> None:
-        scalars = {k: v for k, v in data.items() if not isinstance(v, dict)}
-        lines.extend(["", f"[{table}]"])
-        lines.extend(f"{k} = {_toml_value(v)}" for k, v in scalars.items())
-        for k, v in data.items():
-            if isinstance(v, dict):
-                emit(f"{table}.{k}", v)
-
-    plain = config.to_dict()
-    emit("robot", plain["robot"])
-    emit("mpc", plain["mpc"])
-    emit("disturbance", plain["disturbance"])
-    return "\n".join(lines) + "\n"
-
-
 def _check_name(name: Any) -> None:
     """``robot.name``: printable text (it is printed in every report), 1 to :data:`MAX_NAME_LENGTH`
     characters."""
@@ -711,262 +524,3 @@ def _check_name(name: Any) -> None:
             raise ConfigError(
                 "robot.name", f"must be printable text, got the control character U+{ord(char):04X}"
             )
-
-
-#: The keys of a configuration file, table by table (``None``: a leaf value), as :func:`to_toml`
-#: writes them.  Without ``base``, every one must be given.
-_POLYGON_KEYS: dict[str, Any] = {"A": None, "b": None}
-_SCHEMA: dict[str, Any] = {
-    "robot": {
-        "name": None,
-        "com_height": None,
-        "sole": _POLYGON_KEYS,
-        "com_region": _POLYGON_KEYS,
-        "step_region": _POLYGON_KEYS,
-        "feet_separation": None,
-        "gravity": None,
-    },
-    "mpc": {
-        "sampling_time": None,
-        "horizon": None,
-        "steps": None,
-        "step_duration": None,
-        "constraint_samples": None,
-        "terminal": None,
-        "weights": {f.name: None for f in dataclasses.fields(CostWeights)},
-    },
-    "disturbance": {"x": None, "y": None, "switch": {"x": None, "y": None}},
-}
-#: Tables a file may leave out without naming a base (their absence has a documented meaning).
-_OPTIONAL_TABLES = {"disturbance": "the nominal formulation, D = 0"}
-#: Sub-tables a table may leave out (their absence has a documented meaning).
-_OPTIONAL_SUBTABLES = {"disturbance.switch": "the box of [disturbance] at every transition"}
-
-
-def _check_table(data: Any, path: str, schema: dict[str, Any], base: str | None) -> dict[str, Any]:
-    """``data`` (the table at ``path``) has exactly the keys of ``schema``, recursively: an unknown key
-    or a missing one is a :class:`ConfigError` naming it."""
-    if not isinstance(data, dict):
-        raise ConfigError(path, f"must be a table, got {type(data).__name__} {data!r:.60}")
-    unknown = sorted(set(data) - set(schema))
-    if unknown:
-        raise ConfigError(_join(path, unknown[0]), f"unknown key (known keys: {', '.join(sorted(schema))})")
-    for key, sub in schema.items():
-        if key not in data and _join(path, key) in _OPTIONAL_SUBTABLES:
-            continue
-        if key not in data:
-            hint = (
-                '; name a base preset (base = "talos" or "hrp2") to take the missing keys from it'
-                if base is None
-                else ""
-            )
-            what = "missing table" if isinstance(sub, dict) else "missing"
-            raise ConfigError(_join(path, key), f"{what} (a configuration gives every field{hint})")
-        if isinstance(sub, dict):
-            _check_table(data[key], _join(path, key), sub, base)
-    return data
-
-
-def _join(path: str, key: str) -> str:
-    return f"{path}.{key}" if path else key
-
-
-def _fill(data: dict[str, Any], base: dict[str, Any], path: str, filled: list[str]) -> dict[str, Any]:
-    """``data`` with every key it lacks taken from ``base`` (recursively into tables given in both);
-    the dotted paths of the values taken are appended to ``filled``."""
-    out = dict(data)
-    for key, value in base.items():
-        where = _join(path, key)
-        if key not in data:
-            out[key] = value
-            filled.extend(_leaves(value, where))
-        elif isinstance(value, dict) and isinstance(data[key], dict):
-            out[key] = _fill(data[key], value, where, filled)
-    return out
-
-
-def _leaves(value: Any, path: str) -> list[str]:
-    if isinstance(value, dict):
-        return [leaf for k, v in value.items() for leaf in _leaves(v, _join(path, k))]
-    return [path]
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
-def _float(value: Any, field: str, what: str = "a number") -> float:
-    """``value`` as a float; booleans, strings and integers too large for a float are refused."""
-    if not _is_number(value):
-        raise ConfigError(field, f"must be {what}, got {value!r:.60}")
-    try:
-        return float(value)
-    except OverflowError:
-        raise ConfigError(field, f"must be {what}, got an integer too large for a float") from None
-
-
-def _polygon(data: dict[str, Any], path: str) -> Polygon:
-    rows, b = data["A"], data["b"]
-    if not isinstance(rows, list) or not all(
-        isinstance(r, list) and len(r) == 2 and all(map(_is_number, r)) for r in rows
-    ):
-        raise ConfigError(f"{path}.A", "must be a list of [a_x, a_y] number pairs")
-    if not isinstance(b, list) or not all(map(_is_number, b)):
-        raise ConfigError(f"{path}.b", "must be a list of numbers")
-    A = tuple((_float(r[0], f"{path}.A"), _float(r[1], f"{path}.A")) for r in rows)
-    polygon = Polygon(A=A, b=tuple(_float(v, f"{path}.b") for v in b))
-    polygon.validate(path)
-    return polygon
-
-
-def _number(data: dict[str, Any], key: str, path: str, integer: bool = False) -> Any:
-    value = data[key]
-    if integer:
-        if not _is_number(value):
-            raise ConfigError(f"{path}.{key}", f"must be a number, got {value!r:.60}")
-        if not isinstance(value, int):
-            raise ConfigError(f"{path}.{key}", f"must be an integer, got {value!r}")
-        return value
-    return _float(value, f"{path}.{key}")
-
-
-def _string(data: dict[str, Any], key: str, path: str) -> str:
-    value = data[key]
-    if not isinstance(value, str):
-        raise ConfigError(f"{path}.{key}", f"must be a string, got {value!r:.60}")
-    return value
-
-
-@dataclass(frozen=True)
-class LoadedConfig:
-    """A configuration read from a file (or its dictionary), with where its values came from.
-
-    Attributes:
-        config: the validated configuration.
-        base: the preset the file names with ``base = "..."`` (``None`` when it gives every field).
-        from_base: dotted paths (``mpc.weights.cop``, ``robot.sole.A``) of the values taken from ``base``.
-    """
-
-    config: WalkingConfig
-    base: str | None = None
-    from_base: tuple[str, ...] = ()
-
-
-def read_config_dict(data: dict[str, Any]) -> LoadedConfig:
-    """Build and validate a configuration from its dictionary form (as written by :func:`to_toml`).
-
-    A dictionary naming a base preset (``base = "talos"``) takes every key it lacks from that preset;
-    without ``base`` every key of :func:`to_toml` must be given (a missing one is a
-    :class:`ConfigError` naming it: no library default is ever chosen for the user).
-    """
-    if not isinstance(data, dict):
-        raise ConfigError("config", f"must be a table, got {type(data).__name__}")
-    base = data.get("base")
-    filled: list[str] = []
-    if base is not None:
-        if not isinstance(base, str) or base not in PRESETS:
-            raise ConfigError("base", f"must name a preset ({', '.join(sorted(PRESETS))}), got {base!r:.60}")
-        body = {k: v for k, v in data.items() if k != "base"}
-        data = _fill(body, preset(base).to_dict(), "", filled)
-    else:
-        data = {k: v for k, v in data.items() if k != "base"} if "base" in data else data
-    data = {**{k: _ZERO_TABLES[k] for k in _OPTIONAL_TABLES if k not in data}, **data}
-    _check_table(data, "", _SCHEMA, base)
-    r, m = data["robot"], data["mpc"]
-    robot = RobotGeometry(
-        name=_string(r, "name", "robot"),
-        com_height=_number(r, "com_height", "robot"),
-        sole=_polygon(r["sole"], "robot.sole"),
-        com_region=_polygon(r["com_region"], "robot.com_region"),
-        step_region=_polygon(r["step_region"], "robot.step_region"),
-        feet_separation=_number(r, "feet_separation", "robot"),
-        gravity=_number(r, "gravity", "robot"),
-    )
-    w = m["weights"]
-    weights = CostWeights(**{k: _number(w, k, "mpc.weights") for k in w})
-    mpc = MPCParameters(
-        sampling_time=_number(m, "sampling_time", "mpc"),
-        horizon=_number(m, "horizon", "mpc", integer=True),
-        steps=_number(m, "steps", "mpc", integer=True),
-        step_duration=_number(m, "step_duration", "mpc"),
-        constraint_samples=_string(m, "constraint_samples", "mpc"),
-        terminal=_string(m, "terminal", "mpc"),
-        weights=weights,
-    )
-    disturbance = _disturbance(data["disturbance"])
-    return LoadedConfig(WalkingConfig(robot, mpc, disturbance).validate(), base, tuple(filled))
-
-
-#: The value of each optional table when a file leaves it out.
-_ZERO_TABLES: dict[str, Any] = {"disturbance": {"x": [0.0, 0.0, 0.0], "y": [0.0, 0.0, 0.0]}}
-
-
-def _disturbance(data: dict[str, Any], path: str = "disturbance") -> DisturbanceBox:
-    """``[disturbance]``: ``x`` and ``y``, three half-widths ``[c, v, a]`` each (m, m/s, m/s^2), and the
-    optional ``[disturbance.switch]`` of the same form (the box at a foot switch)."""
-    switch = _disturbance(data["switch"], f"{path}.switch") if "switch" in data else None
-    widths = []
-    for axis in ("x", "y"):
-        value = data[axis]
-        field_name = f"{path}.{axis}"
-        if not isinstance(value, list | tuple) or len(value) != 3:
-            raise ConfigError(field_name, f"must be a list of 3 half-widths [c, v, a], got {value!r:.60}")
-        numbers = tuple(_float(v, field_name, "a number") for v in value)
-        if not all(math.isfinite(v) and v >= 0.0 for v in numbers):
-            raise ConfigError(field_name, f"half-widths must be finite numbers >= 0, got {list(numbers)}")
-        widths.append(numbers)
-    return DisturbanceBox(widths[0], widths[1], switch)
-
-
-def config_from_dict(data: dict[str, Any]) -> WalkingConfig:
-    """The configuration of :func:`read_config_dict` (without where its values came from)."""
-    return read_config_dict(data).config
-
-
-def _read_text(path: Path) -> str:
-    """The text of the configuration file ``path``; every way it cannot be read is a one-line
-    :class:`ConfigError` naming the file (missing, a directory, a device, unreadable, not UTF-8)."""
-    shown = str(path)
-    if not path.exists():
-        raise ConfigError("config", f"file {shown!r} does not exist")
-    if path.is_dir():
-        raise ConfigError("config", f"{shown!r} is a directory, not a configuration file")
-    try:
-        with open(path, "rb") as fh:  # a pipe (--config <(...)) or a device is read like a file
-            raw = fh.read(MAX_CONFIG_BYTES + 1)
-    except OSError as error:
-        raise ConfigError("config", f"cannot read {shown!r}: {error.strerror or error}") from None
-    if len(raw) > MAX_CONFIG_BYTES:
-        raise ConfigError("config", f"{shown!r} is larger than {MAX_CONFIG_BYTES} bytes: not a configuration")
-    if not raw.strip():
-        kind = "file" if path.is_file() else "special file"
-        raise ConfigError("config", f"{shown!r} is an empty {kind}, not a configuration")
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError as error:
-        raise ConfigError(
-            "config", f"{shown!r} is not UTF-8 text (byte 0x{raw[error.start]:02x} at offset {error.start})"
-        ) from None
-
-
-def read_config(path: str | Path) -> LoadedConfig:
-    """Read a TOML configuration file, with where its values came from (see :func:`read_config_dict`)."""
-    path = Path(path)
-    text = _read_text(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("config", f"{path} is not valid TOML: {exc}") from None
-    except RecursionError:
-        raise ConfigError("config", f"{path} is not valid TOML: nested too deeply") from None
-    return read_config_dict(data)
-
-
-def load_config(path: str | Path) -> WalkingConfig:
-    """Read a TOML configuration file (see ``humanoid-srf config --preset NAME`` for the format)."""
-    return read_config(path).config
-
-
-def save_config(config: WalkingConfig, path: str | Path, base: str | None = None) -> None:
-    """Write :func:`to_toml` to ``path`` (atomically: a temporary file renamed over it)."""
-    atomic_write_text(path, to_toml(config, base))
