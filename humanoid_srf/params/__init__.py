@@ -18,6 +18,7 @@ from humanoid_srf.params.gains import ActuatorGains, FallLimits, IKWeights, Stab
 from humanoid_srf.params.presets import (
     PRESETS,
     TALOS_DISTURBANCE,
+    g1,
     hrp2,
     preset,
     talos,
