@@ -1,4 +1,5 @@
-"""Certified humanoid walking: LIPM MPC, strong-recursive-feasibility certificate, Talos in MuJoCo.
+"""Certified humanoid walking: LIPM MPC, strong-recursive-feasibility certificate, Talos and G1 in
+MuJoCo.
 
 The names a user needs, in one place::
 
@@ -29,9 +30,13 @@ from humanoid_srf.params import (
     MPCParameters,
     Polygon,
     RobotGeometry,
+    RobotSpec,
     WalkingConfig,
+    builtin_spec,
+    g1,
     hrp2,
     load_config,
+    load_spec,
     preset,
     save_config,
     talos,
@@ -85,15 +90,19 @@ __all__ = [
     "Polygon",
     "RobotDataNotFoundError",
     "RobotGeometry",
+    "RobotSpec",
     "WalkSettings",
     "WalkingConfig",
     "WalkingMPC",
     "__version__",
     "build_constraints",
+    "builtin_spec",
     "certified_walk",
     "certify",
+    "g1",
     "hrp2",
     "load_config",
+    "load_spec",
     "preset",
     "save_config",
     "talos",

@@ -1,5 +1,5 @@
 """The Monte Carlo campaign (``humanoid-srf campaign``, ``docs/campaigns.md``): many short walks
-of Talos under random commands, model errors and (optionally) pushes, and how often it falls.
+of the robot under random commands, model errors and (optionally) pushes, and how often it falls.
 
 **Cases.**  Case ``i`` of a campaign of seed ``s`` draws everything from
 ``numpy.random.default_rng(SeedSequence(s, spawn_key=(i,)))``, in this order (:func:`draw_case`):

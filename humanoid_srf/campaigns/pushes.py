@@ -1,4 +1,4 @@
-"""The push campaign: the largest impulse on the pelvis after which Talos keeps walking, per direction
+"""The push campaign: the largest impulse on the pelvis after which the robot keeps walking, per direction
 and phase of the step cycle (``humanoid-srf pushes``, ``docs/campaigns.md``).
 
 **Grid.**  ``directions`` evenly spaced angles in the world frame (0 deg = +x, forward; 90 deg = +y,

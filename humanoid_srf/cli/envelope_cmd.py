@@ -91,8 +91,8 @@ def yaw_rate_lines(config: WalkingConfig) -> list[str]:
         f"inward steps: {yaw.max_rate(t_s) * t_s:g} rad per step of {t_s:g} s on average); a larger "
         "command is limited to it (reported by walk)",
         f"  yaw increments per step Theta = {{{levels}}} rad, inward <= {yaw.inward_limit:.3f} rad "
-        f"(Talos hip yaw), outward <= {yaw.outward_limit:.3f} rad (what the certificate of turning "
-        "covers), one level of Theta per step at most;",
+        f"(the tightest hip yaw of the robots), outward <= {yaw.outward_limit:.3f} rad (what the "
+        "certificate of turning covers), one level of Theta per step at most;",
         "  the (vx, vy) envelope above is that of straight walking",
     ]
 
