@@ -28,9 +28,9 @@ def check_non_negative(value: object, field: str) -> float:
 
 def check_positive(value: object, field: str) -> float:
     """``value`` as a finite number > 0, else a :class:`ConfigError` naming ``field``."""
-    if check_non_negative(value, field) <= 0.0:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
         raise ConfigError(field, f"must be a finite number > 0, got {value!r}")
-    return float(value)  # type: ignore[arg-type]
+    return float(value)
 
 
 def check_bool(value: object, field: str) -> bool:
