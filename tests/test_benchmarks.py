@@ -32,6 +32,7 @@ CASES: dict[str, tuple[str, ...]] = {
     "bench_verifier.py": ("--preset", "hrp2", "--repeat", "1", "--random-lps", "200"),
     "bench_walk.py": ("--repeat", "1", "--duration", "0.5"),
     "fuzz_config.py": ("--files", "2", "--seed", "0", "--walks", "1", "--timeout", "120"),
+    "fuzz_inputs.py": ("--files", "4", "--seed", "0", "--timeout", "120"),
     "outward_yaw.py": ("sample", "0"),
     "paired_loop_settings.py": ("--cases", "1", "--duration", "0.5", "--a", "project_every_sample=true"),
 }

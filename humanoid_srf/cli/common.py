@@ -24,6 +24,7 @@ from humanoid_srf.atomic_io import (
     atomic_write_text,
     check_output_directory,
     check_output_file,
+    locked_directory,
 )
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.executor import RAY_EXTRA, Engine, EngineError, RayEngine, connect_ray
@@ -170,8 +171,8 @@ def engine_from_arguments(args: argparse.Namespace) -> Engine:
     """The engine of ``--workers``/``--ray``, connected (``--ray``) before any work starts.
 
     Raises:
-        ConfigError: ``--workers`` below 1; ``--ray`` empty, ray not installed, or no cluster there
-            (exit 2).
+        ConfigError: ``--workers`` below 1; ``--ray`` empty or malformed, ray not installed, or no
+            cluster answering there within seconds (exit 2: see :func:`~humanoid_srf.executor.connect_ray`).
     """
     if args.ray is not None:
         if not args.ray.strip():
@@ -279,6 +280,22 @@ def check_output_dir(path: Path | None, name: str) -> None:
         check_output_directory(path)
     except OutputPathError as error:
         raise ConfigError(name, error.reason) from None
+
+
+@contextlib.contextmanager
+def locked_output_dir(path: Path | None, name: str) -> Iterator[None]:
+    """Hold the lock of the output directory ``path`` (created when missing) while the block runs, so
+    that two runs never fill one directory at once (:func:`~humanoid_srf.atomic_io.locked_directory`);
+    another run holding it is a ``ConfigError`` naming the option ``name`` (exit 2), before any work.
+    ``None`` (no output directory) locks nothing."""
+    stack = contextlib.ExitStack()
+    if path is not None:
+        try:
+            stack.enter_context(locked_directory(path))
+        except OutputPathError as error:
+            raise ConfigError(name, error.reason) from None
+    with stack:
+        yield
 
 
 def write_output(path: Path | None, text: str) -> None:
@@ -390,10 +407,6 @@ class InterruptSignals:
         """From now on, a signal is remembered but does not interrupt (the outputs are being written)."""
         self._deferred = True
 
-    def exit_code(self, code: int) -> int:
-        """``code``, or 128 + the signal number when a signal was received."""
-        return code if self.received is None else 128 + self.received
-
 
 #: The interrupt handling of the running command (installed by :func:`humanoid_srf.cli.main`).
 signals = InterruptSignals()
@@ -442,6 +455,7 @@ __all__ = [
     "finish_recording",
     "is_stdout",
     "loaded_from_arguments",
+    "locked_output_dir",
     "messages",
     "override_flag",
     "overrides_from_arguments",

@@ -28,7 +28,12 @@ def check_non_negative(value: object, field: str) -> float:
 
 def check_positive(value: object, field: str) -> float:
     """``value`` as a finite number > 0, else a :class:`ConfigError` naming ``field``."""
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int | float)
+        or not math.isfinite(value)
+        or value <= 0
+    ):
         raise ConfigError(field, f"must be a finite number > 0, got {value!r}")
     return float(value)
 

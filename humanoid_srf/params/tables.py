@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from humanoid_srf.disturbance import DisturbanceBox
+from humanoid_srf.input_io import InputFileError, decode_text, read_bytes
 from humanoid_srf.params.types import MAX_CONFIG_BYTES, ConfigError, Polygon
 
 if sys.version_info >= (3, 11):
@@ -263,30 +264,17 @@ def _leaves(value: Any, path: str) -> list[str]:
 
 
 def read_text(path: Path, what: str = "config") -> str:
-    """The text of the file ``path``; every way it cannot be read is a one-line :class:`ConfigError`
-    naming the file (missing, a directory, a device, unreadable, not UTF-8); ``what`` is the field the
-    error names."""
-    shown = str(path)
-    if not path.exists():
-        raise ConfigError(what, f"file {shown!r} does not exist")
-    if path.is_dir():
-        raise ConfigError(what, f"{shown!r} is a directory, not a configuration file")
+    """The text of the file ``path`` (:mod:`humanoid_srf.input_io`, at most :data:`MAX_CONFIG_BYTES`);
+    every way it cannot be read is a one-line :class:`ConfigError` naming ``what`` and the file
+    (missing, a directory, a device, unreadable, too large, empty, not UTF-8)."""
     try:
-        with open(path, "rb") as fh:  # a pipe (--config <(...)) or a device is read like a file
-            raw = fh.read(MAX_CONFIG_BYTES + 1)
-    except OSError as error:
-        raise ConfigError(what, f"cannot read {shown!r}: {error.strerror or error}") from None
-    if len(raw) > MAX_CONFIG_BYTES:
-        raise ConfigError(what, f"{shown!r} is larger than {MAX_CONFIG_BYTES} bytes: not a configuration")
-    if not raw.strip():
-        kind = "file" if path.is_file() else "special file"
-        raise ConfigError(what, f"{shown!r} is an empty {kind}, not a configuration")
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError as error:
-        raise ConfigError(
-            what, f"{shown!r} is not UTF-8 text (byte 0x{raw[error.start]:02x} at offset {error.start})"
-        ) from None
+        raw = read_bytes(path, MAX_CONFIG_BYTES)  # a pipe (--config <(...)) or a device is read like a file
+        if not raw.strip():
+            kind = "file" if path.is_file() else "special file"
+            raise ConfigError(what, f"{str(path)!r} is an empty {kind}, not a configuration")
+        return decode_text(raw, path)
+    except InputFileError as error:
+        raise ConfigError(what, error.reason) from None
 
 
 def read_toml(path: str | Path, what: str = "config") -> dict[str, Any]:
@@ -296,7 +284,7 @@ def read_toml(path: str | Path, what: str = "config") -> dict[str, Any]:
     text = read_text(path, what)
     try:
         return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+    except ValueError as exc:  # TOMLDecodeError, or an integer of more digits than Python converts
         raise ConfigError(what, f"{path} is not valid TOML: {exc}") from None
     except RecursionError:
         raise ConfigError(what, f"{path} is not valid TOML: nested too deeply") from None

@@ -25,6 +25,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.params.spec import RobotSpec, builtin_spec, spec_names
 from humanoid_srf.robot.model import load_robot_model
 from humanoid_srf.robot.paths import RobotDataNotFoundError, robot_file, robots_dir
@@ -175,10 +176,10 @@ def generate_xml(robot: RobotSpec) -> str:
 
 
 def write_xml(robot: RobotSpec, path: Path | None = None) -> Path:
-    """Generate the MJCF of ``robot`` and write it to ``path`` (default: beside its spec)."""
+    """Generate the MJCF of ``robot`` and write it to ``path`` (default: beside its spec), atomically."""
     path = robot.mjcf_path if path is None else path
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(generate_xml(robot))
+    atomic_write_text(path, generate_xml(robot))
     return path
 
 
