@@ -58,6 +58,7 @@ nav:
       - Turning: turning.md
   - The robot:
       - Walking: walking.md
+      - Bring your own humanoid: robots.md
       - Campaigns and Ray: campaigns.md
       - Faults and hostile input: faults.md
       - Benchmarks: benchmarks.md

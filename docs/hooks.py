@@ -4,6 +4,8 @@
   :func:`humanoid_srf.cli.reference.cli_reference`, from the command's parsers;
 * ``<!-- generated: config-reference -->`` (``docs/reference/configuration.md``) becomes
   :func:`humanoid_srf.cli.reference.config_reference`, from the parameter dataclasses;
+* ``<!-- generated: spec-reference -->`` (``docs/robots.md``) becomes
+  :func:`humanoid_srf.cli.reference.spec_reference`, from the robot spec's dataclasses;
 * ``<!-- generated: api PREFIX ... -->`` (``docs/reference/api/*.md``) becomes one mkdocstrings
   ``::: module`` block per module of the package under each prefix (``=NAME``: that module alone),
   found on disk, so a new module appears without editing the page;
@@ -19,12 +21,14 @@ import re
 from pathlib import Path
 from typing import Any
 
-from humanoid_srf.cli.reference import cli_reference, config_reference
+from humanoid_srf.cli.reference import cli_reference, config_reference, spec_reference
 
 #: The marker of the command-line reference.
 CLI_MARKER = "<!-- generated: cli-reference -->"
 #: The marker of the configuration reference.
 CONFIG_MARKER = "<!-- generated: config-reference -->"
+#: The marker of the robot spec reference.
+SPEC_MARKER = "<!-- generated: spec-reference -->"
 #: The marker of an API page: the module prefixes it documents.
 API_MARKER = re.compile(r"<!-- generated: api (?P<prefixes>[^>]*?) -->")
 #: A Sphinx role before inline code in the rendered HTML (``:func:<code>~a.b</code>``).
@@ -67,6 +71,8 @@ def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
         markdown = markdown.replace(CLI_MARKER, cli_reference())
     if CONFIG_MARKER in markdown:
         markdown = markdown.replace(CONFIG_MARKER, config_reference())
+    if SPEC_MARKER in markdown:
+        markdown = markdown.replace(SPEC_MARKER, spec_reference())
     return API_MARKER.sub(_api_blocks, markdown)
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 DEMOS_DIR = Path(__file__).resolve().parents[1] / "demos"
-DEMOS = ("short_walk", "start_walk_stop", "lateral_walk")
+DEMOS = ("short_walk", "start_walk_stop", "lateral_walk", "g1_walk")
 #: Walking time of each run [s] (the demos' own are 8 to 12 s); start_walk_stop still stops within it.
 DURATION = 1.5
 TIMEOUT = 300.0

@@ -20,10 +20,11 @@ from humanoid_srf.cli.reference import (
     config_keys,
     config_reference,
     documented_actions,
+    spec_reference,
     undocumented_flags,
     undocumented_keys,
 )
-from humanoid_srf.params import PRESETS, WalkingConfig, preset, schema
+from humanoid_srf.params import PRESETS, RobotSpec, WalkingConfig, preset, schema
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -69,6 +70,17 @@ def test_every_exit_code_is_listed() -> None:
     assert [code for code, _ in EXIT_CODES] == [0, 1, 2, 3, 130, 141, 143]
     text = cli_reference()
     assert all(f"| {code} |" in text for code, _ in EXIT_CODES)
+
+
+def test_every_key_of_a_robot_spec_is_documented() -> None:
+    keys = config_keys(RobotSpec)
+    assert undocumented_keys(keys) == []
+    assert "source" not in {k.path for k in keys}  # not a key of the file
+    text = spec_reference()
+    for key in keys:
+        shown = f"`[{key.path}]`" if key.kind == "table" else f"`{key.path.rpartition('.')[2]}`"
+        assert shown in text, key.path
+    assert "<!-- generated: spec-reference -->" in (ROOT / "docs" / "robots.md").read_text()
 
 
 def test_every_configuration_key_is_documented() -> None:

@@ -5,9 +5,11 @@
 * :func:`config_reference`: every key of a configuration file, table by table, with its type, unit and
   meaning (from the ``Attributes:`` sections of the parameter dataclasses of :mod:`humanoid_srf.params`)
   and its value in each preset.
+* :func:`spec_reference`: every key of a robot spec (``models/<robot>/robot.toml``), the same way, with
+  its value in each robot of ``models/``.
 
-The documentation site inserts both (``docs/hooks.py``); ``python -m humanoid_srf.cli.reference
-cli|config`` prints one as Markdown.  ``tests/test_reference.py`` fails when a flag has no help or a
+The documentation site inserts them (``docs/hooks.py``); ``python -m humanoid_srf.cli.reference
+cli|config|spec`` prints one as Markdown.  ``tests/test_reference.py`` fails when a flag has no help or a
 key no meaning or unit.
 """
 
@@ -19,15 +21,14 @@ import inspect
 import json
 import re
 import sys
-import types
-import typing
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
 from humanoid_srf.cli import common
 from humanoid_srf.cli.verify_cmd import EXIT_NO_VIOLATION_FOUND
-from humanoid_srf.params import PRESETS, WalkingConfig, preset
+from humanoid_srf.params import PRESETS, RobotSpec, WalkingConfig, builtin_spec, preset, spec_names
+from humanoid_srf.params.tables import field_types, nested_dataclass
 
 #: Every exit code of ``humanoid-srf`` and what it means (the CLI reference lists them).
 EXIT_CODES = (
@@ -203,14 +204,6 @@ class ConfigKey:
     meaning: str
 
 
-def _dataclass_of(annotation: Any) -> type | None:
-    """The dataclass ``annotation`` names (``X`` or ``X | None``), else None."""
-    if isinstance(annotation, types.UnionType) or typing.get_origin(annotation) is typing.Union:
-        found = [a for a in typing.get_args(annotation) if dataclasses.is_dataclass(a)]
-        return found[0] if found else None
-    return annotation if dataclasses.is_dataclass(annotation) else None
-
-
 def _kind(annotation: Any) -> str:
     text = getattr(annotation, "__name__", str(annotation))
     if annotation is float:
@@ -223,6 +216,8 @@ def _kind(annotation: Any) -> str:
         return "boolean"
     if "tuple[tuple" in str(annotation):
         return "array of [number, number]"
+    if annotation == tuple[str, ...]:
+        return "array of strings"
     if str(annotation).startswith("tuple"):
         return "array of numbers"
     return text
@@ -232,15 +227,15 @@ def config_keys(cls: type = WalkingConfig, prefix: str = "", outer: tuple[type, 
     """Every key of a configuration file under the table ``prefix``, tables as keys too (kind
     ``table``), in the order :func:`~humanoid_srf.params.to_toml` writes them.  A table of the same
     type as one it is inside (the switch box of the disturbance box) has no such table itself."""
-    docs, hints = attribute_docs(cls), typing.get_type_hints(cls)
+    docs = attribute_docs(cls)
     keys: list[ConfigKey] = []
-    for f in dataclasses.fields(cls):
-        path = f"{prefix}.{f.name}" if prefix else f.name
-        unit, meaning = split_unit(_plain(docs.get(f.name, "")))
-        nested = _dataclass_of(hints[f.name])
+    for name, annotation in field_types(cls).items():  # the fields a file gives
+        path = f"{prefix}.{name}" if prefix else name
+        unit, meaning = split_unit(_plain(docs.get(name, "")))
+        nested = nested_dataclass(annotation)
         if nested is not None and nested in outer:
             continue
-        keys.append(ConfigKey(path, "table" if nested else _kind(hints[f.name]), unit, meaning.strip()))
+        keys.append(ConfigKey(path, "table" if nested else _kind(annotation), unit, meaning.strip()))
         if nested is not None:
             keys += config_keys(nested, path, (*outer, cls))
     return keys
@@ -288,14 +283,18 @@ def _preset_value(data: dict[str, Any], path: str) -> str:
     return _code(_toml(data))
 
 
-def _table_section(table: ConfigKey, keys: list[ConfigKey], presets: dict[str, dict[str, Any]]) -> list[str]:
-    """One TOML table: its keys with type, unit and meaning, then each key's value in each preset."""
-    lines = [f"## `[{table.path}]`", "", _sentence(table.meaning), "", "| key | type | unit | meaning |"]
+def _table_section(
+    table: ConfigKey, keys: list[ConfigKey], presets: dict[str, dict[str, Any]], what: str = "presets"
+) -> list[str]:
+    """One TOML table: its keys with type, unit and meaning, then each key's value in each of the
+    ``presets`` (the robots of ``models/`` for a spec)."""
+    title = f"`[{table.path}]`" if table.path else "The top-level keys"
+    lines = [f"## {title}", "", _sentence(table.meaning), "", "| key | type | unit | meaning |"]
     lines.append("|---|---|---|---|")
     for key in keys:
         name = key.path.rpartition(".")[2]
         lines.append(f"| `{name}` | {key.kind} | {_code(key.unit) or '-'} | {_cell(key.meaning)} |")
-    lines += ["", "Its values in the presets:", ""]
+    lines += ["", f"Its values in the {what}:", ""]
     lines += ["| key | " + " | ".join(f"`{n}`" for n in presets) + " |", "|---|" + "---|" * len(presets)]
     for key in keys:
         values = " | ".join(_preset_value(data, key.path) for data in presets.values())
@@ -314,12 +313,27 @@ def config_reference() -> str:
     return "\n".join(lines)
 
 
+def spec_reference() -> str:
+    """The Markdown reference of every key of a robot spec, table by table (the top-level keys first),
+    with its value in each robot of ``models/`` (``(absent)``: the default of its dataclass)."""
+    robots = {name: dataclasses.asdict(builtin_spec(name)) for name in spec_names()}
+    every = config_keys(RobotSpec)
+    top = ConfigKey("", "table", "", "the robot's name and mass")
+    lines: list[str] = []
+    for table in [top, *(k for k in every if k.kind == "table")]:
+        keys = [k for k in every if k.kind != "table" and k.path.rpartition(".")[0] == table.path]
+        if keys:
+            lines += _table_section(table, keys, robots, "robots of `models/`")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
-    """``python -m humanoid_srf.cli.reference cli|config``: print that reference."""
+    """``python -m humanoid_srf.cli.reference cli|config|spec``: print that reference."""
     parser = argparse.ArgumentParser(prog="python -m humanoid_srf.cli.reference")
-    parser.add_argument("which", choices=("cli", "config"))
+    parser.add_argument("which", choices=("cli", "config", "spec"))
     args = parser.parse_args(argv)
-    sys.stdout.write(cli_reference() if args.which == "cli" else config_reference())
+    references = {"cli": cli_reference, "config": config_reference, "spec": spec_reference}
+    sys.stdout.write(references[args.which]())
     return 0
 
 
@@ -336,6 +350,7 @@ __all__ = [
     "config_keys",
     "config_reference",
     "documented_actions",
+    "spec_reference",
     "split_unit",
     "undocumented_flags",
     "undocumented_keys",

@@ -49,10 +49,6 @@ if TYPE_CHECKING:
     from humanoid_srf.walking.loop import WalkSummary
 
 
-#: Forward speed [m/s] commanded when neither --speed nor --lateral is given.
-DEFAULT_SPEED = 0.3
-
-
 def parse_push(text: str) -> Push:
     """``T,FX,FY[,DURATION]`` as a :class:`~humanoid_srf.walking.settings.Push` (argparse type)."""
     try:
@@ -158,7 +154,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
     check_output(args.out, ".rrd", "--out")
     check_output(args.summary, ".json", "--summary", stdout=True)
     check_output(args.disturbance_plot, ".png", "--disturbance-plot")
-    speed = args.speed if args.speed is not None else (0.0 if args.lateral else DEFAULT_SPEED)
+    speed = args.speed if args.speed is not None else (0.0 if args.lateral else spec.walk.speed)
     commands = None
     if args.commands is not None:
         if args.speed is not None or args.lateral or args.yaw_rate:
@@ -243,7 +239,8 @@ def register(subparsers: Subparsers) -> None:
     p.add_argument(
         "--speed",
         type=float,
-        help=f"forward velocity command [m/s] (default {DEFAULT_SPEED}, or 0 when --lateral is given)",
+        help="forward velocity command [m/s] (default: the robot spec's walk.speed, 0.3 for talos and g1; "
+        "0 when --lateral is given)",
     )
     p.add_argument("--lateral", type=float, default=0.0, help="lateral velocity command [m/s] (default 0)")
     p.add_argument(

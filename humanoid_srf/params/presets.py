@@ -42,26 +42,37 @@ def hrp2() -> WalkingConfig:
     return WalkingConfig(robot, mpc).validate()
 
 
+#: The cost of the walking presets.  CoP weight 10 (not 1e-2) keeps the planned CoP near the sole centre
+#: (the full robot's CoP departs from the LIPM's by a few cm, which a plan riding the sole edges cannot
+#: absorb); footstep weight 10 makes the steps follow the nominal step of the command (lateral walking);
+#: 30 or 100 follow it better sideways but take step adjustment away from balance (falls after a stop).
+#: Measured on Talos; on G1 a CoP weight of 30 or 100 falls within 5 s.
+WALKING_WEIGHTS = CostWeights(cop=10.0, footstep=10.0)
+
+
+def walking_preset(robot: str, step_duration: float, horizon: int = 16) -> WalkingConfig:
+    """The walking configuration of the robot ``robot`` of ``models/``: its spec's geometry
+    (:meth:`~humanoid_srf.params.spec.RobotSpec.geometry`), T = 0.1 s, ``horizon`` samples, m = 2 steps
+    of ``step_duration`` [s], the CoM at rest at N (``"rest"``, invariant) and :data:`WALKING_WEIGHTS`."""
+    mpc = MPCParameters(
+        sampling_time=0.1,
+        horizon=horizon,
+        steps=2,
+        step_duration=step_duration,
+        terminal="rest",
+        weights=WALKING_WEIGHTS,
+    )
+    return WalkingConfig(builtin_spec(robot).geometry(), mpc).validate()
+
+
 def talos() -> WalkingConfig:
     """Talos of example-robot-data (``talos_reduced.urdf``): the sole box, CoM height and regions of
     ``models/talos/robot.toml`` (their reasons are there, and in ``docs/walking.md``, Regions that fit
     Talos), with 0.8 s steps, N = 16 samples of 0.1 s and m = 2 steps, and the CoM at rest at N.
 
-    CoP weight 10 (not 1e-2) keeps the planned CoP near the sole centre (the full robot's CoP departs
-    from the LIPM's by a few cm, which a plan riding the sole edges cannot absorb); footstep weight 10
-    makes the steps follow the nominal step of the command (lateral walking); 30 or 100 follow it
-    better sideways but take step adjustment away from balance (falls after a stop).
+    The cost is :data:`WALKING_WEIGHTS`.
     """
-    robot = builtin_spec("talos").geometry()
-    mpc = MPCParameters(
-        sampling_time=0.1,
-        horizon=16,
-        steps=2,
-        step_duration=0.8,
-        terminal="rest",
-        weights=CostWeights(cop=10.0, footstep=10.0),
-    )
-    return WalkingConfig(robot, mpc).validate()
+    return walking_preset("talos", step_duration=0.8)
 
 
 #: The disturbance box of :func:`talos_robust` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
@@ -132,16 +143,7 @@ def g1() -> WalkingConfig:
     ``new_step`` transitions by 1.3 mm (the CoP, step and terminal rows relaxed), with N = 15 at a
     ``switch`` by 1.2 mm; N = 16 holds, at every transition of the cycle and of a stop (N = 21 too).
     """
-    robot = builtin_spec("g1").geometry()
-    mpc = MPCParameters(
-        sampling_time=0.1,
-        horizon=16,
-        steps=2,
-        step_duration=0.7,
-        terminal="rest",
-        weights=CostWeights(cop=10.0, footstep=10.0),
-    )
-    return WalkingConfig(robot, mpc).validate()
+    return walking_preset("g1", step_duration=0.7)
 
 
 PRESETS = {
@@ -165,6 +167,7 @@ __all__ = [
     "PRESETS",
     "TALOS_DISTURBANCE",
     "TALOS_TOE_CHAMFER",
+    "WALKING_WEIGHTS",
     "g1",
     "hrp2",
     "preset",
@@ -172,4 +175,5 @@ __all__ = [
     "talos",
     "talos_hexagonal",
     "talos_robust",
+    "walking_preset",
 ]

@@ -36,7 +36,7 @@ OPTIONAL_SUBTABLES = {"disturbance.switch": "the box of [disturbance] at every t
 # ------------------------------------------------------------------------------------------ the schema
 
 
-def _nested(annotation: Any) -> type | None:
+def nested_dataclass(annotation: Any) -> type | None:
     """The dataclass ``annotation`` names (``X`` or ``X | None``), else None."""
     if isinstance(annotation, types.UnionType) or typing.get_origin(annotation) is typing.Union:
         found = [a for a in typing.get_args(annotation) if dataclasses.is_dataclass(a)]
@@ -58,7 +58,7 @@ def schema(cls: type, outer: tuple[type, ...] = ()) -> dict[str, Any]:
     table itself."""
     keys: dict[str, Any] = {}
     for name, annotation in field_types(cls).items():
-        nested = _nested(annotation)
+        nested = nested_dataclass(annotation)
         if nested is not None and nested in outer:
             continue
         keys[name] = None if nested is None else schema(nested, (*outer, cls))
@@ -199,7 +199,7 @@ def read_dataclass(cls: type, data: dict[str, Any], path: str, partial: bool = F
         if name not in data:
             continue
         where = _join(path, name)
-        nested = _nested(annotation)
+        nested = nested_dataclass(annotation)
         if nested is not None:
             values[name] = read_dataclass(nested, data[name], where, partial)
         elif annotation in _LEAF_READERS:
@@ -295,6 +295,7 @@ __all__ = [
     "check_table",
     "field_types",
     "fill",
+    "nested_dataclass",
     "read_dataclass",
     "read_table",
     "read_text",
