@@ -159,6 +159,17 @@ class StabilizerGains:
             uses its forces, the CoP admittance its CoPs); False: the point-foot pressure ratio
             (:func:`desired_force_difference`) and no CoP admittance in double support (CoP 1.9 mm
             worse at 0.3 m/s, 4.3 mm at 0.4 m/s).
+        angular_momentum: share [-] of the angular-momentum shift added to the tracked ZMP
+            (:mod:`~humanoid_srf.walking.momentum`; 0: the LIPM's CoP, 1: the ZMP with which the whole
+            body's CoM accelerates as the plan's), in [0, 1].  1: 20 s of ``talos_robust`` at 0.3 m/s,
+            the largest x velocity one-step error is 43.8 / 27.4 / 17.9 mm/s with 0 / 0.5 / 1 (with the
+            filter below), and the median distance of the measured CoP to the ZMP tracked 15.7 / 11.0 /
+            10.7 mm; 0.45 m/s: 58 mm/s with 0, 24 with 1.  Sideways (0.15 m/s) it changes the lateral
+            errors by under 3 mm/s (``docs/walking.md``, Angular momentum).
+        angular_momentum_filter: time constant [s] of the low-pass on the momentum rate (0: none).
+            0.02 s, the ZMP filter's: the rate of the IK's configurations is exact but rings at lift-off
+            and touch-down; at 0.3 m/s the largest x velocity error is 27.4 / 17.9 / 25.3 mm/s with 0 /
+            0.02 / 0.05 s.
         min_foot_force: a sole carrying less than this normal force [N] is not loaded (no admittance,
             no share in the distribution).  20 N: 2 % of Talos's weight, what a sole carries for a
             tick or two at touch-down and lift-off, when its CoP (a torque over a small force) is
@@ -180,6 +191,8 @@ class StabilizerGains:
     cop_leak: float = 0.5
     max_foot_tilt: float = 0.05
     wrench_distribution: bool = True
+    angular_momentum: float = 1.0
+    angular_momentum_filter: float = 0.02
     min_foot_force: float = 20.0
 
     def validate(self, prefix: str = "walk.stabilizer") -> StabilizerGains:
@@ -196,6 +209,10 @@ class StabilizerGains:
                     )
             else:
                 check_non_negative(value, f"{prefix}.{f.name}")
+        if self.angular_momentum > 1.0:
+            raise ConfigError(
+                f"{prefix}.angular_momentum", f"is a share in [0, 1], got {self.angular_momentum}"
+            )
         return self
 
 

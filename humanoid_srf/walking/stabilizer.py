@@ -6,7 +6,9 @@ The stabilizer closes that loop from measured quantities (Kajita et al. 2010, Ca
 documentation's walking page, ``docs/walking.md``, gives the gains and their measurements):
 
 1. **DCM feedback** (capture point (14), ``xi = c + c'/omega``): the desired ZMP is
-   ``z_d = z_ref + k_dcm (xi - xi_ref)`` (``k_dcm > 1``: the DCM diverges from the ZMP,
+   ``z_d = z_ref + s + k_dcm (xi - xi_ref)``, ``s`` the shift of the whole body's angular momentum
+   (:mod:`~humanoid_srf.walking.momentum`: the ZMP with which the CoM accelerates as the LIPM plans,
+   ``StabilizerGains.angular_momentum`` of it) (``k_dcm > 1``: the DCM diverges from the ZMP,
    ``xi' = omega (xi - z)``, so a ZMP ahead of the reference pulls a DCM that is ahead back).
    ``z_d`` is clamped into the measured support polygon, ``polygon_margin`` inside its edges.
 2. **ZMP admittance through the CoM** (the CoM admittance of a position-controlled robot): an offset
@@ -73,6 +75,8 @@ class StabilizerOutput:
         foot_tilts: (roll, pitch) offsets (2,) of the (left, right) soles' IK targets, about the sole's
             own x and y axes [rad] (foot-CoP admittance).
         foot_cops: the desired CoPs (2, 2) of the (left, right) soles [m] (NaN: not loaded).
+        zmp_tracked: the ZMP the DCM feedback starts from [m]: the plan's CoP plus the angular-momentum
+            shift (the plan's CoP without one).
     """
 
     com_offset: np.ndarray
@@ -83,6 +87,7 @@ class StabilizerOutput:
     foot_heights: tuple[float, float] = (0.0, 0.0)
     foot_tilts: tuple[np.ndarray, np.ndarray] = field(default_factory=lambda: (np.zeros(2), np.zeros(2)))
     foot_cops: np.ndarray = field(default_factory=lambda: np.full((2, 2), np.nan))
+    zmp_tracked: np.ndarray | None = None
 
 
 def sole_torque(force: float, cop: np.ndarray, centre: np.ndarray, yaw: float) -> np.ndarray:
@@ -125,11 +130,14 @@ class Stabilizer:
         polygon: np.ndarray,
         active: bool = True,
         planned_contacts: tuple[bool, bool] = (True, True),
+        zmp_shift: np.ndarray | None = None,
     ) -> StabilizerOutput:
         """One control tick: ``reference_state`` (6,) is the plan's state now (world), ``measurement``
         the last one, ``polygon`` its support polygon, ``planned_contacts`` the (left, right) soles the
         IK holds on the ground; ``active=False`` (standing, weight shift) only lets the offsets return
-        to zero."""
+        to zero.  ``zmp_shift`` (2,) [m] moves the ZMP tracked off the plan's CoP: the angular-momentum
+        term of :class:`~humanoid_srf.walking.momentum.AngularMomentumFeedforward` (item 1 of the module
+        docstring; None: no shift)."""
         # The 2-vectors element by element in Python floats: the same IEEE operations, in the same
         # order, as numpy's on arrays of two (lipm.cop, lipm.capture_point), without a call per operation.
         omega = self.omega
@@ -142,7 +150,8 @@ class Stabilizer:
         if not self.gains.enabled:
             return StabilizerOutput(np.zeros(2), zmp_reference, zmp_reference, dcm_reference, dcm_measured)
         g = self.gains
-        zmp_desired = np.array([z + g.dcm_gain * (m - d) for z, m, d in zip(zr, dm, dr, strict=True)])
+        zf = zr if zmp_shift is None else (zr[0] + zmp_shift[0], zr[1] + zmp_shift[1])
+        zmp_desired = np.array([z + g.dcm_gain * (m - d) for z, m, d in zip(zf, dm, dr, strict=True)])
         zmp_desired = clamp_to_polygon(zmp_desired, polygon, g.polygon_margin)
         self._filter(measurement)
         self._com_admittance(zmp_desired, active)
@@ -159,6 +168,7 @@ class Stabilizer:
             heights,
             tilts,
             cops,
+            np.array(zf),
         )
 
     def _com_admittance(self, zmp_desired: np.ndarray, active: bool) -> None:
