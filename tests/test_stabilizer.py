@@ -17,18 +17,13 @@ HALF_SOLE = (0.1104, 0.0672)
 SOLE = sole_rectangle(np.zeros(2), 0.11, 0.067)
 
 
-def _measurement(com=(0.0, 0.0), velocity=(0.0, 0.0), cop=(0.0, 0.0)) -> Measurement:
-    contacts = ContactState(np.array(cop, dtype=float), 900.0, True, False, ())
-    return Measurement(
-        np.r_[com, 0.85],
-        np.r_[velocity, 0.0],
-        np.zeros(2),
-        np.array([0.0, -0.2]),
-        contacts,
-        0.95,
-        0.0,
-        sole_half_size=HALF_SOLE,
-    )
+def _measurement(com=(0.0, 0.0), velocity=(0.0, 0.0), cop=(0.0, 0.0), contacts=None) -> Measurement:
+    """Single support on the left sole (at the origin; the right one at y = -0.2 m), Talos's soles."""
+    if contacts is None:
+        contacts = ContactState(np.array(cop, dtype=float), 900.0, True, False, ())
+    position, rate = np.r_[com, 0.85], np.r_[velocity, 0.0]
+    feet = (np.zeros(2), np.array([0.0, -0.2]))
+    return Measurement(position, rate, *feet, contacts, 0.95, 0.0, sole_half_size=HALF_SOLE)
 
 
 def _reference(c=(0.0, 0.0), v=(0.0, 0.0), a=(0.0, 0.0)) -> np.ndarray:
@@ -156,17 +151,7 @@ def test_force_difference_control_lowers_the_foot_that_needs_more_load() -> None
 def _stance(cop: tuple[float, float], force: float = 900.0) -> Measurement:
     """Single support on the left sole (centred at the origin, not turned), its CoP at ``cop``."""
     left = FootContact(np.array([0.0, 0.0, force]), np.array(cop, dtype=float))
-    contacts = ContactState(np.array(cop, dtype=float), force, True, False, (), left)
-    return Measurement(
-        np.r_[0.0, 0.0, 0.85],
-        np.zeros(3),
-        np.zeros(2),
-        np.array([0.0, -0.2]),
-        contacts,
-        0.95,
-        0.0,
-        sole_half_size=HALF_SOLE,
-    )
+    return _measurement(contacts=ContactState(np.array(cop, dtype=float), force, True, False, (), left))
 
 
 #: Only the damping of the foot-CoP admittance: the desired ZMP is the plan's (at the sole centre), no

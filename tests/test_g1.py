@@ -1,0 +1,57 @@
+"""The Unitree G1 walks under its certified MPC: a short walk in the default suite, the acceptance walks
+(20 s forward, backward, sideways, diagonally) marked ``slow``."""
+
+from __future__ import annotations
+
+import pytest
+
+from humanoid_srf.params import builtin_spec, g1
+from humanoid_srf.walking.gate import certified_walk
+from humanoid_srf.walking.loop import WalkSettings
+
+#: The command ramps from rest over this long [s] (``WalkSettings.ramp``): a constant command ``v``
+#: walked for ``T`` seconds asks for ``v (T - ramp / 2)``.
+RAMP = WalkSettings().ramp
+
+
+def _commanded(velocity: float, duration: float) -> float:
+    """The displacement [m] a command of ``velocity`` [m/s] asks for over ``duration`` [s]."""
+    return velocity * (duration - RAMP / 2)
+
+
+def test_g1_walks_forward_certified(tmp_path) -> None:
+    """4 s at the spec's speed: certified (the cycle and a stop), no fall, the CoM where it was sent."""
+    speed = builtin_spec("g1").walk.speed
+    summary, verdict = certified_walk(g1(), WalkSettings(duration=4.0, speed=speed), cache_dir=tmp_path)
+    assert verdict.holds and summary.certificate_holds
+    assert not summary.fell
+    assert summary.distance_m >= 0.85 * _commanded(speed, 4.0)
+    assert summary.cop_tracking_median_m < builtin_spec("g1").sole.width / 2
+
+
+@pytest.mark.slow
+def test_g1_twenty_seconds_at_its_speed() -> None:
+    """The acceptance walk: 20 s at 0.3 m/s, at least 90 % of the commanded displacement, the CoP
+    tracked within the sole's half length (median) and its half length + 2 cm (p95)."""
+    spec = builtin_spec("g1")
+    summary, _ = certified_walk(g1(), WalkSettings(duration=20.0, speed=spec.walk.speed))
+    assert not summary.fell and summary.certificate_holds
+    assert summary.distance_m >= 0.9 * _commanded(spec.walk.speed, 20.0)
+    assert summary.cop_tracking_median_m < spec.sole.length / 2 / 4
+    assert summary.cop_tracking_p95_m < spec.sole.length / 2
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("speed", "lateral"),
+    [(-0.15, 0.0), (0.0, 0.12), (0.0, -0.12), (0.15, 0.1)],
+    ids=["back", "left", "right", "diagonal"],
+)
+def test_g1_walks_every_way_of_its_envelope(speed: float, lateral: float) -> None:
+    """20 s backward, sideways both ways and diagonally, commands inside the envelope: no fall, at
+    least 85 % of each axis's commanded displacement."""
+    summary, _ = certified_walk(g1(), WalkSettings(duration=20.0, speed=speed, lateral=lateral))
+    assert not summary.fell and not summary.command_clipped
+    for walked, velocity in ((summary.distance_m, speed), (summary.lateral_m, lateral)):
+        if velocity:
+            assert walked / _commanded(velocity, 20.0) >= 0.85
