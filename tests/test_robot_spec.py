@@ -227,3 +227,20 @@ def test_g1_stands_on_its_soles_in_its_reference_posture() -> None:
     assert com[2] == pytest.approx(spec.walking.com_height, abs=0.01)
     box_x = robot.frame_pose(robot.q_ref, robot.left_sole_id).translation[0] + spec.sole.center_x
     assert com[0] == pytest.approx(box_x, abs=0.005)  # 3.3 cm ahead of the ankles, the box 3 cm
+
+
+def test_g1_recordings_draw_its_meshes_and_soles(tmp_path: Path) -> None:
+    """The recorder of a robot takes the meshes of its MJCF and its sole box: G1's 30-odd links, each
+    on a body of its model, the soles drawn 0.18 x 0.06 m."""
+    pytest.importorskip("mujoco")
+    from humanoid_srf.recording.mujoco_meshes import robot_recorder, visual_meshes
+    from humanoid_srf.robot.mjcf import load_mujoco_model
+
+    spec = builtin_spec("g1")
+    meshes = visual_meshes(load_mujoco_model(spec))
+    bodies = {mesh.body for mesh in meshes}
+    assert {"pelvis", "torso_link", "left_ankle_roll_link", "right_ankle_roll_link"} <= bodies
+    assert len(meshes) >= 30 and all(len(mesh.faces) > 0 for mesh in meshes)
+    recorder = robot_recorder(spec, tmp_path / "g1.rrd")
+    recorder.close()
+    assert (recorder.scene.sole_length, recorder.scene.sole_width) == (0.18, 0.06)
