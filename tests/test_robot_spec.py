@@ -244,3 +244,17 @@ def test_g1_recordings_draw_its_meshes_and_soles(tmp_path: Path) -> None:
     recorder = robot_recorder(spec, tmp_path / "g1.rrd")
     recorder.close()
     assert (recorder.scene.sole_length, recorder.scene.sole_width) == (0.18, 0.06)
+
+
+def test_the_gated_walk_refuses_another_robot_before_certifying(monkeypatch) -> None:
+    """The library's gate checks the robot first: no certificate is computed for hrp2."""
+    from humanoid_srf.walking import gate
+    from humanoid_srf.walking.loop import WalkSettings
+
+    def certify(*args, **kwargs):
+        raise AssertionError("certified before checking the robot")
+
+    monkeypatch.setattr(gate, "require_certificate", certify)
+    with pytest.raises(ConfigError) as raised:
+        gate.certified_walk(hrp2(), WalkSettings(duration=1.0))
+    assert raised.value.field == "robot.model"

@@ -40,7 +40,7 @@ from humanoid_srf.executor import Engine
 from humanoid_srf.feasibility import certify, summary_table
 from humanoid_srf.feasibility.turning import TurningCertificate, certify_turning, turning_schedule
 from humanoid_srf.input_io import InputFileError, InputTooLargeError, read_text
-from humanoid_srf.params import WalkingConfig, YawParameters
+from humanoid_srf.params import WalkingConfig, YawParameters, check_walkable
 from humanoid_srf.progress import Progress
 from humanoid_srf.schedule import cycle_phases, stopping_phases
 from humanoid_srf.walking.loop import Sink, WalkSettings, WalkSummary, walk
@@ -474,9 +474,12 @@ def certified_walk(
     cache_dir: Path | None = None,
     workers: Engine = 1,
 ) -> tuple[WalkSummary, WalkingCertificate]:
-    """Certify, then walk.  Raises :class:`CertificateRefusedError` (before any physics) when (6) fails;
-    a walk commanded to turn (a yaw rate anywhere in its timeline) also needs the certificate of
-    turning for its Theta, read from the cache or computed on ``workers`` (:func:`certified_turning`)."""
+    """Certify, then walk.  Raises :class:`~humanoid_srf.params.ConfigError` (before any work) when the
+    configuration is not its robot's (:func:`~humanoid_srf.params.spec.check_walkable`), and
+    :class:`CertificateRefusedError` (before any physics) when (6) fails; a walk commanded to turn (a
+    yaw rate anywhere in its timeline) also needs the certificate of turning for its Theta, read from
+    the cache or computed on ``workers`` (:func:`certified_turning`)."""
+    check_walkable(config)
     settings.validate(config)
     verdict = require_certificate(config, cache_dir, progress)
     theta = certified_turning(config, settings, cache_dir, progress, workers=workers)
