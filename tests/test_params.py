@@ -12,6 +12,7 @@ from humanoid_srf.params import (
     Polygon,
     builtin_spec,
     config_from_dict,
+    g1,
     hrp2,
     load_config,
     preset,
@@ -23,7 +24,7 @@ from humanoid_srf.params import (
 )
 
 
-@pytest.mark.parametrize("make", [hrp2, talos])
+@pytest.mark.parametrize("make", [hrp2, talos, g1])
 def test_presets_round_trip_through_toml(tmp_path, make):
     config = make()
     path = tmp_path / "config.toml"
