@@ -275,8 +275,8 @@ def _interrupted_load(*args, **kwargs):
 @pytest.mark.parametrize(
     ("target", "recorded"),
     [
-        ("humanoid_srf.walking.plant.TalosPlant.load", True),
-        ("humanoid_srf.recording.mujoco_meshes.talos_recorder", False),
+        ("humanoid_srf.walking.plant.RobotPlant.load", True),
+        ("humanoid_srf.recording.mujoco_meshes.robot_recorder", False),
     ],
     ids=["the robot", "the recording's meshes"],
 )

@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from humanoid_srf.params import GRAVITY
+from humanoid_srf.params import GRAVITY, builtin_spec
 from humanoid_srf.robot.model import load_robot_model
 from humanoid_srf.walking.momentum import AngularMomentumFeedforward, zmp_shift
 from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerGains
@@ -16,7 +16,7 @@ from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerGains
 
 @pytest.fixture(scope="module")
 def robot():
-    return load_robot_model()
+    return load_robot_model(builtin_spec("talos"))
 
 
 def _joint_motion(robot, seed: int) -> tuple[np.ndarray, np.ndarray]:
@@ -84,7 +84,7 @@ def test_the_stabilizer_tracks_the_shifted_zmp() -> None:
     measurement = _measurement(com=(0.0, 0.05), velocity=(0.1, 0.0))
     outputs = []
     for shift in (None, np.array([0.02, -0.01])):
-        stabilizer = Stabilizer(StabilizerGains(), omega, 0.01)
+        stabilizer = Stabilizer(StabilizerGains(), omega, 0.01, builtin_spec("talos").sole.half_size)
         outputs.append(stabilizer.update(state, measurement, polygon, zmp_shift=shift))
     plain, shifted = outputs
     assert np.allclose(shifted.zmp_desired - plain.zmp_desired, [0.02, -0.01])

@@ -9,7 +9,7 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
               Measurement ─► lipm_state ─► PlannerStep.solve(state, Tracker.velocity_reference) ─► plan
     Tracker.reference(t, sub, plan, gait) ─► IK targets ─► Stabilizer.update (+ the ZMP shift) ─►
         stabilized_targets ─► WholeBodyIK ─► AngularMomentumFeedforward.update (the next tick's shift)
-        ─► TalosPlant.actuate (physics)
+        ─► RobotPlant.actuate (physics)
     StateEstimator.measure ─► Measurement ─► WalkMetrics, fall_reason, frame record
 """
 
@@ -20,14 +20,13 @@ import numpy as np
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
 from humanoid_srf.params import WalkingConfig
-from humanoid_srf.robot.constants import SOLE_HALF_LENGTH, SOLE_HALF_WIDTH
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import StateEstimator
 from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary, turning_covered
 from humanoid_srf.walking.momentum import AngularMomentumFeedforward
 from humanoid_srf.walking.planner_step import PlannerStep
-from humanoid_srf.walking.plant import TalosPlant
+from humanoid_srf.walking.plant import RobotPlant
 from humanoid_srf.walking.settings import WalkSettings, pushes_force, pushes_wrench
 from humanoid_srf.walking.stabilizer import Stabilizer, StabilizerOutput
 from humanoid_srf.walking.supervisor import Supervisor, WalkMode, fall_reason
@@ -46,7 +45,7 @@ class WalkingController:
         self,
         config: WalkingConfig,
         settings: WalkSettings,
-        plant: TalosPlant,
+        plant: RobotPlant,
         sink: Sink | None = None,
         envelope: CommandEnvelope | None = None,
     ) -> None:
@@ -80,7 +79,9 @@ class WalkingController:
             settings.step_gain(config),
             settings.step_commitment(config),
         )
-        self.tracker = Tracker(config, settings, left, right, envelope)
+        spec = plant.robot.spec
+        self.fall_limits = spec.fall
+        self.tracker = Tracker(config, settings, left, right, envelope, sole_center_x=spec.sole.center_x)
         timeline = settings.timeline()
         self.command_clipped = False
         if envelope is not None:
@@ -89,9 +90,9 @@ class WalkingController:
         self.timeline = timeline
         self.supervisor = Supervisor(settings, self.ik_dt, timeline)
         self.metrics = WalkMetrics(disturbance=config.disturbance)
-        half_sole = (SOLE_HALF_LENGTH, SOLE_HALF_WIDTH)  # the sole box MuJoCo simulates
-        self.stabilizer = Stabilizer(settings.stabilizer, config.robot.omega, self.ik_dt, half_sole)
-        gains = settings.stabilizer
+        gains = spec.walk.stabilizer if settings.stabilizer is None else settings.stabilizer
+        # The half sizes of the sole box MuJoCo simulates (the configuration's sole spans it: the gate).
+        self.stabilizer = Stabilizer(gains, config.robot.omega, self.ik_dt, spec.sole.half_size)
         self.momentum = AngularMomentumFeedforward(
             plant.robot.model, self.ik_dt, gains.angular_momentum, gains.angular_momentum_filter
         )
@@ -161,7 +162,7 @@ class WalkingController:
 
     def _fall_reason(self) -> str:
         """Why the robot fell ("" while it stands): the simulation diverged, or :func:`fall_reason`."""
-        return self.plant.divergence or fall_reason(self.measurement)
+        return self.plant.divergence or fall_reason(self.measurement, self.fall_limits)
 
     def _sample(self, t: float, command: np.ndarray) -> None:
         """The MPC sample at walking time ``t``: gait advance, foot switch, mode, plan."""

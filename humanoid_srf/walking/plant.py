@@ -1,12 +1,12 @@
-"""The simulated robot: Talos in MuJoCo, driven through its position actuators.
+"""The simulated robot: a robot spec in MuJoCo, driven through its position actuators.
 
-:class:`TalosPlant` holds the MuJoCo model and data and the Pinocchio model the controller uses on them;
+:class:`RobotPlant` holds the MuJoCo model and data and the Pinocchio model the controller uses on them;
 it knows nothing of walking: it takes joint targets and external wrenches and steps the physics.
 
 A simulation that diverges (a huge push: MuJoCo's accelerations or state not finite or huge) is not
 reset by MuJoCo to the initial pose (its auto-reset is off, since a reset robot would report the
 distance of a fresh start): the plant goes back to the state before the control period that diverged
-and says so in :attr:`TalosPlant.divergence`, which the walk reports as its fall.  MuJoCo's own warning
+and says so in :attr:`RobotPlant.divergence`, which the walk reports as its fall.  MuJoCo's own warning
 handler, which prints the warning and writes ``MUJOCO_LOG.TXT`` in the working directory, is replaced
 by one that keeps a divergence for that report and prints any other warning on stderr.
 """
@@ -19,13 +19,12 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from humanoid_srf.params.spec import RobotSpec
 from humanoid_srf.robot.mjcf import load_mujoco_model
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
 from humanoid_srf.walking.model_errors import ModelErrors, apply_to_model
 from humanoid_srf.walking.sensing import Sensors
 
-#: The body a push acts on (the pelvis).
-PUSHED_BODY = "base_link"
 #: MuJoCo's warnings of a diverged simulation.
 DIVERGED = (
     mujoco.mjtWarning.mjWARN_BADQACC,
@@ -45,8 +44,8 @@ def _warning(message: str) -> None:
 
 
 @dataclass
-class TalosPlant:
-    """Talos in MuJoCo, at the keyframe pose, and the models the controller uses on it.
+class RobotPlant:
+    """A robot in MuJoCo, at the keyframe pose, and the models the controller uses on it.
 
     Attributes:
         robot: the Pinocchio model (the IK's and the sensors').
@@ -55,7 +54,7 @@ class TalosPlant:
         sensors: reads the simulation into Pinocchio quantities.
         physics_steps: MuJoCo steps per control period (the IK period over ``mj_model.opt.timestep``).
         body_names, body_ids: the bodies the recording draws (all but the world).
-        pushed_body: id of :data:`PUSHED_BODY`.
+        pushed_body: id of the body a push acts on (the spec's ``frames.pushed``).
     """
 
     robot: RobotModel
@@ -71,17 +70,18 @@ class TalosPlant:
     divergence: str = field(default="", init=False)
 
     @classmethod
-    def load(cls, control_period: float, errors: ModelErrors | None = None) -> TalosPlant:
-        """Load the models (installed packages and ``models/``) and reset to keyframe 0; ``errors``
-        edit the MuJoCo model only (payload, masses, friction, gains), never the Pinocchio one."""
-        robot = load_robot_model()
-        mj_model = load_mujoco_model()
+    def load(cls, spec: RobotSpec, control_period: float, errors: ModelErrors | None = None) -> RobotPlant:
+        """Load the models of ``spec`` (installed packages and its folder of ``models/``) and reset to
+        keyframe 0; ``errors`` edit the MuJoCo model only (payload, masses, friction, gains), never the
+        Pinocchio one."""
+        robot = load_robot_model(spec)
+        mj_model = load_mujoco_model(spec)
         mj_model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
         if mujoco.get_mju_user_warning() is not _warning:
             mujoco.set_mju_user_warning(_warning)
         mj_data = mujoco.MjData(mj_model)
         if errors is not None:
-            apply_to_model(mj_model, errors)
+            apply_to_model(mj_model, errors, spec)
             mujoco.mj_setConst(mj_model, mj_data)
         mujoco.mj_resetDataKeyframe(mj_model, mj_data, 0)
         mujoco.mj_forward(mj_model, mj_data)
@@ -97,7 +97,7 @@ class TalosPlant:
             physics_steps=max(1, round(control_period / mj_model.opt.timestep)),
             body_names=names,
             body_ids=body_ids,
-            pushed_body=mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_BODY, PUSHED_BODY),
+            pushed_body=mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_BODY, spec.frames.pushed),
         )
 
     def actuate(self, q_previous: np.ndarray, q: np.ndarray) -> None:
