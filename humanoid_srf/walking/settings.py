@@ -283,17 +283,7 @@ class WalkSettings:
         if not isinstance(self.yaw, YawParameters):
             raise ConfigError("walk.yaw", f"must be YawParameters, got {self.yaw!r:.60}")
         self.yaw.validate()
-        for i, push in enumerate(self.pushes):
-            if not (
-                math.isfinite(push.time)
-                and math.isfinite(push.duration)
-                and push.duration > 0
-                and len(push.force) == 2
-                and all(map(math.isfinite, push.force))
-            ):
-                raise ConfigError(
-                    f"walk.pushes[{i}]", f"needs a finite time, force (fx, fy) and a duration > 0, got {push}"
-                )
+        _check_pushes(self.pushes)
         if self.model_errors is not None:
             if not isinstance(self.model_errors, ModelErrors):
                 raise ConfigError(
@@ -313,3 +303,19 @@ class WalkSettings:
                 "walk.double_support", f"must be in [0, t_s / 2 = {config.mpc.step_duration / 2} s)"
             )
         return self
+
+
+def _check_pushes(pushes: tuple[Push, ...]) -> None:
+    """Raise :class:`~humanoid_srf.params.ConfigError` naming the first push that is not a finite
+    time, a finite 2-D force and a duration > 0."""
+    for i, push in enumerate(pushes):
+        if not (
+            math.isfinite(push.time)
+            and math.isfinite(push.duration)
+            and push.duration > 0
+            and len(push.force) == 2
+            and all(map(math.isfinite, push.force))
+        ):
+            raise ConfigError(
+                f"walk.pushes[{i}]", f"needs a finite time, force (fx, fy) and a duration > 0, got {push}"
+            )
