@@ -56,6 +56,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from humanoid_srf.constraint_groups import (
+    COM,
+    CONSTRAINT_GROUPS,
+    COP,
+    STEP,
+    TERMINAL,
+    ConstraintGroup,
+    constraint_group,
+)
 from humanoid_srf.lipm import (
     STATE_DIM,
     axis_dynamics,
@@ -78,9 +87,6 @@ from humanoid_srf.schedule import (
 )
 from humanoid_srf.tightening import stage_margins
 from humanoid_srf.yaw import advance_increments, relative_yaws, rotation
-
-#: Constraint groups, in the order their rows appear; the equation of the paper each one implements.
-GROUPS = {"cop": "(10)", "com": "(11)", "step": "(12)", "terminal": "(13)"}
 
 
 @dataclass(frozen=True)
@@ -121,8 +127,10 @@ class ULayout:
 class ConstraintSet:
     """Constraints (2) at one phase: ``E x + F U <= d`` and ``E_eq x + F_eq U = d_eq``.
 
-    ``groups[r]`` / ``eq_groups[r]`` name the group of each row (a key of :data:`GROUPS`) and
-    ``samples[r]`` the prediction sample (or footstep index for ``"step"``) it comes from;
+    ``groups[r]`` / ``eq_groups[r]`` name the group of each row (the
+    :attr:`~humanoid_srf.constraint_groups.ConstraintGroup.name` of a group of
+    :data:`~humanoid_srf.constraint_groups.CONSTRAINT_GROUPS`) and ``samples[r]`` the prediction
+    sample (or footstep index for :data:`~humanoid_srf.constraint_groups.STEP`) it comes from;
     ``increments`` are the yaw increments of the m predicted steps the rows were built for
     (:mod:`humanoid_srf.yaw`; zeros when walking straight).
     """
@@ -152,12 +160,23 @@ class ConstraintSet:
         """Group names of the rows of :meth:`as_inequalities`."""
         return self.groups + self.eq_groups + self.eq_groups
 
+    def present_groups(self) -> tuple[ConstraintGroup, ...]:
+        """The groups that have rows here, in the order of
+        :data:`~humanoid_srf.constraint_groups.CONSTRAINT_GROUPS` (raises
+        :class:`~humanoid_srf.constraint_groups.UnknownConstraintGroupError` for a row of a group
+        that is not registered)."""
+        names = set(self.groups) | set(self.eq_groups)
+        for name in sorted(names):
+            constraint_group(name)
+        return tuple(group for group in CONSTRAINT_GROUPS if group.name in names)
+
     def violation(self, x: np.ndarray, U: np.ndarray) -> dict[str, float]:
-        """Largest violation of each group by ``(x, U)`` (<= 0 when satisfied), in metres."""
+        """Largest violation of each group present (by name) by ``(x, U)`` (<= 0 when satisfied),
+        in metres."""
         E, F, d = self.as_inequalities()
         residual = E @ x + F @ U - d
         names = np.array(self.inequality_groups())
-        return {g: float(residual[names == g].max()) for g in GROUPS if np.any(names == g)}
+        return {g.name: float(residual[names == g.name].max()) for g in self.present_groups()}
 
 
 def sole_region(config: WalkingConfig, side: Side) -> Polygon:
@@ -217,12 +236,12 @@ def build_constraints(
         theta = thetas[block.foot]
         if theta != 0.0:  # the region turns with its foot: A R^T
             A = A @ rotation(theta).T
-        if margins is not None and not block.step:  # (10)-(11) tightened for D
-            b = b - margins.row_margins(block.name, block.index, A, frames[1 : block.index + 1])
+        if margins is not None and block.group.tightened is not None:  # (10)-(11) tightened for D
+            b = b - margins.row_margins(block.group, block.index, A, frames[1 : block.index + 1])
         rows_E.append(A @ block.Ex)
         rows_F.append(A @ block.Fu)
         rows_d.append(b)
-        groups.extend([block.name] * len(b))
+        groups.extend([block.group.name] * len(b))
         samples.extend([block.index] * len(b))
     return ConstraintSet(
         phase=phase,
@@ -244,10 +263,11 @@ def build_constraints(
 class _Block:
     """Rows ``A (Ex x + Fu U) <= b`` of one region at one sample (or step), before turning.
 
-    ``foot``: the foot whose yaw turns the region; ``step``: the footstep index j of a (12) block
-    (0 for the others); ``side``: the side of the foot (12) is relative to."""
+    ``group``: the constraint group of the rows; ``foot``: the foot whose yaw turns the region;
+    ``step``: the footstep index j of a (12) block (0 for the others); ``side``: the side of the foot
+    (12) is relative to."""
 
-    name: str
+    group: ConstraintGroup
     index: int
     foot: int
     step: int
@@ -289,19 +309,19 @@ def _phase_blocks(
 
     blocks: list[_Block] = []
     cop, pos = cop_row(robot.omega)[0], np.array([1.0, 0.0, 0.0])
-    for name, row, region_of in (("cop", cop, sole_region), ("com", pos, com_region)):
+    for group, row, region_of in ((COP, cop, sole_region), (COM, pos, com_region)):
         for k in constraint_samples(config):
             j = int(feet[k])
             Ex, Fu = point(row, k)
             region = region_of(config, sides[j])
             blocks.append(
-                _Block(name, k, j, 0, sides[j], region.A_array, region.b_array, Ex, Fu - footstep(j))
+                _Block(group, k, j, 0, sides[j], region.A_array, region.b_array, Ex, Fu - footstep(j))
             )
     for j in range(1, m + 1):
         region = step_region(config, sides[j - 1])
         Fu = footstep(j) - footstep(j - 1)
         zero = np.zeros((2, STATE_DIM))
-        blocks.append(_Block("step", j, j - 1, j, sides[j - 1], region.A_array, region.b_array, zero, Fu))
+        blocks.append(_Block(STEP, j, j - 1, j, sides[j - 1], region.A_array, region.b_array, zero, Fu))
     return tuple(blocks), terminal_rows(config, point), layout
 
 
@@ -361,7 +381,7 @@ def terminal_rows(
     return (
         np.vstack([Ex for Ex, _ in blocks]),
         np.vstack([Fu for _, Fu in blocks]),
-        ("terminal",) * (2 * len(rows)),
+        (TERMINAL.name,) * (2 * len(rows)),
     )
 
 

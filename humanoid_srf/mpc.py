@@ -40,7 +40,8 @@ import numpy as np
 import proxsuite
 from scipy.optimize import linprog
 
-from humanoid_srf.constraints import GROUPS, ConstraintSet, ULayout, build_constraints
+from humanoid_srf.constraint_groups import constraint_group
+from humanoid_srf.constraints import ConstraintSet, ULayout, build_constraints
 from humanoid_srf.dense_qp import DenseQP
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.lipm import STATE_DIM, cop_row, state_cop, state_prediction
@@ -123,7 +124,7 @@ def _constraints(config: WalkingConfig, phase: Phase, increments: tuple[float, .
 class InfeasibleMPCError(HumanoidSRFError, RuntimeError):
     """The MPC QP has no solution: carries the state, the phase and the constraint groups that fail.
 
-    ``groups`` lists the groups (keys of :data:`humanoid_srf.constraints.GROUPS`) that cannot be met
+    ``groups`` lists the groups (by name, :mod:`humanoid_srf.constraint_groups`) that cannot be met
     together with the others: each one needs a positive slack in the least-slack relaxation.
     """
 
@@ -132,7 +133,10 @@ class InfeasibleMPCError(HumanoidSRFError, RuntimeError):
         self.support_foot = np.asarray(support_foot, dtype=float)
         self.phase = phase
         self.groups = groups
-        failing = ", ".join(f"{g} {GROUPS[g]} (slack {s:.3g} m)" for g, s in groups.items()) or "unknown"
+        failing = (
+            ", ".join(f"{constraint_group(g).label()} (slack {s:.3g} m)" for g, s in groups.items())
+            or "unknown"
+        )
         super().__init__(
             f"MPC infeasible at phase {phase.label()} from CoM state {np.round(self.x, 4).tolist()} "
             f"(support foot at {np.round(self.support_foot, 4).tolist()}): constraint groups {failing}"
@@ -144,7 +148,7 @@ def infeasible_groups(constraints: ConstraintSet, x: np.ndarray) -> dict[str, fl
     needing a positive slack are those that fail (empty when the constraints are feasible)."""
     E, F, d = constraints.as_inequalities()
     names = np.array(constraints.inequality_groups())
-    group_list = [g for g in GROUPS if np.any(names == g)]
+    group_list = [group.name for group in constraints.present_groups()]
     n = F.shape[1]
     slack_columns = np.stack([-(names == g).astype(float) for g in group_list], axis=1)
     A = np.hstack([F, slack_columns])

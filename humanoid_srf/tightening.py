@@ -55,6 +55,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linprog
 
+from humanoid_srf.constraint_groups import ConstraintGroup, constraint_group
 from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.lipm import axis_dynamics, cop_row
 from humanoid_srf.params import MPCParameters, WalkingConfig
@@ -172,18 +173,34 @@ class StageMargins:
     cop_parts: np.ndarray
     com_parts: np.ndarray
 
+    def tables(self, group: str | ConstraintGroup) -> tuple[np.ndarray, np.ndarray]:
+        """``(mu, parts)`` of ``group``: ``(cop, cop_parts)`` or ``(com, com_parts)`` by its
+        :attr:`~humanoid_srf.constraint_groups.ConstraintGroup.tightened`.
+
+        Raises :class:`~humanoid_srf.constraint_groups.UnknownConstraintGroupError` for a name
+        that is not a registered group, and ``ValueError`` for a group the tightening leaves
+        untouched (no margins: the footsteps (12), the terminal equalities (13))."""
+        registered = constraint_group(group)
+        if registered.tightened == "cop":
+            return self.cop, self.cop_parts
+        if registered.tightened == "com":
+            return self.com, self.com_parts
+        raise ValueError(f"the tightening has no margins for the constraint group {registered.label()}")
+
     def row_margins(
-        self, group: str, k: int, normals: np.ndarray, frames: np.ndarray | None = None
+        self, group: str | ConstraintGroup, k: int, normals: np.ndarray, frames: np.ndarray | None = None
     ) -> np.ndarray:
-        """Margins of the rows with 2-D normals ``normals`` (r, 2) of ``group`` at sample ``k``.
+        """Margins of the rows with 2-D normals ``normals`` (r, 2) of ``group`` at sample ``k``
+        (raises for a group without margins, :meth:`tables`).
 
         ``frames`` (k,): the yaws [rad] of the frames the errors of transitions ``1..k`` are measured
         in (the support foot at each sample), relative to the frame of ``normals`` (module docstring,
         Turning): the error of transition i is a box in its frame, so its part is the support of that
         turned box, ``|R(-theta_i) n| . part_i``.  None (or all zero): one frame, ``|n| . mu_k``."""
+        mu, all_parts = self.tables(group)
         if frames is None or not np.any(frames):
-            return np.abs(normals) @ (self.cop if group == "cop" else self.com)[k]
-        parts = (self.cop_parts if group == "cop" else self.com_parts)[:k, k]  # (k, 2)
+            return np.abs(normals) @ mu[k]
+        parts = all_parts[:k, k]  # (k, 2)
         cos, sin = np.cos(frames), np.sin(frames)
         # R(-theta_i) n for every transition i (rows) and normal r: (k, r, 2)
         turned = np.stack(
