@@ -70,6 +70,7 @@ from humanoid_srf.lipm import STATE_DIM, cop_row, state_prediction
 from humanoid_srf.mpc import nominal_separation
 from humanoid_srf.params import ConfigError, Polygon, WalkingConfig
 from humanoid_srf.schedule import Phase, Side
+from humanoid_srf.tolerances import ROUNDING_TOL, STRICT_LP_TOL
 
 WALK_FRACTION = 0.9
 """Default fraction (dimensionless, of the border's distance from the origin in each direction) the walk
@@ -94,6 +95,18 @@ DIRECTIONS: dict[str, tuple[float, float]] = {
 
 #: Geometric tolerance [m/s] of the polygon computations (LP accuracy is ~1e-9).
 _TOL = 1e-7
+#: A rate or an edge length below this counts as zero (a direction parallel to an edge, a repeated
+#: vertex): far below any velocity [m/s] or length [m] the envelope resolves.
+_NONZERO = 1e-15
+#: Resolution [m/s] of the bisection of the nominal-step bound (4).
+_BISECTION_TOL = 1e-6
+#: Relative shrink [-] of the orbit's vertices before the feasibility LPs of the full set, so that they
+#: lie strictly inside and the LP's tolerance does not decide.
+_INSIDE_SHRINK = 1e-9
+#: HiGHS's options for the LPs of the steady gait: its strict feasibility tolerances.
+_STRICT_LP_OPTIONS = dict.fromkeys(
+    ("primal_feasibility_tolerance", "dual_feasibility_tolerance"), STRICT_LP_TOL
+)
 
 
 class EnvelopeError(HumanoidSRFError, ValueError):
@@ -142,12 +155,12 @@ class CommandEnvelope:
             raise ValueError(f"a direction must be a finite non-zero vector, got {u}")
         u = u / norm
         rates = self._A @ u
-        positive = rates > 1e-15
+        positive = rates > _NONZERO
         return float(np.min(self._b[positive] / rates[positive]))
 
     def contains(self, v: np.ndarray, fraction: float = 1.0) -> bool:
         """Whether ``v`` lies in the border scaled by ``fraction`` (1: the border itself)."""
-        return bool(np.all(self._A @ np.asarray(v, dtype=float) <= fraction * self._b + 1e-12))
+        return bool(np.all(self._A @ np.asarray(v, dtype=float) <= fraction * self._b + ROUNDING_TOL))
 
     def saturate(self, v: np.ndarray, fraction: float | None = None) -> tuple[np.ndarray, bool]:
         """``(v, False)`` when ``v`` lies in the walk polygon (``walk_fraction`` times the border), else
@@ -186,7 +199,7 @@ class CommandEnvelope:
 # ------------------------------------------------------------------------------------- polygon helpers
 
 
-def convex_hull(points: np.ndarray, tol: float = 1e-12) -> np.ndarray:
+def convex_hull(points: np.ndarray, tol: float = ROUNDING_TOL) -> np.ndarray:
     """Counter-clockwise convex hull of 2-D points (Andrew's monotone chain), collinear points dropped."""
     pts = sorted({(float(x), float(y)) for x, y in np.asarray(points, dtype=float).reshape(-1, 2)})
     if len(pts) < 3:
@@ -219,7 +232,7 @@ def _h_form(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     edges = np.roll(v, -1, axis=0) - v
     normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
     lengths = np.linalg.norm(normals, axis=1)
-    keep = lengths > 1e-15
+    keep = lengths > _NONZERO
     A = normals[keep] / lengths[keep, None]
     return A, np.einsum("ij,ij->i", A, v[keep])
 
@@ -265,7 +278,7 @@ def nominal_step_bound(config: WalkingConfig, directions: int = 64) -> np.ndarra
     for angle in np.linspace(0.0, 2 * np.pi, directions, endpoint=False):
         u = np.array([np.cos(angle), np.sin(angle)])
         low, high = 0.0, 10.0
-        while high - low > 1e-6:
+        while high - low > _BISECTION_TOL:
             mid = 0.5 * (low + high)
             low, high = (mid, high) if inside(mid * u) else (low, mid)
         points.append(low * u)
@@ -368,7 +381,7 @@ class _SteadyGait:
             b_eq=b_eq,
             bounds=(None, None),
             method="highs",
-            options={"primal_feasibility_tolerance": 1e-10, "dual_feasibility_tolerance": 1e-10},
+            options=dict(_STRICT_LP_OPTIONS),
         )
 
     def support_point(self, direction: np.ndarray) -> np.ndarray:
@@ -429,7 +442,7 @@ def steady_gait_polygon(config: WalkingConfig, mpc_feasible: bool = True) -> np.
     # The set with X is convex and inside the orbit-only one: when it holds every vertex of the latter,
     # the two are equal (one feasibility LP per vertex instead of a whole projection on the larger LP).
     full = _SteadyGait(config, mpc_feasible=True)
-    shrunk = [v * (1.0 - 1e-9) for v in orbit]  # strictly inside: the LP tolerance must not decide
+    shrunk = [v * (1.0 - _INSIDE_SHRINK) for v in orbit]
     if all(full.admits(v) for v in shrunk):
         return orbit
     return project(full.support_point)

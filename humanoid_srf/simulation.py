@@ -17,6 +17,7 @@ from humanoid_srf.lipm import axis_dynamics, two_axis
 from humanoid_srf.mpc import MPCPlan, WalkingMPC
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Side
+from humanoid_srf.tolerances import TIME_TOL
 
 
 @dataclass(frozen=True)
@@ -31,7 +32,7 @@ class VelocityCommand:
 
 def command_at(commands: Sequence[VelocityCommand], t: float) -> VelocityCommand:
     """The command in force at time ``t`` (the last one whose time has come)."""
-    active = [c for c in commands if c.time <= t + 1e-9]
+    active = [c for c in commands if c.time <= t + TIME_TOL]
     return max(active, key=lambda c: c.time) if active else VelocityCommand(0.0)
 
 

@@ -25,6 +25,7 @@ LAYERS: list[tuple[str, ...]] = [
         "humanoid_srf.dense_qp",
         "humanoid_srf.progress",
         "humanoid_srf.constraint_groups",
+        "humanoid_srf.tolerances",
     ),
     ("humanoid_srf.params",),
     ("humanoid_srf.lipm", "humanoid_srf.schedule", "humanoid_srf.yaw"),

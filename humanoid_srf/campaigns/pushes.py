@@ -44,6 +44,7 @@ from humanoid_srf.atomic_io import atomic_open, atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.executor import CaseFailure, Engine, RayEngine, run_cases
 from humanoid_srf.params import ConfigError, WalkingConfig
+from humanoid_srf.tolerances import RATIO_TOL, TIME_TOL
 
 if TYPE_CHECKING:
     from humanoid_srf.walking.settings import WalkSettings
@@ -57,7 +58,6 @@ STAGES = {
     "mid single support": "mid",
     "late single support": "late",
 }
-_EPS = 1e-9
 #: Names of the directions that are multiples of 45 deg.
 _COMPASS = ("forward", "fwd-left", "left", "back-left", "backward", "back-right", "right", "fwd-right")
 
@@ -102,12 +102,12 @@ class PushPhase:
 def phase_stage(tau: float, step_duration: float, double_support: float) -> str:
     """Where time ``tau`` [s] from the start of a step falls: both feet down (``double_support`` after
     the switch and before the next one), else by thirds of the swing ``(ds, t_s - ds)``."""
-    if tau < double_support - _EPS or tau >= step_duration - double_support - _EPS:
+    if tau < double_support - TIME_TOL or tau >= step_duration - double_support - TIME_TOL:
         return "double support (switch)"
     fraction = (tau - double_support) / (step_duration - 2 * double_support)
-    if fraction < 1 / 3 - _EPS:
+    if fraction < 1 / 3 - RATIO_TOL:
         return "early single support"
-    return "mid single support" if fraction < 2 / 3 - _EPS else "late single support"
+    return "mid single support" if fraction < 2 / 3 - RATIO_TOL else "late single support"
 
 
 def phase_grid(phases: int, step_duration: float, double_support: float) -> tuple[PushPhase, ...]:
@@ -115,7 +115,7 @@ def phase_grid(phases: int, step_duration: float, double_support: float) -> tupl
     grid = []
     for index in range(phases):
         offset = 2 * step_duration * index / phases
-        step = math.floor(offset / step_duration + _EPS)
+        step = math.floor(offset / step_duration + RATIO_TOL)
         tau = max(0.0, offset - step * step_duration)
         stage = phase_stage(tau, step_duration, double_support)
         grid.append(PushPhase(index, round(offset, 9), SUPPORTS[step % 2], stage))

@@ -31,6 +31,7 @@ from humanoid_srf.cli.common import (
 from humanoid_srf.feasibility.proofs import PROOFS
 from humanoid_srf.params import ConfigError
 from humanoid_srf.schedule import cycle_phases, stopping_phases
+from humanoid_srf.tolerances import VERDICT_TOL
 
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
@@ -200,7 +201,12 @@ def register(subparsers: Subparsers) -> None:
     )
     p.add_argument("--lps", type=int, default=10_000, help="random method: LPs per transition (default 1e4)")
     p.add_argument("--seed", type=int, default=0, help="random method: seed (default 0)")
-    p.add_argument("--tol", type=float, default=1e-9, help="largest accepted margin [m] (default 1e-9)")
+    p.add_argument(
+        "--tol",
+        type=float,
+        default=VERDICT_TOL,
+        help=f"largest accepted margin [m] (default {VERDICT_TOL:.0e})",
+    )
     p.add_argument(
         "--stopping",
         action="store_true",

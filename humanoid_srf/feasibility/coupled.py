@@ -50,6 +50,7 @@ from humanoid_srf.feasibility.exact_dd import (
 from humanoid_srf.feasibility.lifted import LiftedSet
 from humanoid_srf.feasibility.lp import SOLVER_TOLERANCE, LinearProgram, LPStatus
 from humanoid_srf.feasibility.polytope import Block, Chart, SetStatus, affine_hull, bounding_box
+from humanoid_srf.tolerances import STRICT_LP_TOL
 
 #: A vertex of the outer polytope is a point of W_kappa when its membership LP relaxes the rows (2) by
 #: at most this [m].
@@ -70,8 +71,9 @@ MAX_OUTER_VERTICES = 200_000
 #: (reported as ``member_residuals``).  Seen on turned switch transitions, ~1e-9 m.
 STALL_TOL = 1e-7
 #: HiGHS feasibility tolerance of the LPs over W after a cut failed to remove its vertex
-#: (:meth:`_Oracle.tighten`; the default is :data:`~humanoid_srf.feasibility.lp.SOLVER_TOLERANCE`).
-STRICT_LP_TOLERANCE = 1e-10
+#: (:meth:`_Oracle.tighten`; the default is :data:`~humanoid_srf.feasibility.lp.SOLVER_TOLERANCE`):
+#: :data:`~humanoid_srf.tolerances.STRICT_LP_TOL`.
+STRICT_LP_TOLERANCE = STRICT_LP_TOL
 #: Most rounds of cuts before the enumeration is refused.
 MAX_ROUNDS = 200
 

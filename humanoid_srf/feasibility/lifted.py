@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from humanoid_srf.feasibility.lp import SOLVER_TOLERANCE, LinearProgram, LPFailedError, LPResult, LPStatus
+from humanoid_srf.tolerances import STRICT_LP_TOL
 
 __all__ = ["LiftedSet", "Maximum", "MirroredSet", "SetStatus"]
 
@@ -29,8 +30,9 @@ __all__ = ["LiftedSet", "Maximum", "MirroredSet", "SetStatus"]
 SUM_EPS = 1e-14
 #: HiGHS feasibility tolerance of :meth:`LiftedSet.refined_maximum`: a hot-started solve at the
 #: default 1e-9 can stop at a dual whose bound is 1e-10 to 1e-9 above the optimum (measured on the
-#: containment LPs of a tight transition), as large as the verdict tolerance.
-STRICT_TOLERANCE = 1e-10
+#: containment LPs of a tight transition), as large as the verdict tolerance
+#: (:data:`~humanoid_srf.tolerances.STRICT_LP_TOL`).
+STRICT_TOLERANCE = STRICT_LP_TOL
 
 
 class SetStatus:

@@ -19,6 +19,7 @@ import numpy as np
 
 from humanoid_srf.feasibility.exact_lp import ExactMargin, ExactRows, exact_margin
 from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPResult, LPStatus
+from humanoid_srf.tolerances import STRICT_LP_TOL
 
 #: The margin is the residual at the U' found; when it exceeds the LP value by more than this [m]
 #: (a hot-started basis infeasible beyond HiGHS's scaled tolerance) the LP is solved again cold.
@@ -38,8 +39,8 @@ EXACT_BAND = 1e-6
 #: HiGHS's feasibility tolerances for the last basis tried by :meth:`MarginLP.exact`: at the default
 #: 1e-9 neither simplex always stops at an exactly optimal basis of a margin LP with no slack (measured:
 #: 1.43e-9 m where the optimum is 9.74e-10 m); at 1e-10 it did, on every case tried; tighter (1e-11)
-#: HiGHS returned primal-infeasible bases.
-STRICT_TOLERANCE = 1e-10
+#: HiGHS returned primal-infeasible bases (:data:`~humanoid_srf.tolerances.STRICT_LP_TOL`).
+STRICT_TOLERANCE = STRICT_LP_TOL
 
 
 class _PrimalFallback:

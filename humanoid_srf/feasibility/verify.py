@@ -62,9 +62,11 @@ from humanoid_srf.feasibility.witness import shifted_candidate, successor_on_z, 
 from humanoid_srf.lipm import STATE_DIM
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.schedule import Phase, TransitionKind, cycle_phases, stopping_phases
+from humanoid_srf.tolerances import VERDICT_TOL
 
-#: Default tolerance on the margin: (6) holds at a vertex iff margin <= TOL (metres).
-TOL = 1e-9
+#: Default tolerance on the margin: (6) holds at a vertex iff margin <= TOL (metres), the package's
+#: :data:`~humanoid_srf.tolerances.VERDICT_TOL`.
+TOL = VERDICT_TOL
 METHODS = ("exact", "random")
 #: Largest vertex set assembled from per-axis vertices (the product) for the report and export.
 MAX_PRODUCT_VERTICES = 2_000_000

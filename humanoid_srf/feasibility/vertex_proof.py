@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from humanoid_srf.feasibility.certificate import BlockResult
-from humanoid_srf.feasibility.coupled import enumerate_coupled, outer_vertices
+from humanoid_srf.feasibility.coupled import MEMBER_TOL, enumerate_coupled, outer_vertices
 from humanoid_srf.feasibility.exact import enumerate_vertices
 from humanoid_srf.feasibility.lifted import LiftedSet
 from humanoid_srf.feasibility.margin import MarginLP
@@ -85,8 +85,8 @@ def _exact_vertices(
 #: An outer-polytope vertex replaces the vertex found nearest to it when they differ by less than this
 #: (unit-box units, max norm) ...
 PAIR_TOL = 1e-7
-#: ... and the witness moved with it satisfies (2) within this [m].
-PAIR_WITNESS_TOL = 1e-9
+#: ... and the witness moved with it satisfies (2) within this [m]: as a member of W_kappa does.
+PAIR_WITNESS_TOL = MEMBER_TOL
 
 
 def _paired_outer(

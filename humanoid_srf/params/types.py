@@ -26,10 +26,9 @@ import numpy as np
 
 from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.errors import HumanoidSRFError
+from humanoid_srf.tolerances import GEOMETRY_TOL, RATIO_TOL, ROUNDING_TOL
 
 GRAVITY = 9.81
-#: Tolerance used when comparing a multiple of the sampling time (t_s = P T).
-_TIME_TOL = 1e-9
 #: Largest horizon N accepted: the constraint matrices grow as N^2 (N = 800: 6400 x 1600 per matrix)
 #: and the verifier's time faster; N = 200 certifies in about 13 s (talos, cycle only).
 MAX_HORIZON = 500
@@ -101,7 +100,7 @@ class Polygon:
         """Mirror image through the x axis (``y -> -y``): the region for the other support side."""
         return Polygon(A=tuple((a0, -a1) for a0, a1 in self.A), b=self.b)
 
-    def contains(self, p: np.ndarray, tol: float = 1e-9) -> bool:
+    def contains(self, p: np.ndarray, tol: float = GEOMETRY_TOL) -> bool:
         return bool(np.all(self.A_array @ np.asarray(p, dtype=float) <= self.b_array + tol))
 
     def vertices(self) -> np.ndarray:
@@ -111,10 +110,10 @@ class Polygon:
         for i in range(len(b)):
             for j in range(i + 1, len(b)):
                 M = A[[i, j]]
-                if abs(np.linalg.det(M)) < 1e-12:
+                if abs(np.linalg.det(M)) < ROUNDING_TOL:
                     continue
                 p = np.linalg.solve(M, b[[i, j]])
-                if np.all(A @ p <= b + 1e-9):
+                if np.all(A @ p <= b + GEOMETRY_TOL):
                     points.append(p)
         if len(points) < 3:
             raise ValueError("polygon is empty, degenerate or unbounded")
@@ -149,13 +148,13 @@ class Polygon:
         normals = A / np.linalg.norm(A, axis=1, keepdims=True)
         angles = np.sort(np.arctan2(normals[:, 1], normals[:, 0]))
         gaps = np.diff(np.concatenate([angles, angles[:1] + 2 * np.pi]))
-        if np.max(gaps) >= np.pi - 1e-12:
+        if np.max(gaps) >= np.pi - ROUNDING_TOL:
             raise ConfigError(name, "the polygon A p <= b is unbounded")
         area = 0.5 * abs(np.dot(v[:, 0], np.roll(v[:, 1], 1)) - np.dot(v[:, 1], np.roll(v[:, 0], 1)))
-        if area <= 1e-12:
+        if area <= ROUNDING_TOL:
             raise ConfigError(name, "the polygon has zero area")
 
-    def contains_polygon(self, other: Polygon, tol: float = 1e-9) -> bool:
+    def contains_polygon(self, other: Polygon, tol: float = GEOMETRY_TOL) -> bool:
         return all(self.contains(v, tol) for v in other.vertices())
 
 
@@ -219,7 +218,7 @@ class RobotGeometry:
                 f"allows a left step at lateral offset {lo[1]:.3f} m <= 0 from the right foot: "
                 "the legs would cross (the no-crossing bound must be positive)",
             )
-        if not (lo[1] - 1e-12 <= self.feet_separation <= hi[1] + 1e-12):
+        if not (lo[1] - ROUNDING_TOL <= self.feet_separation <= hi[1] + ROUNDING_TOL):
             raise ConfigError(
                 "robot.feet_separation",
                 f"{self.feet_separation} m is outside the lateral range [{lo[1]:.3f}, {hi[1]:.3f}] m "
@@ -325,7 +324,7 @@ class MPCParameters:
                 f"t_s / T = {ratio:.6g} samples per step is more than {MAX_SAMPLES_PER_STEP} (the step "
                 "cycle the verifier certifies has 2 t_s / T transitions)",
             )
-        if abs(ratio - round(ratio)) > _TIME_TOL * max(1.0, ratio) or round(ratio) < 1:
+        if abs(ratio - round(ratio)) > RATIO_TOL * max(1.0, ratio) or round(ratio) < 1:
             raise ConfigError(
                 "mpc.step_duration",
                 f"t_s = {self.step_duration} s is not a positive integer multiple of the sampling "
@@ -477,8 +476,8 @@ class YawParameters:
                     if abs(i - j) <= 1
                     and a * sign >= 0.0
                     and b * sign >= 0.0
-                    and abs(a) <= self.outward_limit + 1e-12
-                    and abs(b) <= self.inward_limit + 1e-12
+                    and abs(a) <= self.outward_limit + ROUNDING_TOL
+                    and abs(b) <= self.inward_limit + ROUNDING_TOL
                 ),
                 default=0.0,
             )

@@ -7,6 +7,8 @@ import re
 
 import numpy as np
 
+from humanoid_srf.tolerances import TIME_TOL
+
 
 def entity_part(name: str) -> str:
     """A body or mesh name as one safe entity-path part (anything but ``[A-Za-z0-9_.-]`` becomes ``_``)."""
@@ -93,7 +95,7 @@ def moving_average(times: np.ndarray, values: np.ndarray, window: float) -> np.n
     values = np.asarray(values, dtype=float)
     if len(values) == 0:
         return values
-    half = window / 2 + 1e-9  # samples exactly half a window away count on both sides
+    half = window / 2 + TIME_TOL  # samples exactly half a window away count on both sides
     index = np.arange(len(values))
     lo = np.searchsorted(times, times - half, side="left")
     hi = np.searchsorted(times, times + half, side="right") - 1

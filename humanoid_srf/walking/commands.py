@@ -53,15 +53,13 @@ import numpy as np
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.input_io import InputFileError, read_text
 from humanoid_srf.params import ConfigError
+from humanoid_srf.tolerances import TIME_TOL
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib
 
-#: Entry times within this tolerance [s] of ``t`` are in force at ``t`` (a tick at 2.9999999 s takes
-#: the entry of 3 s).
-TIME_TOL = 1e-9
 #: Largest timeline file read, and most entries in it (a command every 0.1 s for 1000 s; a timeline
 #: of 1e6 rows took 41 s and 1.4 GB to load).
 MAX_TIMELINE_BYTES = 1 << 20

@@ -11,11 +11,9 @@ from humanoid_srf.mpc import StepCommitment
 from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
 from humanoid_srf.params.gains import StabilizerGains
 from humanoid_srf.simulation import lateral_step_gain
+from humanoid_srf.tolerances import RATIO_TOL, TIME_TOL
 from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.model_errors import ModelErrors
-
-#: Tolerance [s] on push times (ticks are multiples of the control period).
-_TIME_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -33,9 +31,10 @@ class Push:
     duration: float = 0.1
 
     def active(self, t: float) -> bool:
-        """Whether the push acts at time ``t`` (within 1e-9 s: the loop samples ``t`` on a tick grid, and
-        a push of 0.1 s from 1.6 s must act on exactly 10 ticks of 10 ms, not 11)."""
-        return self.time - _TIME_TOL <= t < self.time + self.duration - _TIME_TOL
+        """Whether the push acts at time ``t`` (within :data:`~humanoid_srf.tolerances.TIME_TOL`: the
+        loop samples ``t`` on a tick grid, and a push of 0.1 s from 1.6 s must act on exactly 10 ticks
+        of 10 ms, not 11)."""
+        return self.time - TIME_TOL <= t < self.time + self.duration - TIME_TOL
 
     def wrench(self, t: float) -> np.ndarray:
         """The 6-D ``xfrc_applied`` row at time ``t`` (zero outside the push)."""
@@ -283,6 +282,12 @@ class WalkSettings:
         if not isinstance(self.yaw, YawParameters):
             raise ConfigError("walk.yaw", f"must be YawParameters, got {self.yaw!r:.60}")
         self.yaw.validate()
+        self._validate_events()
+        self._validate_rates(config)
+        return self
+
+    def _validate_events(self) -> None:
+        """The checks of :meth:`validate` on the pushes, the model errors and the stop time."""
         for i, push in enumerate(self.pushes):
             if not (
                 math.isfinite(push.time)
@@ -302,9 +307,13 @@ class WalkSettings:
             self.model_errors.validate()
         if self.stop_at is not None and not (math.isfinite(self.stop_at) and self.stop_at >= 0.0):
             raise ConfigError("walk.stop_at", f"must be a time >= 0 s, got {self.stop_at}")
+
+    def _validate_rates(self, config: WalkingConfig) -> None:
+        """The checks of :meth:`validate` on the rates and the double support against ``config``'s
+        periods."""
         T = config.mpc.sampling_time
         ticks = self.ik_rate * T
-        if round(ticks) < 1 or abs(ticks - round(ticks)) > 1e-9:
+        if round(ticks) < 1 or abs(ticks - round(ticks)) > RATIO_TOL:
             raise ConfigError("walk.ik_rate", f"{self.ik_rate} Hz is not a multiple of 1/T = {1 / T:g} Hz")
         if self.record_rate > self.ik_rate:
             raise ConfigError("walk.record_rate", f"must be at most ik_rate = {self.ik_rate} Hz")
@@ -312,4 +321,3 @@ class WalkSettings:
             raise ConfigError(
                 "walk.double_support", f"must be in [0, t_s / 2 = {config.mpc.step_duration / 2} s)"
             )
-        return self

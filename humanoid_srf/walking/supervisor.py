@@ -13,12 +13,10 @@ import enum
 import numpy as np
 
 from humanoid_srf.params.gains import FallLimits
+from humanoid_srf.tolerances import TIME_TOL
 from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.settings import WalkSettings
-
-#: Tolerance [s] on the time of a stop command (ticks are multiples of the IK period).
-_STOP_TIME_TOL = 1e-9
 
 
 class WalkMode(enum.Enum):
@@ -54,7 +52,7 @@ class Supervisor:
     def stop_commanded(self, t: float) -> bool:
         """Whether a stop is in force at walking time ``t`` [s]."""
         stop_at = self.settings.stop_at
-        return stop_at is not None and t >= stop_at - _STOP_TIME_TOL
+        return stop_at is not None and t >= stop_at - TIME_TOL
 
     def command(self, t: float) -> np.ndarray:
         """The CoM velocity command (2,) [m/s] for the control period starting at ``t``: the timeline's
