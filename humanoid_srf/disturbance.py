@@ -13,18 +13,26 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-__all__ = ["AXES", "COORDINATES", "UNIT_HALF_WIDTHS", "DisturbanceBox"]
+__all__ = ["AXES", "COORDINATES", "UNIT_HALF_WIDTHS", "DisturbanceBox", "half_widths"]
 
 #: Spec keys of the state coordinates of one axis, in the order of x (16): position, velocity, acceleration.
 COORDINATES = ("c", "v", "a")
 AXES = ("x", "y")
 #: The reference box of ``--disturbance unit``: 1 mm, 1 cm/s, 10 cm/s^2 on both axes.
 UNIT_HALF_WIDTHS = (1e-3, 1e-2, 1e-1)
+
+
+def half_widths(values: Iterable[float]) -> tuple[float, float, float]:
+    """The three half-widths ``(c, v, a)`` of one axis as floats (raises ``ValueError`` unless there
+    are exactly three)."""
+    c, v, a = (float(value) for value in values)
+    return c, v, a
 
 
 @dataclass(frozen=True)

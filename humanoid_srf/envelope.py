@@ -133,11 +133,14 @@ class CommandEnvelope:
         object.__setattr__(self, "vertices", vertices)
         if not (0.0 < self.walk_fraction <= 1.0):
             raise ConfigError("walk_fraction", f"must be in (0, 1], got {self.walk_fraction}")
-        A, b = _h_form(vertices)
+        b = self._halfplanes[1]
         if len(b) < 3 or np.min(b) <= _TOL:
             raise EnvelopeError("the envelope must be a polygon containing the origin (standing) strictly")
-        object.__setattr__(self, "_A", A)
-        object.__setattr__(self, "_b", b)
+
+    @functools.cached_property
+    def _halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(A, b)`` of the border, ``A v <= b`` with unit rows (computed once)."""
+        return _h_form(self.vertices)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, CommandEnvelope):
@@ -154,13 +157,15 @@ class CommandEnvelope:
         if not (np.isfinite(norm) and norm > 0.0):
             raise ValueError(f"a direction must be a finite non-zero vector, got {u}")
         u = u / norm
-        rates = self._A @ u
+        A, b = self._halfplanes
+        rates = A @ u
         positive = rates > _NONZERO
-        return float(np.min(self._b[positive] / rates[positive]))
+        return float(np.min(b[positive] / rates[positive]))
 
     def contains(self, v: np.ndarray, fraction: float = 1.0) -> bool:
         """Whether ``v`` lies in the border scaled by ``fraction`` (1: the border itself)."""
-        return bool(np.all(self._A @ np.asarray(v, dtype=float) <= fraction * self._b + ROUNDING_TOL))
+        A, b = self._halfplanes
+        return bool(np.all(A @ np.asarray(v, dtype=float) <= fraction * b + ROUNDING_TOL))
 
     def saturate(self, v: np.ndarray, fraction: float | None = None) -> tuple[np.ndarray, bool]:
         """``(v, False)`` when ``v`` lies in the walk polygon (``walk_fraction`` times the border), else
@@ -420,7 +425,7 @@ def project(
         A, b = _h_form(hull)
         ends = np.roll(hull, -1, axis=0)
         for a, bound, p, q in zip(A, b, hull, ends, strict=True):
-            key = tuple(np.round(np.r_[p, q], 9))
+            key = tuple(float(c) for c in np.round(np.concatenate((p, q)), 9))
             if key in final:
                 continue
             point = support_point(a)

@@ -452,7 +452,7 @@ class _PhaseCost:
         predicted steps (support frame; zeros: exactly the unturned matrices, ``R = I``); the nominal
         step's lateral displacement is ``lateral_step_gain`` times ``v_y t_s``."""
         R = [rotation(t) for t in (0.0, *thetas)]
-        G_v = -sum(block @ R[j] for j, block in enumerate(self.velocity))
+        G_v = -sum((block @ R[j] for j, block in enumerate(self.velocity)), np.zeros(self.velocity.shape[1:]))
         G_s = np.zeros(self.H.shape[0])
         reach = step_duration * np.diag([1.0, lateral_step_gain])
         for j, (block, sign) in enumerate(zip(self.steps, self.signs, strict=True), start=1):
@@ -503,12 +503,12 @@ class WalkingMPC:
         self._Phi, self._Gamma = state_prediction(config.mpc.sampling_time, N)
         layout = ULayout(N, config.mpc.steps)
         #: The predicted states (samples 0..N, support frame, flattened) are ``P_x x + P_U U``.
-        self._P_x, self._P_U = np.zeros((N + 1, 6, 6)), np.zeros((N + 1, 6, layout.size))
+        P_x, P_U = np.zeros((N + 1, 6, 6)), np.zeros((N + 1, 6, layout.size))
         for axis in range(2):
             rows = slice(3 * axis, 3 * axis + 3)
-            self._P_x[:, rows, rows] = self._Phi
-            self._P_U[:, rows, layout.jerk(axis)] = self._Gamma
-        self._P_x, self._P_U = self._P_x.reshape(-1, 6), self._P_U.reshape(-1, layout.size)
+            P_x[:, rows, rows] = self._Phi
+            P_U[:, rows, layout.jerk(axis)] = self._Gamma
+        self._P_x, self._P_U = P_x.reshape(-1, 6), P_U.reshape(-1, layout.size)
         #: Columns of U: the applied jerks, and the footsteps as (m, 2) (x, y).
         self._kappa = layout.kappa(switch=False)
         self._step_columns = np.stack([np.arange(layout.size)[layout.step(a)] for a in range(2)], axis=1)

@@ -24,7 +24,7 @@ import numpy as np
 
 def _array(value: object, shape: tuple[int | None, ...], name: str, dtype: type = np.float64) -> np.ndarray:
     """Copy ``value`` into a new array of ``dtype`` and check its shape (``None`` matches any length)."""
-    array = np.array(value, dtype=dtype)
+    array: np.ndarray = np.array(value, dtype=dtype)
     if array.ndim != len(shape) or any(
         s is not None and s != a for s, a in zip(shape, array.shape, strict=True)
     ):

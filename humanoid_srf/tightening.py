@@ -56,7 +56,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from humanoid_srf.constraint_groups import ConstraintGroup, constraint_group
-from humanoid_srf.disturbance import DisturbanceBox
+from humanoid_srf.disturbance import DisturbanceBox, half_widths
 from humanoid_srf.lipm import axis_dynamics, cop_row
 from humanoid_srf.params import MPCParameters, WalkingConfig
 from humanoid_srf.schedule import Phase
@@ -241,8 +241,8 @@ def transition_boxes(box: DisturbanceBox) -> dict[bool | None, DisturbanceBox]:
     half-widths' maxima), which makes the margins sound for either future."""
     ordinary, switch = box.at_transition(False), box.at_transition(True)
     either = DisturbanceBox(
-        tuple(np.maximum(ordinary.x, switch.x).tolist()),  # type: ignore[arg-type]
-        tuple(np.maximum(ordinary.y, switch.y).tolist()),  # type: ignore[arg-type]
+        half_widths(np.maximum(ordinary.x, switch.x)),
+        half_widths(np.maximum(ordinary.y, switch.y)),
     )
     return {False: ordinary, True: switch, None: either}
 

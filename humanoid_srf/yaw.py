@@ -243,7 +243,7 @@ def turning_cases(
         return [(t, None) for t in tuples]
     following = next_phase(phase, mpc, walking)
     side = following.support if j % 2 == 0 else following.support.other
-    cases = []
+    cases: list[tuple[tuple[float, ...], float | None]] = []
     for t in tuples:
         shifted = advance_increments(t, phase, mpc, walking)
         before = shifted[j - 2] if j >= 2 else shifted[0]

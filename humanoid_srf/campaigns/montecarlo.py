@@ -229,7 +229,7 @@ def read_rows(path: Path, cases: Iterable[MonteCarloCase] = ()) -> Rows:
         if not problem:
             problem = row_problem(row, expected.get(row["case_id"]))
         rows.rewrite |= bool(problem) or not line.ended
-        if problem:
+        if problem or line.data is None:  # a line without data has a problem (_parse_row)
             rows.dropped.append(f"line {line.number}: {problem}")
             continue
         rows.by_id[row["case_id"]] = row

@@ -38,7 +38,7 @@ import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from humanoid_srf.atomic_io import atomic_open, atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
@@ -425,8 +425,8 @@ class PushCampaignResult:
     @property
     def worst(self) -> PushResult | None:
         """The case with the smallest survived impulse (first in grid order on ties)."""
-        measured = [r for r in self.results if r.max_impulse_Ns is not None]
-        return min(measured, key=lambda r: r.max_impulse_Ns) if measured else None
+        measured = [(r.max_impulse_Ns, r) for r in self.results if r.max_impulse_Ns is not None]
+        return min(measured, key=lambda pair: pair[0])[1] if measured else None
 
     @property
     def worst_impulse_Ns(self) -> float | None:
@@ -570,9 +570,9 @@ def table(result: PushCampaignResult) -> str:
         f"{'direction [deg]':<16}{head}",
         f"{'':<16}{offsets}",
     ]
-    for direction, worst in zip(result.directions_deg, result.worst_per_direction(), strict=True):
+    for direction, impulse in zip(result.directions_deg, result.worst_per_direction(), strict=True):
         cells = "".join(f"{_cell(result.cell(direction, p)):>{width}}" for p in result.phases)
-        lines.append(f"{direction_name(direction):<16}{cells}{_impulse(worst):>{width}}")
+        lines.append(f"{direction_name(direction):<16}{cells}{_impulse(impulse):>{width}}")
     worst = result.worst
     if worst is not None:
         falls = (
@@ -638,17 +638,18 @@ def write_png(result: PushCampaignResult, path: str | Path) -> bool:
     try:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
+        from matplotlib.projections.polar import PolarAxes
     except ImportError:
         return False
     figure = Figure(figsize=(7.0, 6.0))
     FigureCanvasAgg(figure)
-    axes = figure.add_subplot(projection="polar")
+    axes = cast(PolarAxes, figure.add_subplot(projection="polar"))  # the stubs say Axes
     axes.set_theta_zero_location("N")  # forward up, left to the left (counter-clockwise)
     theta = [math.radians(d) for d in (*result.directions_deg, result.directions_deg[0])]
 
     def closed(values: list[float | None]) -> list[float]:
-        values = [math.nan if v is None else v for v in values]
-        return [*values, values[0]]
+        filled = [math.nan if v is None else v for v in values]
+        return [*filled, filled[0]]
 
     for phase in result.phases:
         cells = [result.cell(d, phase) for d in result.directions_deg]

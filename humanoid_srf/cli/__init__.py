@@ -44,7 +44,7 @@ from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.params import ConfigError
 
 #: What the last line says when a signal stopped the command.
-_SIGNAL_WORD = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
+_SIGNAL_WORD: dict[int, str] = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
 
 #: The commands, in the order ``humanoid-srf --help`` lists them.
 _COMMANDS = (

@@ -382,8 +382,8 @@ class InterruptSignals:
         try:
             yield self
         finally:
-            for signum, previous in self._saved.items():
-                signal.signal(signum, previous)
+            for saved, previous in self._saved.items():
+                signal.signal(saved, previous)
             self._saved.clear()
             self._deferred = False
 

@@ -70,7 +70,7 @@ def parse_offset(text: str) -> tuple[float, float, float]:
         values = ()
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
         raise argparse.ArgumentTypeError(f"expected X,Y,Z (finite numbers, metres), got {text!r}")
-    return values  # type: ignore[return-value]
+    return values
 
 
 #: (flag, argparse destination, ModelErrors field) of the model-error options of ``walk``.

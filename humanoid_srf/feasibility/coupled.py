@@ -35,7 +35,7 @@ of an exact vertex (1e-16 relative) move the margins by far less than the verdic
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -94,7 +94,7 @@ class _Oracle:
     block: Block
     lifted: LiftedSet
     chart: Chart
-    member: LinearProgram | None = None
+    member: LinearProgram = field(init=False)
     lps: int = 0
     strict: bool = False
     offset_slack: float = 0.0
@@ -156,7 +156,7 @@ class _Oracle:
             return -np.inf, z, np.zeros(len(v))
         if not res.optimal:
             raise CoupledStopError("error", f"membership LP failed: {res.status.value}")
-        z[self.rest] = res.z[:-1]
+        z[self.rest] = res.point[:-1]
         lam = np.maximum(-lp.row_duals(), 0.0)
         return float(res.value), z, lam @ A_v
 
@@ -350,6 +350,8 @@ def outer_vertices(block: Block, found: VertexSet) -> np.ndarray:
     above whatever the hull tolerance (the LP maxima are the solver's optimal values).
     """
     chart = found.chart
+    if chart is None:
+        raise ValueError("outer_vertices needs the chart of a bounded enumeration")
     k = chart.k
     slack = dyadic_offset(BOX_SLACK)
     polytope = ExactPolytope(k, [-slack] * k, [(1 << GRID_BITS) + slack] * k, max_vertices=MAX_OUTER_VERTICES)

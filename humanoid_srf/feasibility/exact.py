@@ -345,9 +345,9 @@ def _facet_lp(search: _Search, eq: np.ndarray) -> tuple[np.ndarray, np.ndarray, 
     search.result.lps += 1
     if not res.optimal:
         raise _EnumerationStopError("error", f"facet LP failed: {res.status.value}")
-    v = res.z[search.block.projection]
+    v = res.point[search.block.projection]
     y = search.frame.coords(v)
-    return v, res.z, y, float(a @ y + off)
+    return v, res.point, y, float(a @ y + off)
 
 
 def _store_facet_certificate(search: _Search, facets: np.ndarray) -> None:

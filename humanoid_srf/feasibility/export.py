@@ -31,6 +31,7 @@ its disturbance box (zeros without one); a failing transition adds its counterex
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -240,8 +241,10 @@ def export_transitions(
     paths = []
     with atomic_directory(directory) as staging:
         for cert, name in zip(certs, names, strict=True):
+            # Any: the stub of np.savez types its keyword arrays like its allow_pickle flag.
+            arrays: dict[str, Any] = transition_arrays(cert, disturbance)
             with atomic_open(staging / name, "wb") as fh:
-                np.savez(fh, **transition_arrays(cert, disturbance))
+                np.savez(fh, **arrays)
             paths.append(directory / name)
     return paths
 

@@ -119,7 +119,7 @@ class LiftedSet:
             self._status = (SetStatus.ERROR, f"LP failed ({first.status.value}) on W")
         else:
             self._status = (SetStatus.BOUNDED, "")
-            self._points.append(first.z)
+            self._points.append(first.point)
 
     def z_bounds(self) -> np.ndarray:
         """``max |z_j|`` over W per coordinate: the bounds given (:meth:`assume_bounds`), else 2 LPs
@@ -144,8 +144,8 @@ class LiftedSet:
                     self._status = (SetStatus.ERROR, f"LP failed ({res.status.value}) on the bounds of W")
                     out[j] = np.inf
                 else:
-                    out[j] = max(out[j], abs(float(res.z[j])))
-                    self._points.append(res.z)
+                    out[j] = max(out[j], abs(float(res.point[j])))
+                    self._points.append(res.point)
         if self._status is None:
             self._status = (SetStatus.BOUNDED, "")
         self._zmax = out
@@ -219,7 +219,11 @@ class LiftedSet:
 
     def _bound(self, c: np.ndarray, res: LPResult, lp: LinearProgram) -> Maximum:
         """The rigorous bound of the module docstring from ``lp``'s optimal solve ``res`` of ``min -c``."""
-        if self._given and np.any(np.abs(res.z) > self._zmax * (1.0 + 1e-9) + 1e-9):
+        if (
+            self._given
+            and self._zmax is not None
+            and np.any(np.abs(res.point) > self._zmax * (1.0 + 1e-9) + 1e-9)
+        ):
             self._zmax, self._given = None, False  # a point beyond the assumed bounds: solve them
             self._status = None
         value = -float(res.value)

@@ -56,6 +56,14 @@ class LPResult:
     def optimal(self) -> bool:
         return self.status is LPStatus.OPTIMAL
 
+    @property
+    def point(self) -> np.ndarray:
+        """``z`` of an optimal solve; raises :class:`LPFailedError` when there is none (the solve was
+        not ``OPTIMAL``)."""
+        if self.z is None:
+            raise LPFailedError(f"the LP has no optimal point ({self.status.value})")
+        return self.z
+
 
 _STATUS = {
     highspy.HighsModelStatus.kOptimal: LPStatus.OPTIMAL,
@@ -148,7 +156,8 @@ class LinearProgram:
 
     def set_row_upper(self, upper: np.ndarray) -> None:
         """Replace the right-hand side ``upper`` of ``A z <= upper`` (the basis is kept)."""
-        self._h.changeRowsBounds(self.n_row, self._all_rows, self._row_lower, np.asarray(upper, dtype=float))
+        rows = (self.n_row, self._all_rows, self._row_lower, np.asarray(upper, dtype=float))
+        self._h.changeRowsBounds(*rows)  # type: ignore[attr-defined]  # the binding has it; highspy's stubs omit it
 
     def solve(self, cost: np.ndarray | None = None, cold: bool = False) -> LPResult:
         """Solve (after setting ``cost`` if given; ``cold``: from scratch, not from the last basis); a

@@ -105,13 +105,13 @@ class MarginLP:
         if not res.optimal:
             raise LPFailedError(f"margin LP failed ({res.status.value})")
         if not len(rhs):
-            return res.value, res.z[:-1]
-        U_next, residual = self._polished(res.z[:-1], res.value, rhs)
+            return res.value, res.point[:-1]
+        U_next, residual = self._polished(res.point[:-1], res.value, rhs)
         if residual > min(res.value + RESOLVE_GAP, COLD_ABOVE):  # the dual simplex may have stalled
             again = self._fallback().solve_from_scratch(rhs)
             if again.optimal:
                 U_next, residual = min(
-                    (U_next, residual), self._polished(again.z[:-1], again.value, rhs), key=lambda p: p[1]
+                    (U_next, residual), self._polished(again.point[:-1], again.value, rhs), key=lambda p: p[1]
                 )
         return residual, U_next
 

@@ -258,10 +258,10 @@ def bounding_box(block: Block, lp: LinearProgram) -> BoundingBox:
                 box.status = SetStatus.ERROR
                 box.reason = f"LP failed ({res.status.value}) on the bounding box"
                 return box
-            v = res.z[block.projection]
+            v = res.point[block.projection]
             (lower if sign > 0 else upper)[i] = v[i]
             box.points.append(v)
-            box.witnesses.append(res.z)
+            box.witnesses.append(res.point)
     return box
 
 
@@ -340,12 +340,12 @@ def affine_hull(
                 lps += 1
                 if not res.optimal:
                     raise LPFailedError(f"affine hull LP failed: {res.status.value}")
-                v = res.z[block.projection]
+                v = res.point[block.projection]
                 w = (v - lower) / scale
                 values.append(float(q @ w))
                 if abs(q @ w - target) > tol:
                     points.append(v)
-                    witnesses.append(res.z)
+                    witnesses.append(res.point)
                     W = np.vstack([W, w])
                     basis = _span(W, origin, tol)
                     grown = True

@@ -100,13 +100,13 @@ def sample_vertices(
                 time.perf_counter() - t0,
                 curve,
             )
-        v = res.z[proj]
+        v = res.point[proj]
         # "+ 0.0" turns -0.0 into 0.0 so that the bytes of equal keys are equal.
         key = (np.round((v - lower) / scale, DEDUPE_DECIMALS) + 0.0).tobytes()
         if key not in seen:
             seen[key] = len(vertices)
             vertices.append(v)
-            witnesses.append(res.z)
+            witnesses.append(res.point)
         while next_mark < len(marks) and marks[next_mark] <= i:
             curve.append((marks[next_mark], len(vertices)))
             next_mark += 1

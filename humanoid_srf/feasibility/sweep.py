@@ -20,10 +20,13 @@ from pathlib import Path
 from typing import Any
 
 from humanoid_srf.atomic_io import atomic_open, atomic_write_text
-from humanoid_srf.executor import CaseFailure, run_cases
+from humanoid_srf.executor import CaseFailure, Engine, run_cases
 from humanoid_srf.feasibility.certificate import Verdict
 from humanoid_srf.feasibility.verify import TOL, certify
 from humanoid_srf.params import ConfigError, WalkingConfig
+
+#: The default number of workers: one per core (None when unknown).
+_CORES = os.cpu_count()
 
 
 @dataclass(frozen=True)
@@ -114,7 +117,7 @@ def sweep(
     steps: Iterable[int],
     step_durations: Iterable[float],
     samplings: Iterable[float],
-    workers: int | None = os.cpu_count(),
+    workers: Engine | None = _CORES,
     method: str = "exact",
     lps: int = 10_000,
     seed: int = 0,
@@ -125,7 +128,7 @@ def sweep(
 
     Rows come back in the order of ``itertools.product(horizons, steps, step_durations, samplings)``;
     ``progress`` sees each row as it finishes.  ``workers=1`` runs in-process (no pool); ``None``
-    means one worker per core.
+    means one worker per core; a :class:`~humanoid_srf.executor.RayEngine` runs on its cluster.
     """
     cases = [
         SweepCase(

@@ -246,7 +246,8 @@ def _random_outcomes(
 ) -> tuple[list[BlockOutcome], list[tuple[int, int]]]:
     """The random method on every block (vertices from LPs (7), margins at each, robust SRF at every
     (vertex, corner) when the block holds on its sample); the first non-empty curve."""
-    outcomes, curve = [], []
+    outcomes: list[BlockOutcome] = []
+    curve: list[tuple[int, int]] = []
     for block in blocks:
         result, block_curve = vertex_block(
             block, "random", tol, HULL_TOL, MAX_VERTICES, MAX_FACETS, lps, rng, progress

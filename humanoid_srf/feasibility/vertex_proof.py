@@ -72,7 +72,7 @@ def _exact_vertices(
         if vs.complete and vs.dim > 0:
             outer = outer_vertices(block, vs)
     V, Z = (vs.vertices, vs.witnesses) if vs.complete else (vs.points, vs.point_witnesses)
-    if outer is not None:
+    if outer is not None and vs.chart is not None:  # an outer polytope comes with its chart
         paired = _paired_outer(block, outer, V, Z, vs.chart.scale)
         if paired is not None:
             V, Z, outer = *paired, None

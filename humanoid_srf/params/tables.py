@@ -18,9 +18,9 @@ import sys
 import types
 import typing
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeGuard
 
-from humanoid_srf.disturbance import DisturbanceBox
+from humanoid_srf.disturbance import DisturbanceBox, half_widths
 from humanoid_srf.input_io import InputFileError, decode_text, read_bytes
 from humanoid_srf.params.types import MAX_CONFIG_BYTES, ConfigError, Polygon
 
@@ -39,9 +39,14 @@ OPTIONAL_SUBTABLES = {"disturbance.switch": "the box of [disturbance] at every t
 def nested_dataclass(annotation: Any) -> type | None:
     """The dataclass ``annotation`` names (``X`` or ``X | None``), else None."""
     if isinstance(annotation, types.UnionType) or typing.get_origin(annotation) is typing.Union:
-        found = [a for a in typing.get_args(annotation) if dataclasses.is_dataclass(a)]
+        found = [a for a in typing.get_args(annotation) if _is_dataclass_type(a)]
         return found[0] if found else None
-    return annotation if dataclasses.is_dataclass(annotation) else None
+    return annotation if _is_dataclass_type(annotation) else None
+
+
+def _is_dataclass_type(annotation: Any) -> TypeGuard[type]:
+    """Whether ``annotation`` is a dataclass (the class, not an instance)."""
+    return isinstance(annotation, type) and dataclasses.is_dataclass(annotation)
 
 
 @functools.cache
@@ -171,7 +176,7 @@ def _disturbance(data: dict[str, Any], path: str = "disturbance") -> Disturbance
         numbers = tuple(_float(v, field_name, "a number") for v in value)
         if not all(math.isfinite(v) and v >= 0.0 for v in numbers):
             raise ConfigError(field_name, f"half-widths must be finite numbers >= 0, got {list(numbers)}")
-        widths.append(numbers)
+        widths.append(half_widths(numbers))
     return DisturbanceBox(widths[0], widths[1], switch)
 
 

@@ -11,8 +11,10 @@ import shutil
 import subprocess
 import sys
 from collections import defaultdict
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 import pyarrow as pa
 import pyarrow.compute as pc
@@ -176,7 +178,7 @@ def read_blueprint(path: str | Path) -> list[BlueprintView]:
                 kind=str(fields.get("ViewBlueprint:class_identifier", "")),
                 name=str(fields.get("ViewBlueprint:display_name", "")),
                 origin=str(fields.get("ViewBlueprint:space_origin", "")).lstrip("/"),
-                contents=(contents,) if isinstance(contents, str) else tuple(contents),
+                contents=(contents,) if isinstance(contents, str) else tuple(cast("Iterable[str]", contents)),
                 properties=properties[view_id],
             )
         )

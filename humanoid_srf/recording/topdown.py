@@ -25,6 +25,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+import pyarrow as pa
 import rerun as rr
 
 from humanoid_srf.recording.columns import (
@@ -87,7 +88,7 @@ def log_grid(rec: rr.RecordingStream, scene: SceneConfig) -> None:
 
 
 def _send_strips(
-    rec: rr.RecordingStream, path: str, times: np.ndarray, column: object, per_row: np.ndarray
+    rec: rr.RecordingStream, path: str, times: np.ndarray, column: pa.Array, per_row: np.ndarray
 ) -> None:
     """``column`` (:func:`~humanoid_srf.recording.columns.strips`), ``per_row`` strips at each time."""
     rec.send_columns(

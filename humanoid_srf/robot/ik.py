@@ -129,12 +129,17 @@ class WholeBodyIK:
         self._l_box = np.full(model.nv, -_BIG)
         self._u_box = np.full(model.nv, _BIG)
 
+    @property
+    def task_weights(self) -> IKWeights:
+        """The weights in use: :attr:`weights`, or the robot spec's when None."""
+        return self.robot.spec.ik if self.weights is None else self.weights
+
     def walking_tasks(self, targets: IKTargets) -> list[Task]:
         """The task list for a walking step: CoM, feet (stance = equality, swing = cost), pelvis, torso,
         posture."""
         if not (targets.left_contact or targets.right_contact):
             raise ValueError("at least one foot must be in contact")
-        w, r = self.weights, self.robot
+        w, r = self.task_weights, self.robot
         tasks: list[Task] = [ComTask(targets.com, w.com, w.com_gain, targets.com_velocity)]
         feet = (
             (r.left_sole_id, targets.left_foot, targets.left_contact, targets.left_foot_velocity),
@@ -204,7 +209,7 @@ class WholeBodyIK:
             np.multiply(s, e, out=ec[start:stop])
             start = stop
         H = Jc.T @ Jc
-        H.flat[:: nv + 1] += self.weights.damping
+        H.flat[:: nv + 1] += self.task_weights.damping
         g = -(Jc.T @ ec)
         A = np.vstack(eq_J) if eq_J else np.zeros((0, nv))
         b = np.concatenate(eq_e) if eq_e else np.zeros(0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,8 +44,8 @@ def _bell(tau: float) -> tuple[float, float]:
 
 
 def swing_foot_trajectory(
-    start_xy_yaw: np.ndarray | tuple[float, float, float],
-    end_xy_yaw: np.ndarray | tuple[float, float, float],
+    start_xy_yaw: np.ndarray | Sequence[float],
+    end_xy_yaw: np.ndarray | Sequence[float],
     t: float,
     duration: float,
     height: float,
@@ -52,7 +53,8 @@ def swing_foot_trajectory(
 ) -> SwingSample:
     """Swing-foot pose and velocity at time ``t`` in ``[0, duration]`` (clamped outside).
 
-    Horizontal position and yaw follow a quintic (minimum-jerk) blend; height follows the bell
+    ``start_xy_yaw``, ``end_xy_yaw``: the three numbers ``(x, y, yaw)`` [m, m, rad] of lift-off and
+    touch-down.  Horizontal position and yaw follow a quintic (minimum-jerk) blend; height follows the bell
     ``height * 64 tau^3 (1 - tau)^3``. Both have zero velocity and acceleration at lift-off and touch-down,
     and the sole stays flat.
     """

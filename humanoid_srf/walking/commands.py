@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import bisect
 import csv
+import functools
 import io
 import itertools
 import math
@@ -99,11 +100,19 @@ class CommandTimeline:
     def __post_init__(self) -> None:
         object.__setattr__(self, "entries", tuple(self.entries))
         _check_timeline(self.entries, self.ramp, "commands")
-        starts = [np.zeros(2)]  # p_i: the velocity (vx, vy) in force when entry i arrives
+
+    @functools.cached_property
+    def _starts(self) -> tuple[np.ndarray, ...]:
+        """``p_i``: the velocity (vx, vy) in force when entry i arrives (computed once)."""
+        starts = [np.zeros(2)]
         for previous, entry in itertools.pairwise(self.entries):
             starts.append(_ramped(starts[-1], previous, entry.time, self.ramp))
-        object.__setattr__(self, "_starts", tuple(starts))
-        object.__setattr__(self, "_times", [e.time for e in self.entries])
+        return tuple(starts)
+
+    @functools.cached_property
+    def _times(self) -> list[float]:
+        """The entries' times, for the bisection of :meth:`index` (computed once)."""
+        return [e.time for e in self.entries]
 
     @classmethod
     def constant(cls, vx: float, vy: float, ramp: float = 1.0, yaw_rate: float = 0.0) -> CommandTimeline:

@@ -24,6 +24,7 @@ import dataclasses
 import hashlib
 import hmac
 import importlib.metadata
+import inspect
 import json
 import os
 import secrets
@@ -33,7 +34,17 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-from humanoid_srf import constraints, disturbance, lipm, params, schedule, tightening, yaw
+from humanoid_srf import (
+    constraint_groups,
+    constraints,
+    disturbance,
+    lipm,
+    params,
+    schedule,
+    tightening,
+    tolerances,
+    yaw,
+)
 from humanoid_srf.atomic_io import atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.executor import Engine
@@ -91,12 +102,13 @@ KEY_BYTES = 32
 
 def code_fingerprint() -> str:
     """SHA-256 of the sources of this gate, the parameters, LIPM, schedule, yaw schedule, disturbance
-    box, constraint tightening, constraint builder and verifier, and of the solver versions
+    box, shared tolerances, constraint groups, constraint tightening, constraint builder and verifier,
+    and of the solver versions
     (:data:`SOLVER_PACKAGES`): a cached verdict is stale as soon as any of them changes."""
     digest = hashlib.sha256()
     feasibility = Path(__file__).resolve().parent.parent / "feasibility"
-    modules = (lipm, schedule, yaw, disturbance, tightening, constraints)
-    files = [Path(__file__).resolve(), *(Path(m.__file__) for m in modules)]
+    modules = (lipm, schedule, yaw, disturbance, tolerances, constraint_groups, tightening, constraints)
+    files = [Path(__file__).resolve(), *(Path(inspect.getfile(m)) for m in modules)]
     packages = (Path(params.__file__).parent, feasibility)  # every file of each
     for path in [*files, *(p for package in packages for p in sorted(package.glob("*.py")))]:
         digest.update(path.name.encode())
@@ -278,7 +290,9 @@ def _write_cache(
 def _cache_entry(cache_dir: Path | None, name: str, create: bool = True) -> tuple[Path | None, bytes | None]:
     """``(path, key)`` of the cache entry ``name`` (both None when the cache is off or its key is not
     trusted; ``create``: make the key when missing, see :func:`cache_key`)."""
-    key = None if cache_dir is None else cache_key(Path(cache_dir), create)
+    if cache_dir is None:
+        return None, None
+    key = cache_key(Path(cache_dir), create)
     return (None, None) if key is None else (Path(cache_dir) / name, key)
 
 

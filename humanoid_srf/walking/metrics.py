@@ -141,7 +141,7 @@ class WalkSummary:
     def not_started(cls) -> WalkSummary:
         """The summary of a walk interrupted before its first tick (while the models load): the same
         fields, nothing walked, ``interrupted`` set."""
-        zero = {"bool": False, "str": "", "int": 0, "float": 0.0}
+        zero: dict[str, Any] = {"bool": False, "str": "", "int": 0, "float": 0.0}
         required = [f for f in fields(cls) if f.default is MISSING and f.default_factory is MISSING]
         return cls(**{f.name: zero[str(f.type)] for f in required}, interrupted=True)
 
@@ -174,7 +174,7 @@ def _turning_certificate(increments: list[float], certified: tuple[float, ...] |
     turned = sorted(v for v in increments if v != 0.0)
     if not turned:
         return ""
-    if turning_covered(turned, certified):
+    if certified is not None and turning_covered(turned, certified):
         return (
             f"certified: steps turned by the yaw increments {turned} rad per step, every transition of "
             f"Theta = {list(certified)} (walking and stopping) certified by the gate"

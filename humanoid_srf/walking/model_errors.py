@@ -113,9 +113,9 @@ def _add_point_mass(model: mujoco.MjModel, body: int, mass: float, offset: np.nd
     import mujoco
 
     m0, c0 = float(model.body_mass[body]), model.body_ipos[body].copy()
-    rotation = np.zeros(9)
-    mujoco.mju_quat2Mat(rotation, model.body_iquat[body])
-    rotation = rotation.reshape(3, 3)
+    flat = np.zeros(9)
+    mujoco.mju_quat2Mat(flat, model.body_iquat[body])
+    rotation = flat.reshape(3, 3)
     inertia = rotation @ np.diag(model.body_inertia[body]) @ rotation.T  # about c0, body axes
     total = m0 + mass
     com = (m0 * c0 + mass * offset) / total

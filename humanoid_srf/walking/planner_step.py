@@ -54,6 +54,10 @@ from humanoid_srf.yaw import (
     zero_increments,
 )
 
+#: The arguments of :meth:`~humanoid_srf.mpc.WalkingMPC.plan` after the state and the support foot:
+#: the phase, the velocity reference, the nominal separation, the support yaw and the yaw increments.
+_PlanArguments = tuple[Phase, np.ndarray, float, float, tuple[float, ...]]
+
 
 @dataclass(frozen=True)
 class PlannerOutput:
@@ -264,16 +268,16 @@ class PlannerStep:
             raise RuntimeError("the landing step is pinned before the first plan")
         return self.plan.footsteps[0]
 
-    def _probe(self, state: np.ndarray, args: tuple, committed: np.ndarray | None) -> StateProjection | None:
+    def _probe(
+        self, state: np.ndarray, args: _PlanArguments, committed: np.ndarray | None
+    ) -> tuple[StateProjection, MPCPlan] | None:
         """The normal path of :meth:`solve`: plan from ``state`` itself (the identity projection), or
         None when the probe solve fails (the fault path)."""
         try:
-            self.plan = self.mpc.plan(
-                state, self.gait.support_foot, *args, probe=True, committed_step=committed
-            )
+            plan = self.mpc.plan(state, self.gait.support_foot, *args, probe=True, committed_step=committed)
         except InfeasibleMPCError:
             return None
-        return StateProjection(np.array(state, dtype=float), 0.0, 0.0, 0.0)
+        return StateProjection(np.array(state, dtype=float), 0.0, 0.0, 0.0), plan
 
     def solve(
         self, state: np.ndarray, velocity_reference: np.ndarray, landed_sole: np.ndarray | None = None
@@ -297,13 +301,16 @@ class PlannerStep:
         gait = self.gait
         increments = self.increments
         separation = self.mpc.nominal_separation(velocity_reference[1])
-        args = (gait.phase, velocity_reference, separation, gait.support_yaw, increments)
+        args: _PlanArguments = (gait.phase, velocity_reference, separation, gait.support_yaw, increments)
         committed = self._committed_step(landed_sole)
-        projection = None if self.project_every_sample else self._probe(state, args, committed)
-        if projection is None:  # the projector's path: every sample, or a fault
+        probed = None if self.project_every_sample else self._probe(state, args, committed)
+        if probed is None:  # the projector's path: every sample, or a fault
             projection = self.projector.project(
                 state, gait.support_foot, gait.phase, gait.support_yaw, increments
             )
-            self.plan = self.mpc.plan(projection.state, gait.support_foot, *args, committed_step=committed)
+            plan = self.mpc.plan(projection.state, gait.support_foot, *args, committed_step=committed)
+        else:
+            projection, plan = probed
+        self.plan = plan
         self.x_plan = projection.state
-        return PlannerOutput(self.plan, projection, (time.perf_counter() - start) * 1e3)
+        return PlannerOutput(plan, projection, (time.perf_counter() - start) * 1e3)
