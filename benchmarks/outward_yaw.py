@@ -24,6 +24,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 import humanoid_srf.constraints as constraints
+from humanoid_srf.constraint_groups import STEP
 from humanoid_srf.feasibility.turning import turning_schedule
 from humanoid_srf.feasibility.verify import certify_transition
 from humanoid_srf.params import Polygon, YawParameters, preset
@@ -148,7 +149,7 @@ def centre_needed(cert) -> None:
     tr = cert.transition
     print(
         f"  s1_y over the plans at t: {s1_lateral_range(tr.current, ce.x, (tr.kappa_idx, ce.kappa))}, "
-        f"outer edge of the shrunk S_1 at {tr.current.d[tr.current.groups.index('step') + 2]:.5f}"
+        f"outer edge of the shrunk S_1 at {tr.current.d[tr.current.groups.index(STEP.name) + 2]:.5f}"
     )
     constraints.turned_step_region = shrink_edges([0, 1, 3])
     constraints._phase_blocks.cache_clear()
