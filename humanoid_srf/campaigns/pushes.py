@@ -38,12 +38,13 @@ import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from humanoid_srf.atomic_io import atomic_open, atomic_write_text
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.executor import CaseFailure, Engine, RayEngine, run_cases
 from humanoid_srf.params import ConfigError, WalkingConfig
+from humanoid_srf.tolerances import RATIO_TOL, TIME_TOL
 
 if TYPE_CHECKING:
     from humanoid_srf.walking.settings import WalkSettings
@@ -57,7 +58,6 @@ STAGES = {
     "mid single support": "mid",
     "late single support": "late",
 }
-_EPS = 1e-9
 #: Names of the directions that are multiples of 45 deg.
 _COMPASS = ("forward", "fwd-left", "left", "back-left", "backward", "back-right", "right", "fwd-right")
 
@@ -102,12 +102,12 @@ class PushPhase:
 def phase_stage(tau: float, step_duration: float, double_support: float) -> str:
     """Where time ``tau`` [s] from the start of a step falls: both feet down (``double_support`` after
     the switch and before the next one), else by thirds of the swing ``(ds, t_s - ds)``."""
-    if tau < double_support - _EPS or tau >= step_duration - double_support - _EPS:
+    if tau < double_support - TIME_TOL or tau >= step_duration - double_support - TIME_TOL:
         return "double support (switch)"
     fraction = (tau - double_support) / (step_duration - 2 * double_support)
-    if fraction < 1 / 3 - _EPS:
+    if fraction < 1 / 3 - RATIO_TOL:
         return "early single support"
-    return "mid single support" if fraction < 2 / 3 - _EPS else "late single support"
+    return "mid single support" if fraction < 2 / 3 - RATIO_TOL else "late single support"
 
 
 def phase_grid(phases: int, step_duration: float, double_support: float) -> tuple[PushPhase, ...]:
@@ -115,7 +115,7 @@ def phase_grid(phases: int, step_duration: float, double_support: float) -> tupl
     grid = []
     for index in range(phases):
         offset = 2 * step_duration * index / phases
-        step = math.floor(offset / step_duration + _EPS)
+        step = math.floor(offset / step_duration + RATIO_TOL)
         tau = max(0.0, offset - step * step_duration)
         stage = phase_stage(tau, step_duration, double_support)
         grid.append(PushPhase(index, round(offset, 9), SUPPORTS[step % 2], stage))
@@ -425,8 +425,8 @@ class PushCampaignResult:
     @property
     def worst(self) -> PushResult | None:
         """The case with the smallest survived impulse (first in grid order on ties)."""
-        measured = [r for r in self.results if r.max_impulse_Ns is not None]
-        return min(measured, key=lambda r: r.max_impulse_Ns) if measured else None
+        measured = [(r.max_impulse_Ns, r) for r in self.results if r.max_impulse_Ns is not None]
+        return min(measured, key=lambda pair: pair[0])[1] if measured else None
 
     @property
     def worst_impulse_Ns(self) -> float | None:
@@ -570,9 +570,9 @@ def table(result: PushCampaignResult) -> str:
         f"{'direction [deg]':<16}{head}",
         f"{'':<16}{offsets}",
     ]
-    for direction, worst in zip(result.directions_deg, result.worst_per_direction(), strict=True):
+    for direction, impulse in zip(result.directions_deg, result.worst_per_direction(), strict=True):
         cells = "".join(f"{_cell(result.cell(direction, p)):>{width}}" for p in result.phases)
-        lines.append(f"{direction_name(direction):<16}{cells}{_impulse(worst):>{width}}")
+        lines.append(f"{direction_name(direction):<16}{cells}{_impulse(impulse):>{width}}")
     worst = result.worst
     if worst is not None:
         falls = (
@@ -638,17 +638,18 @@ def write_png(result: PushCampaignResult, path: str | Path) -> bool:
     try:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
+        from matplotlib.projections.polar import PolarAxes
     except ImportError:
         return False
     figure = Figure(figsize=(7.0, 6.0))
     FigureCanvasAgg(figure)
-    axes = figure.add_subplot(projection="polar")
+    axes = cast(PolarAxes, figure.add_subplot(projection="polar"))  # the stubs say Axes
     axes.set_theta_zero_location("N")  # forward up, left to the left (counter-clockwise)
     theta = [math.radians(d) for d in (*result.directions_deg, result.directions_deg[0])]
 
     def closed(values: list[float | None]) -> list[float]:
-        values = [math.nan if v is None else v for v in values]
-        return [*values, values[0]]
+        filled = [math.nan if v is None else v for v in values]
+        return [*filled, filled[0]]
 
     for phase in result.phases:
         cells = [result.cell(d, phase) for d in result.directions_deg]

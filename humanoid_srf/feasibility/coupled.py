@@ -35,7 +35,7 @@ of an exact vertex (1e-16 relative) move the margins by far less than the verdic
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -50,6 +50,7 @@ from humanoid_srf.feasibility.exact_dd import (
 from humanoid_srf.feasibility.lifted import LiftedSet
 from humanoid_srf.feasibility.lp import SOLVER_TOLERANCE, LinearProgram, LPStatus
 from humanoid_srf.feasibility.polytope import Block, Chart, SetStatus, affine_hull, bounding_box
+from humanoid_srf.tolerances import STRICT_LP_TOL
 
 #: A vertex of the outer polytope is a point of W_kappa when its membership LP relaxes the rows (2) by
 #: at most this [m].
@@ -70,8 +71,9 @@ MAX_OUTER_VERTICES = 200_000
 #: (reported as ``member_residuals``).  Seen on turned switch transitions, ~1e-9 m.
 STALL_TOL = 1e-7
 #: HiGHS feasibility tolerance of the LPs over W after a cut failed to remove its vertex
-#: (:meth:`_Oracle.tighten`; the default is :data:`~humanoid_srf.feasibility.lp.SOLVER_TOLERANCE`).
-STRICT_LP_TOLERANCE = 1e-10
+#: (:meth:`_Oracle.tighten`; the default is :data:`~humanoid_srf.feasibility.lp.SOLVER_TOLERANCE`):
+#: :data:`~humanoid_srf.tolerances.STRICT_LP_TOL`.
+STRICT_LP_TOLERANCE = STRICT_LP_TOL
 #: Most rounds of cuts before the enumeration is refused.
 MAX_ROUNDS = 200
 
@@ -92,7 +94,7 @@ class _Oracle:
     block: Block
     lifted: LiftedSet
     chart: Chart
-    member: LinearProgram | None = None
+    member: LinearProgram = field(init=False)
     lps: int = 0
     strict: bool = False
     offset_slack: float = 0.0
@@ -154,7 +156,7 @@ class _Oracle:
             return -np.inf, z, np.zeros(len(v))
         if not res.optimal:
             raise CoupledStopError("error", f"membership LP failed: {res.status.value}")
-        z[self.rest] = res.z[:-1]
+        z[self.rest] = res.point[:-1]
         lam = np.maximum(-lp.row_duals(), 0.0)
         return float(res.value), z, lam @ A_v
 
@@ -348,6 +350,8 @@ def outer_vertices(block: Block, found: VertexSet) -> np.ndarray:
     above whatever the hull tolerance (the LP maxima are the solver's optimal values).
     """
     chart = found.chart
+    if chart is None:
+        raise ValueError("outer_vertices needs the chart of a bounded enumeration")
     k = chart.k
     slack = dyadic_offset(BOX_SLACK)
     polytope = ExactPolytope(k, [-slack] * k, [(1 << GRID_BITS) + slack] * k, max_vertices=MAX_OUTER_VERTICES)

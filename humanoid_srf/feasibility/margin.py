@@ -19,6 +19,7 @@ import numpy as np
 
 from humanoid_srf.feasibility.exact_lp import ExactMargin, ExactRows, exact_margin
 from humanoid_srf.feasibility.lp import LinearProgram, LPFailedError, LPResult, LPStatus
+from humanoid_srf.tolerances import STRICT_LP_TOL
 
 #: The margin is the residual at the U' found; when it exceeds the LP value by more than this [m]
 #: (a hot-started basis infeasible beyond HiGHS's scaled tolerance) the LP is solved again cold.
@@ -38,8 +39,8 @@ EXACT_BAND = 1e-6
 #: HiGHS's feasibility tolerances for the last basis tried by :meth:`MarginLP.exact`: at the default
 #: 1e-9 neither simplex always stops at an exactly optimal basis of a margin LP with no slack (measured:
 #: 1.43e-9 m where the optimum is 9.74e-10 m); at 1e-10 it did, on every case tried; tighter (1e-11)
-#: HiGHS returned primal-infeasible bases.
-STRICT_TOLERANCE = 1e-10
+#: HiGHS returned primal-infeasible bases (:data:`~humanoid_srf.tolerances.STRICT_LP_TOL`).
+STRICT_TOLERANCE = STRICT_LP_TOL
 
 
 class _PrimalFallback:
@@ -104,13 +105,13 @@ class MarginLP:
         if not res.optimal:
             raise LPFailedError(f"margin LP failed ({res.status.value})")
         if not len(rhs):
-            return res.value, res.z[:-1]
-        U_next, residual = self._polished(res.z[:-1], res.value, rhs)
+            return res.value, res.point[:-1]
+        U_next, residual = self._polished(res.point[:-1], res.value, rhs)
         if residual > min(res.value + RESOLVE_GAP, COLD_ABOVE):  # the dual simplex may have stalled
             again = self._fallback().solve_from_scratch(rhs)
             if again.optimal:
                 U_next, residual = min(
-                    (U_next, residual), self._polished(again.z[:-1], again.value, rhs), key=lambda p: p[1]
+                    (U_next, residual), self._polished(again.point[:-1], again.value, rhs), key=lambda p: p[1]
                 )
         return residual, U_next
 

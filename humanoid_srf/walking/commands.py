@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import bisect
 import csv
+import functools
 import io
 import itertools
 import math
@@ -53,15 +54,13 @@ import numpy as np
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.input_io import InputFileError, read_text
 from humanoid_srf.params import ConfigError
+from humanoid_srf.tolerances import TIME_TOL
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib
 
-#: Entry times within this tolerance [s] of ``t`` are in force at ``t`` (a tick at 2.9999999 s takes
-#: the entry of 3 s).
-TIME_TOL = 1e-9
 #: Largest timeline file read, and most entries in it (a command every 0.1 s for 1000 s; a timeline
 #: of 1e6 rows took 41 s and 1.4 GB to load).
 MAX_TIMELINE_BYTES = 1 << 20
@@ -101,11 +100,19 @@ class CommandTimeline:
     def __post_init__(self) -> None:
         object.__setattr__(self, "entries", tuple(self.entries))
         _check_timeline(self.entries, self.ramp, "commands")
-        starts = [np.zeros(2)]  # p_i: the velocity (vx, vy) in force when entry i arrives
+
+    @functools.cached_property
+    def _starts(self) -> tuple[np.ndarray, ...]:
+        """``p_i``: the velocity (vx, vy) in force when entry i arrives (computed once)."""
+        starts = [np.zeros(2)]
         for previous, entry in itertools.pairwise(self.entries):
             starts.append(_ramped(starts[-1], previous, entry.time, self.ramp))
-        object.__setattr__(self, "_starts", tuple(starts))
-        object.__setattr__(self, "_times", [e.time for e in self.entries])
+        return tuple(starts)
+
+    @functools.cached_property
+    def _times(self) -> list[float]:
+        """The entries' times, for the bisection of :meth:`index` (computed once)."""
+        return [e.time for e in self.entries]
 
     @classmethod
     def constant(cls, vx: float, vy: float, ramp: float = 1.0, yaw_rate: float = 0.0) -> CommandTimeline:
