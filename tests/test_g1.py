@@ -55,3 +55,21 @@ def test_g1_walks_every_way_of_its_envelope(speed: float, lateral: float) -> Non
     for walked, velocity in ((summary.distance_m, speed), (summary.lateral_m, lateral)):
         if velocity:
             assert walked / _commanded(velocity, 20.0) >= 0.85
+
+
+def test_g1_steps_sideways_the_way_it_is_told(tmp_path) -> None:
+    """4 s at 0.12 m/s to the left (the first steps build the sway up): the robot goes left (with
+    Talos's landing-step pin it went right)."""
+    settings = WalkSettings(duration=4.0, speed=0.0, lateral=0.12)
+    summary, _ = certified_walk(g1(), settings, cache_dir=tmp_path)
+    assert not summary.fell
+    assert summary.lateral_m >= 0.4 * _commanded(0.12, 4.0)
+
+
+def test_g1_stops_and_stands(tmp_path) -> None:
+    """Told to stop at 3 s walking 0.15 m/s: it takes its last steps, settles between its feet and
+    stands still (its sole is 6 cm wide: the capture point must stay on it)."""
+    settings = WalkSettings(duration=10.0, speed=0.15, stop_at=3.0)
+    summary, _ = certified_walk(g1(), settings, cache_dir=tmp_path)
+    assert not summary.fell
+    assert summary.final_com_speed_mps < 0.02

@@ -64,35 +64,57 @@ def _measurement(
 # ------------------------------------------------------------------------------------ settle path
 
 
-def test_settle_path_boundary_conditions() -> None:
-    start, velocity, goal, duration = np.array([0.1, -0.05]), np.array([0.3, 0.1]), np.array([0.4, 0.0]), 1.5
-    p0, v0 = settle_path(start, velocity, goal, 0.0, duration)
-    np.testing.assert_allclose(p0, start, atol=1e-15)
-    np.testing.assert_allclose(v0, velocity, atol=1e-12)
-    p1, v1 = settle_path(start, velocity, goal, duration, duration)
-    np.testing.assert_allclose(p1, goal, atol=1e-12)
-    np.testing.assert_array_equal(v1, np.zeros(2))
-    # Clamped after the end, and the velocity is the derivative of the position.
-    np.testing.assert_allclose(settle_path(start, velocity, goal, 3.0, duration)[0], goal, atol=1e-12)
-    t, h = 0.6, 1e-6
-    dp = (
-        settle_path(start, velocity, goal, t + h, duration)[0]
-        - settle_path(start, velocity, goal, t - h, duration)[0]
-    ) / (2 * h)
-    np.testing.assert_allclose(dp, settle_path(start, velocity, goal, t, duration)[1], atol=1e-7)
-    # Zero acceleration at both ends (finite differences of the velocity).
-    for end in (0.0, duration - h):
-        a = (
-            settle_path(start, velocity, goal, end + h, duration)[1]
-            - settle_path(start, velocity, goal, end, duration)[1]
-        ) / h
-        assert np.all(np.abs(a) < 1e-4), a
+OMEGA = 3.86
 
 
-def test_settle_path_of_zero_duration_is_at_the_goal() -> None:
-    position, velocity = settle_path(np.zeros(2), np.ones(2), np.array([1.0, 2.0]), 0.0, 0.0)
-    np.testing.assert_array_equal(position, [1.0, 2.0])
-    np.testing.assert_array_equal(velocity, np.zeros(2))
+def _settle(t: float, duration: float = 1.5) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    start, velocity, goal = np.array([0.1, -0.05]), np.array([0.3, -0.15]), np.array([0.05, 0.0])
+    return settle_path(start, velocity, goal, t, duration, OMEGA)
+
+
+def test_settle_path_starts_at_the_measured_state_with_the_cop_at_its_capture_point() -> None:
+    position, velocity, acceleration = _settle(0.0)
+    np.testing.assert_allclose(position, [0.1, -0.05], atol=1e-15)
+    np.testing.assert_allclose(velocity, [0.3, -0.15], atol=1e-12)
+    capture_point = position + velocity / OMEGA
+    np.testing.assert_allclose(position - acceleration / OMEGA**2, capture_point, atol=1e-12)
+
+
+def test_settle_path_is_the_lipm_brought_to_rest_at_the_goal() -> None:
+    h = 1e-6
+    for t in (0.3, 0.9, 1.4, 1.7, 2.5):  # inside the quintic and after it
+        (p1, v1, _), (p0, v0, _), (_, v, a) = _settle(t + h), _settle(t - h), _settle(t)
+        np.testing.assert_allclose((p1 - p0) / (2 * h), v, atol=1e-8)
+        np.testing.assert_allclose((v1 - v0) / (2 * h), a, atol=1e-8)
+    position, velocity, _ = _settle(1.5)
+    np.testing.assert_allclose(position + velocity / OMEGA, [0.05, 0.0], atol=1e-12)  # xi at the goal
+    position, velocity, _ = _settle(6.0)  # 4.5 s after: the CoM decays onto xi as exp(-omega t)
+    np.testing.assert_allclose(position, [0.05, 0.0], atol=1e-6)
+    np.testing.assert_allclose(velocity, 0.0, atol=1e-5)
+
+
+def test_settle_path_cop_stays_near_the_segment_from_the_capture_point_to_the_goal() -> None:
+    """``p = xi - xi'/omega`` leaves the segment by at most ``1.875 |xi_0 - goal| / (omega T)``."""
+    duration = 1.5
+    xi_0 = np.array([0.1, -0.05]) + np.array([0.3, -0.15]) / OMEGA
+    goal = np.array([0.05, 0.0])
+    bound = 1.875 * np.linalg.norm(xi_0 - goal) / (OMEGA * duration)
+    direction = (xi_0 - goal) / np.linalg.norm(xi_0 - goal)
+    for t in np.linspace(0.0, 3.0, 61):
+        position, _, acceleration = _settle(float(t), duration)
+        cop = position - acceleration / OMEGA**2
+        along = float((cop - goal) @ direction)
+        across = cop - goal - along * direction
+        assert -1e-12 <= along <= np.linalg.norm(xi_0 - goal) + bound + 1e-12
+        assert np.linalg.norm(across) < 1e-12
+
+
+def test_settle_path_of_zero_duration_puts_the_capture_point_at_the_goal() -> None:
+    start, velocity, goal = np.zeros(2), np.ones(2), np.array([1.0, 2.0])
+    position, _, acceleration = settle_path(start, velocity, goal, 0.0, 0.0, OMEGA)
+    np.testing.assert_allclose(position - acceleration / OMEGA**2, goal, atol=1e-12)
+    position, _, _ = settle_path(start, velocity, goal, 5.0, 0.0, OMEGA)
+    np.testing.assert_allclose(position, goal, atol=1e-7)
 
 
 # ------------------------------------------------------------------------------------ supervisor
@@ -379,19 +401,24 @@ def test_stabilized_targets_move_the_com_and_tilt_only_the_held_soles() -> None:
     assert both.right_foot.translation[2] == pytest.approx(0.029)
 
 
-def test_tracker_settles_after_a_stop_and_fades_the_lag() -> None:
+def test_tracker_settles_after_a_stop_from_the_measured_state_without_the_lag() -> None:
+    """The settle path starts at the measured CoM: the servo lag is in it, and is not anticipated."""
     settings = WalkSettings(settle=1.0, lag_compensation=0.5)
     planner, tracker = _planner_and_tracker(settings)
     tracker.lag = np.array([0.02, 0.0])
     tracker.start_settling(1.0, _measurement(com=(0.05, -0.05, 0.85), velocity=(0.1, 0.0, 0.0)))
     standing = GaitState(Phase(0, Side.RIGHT, 0), RIGHT.copy(), walking=False)
     end = tracker.reference(5.0, 0, planner.plan, planner.x_plan, standing)
-    np.testing.assert_allclose(end.com[:2], (LEFT + RIGHT) / 2, atol=1e-12)
-    np.testing.assert_allclose(end.targets.com[:2], end.com[:2], atol=1e-12)  # lag faded out
-    np.testing.assert_array_equal(end.targets.com_velocity, np.zeros(3))
+    # 3 s after the settle: the capture point at the middle, the CoM on it to exp(-3 omega)
+    np.testing.assert_allclose(end.com[:2], (LEFT + RIGHT) / 2, atol=1e-6)
+    np.testing.assert_allclose(end.targets.com[:2], end.com[:2], atol=1e-12)
+    np.testing.assert_allclose(end.targets.com_velocity, np.zeros(3), atol=1e-5)
+    np.testing.assert_allclose(end.cop, (LEFT + RIGHT) / 2, atol=1e-6)  # the CoP of the settle path
     start = tracker.reference(1.0 - 0.01, 0, planner.plan, planner.x_plan, standing)
     np.testing.assert_allclose(start.com[:2], [0.05, -0.05], atol=1e-12)
-    np.testing.assert_allclose(start.targets.com[0], 0.05 - 0.5 * 0.02, atol=1e-12)
+    np.testing.assert_allclose(start.targets.com[:2], [0.05, -0.05], atol=1e-12)  # no lag term
+    walking = tracker.reference(1.0 - 0.01, 0, planner.plan, planner.x_plan, planner.gait)
+    assert walking.targets.com[0] == pytest.approx(walking.com[0] - 0.5 * 0.02, abs=1e-12)
 
 
 def test_velocity_reference_is_the_command_alone_when_stopping() -> None:

@@ -177,10 +177,14 @@ class WalkTuning:
 
     Attributes:
         speed: the forward velocity command [m/s] of ``walk`` without ``--speed`` (Talos 0.3).
+        landing_commitment: weight of the MPC's pin of the landing step [-] (the units of
+            ``CostWeights.footstep``): the default of ``WalkSettings.landing_commitment``, where its
+            meaning and Talos's sensitivity are.  Default 1e4 (Talos).
         stabilizer: the stabilizer's gains (:class:`~humanoid_srf.params.gains.StabilizerGains`).
     """
 
     speed: float = 0.3
+    landing_commitment: float = 1e4
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
 
 
@@ -283,6 +287,7 @@ class RobotSpec:
         self.actuators.validate()
         self.ik.validate()
         check_non_negative(self.walk.speed, "walk.speed")
+        check_non_negative(self.walk.landing_commitment, "walk.landing_commitment")
         self.walk.stabilizer.validate()
         self.fall.validate()
         self.geometry().validate()

@@ -71,15 +71,15 @@ class WalkingController:
         self.base_start = plant.base_position()[:2]
         left, right = self.measurement.left_sole, self.measurement.right_sole
         gait = GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy())
+        spec = plant.robot.spec
         self.planner = PlannerStep(
             config,
             gait,
             settings.yaw,
             settings.project_every_sample,
             settings.step_gain(config),
-            settings.step_commitment(config),
+            settings.step_commitment(config, spec.walk.landing_commitment),
         )
-        spec = plant.robot.spec
         self.fall_limits = spec.fall
         self.tracker = Tracker(config, settings, left, right, envelope, sole_center_x=spec.sole.center_x)
         timeline = settings.timeline()

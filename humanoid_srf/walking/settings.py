@@ -154,7 +154,8 @@ class WalkSettings:
             (0.3, 0.1) m/s, the switch's position error (the landing error) is 11.9 / 3.1 / 2.9 / 2.8
             mm along x and 15.4 / 5.7 / 5.5 / 5.5 mm along y with 0 / 1e3 / 1e4 / 1e5, the samples
             outside D 23 / 13 / 13 / 13 of 199; 0.15 m/s sideways 36 / 36 / 24 / 24; 2 samples instead
-            of 1 change neither (``docs/walking.md``, Landing where the step is)
+            of 1 change neither (``docs/walking.md``, Landing where the step is).  None: the robot
+            spec's ``walk.landing_commitment`` (Talos 1e4, G1 100).
         landing_commitment_samples: the last samples of a step the pin acts in (None: those that end in
             the double support before the switch, ``round(double_support / T)``, 1 by default).
         model_errors: how the simulated robot and its sensing differ from the controller's models
@@ -189,7 +190,7 @@ class WalkSettings:
     model_errors: ModelErrors | None = None
     yaw_rate: float = 0.0
     yaw: YawParameters = field(default_factory=YawParameters)
-    landing_commitment: float = 1e4
+    landing_commitment: float | None = None
     landing_commitment_samples: int | None = None
 
     def timeline(self) -> CommandTimeline:
@@ -211,14 +212,16 @@ class WalkSettings:
             return 0.0
         return MEASURED_ACCELERATION
 
-    def step_commitment(self, config: WalkingConfig) -> StepCommitment:
+    def step_commitment(self, config: WalkingConfig, robot_weight: float) -> StepCommitment:
         """The MPC's pin of the landing step (:class:`~humanoid_srf.mpc.StepCommitment`):
-        ``landing_commitment`` over ``landing_commitment_samples`` samples (None: those that end in
-        the double support before a switch, ``round(double_support / T)``)."""
+        ``landing_commitment`` (None: ``robot_weight``, the robot spec's) over
+        ``landing_commitment_samples`` samples (None: those that end in the double support before a
+        switch, ``round(double_support / T)``)."""
         samples = self.landing_commitment_samples
         if samples is None:
             samples = round(self.double_support / config.mpc.sampling_time)
-        return StepCommitment(self.landing_commitment, samples)
+        weight = robot_weight if self.landing_commitment is None else self.landing_commitment
+        return StepCommitment(weight, samples)
 
     def step_gain(self, config: WalkingConfig) -> float:
         """The MPC's lateral step gain (``lateral_step_gain`` when given, else the LIPM's calibration
@@ -246,6 +249,8 @@ class WalkSettings:
             "landing_commitment",
         ):
             value = getattr(self, name)
+            if value is None and name == "landing_commitment":  # the robot spec's
+                continue
             if not (math.isfinite(value) and value >= 0.0):
                 raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
         if self.stabilizer is not None:

@@ -15,8 +15,9 @@
 * **Turning**: each foot is held at its planned yaw (the stance feet where they landed, the swing foot
   interpolating from its lift-off yaw to the plan's first footstep yaw); the IK's pelvis and torso
   follow the mean heading of the feet.  Velocities are compared in the support foot's frame.
-* **Settling**: standing after a stop, both feet stay down and the CoM follows :func:`settle_path` to
-  the middle of the feet (a double support the MPC's LIPM does not model).
+* **Settling**: standing after a stop, both feet stay down and the CoM, its velocity, acceleration and
+  CoP follow :func:`settle_path`: the capture point caught where it is, then moved to the middle of
+  the feet (a double support the MPC's LIPM does not model).
 """
 
 from __future__ import annotations
@@ -75,17 +76,42 @@ def ik_sole_centre(robot: RobotModel, q: np.ndarray, side: Side, data: pin.Data 
 
 
 def settle_path(
-    start: np.ndarray, velocity: np.ndarray, goal: np.ndarray, t: float, duration: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Quintic from ``start`` moving at ``velocity`` (zero acceleration) to rest at ``goal`` in
-    ``duration``: position and velocity at time ``t`` (clamped to the end; ``duration = 0`` is at the
-    goal at once)."""
-    s = min(max(t / duration, 0.0), 1.0) if duration > 0.0 else 1.0
-    d, vT = np.asarray(goal) - start, np.asarray(velocity) * duration
-    a3, a4, a5 = 10 * d - 6 * vT, -15 * d + 8 * vT, 6 * d - 3 * vT
-    position = start + vT * s + a3 * s**3 + a4 * s**4 + a5 * s**5
-    rate = vT + 3 * a3 * s**2 + 4 * a4 * s**3 + 5 * a5 * s**4
-    return position, (rate / duration if s < 1.0 else np.zeros(2))
+    start: np.ndarray, velocity: np.ndarray, goal: np.ndarray, t: float, duration: float, omega: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The LIPM (9) brought to rest at ``goal`` from the CoM ``start`` moving at ``velocity``: its
+    CoM position, velocity and acceleration at time ``t`` (2, each).
+
+    The capture point (14) moves from where it starts, ``xi_0 = start + velocity / omega``, to ``goal``
+    along a quintic with zero rate and curvature at both ends, ``xi(t) = goal + (xi_0 - goal) sigma(t /
+    duration)``, ``sigma(s) = 1 - 10 s^3 + 15 s^4 - 6 s^5``, and rests there after ``duration``.  The
+    CoM follows the capture point, ``c' = omega (xi - c)``, from ``start``: ``c = c_p + (start -
+    c_p(0)) exp(-omega t)`` with ``c_p = sum_k (-1 / omega)^k xi^(k)`` (exact for a polynomial), so
+    the CoP it needs, ``p = xi - xi' / omega``, starts at ``xi_0`` (capture, no jump) and never leaves
+    the segment from ``xi_0`` to ``goal`` by more than ``1.875 |xi_0 - goal| / (omega duration)``: a
+    robot arriving with its CoM moving is caught where it can be, then moved between the feet.
+    ``duration = 0`` moves the capture point to ``goal`` at once."""
+    start, velocity, goal = (np.asarray(v, dtype=float) for v in (start, velocity, goal))
+    delta = start + velocity / omega - goal  # xi_0 - goal
+    if duration > 0.0:
+        # sigma as a polynomial in t: its coefficients in s = t / duration, rescaled
+        sigma = np.polynomial.Polynomial([1.0, 0.0, 0.0, -10.0, 15.0, -6.0])
+        sigma = sigma(np.polynomial.Polynomial([0.0, 1.0 / duration]))
+        c_p = sum(((-1.0 / omega) ** k) * sigma.deriv(k) for k in range(1, 6)) + sigma
+        tau = min(max(t, 0.0), duration)
+        shape = (c_p(tau), c_p.deriv()(tau), c_p.deriv(2)(tau))
+        decay, late = math.exp(-omega * tau), max(t - duration, 0.0)
+    else:
+        shape, decay, late = (0.0, 0.0, 0.0), 1.0, max(t, 0.0)
+    # The CoM's offset from the goal: delta * c_p(t) plus the homogeneous part, which starts at the
+    # CoM's own offset less delta * c_p(0); after the end (c_p = 0 there), an exponential approach.
+    homogeneous = (start - goal - delta * (c_p(0.0) if duration > 0.0 else 0.0)) * decay
+    offset = delta * shape[0] + homogeneous
+    rate = delta * shape[1] - omega * homogeneous
+    curvature = delta * shape[2] + omega**2 * homogeneous
+    if late > 0.0:  # at rest on the capture point: c - goal decays as exp(-omega t)
+        fade = math.exp(-omega * late)
+        offset, rate, curvature = offset * fade, -omega * offset * fade, omega**2 * offset * fade
+    return goal + offset, rate, curvature
 
 
 def stabilized_targets(targets: IKTargets, stabilized: StabilizerOutput) -> IKTargets:
@@ -294,11 +320,20 @@ class Tracker:
         velocity: dict[Side, np.ndarray | None] = {Side.LEFT: None, Side.RIGHT: None}
         if gait.standing and self.settle is not None:
             elapsed = t + self.ik_dt - self.settle.time
-            com_ref[:2], x_ref[[1, 4]] = settle_path(
-                self.settle.com, self.settle.com_velocity, self.settle.goal, elapsed, self.settings.settle
+            position, rate, curvature = settle_path(
+                self.settle.com,
+                self.settle.com_velocity,
+                self.settle.goal,
+                elapsed,
+                self.settings.settle,
+                self.config.robot.omega,
             )
-            # The settle path is feed-forward: the lag it started with fades out as the CoM comes to rest.
-            lag_weight *= max(0.0, 1.0 - elapsed / self.settings.settle) if self.settings.settle > 0 else 0.0
+            com_ref[:2] = x_ref[[0, 3]] = position
+            x_ref[[1, 4]], x_ref[[2, 5]] = rate, curvature
+            # The settle path starts at the measured CoM and velocity: the servo lag is in it already,
+            # and anticipating it again pushes the CoM on the way it was going (on G1's 6 cm sole,
+            # off the last foot's outer edge after a stop).
+            lag_weight = 0.0
         elif len(plan.footsteps):
             self._swing(
                 gait, gait.phase.sample * self.config.mpc.sampling_time + tau, plan, poses, contact, velocity
