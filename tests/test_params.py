@@ -2,6 +2,7 @@
 
 import dataclasses
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -316,3 +317,14 @@ def test_save_config_is_atomic(tmp_path, monkeypatch):
         save_config(talos(), path)
     assert path.read_text() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c.toml"]
+
+
+@pytest.mark.parametrize(
+    "path", sorted((Path(__file__).parent / "data").glob("*.toml")), ids=lambda p: p.stem
+)
+def test_the_configuration_files_the_docs_verify_load(path: Path) -> None:
+    """The files of ``tests/data`` (``verify --config`` examples of the certificate page) are whole
+    configurations of a robot with a spec."""
+    config = load_config(path)
+    assert config.robot.model == "talos"
+    assert config.robot.name == path.stem
