@@ -169,14 +169,21 @@ def _campaign(out: Path, seed: int, cache: Path) -> list[str]:
     return ["campaign", *args, "--out", str(out), "--cache-dir", str(cache)]
 
 
-@pytest.mark.parametrize("command", ["campaign", "pushes"])
+_SMALL_RUNS = {  # (sweep reads no certificate cache)
+    "campaign": ["--cases", "3", "--no-cache"],
+    "pushes": ["--directions", "1", "--phases", "1", "--no-cache"],
+    "sweep": ["--preset", "hrp2", "--horizon", "16", "--steps", "2", "--step-duration", "0.8"],
+}
+
+
+@pytest.mark.parametrize("command", sorted(_SMALL_RUNS))
 def test_a_directory_in_use_is_refused_before_any_work(command, tmp_path: Path, capsys) -> None:
     """Another run holds ``--out``: exit 2, one line naming ``--out`` and the holder, nothing written
     (in this process; two real campaigns below)."""
     out = tmp_path / "M"
-    args = ["--cases", "3"] if command == "campaign" else ["--directions", "1", "--phases", "1"]
+    args = _SMALL_RUNS[command]
     with atomic_io.locked_directory(out):
-        assert main([command, *args, "--workers", "1", "--out", str(out), "--no-cache"]) == 2
+        assert main([command, *args, "--workers", "1", "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert err.strip() == (
         f"humanoid-srf: error: --out: {str(out)!r} is in use by another run (process {os.getpid()}): wait "

@@ -17,6 +17,7 @@ from humanoid_srf.cli.common import (
     check_output_dir,
     describe_engine,
     engine_from_arguments,
+    locked_output_dir,
     progress_bar,
 )
 from humanoid_srf.params import TERMINAL_CONSTRAINTS, ConfigError, load_config, preset
@@ -37,9 +38,15 @@ def parse_list(kind: Callable[[str], _Number], text: str, name: str) -> list[_Nu
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     """Certify every valid combination of the grid and print which hold and by how much the others fail."""
+    check_output_dir(args.out, "--out")
+    with locked_output_dir(args.out, "--out"):  # two sweeps never write into one directory at once
+        return _run_sweep(args)
+
+
+def _run_sweep(args: argparse.Namespace) -> int:
+    """The body of :func:`cmd_sweep`, with ``--out`` (when given) held by this run."""
     from humanoid_srf.feasibility.sweep import sweep, sweep_table, write_csv, write_json
 
-    check_output_dir(args.out, "--out")
     engine = engine_from_arguments(args)
     base = load_config(args.config) if args.config else preset(args.preset)
     if args.terminal:
@@ -56,7 +63,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         )
     print(sweep_table(rows))
     if args.out:
-        with atomic_directory(args.out) as directory:  # a new directory appears complete
+        with atomic_directory(args.out) as directory:  # each file appears complete
             write_csv(rows, directory / "sweep.csv")
             write_json(rows, directory / "sweep.json")
         print(f"wrote {args.out / 'sweep.csv'} and {args.out / 'sweep.json'}", file=sys.stderr)
