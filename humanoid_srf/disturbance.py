@@ -19,11 +19,14 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["AXES", "COORDINATES", "UNIT_HALF_WIDTHS", "DisturbanceBox", "half_widths"]
+__all__ = ["AXES", "COORDINATES", "DESIGN_FACTOR", "UNIT_HALF_WIDTHS", "DisturbanceBox", "half_widths"]
 
 #: Spec keys of the state coordinates of one axis, in the order of x (16): position, velocity, acceleration.
 COORDINATES = ("c", "v", "a")
 AXES = ("x", "y")
+#: The default design factor [-] of each axis: the tightening pays ``1.01 D``, so that a certificate at
+#: the solver's tolerance still holds for D itself (``docs/robust.md``, The design margin).
+DESIGN_FACTOR = 1.01
 #: The reference box of ``--disturbance unit``: 1 mm, 1 cm/s, 10 cm/s^2 on both axes.
 UNIT_HALF_WIDTHS = (1e-3, 1e-2, 1e-1)
 
@@ -51,11 +54,16 @@ class DisturbanceBox:
         y: half-widths ``[c, v, a]`` of the error on the y axis [m, m/s, m/s^2].
         switch: the box at a foot switch (TOML sub-table ``[disturbance.switch]``, optional: without
             it, the box above holds at every transition).
+        design: the factor on each axis (x, y) of the box the MPC's constraints are tightened for, the
+            box being certified [-] (optional key, default 1.01 each, :data:`DESIGN_FACTOR`): a factor
+            above that buys the robust proof slack the tightening's design argument does not give,
+            where a step entering the horizon turns (``docs/robust.md``, Turning).
     """
 
     x: tuple[float, float, float] = (0.0, 0.0, 0.0)
     y: tuple[float, float, float] = (0.0, 0.0, 0.0)
     switch: DisturbanceBox | None = None
+    design: tuple[float, float] = (DESIGN_FACTOR, DESIGN_FACTOR)
 
     def __post_init__(self) -> None:
         if self.switch is not None:
@@ -63,6 +71,10 @@ class DisturbanceBox:
                 raise ValueError(f"switch must be a DisturbanceBox or None, got {self.switch!r:.60}")
             if self.switch.switch is not None:
                 raise ValueError("the switch box cannot have a switch box of its own")
+        if len(self.design) != 2 or not all(
+            isinstance(f, int | float) and math.isfinite(f) and f >= 1.0 for f in self.design
+        ):
+            raise ValueError(f"design must be two finite factors >= 1 (x, y), got {self.design!r:.60}")
         for axis, widths in zip(AXES, (self.x, self.y), strict=True):
             if len(widths) != 3:
                 raise ValueError(f"axis {axis}: 3 half-widths (c, v, a) expected, got {len(widths)}")
@@ -120,7 +132,23 @@ class DisturbanceBox:
     def scaled(self, r: float) -> DisturbanceBox:
         """``r D`` (the switch box scaled too)."""
         switch = None if self.switch is None else self.switch.scaled(r)
-        return DisturbanceBox(tuple(r * h for h in self.x), tuple(r * h for h in self.y), switch)  # type: ignore[arg-type]
+        x, y = tuple(r * h for h in self.x), tuple(r * h for h in self.y)
+        return DisturbanceBox(x, y, switch, self.design)  # type: ignore[arg-type]
+
+    @property
+    def has_default_design(self) -> bool:
+        """Both axes (and the switch box's) at :data:`DESIGN_FACTOR`."""
+        default = self.design == (DESIGN_FACTOR, DESIGN_FACTOR)
+        return default and (self.switch is None or self.switch.has_default_design)
+
+    def designed(self) -> DisturbanceBox:
+        """The box the tightening is designed for: each axis scaled by its :attr:`design` factor (the
+        switch box by its own), with the default design."""
+        fx, fy = self.design
+        switch = None if self.switch is None else self.switch.designed()
+        x = tuple(fx * h for h in self.x)
+        y = tuple(fy * h for h in self.y)
+        return DisturbanceBox(x, y, switch)  # type: ignore[arg-type]
 
     def corners(self, state_cols: np.ndarray) -> np.ndarray:
         """Corners of D restricted to the coordinates ``state_cols`` (rows, in that order): every sign
@@ -144,6 +172,8 @@ class DisturbanceBox:
         }
         if self.switch is not None:
             out["switch"] = self.switch.to_json_dict()
+        if self.design != (DESIGN_FACTOR, DESIGN_FACTOR):
+            out["design"] = list(self.design)
         return out
 
     def label(self) -> str:
@@ -153,6 +183,8 @@ class DisturbanceBox:
             f"{axis}: " + " ".join(f"{n}={h:g}" for n, h in zip(COORDINATES, w, strict=True))
             for axis, w in zip(AXES, (self.x, self.y), strict=True)
         )
+        if self.design != (DESIGN_FACTOR, DESIGN_FACTOR):
+            text += f" (tightened for {self.design[0]:g} x, {self.design[1]:g} y)"
         return text if self.switch is None else f"{text}; at a switch {self.switch.label()}"
 
 

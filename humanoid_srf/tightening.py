@@ -56,6 +56,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from humanoid_srf.constraint_groups import ConstraintGroup, constraint_group
+from humanoid_srf.disturbance import DESIGN_FACTOR as _DEFAULT_DESIGN_FACTOR
 from humanoid_srf.disturbance import DisturbanceBox, half_widths
 from humanoid_srf.lipm import axis_dynamics, cop_row
 from humanoid_srf.params import MPCParameters, WalkingConfig
@@ -79,11 +80,11 @@ __all__ = [
 RESPONSE_SAMPLES = 8
 #: Weight of the CoM excursion against the CoP excursion in the response LP (module docstring).
 POSITION_WEIGHT = 0.1
-#: The tightening is designed for ``DESIGN_FACTOR * D`` [-], so the certified radius of D is at most
-#: this, and a box certified at radius 1 holds by a margin, not by the LP tolerance: 1.01.  With 1,
-#: ``talos_robust`` (capture-point terminal) fails robust SRF by 3.9e-9 m at radius 1.0 (the verdict
-#: tolerance is 1e-9 m).
-DESIGN_FACTOR = 1.01
+#: The tightening is designed for ``DESIGN_FACTOR * D`` [-] on each axis unless the box says otherwise
+#: (:attr:`~humanoid_srf.disturbance.DisturbanceBox.design`), so a box certified at radius 1 holds by a
+#: margin, not by the LP tolerance: 1.01.  With 1, the capture-point terminal of ``talos_robust``
+#: failed robust SRF by 3.9e-9 m at radius 1.0 (the verdict tolerance is 1e-9 m).
+DESIGN_FACTOR = _DEFAULT_DESIGN_FACTOR
 _AXIS = 3
 
 
@@ -232,7 +233,7 @@ def stage_margins(config: WalkingConfig, phase: Phase) -> StageMargins | None:
         return None
     mpc, omega = config.mpc, config.robot.omega
     switches = switch_samples(phase, mpc) if box.switch is not None else (False,) * mpc.horizon
-    return _margins(mpc.sampling_time, omega, mpc.horizon, box.scaled(DESIGN_FACTOR), switches)
+    return _margins(mpc.sampling_time, omega, mpc.horizon, box.designed(), switches)
 
 
 def transition_boxes(box: DisturbanceBox) -> dict[bool | None, DisturbanceBox]:

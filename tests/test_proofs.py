@@ -148,10 +148,15 @@ def test_the_export_is_rechecked_by_the_independent_checker(tmp_path):
     assert verdicts == ["holds"] * 3 + ["holds", "fails"]
     proofs = {str(p) for path in paths for p in np.load(path)["block_proofs"]}
     assert {"witness", "facets"} <= proofs
-    with np.load(paths[1]) as f:
+    path, name = next(  # the first block proven by the shifted plan
+        (p, str(b))
+        for p in paths[:3]
+        for b, proof in zip(np.load(p)["blocks"], np.load(p)["block_proofs"], strict=True)
+        if proof == "witness"
+    )
+    with np.load(path) as f:
         data = {k: f[k] for k in f.files}
-    name = str(data["blocks"][0])
-    key = f"{name}_witness_bounds" if data["block_proofs"][0] == "witness" else f"{name}_containment_bounds"
+    key = f"{name}_witness_bounds"
     data[key] = data[key] - 1e-6  # a bound below the true maximum
     bad = tmp_path / "bad.npz"
     np.savez(bad, **data)

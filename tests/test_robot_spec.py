@@ -12,6 +12,7 @@ import pytest
 import tomllib
 
 from humanoid_srf.cli import main
+from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.params import (
     COM_HEIGHT_TOLERANCE,
     ConfigError,
@@ -29,9 +30,9 @@ from humanoid_srf.params import (
     spec_names,
     talos,
     talos_hexagonal,
-    talos_robust,
     to_toml,
 )
+from humanoid_srf.params.presets import robust
 from humanoid_srf.params.spec import MODELS_DIR, read_spec_dict
 
 TALOS_SPEC = MODELS_DIR / "talos" / "robot.toml"
@@ -46,10 +47,16 @@ def _spec_data(path: Path = TALOS_SPEC) -> dict:
 
 def test_the_certificate_hashes_of_the_presets_are_those_before_the_robot_spec() -> None:
     """The split of the parameters and ``robot.model`` change no certificate: the cached verdicts of
-    every existing preset stay valid (``robot.model`` is not hashed)."""
+    every existing preset stay valid (``robot.model`` is not hashed), and a disturbance box at the
+    default design hashes as before the design existed (the box ``talos_robust`` had then)."""
     assert talos().certificate_hash().startswith("762bf50ad9c6")
     assert hrp2().certificate_hash().startswith("d9243e80815e")
-    assert talos_robust().certificate_hash().startswith("f7fd0ac5a3e9")
+    earlier = DisturbanceBox(
+        x=(0.004, 0.06, 0.0),
+        y=(0.002, 0.026, 0.0),
+        switch=DisturbanceBox(x=(0.012, 0.04, 0.0), y=(0.005, 0.018, 0.0)),
+    )
+    assert robust(talos(), "talos_robust", earlier).certificate_hash().startswith("f7fd0ac5a3e9")
     assert talos_hexagonal().certificate_hash().startswith("2f28b73e32e6")
     elsewhere = dataclasses.replace(talos(), robot=dataclasses.replace(talos().robot, model="g1"))
     assert elsewhere.certificate_hash() == talos().certificate_hash()
@@ -61,7 +68,12 @@ def test_the_configuration_schema_is_that_of_the_dataclasses() -> None:
     assert list(keys) == ["robot", "mpc", "disturbance"]
     assert list(keys["robot"]) == [f.name for f in dataclasses.fields(RobotGeometry)]
     assert keys["robot"]["sole"] == {"A": None, "b": None}
-    assert keys["disturbance"] == {"x": None, "y": None, "switch": {"x": None, "y": None}}
+    assert keys["disturbance"] == {
+        "x": None,
+        "y": None,
+        "switch": {"x": None, "y": None, "design": None},
+        "design": None,
+    }
     assert set(keys["mpc"]["weights"]) == {"velocity", "cop", "jerk", "footstep"}
 
 

@@ -66,9 +66,12 @@ def test_margins_start_at_zero_and_sample_1_pays_the_error_itself():
         assert table.shape == (config.mpc.horizon + 1, 2)
         np.testing.assert_array_equal(table[0], 0.0)
     # sample 1: the error itself, h_D(R w) = |c| h_c + |c''| h_a / omega^2 on the CoP row, for the
-    # designed box DESIGN_FACTOR * D
+    # designed box (each axis times its design factor)
     omega = config.robot.omega
-    h = DESIGN_FACTOR * TALOS_DISTURBANCE.vector
+    h = TALOS_DISTURBANCE.designed().vector
+    np.testing.assert_allclose(
+        h, np.r_[1.01 * TALOS_DISTURBANCE.vector[:3], 1.232 * TALOS_DISTURBANCE.vector[3:]]
+    )
     expected = [abs(cop_row(omega)[0]) @ h[:3], abs(cop_row(omega)[0]) @ h[3:]]
     np.testing.assert_allclose(margins.cop[1], expected)
 
@@ -108,7 +111,7 @@ def test_the_margins_shift_by_the_support_of_the_next_transitions_box(walking):
         following = next_phase(phase, mpc, walking)
         switch = is_switch(phase, following)
         assert switch_samples(phase, mpc)[0] is switch
-        box = config.disturbance.at_transition(switch).scaled(DESIGN_FACTOR)
+        box = config.disturbance.designed().at_transition(switch)
         now, later = stage_margins(config, phase), stage_margins(config, following)
         for group, row in (("cop", cop_row(omega)[0]), ("com", np.array([1.0, 0.0, 0.0]))):
             h = _lag_supports(config, box, row)
@@ -192,7 +195,11 @@ def test_the_disturbance_table_round_trips_and_bad_values_name_their_field():
 def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_field():
     config = preset("talos_robust")
     data = tomllib.loads(to_toml(config))
-    assert data["disturbance"]["switch"] == {"x": [0.012, 0.04, 0.0], "y": [0.005, 0.018, 0.0]}
+    assert data["disturbance"]["switch"] == {
+        "x": [0.0035, 0.022, 0.0],
+        "y": [0.005, 0.019, 0.0],
+        "design": [1.01, 1.232],
+    }
     del data["disturbance"]["switch"]
     single = config_from_dict(data).disturbance
     assert single.switch is None and single.at_transition(True) == single.at_transition(False)
@@ -219,7 +226,7 @@ def test_the_robust_check_of_a_switch_uses_the_switch_box():
     assert boxes[switch.label()] == config.disturbance.at_transition(True)
     assert boxes[ordinary.label()] == config.disturbance.at_transition(False)
     corners = next(t for t in cert.transitions if t.phase == switch).robust.blocks[0].corners
-    assert np.max(np.abs(corners[:, 0])) == pytest.approx(0.012)
+    assert np.max(np.abs(corners[:, 0])) == pytest.approx(0.0035)
     assert DisturbanceBox.parse("c=0.001").scaled(2.0).switch is None
     assert config.disturbance.scaled(2.0).switch == config.disturbance.switch.scaled(2.0)
 
@@ -230,7 +237,7 @@ def test_the_walk_counts_the_samples_whose_error_left_the_box_of_their_transitio
     outside = inside.copy()
     outside[4] = 0.03  # y velocity error of 3 cm/s > 26 mm/s (and > the switch box's 18 mm/s)
     landing = inside.copy()
-    landing[0] = 0.008  # x position error of 8 mm: outside D (4 mm), inside the switch box (12 mm)
+    landing[0] = 0.003  # x position error of 3 mm: outside D (2.5 mm), inside the switch box (3.5 mm)
     for w in (inside, -inside, outside, None):
         metrics.record_one_step_error(w, standing=False)
     metrics.record_one_step_error(landing, standing=False, switch=True)

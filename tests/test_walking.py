@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from humanoid_srf.cli import main
-from humanoid_srf.params import ConfigError, Polygon, WalkingConfig, save_config, talos
+from humanoid_srf.params import ConfigError, Polygon, WalkingConfig, preset, save_config, talos
 from humanoid_srf.recording import FrameRecord, PlanRecord
 from humanoid_srf.recording.readback import read_recording, verify_recording
 from humanoid_srf.walking.gate import (
@@ -289,7 +289,9 @@ def test_walk_cli_draws_the_one_step_errors_against_the_box(tmp_path: Path) -> N
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     summary = json.loads(summary_path.read_text())
     assert len(summary["disturbance_max_by_sample"]) == 8
-    assert summary["disturbance_box"]["switch"]["x"][0] == 0.012
+    box = preset("talos_robust").disturbance
+    assert box.switch is not None and box.switch.x[0] != box.x[0]
+    assert summary["disturbance_box"]["switch"]["x"][0] == box.switch.x[0]  # the switch box's, reported
 
 
 @pytest.mark.parametrize("lateral", [0.15, -0.15, -1.0])
@@ -384,8 +386,6 @@ def test_the_robust_walk_stays_inside_its_certified_disturbance_box() -> None:
     """The robust walk: ``talos_robust`` walks 20 s at 0.3 m/s behind a gate that certified
     nominal and robust SRF for its box D, every measured one-step error lies in the box of its
     transition (the switch box right after a foot switch), and no measured state needed the projector."""
-    from humanoid_srf.params import preset
-
     config = preset("talos_robust")
     summary, verdict = certified_walk(config, WalkSettings(duration=20.0))
     assert verdict.holds and summary.certificate_holds

@@ -77,18 +77,21 @@ def talos() -> WalkingConfig:
 
 #: The disturbance box of :func:`talos_robust` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
 #: its own for the transitions at a foot switch (whose error holds the landing error of the new
-#: foot).  Sized from the one-step errors of 20 s walks at 0.3 m/s and at 0.45 m/s (saturated to
-#: 0.394), per transition kind (``humanoid-srf walk --preset talos_robust --duration 20 [--speed
-#: 0.45] --summary s.json``: ``switch_disturbance_max`` and ``disturbance_max``).  Largest |w| after a
-#: switch: x 8.2 / 10.9 mm, 25 / 32 mm/s; y 2.3 / 4.6 mm, 17 / 14 mm/s; at the other samples: x 2.8 /
-#: 3.5 mm, 44 / 58 mm/s; y 1.8 / 1.6 mm, 24 / 19 mm/s (c'' 0: the loop plans from the plan's own
-#: acceleration).  Each half-width is above both, as far as the tightened MPC still certifies robust
-#: SRF; the lateral axis binds (with y's velocity at 27 mm/s, or the switch box's y position at 5.5
-#: mm, the certified radius drops below 1).  ``docs/robust.md``, Sizing D.
+#: foot).  Sized from the one-step errors of 20 s walks (``humanoid-srf walk --preset talos_robust
+#: --duration 20 --summary s.json``: ``switch_disturbance_max``, ``disturbance_max``) at 0.3 m/s,
+#: 0.45 m/s (saturated), (0.3, 0.1) m/s and 0.15 m/s sideways, with the stabilizer's angular-momentum
+#: shift and the landing step's pin: largest |w| after a switch x 2.9 mm, 18.4 mm/s, y 5.5 mm,
+#: 28.4 mm/s; at the other samples x 2.2 mm, 23.8 mm/s, y 2.8 mm, 28.7 mm/s (c'' 0: the loop plans
+#: from the plan's own acceleration).  x is above all of them; y is as large as the tightened MPC
+#: certifies (with y's velocity at 27 mm/s, or the switch box's y position at 5.5 mm, the radius
+#: drops below 1), so the lateral velocity of the sideways walks and the diagonal landing leave it.
+#: The tightening is designed for 1.232 y (``design``): the robust proof of a turned step entering the
+#: horizon needs that slack (1.01 y certifies turning for 0.796 D only).  ``docs/robust.md``, Sizing D.
 TALOS_DISTURBANCE = DisturbanceBox(
-    x=(0.004, 0.06, 0.0),
+    x=(0.0025, 0.027, 0.0),
     y=(0.002, 0.026, 0.0),
-    switch=DisturbanceBox(x=(0.012, 0.04, 0.0), y=(0.005, 0.018, 0.0)),
+    switch=DisturbanceBox(x=(0.0035, 0.022, 0.0), y=(0.005, 0.019, 0.0), design=(1.01, 1.232)),
+    design=(1.01, 1.232),
 )
 
 

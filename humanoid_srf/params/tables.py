@@ -20,7 +20,7 @@ import typing
 from pathlib import Path
 from typing import Any, TypeGuard
 
-from humanoid_srf.disturbance import DisturbanceBox, half_widths
+from humanoid_srf.disturbance import DESIGN_FACTOR, DisturbanceBox, half_widths
 from humanoid_srf.input_io import InputFileError, decode_text, read_bytes
 from humanoid_srf.params.types import MAX_CONFIG_BYTES, ConfigError, Polygon
 
@@ -30,7 +30,11 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 #: Sub-tables a table may leave out (their absence has a documented meaning).
-OPTIONAL_SUBTABLES = {"disturbance.switch": "the box of [disturbance] at every transition"}
+OPTIONAL_SUBTABLES = {
+    "disturbance.switch": "the box of [disturbance] at every transition",
+    "disturbance.design": "1.01 on each axis",
+    "disturbance.switch.design": "1.01 on each axis",
+}
 
 
 # ------------------------------------------------------------------------------------------ the schema
@@ -177,7 +181,17 @@ def _disturbance(data: dict[str, Any], path: str = "disturbance") -> Disturbance
         if not all(math.isfinite(v) and v >= 0.0 for v in numbers):
             raise ConfigError(field_name, f"half-widths must be finite numbers >= 0, got {list(numbers)}")
         widths.append(half_widths(numbers))
-    return DisturbanceBox(widths[0], widths[1], switch)
+    design = (DESIGN_FACTOR, DESIGN_FACTOR)
+    if "design" in data:
+        factors = data["design"]
+        where = f"{path}.design"
+        if not isinstance(factors, list | tuple) or len(factors) != 2:
+            raise ConfigError(where, f"must be a list of 2 factors [x, y], got {factors!r:.60}")
+        fx, fy = (_float(v, where, "a number") for v in factors)
+        if not all(math.isfinite(f) and f >= 1.0 for f in (fx, fy)):
+            raise ConfigError(where, f"factors must be finite numbers >= 1, got {[fx, fy]}")
+        design = (fx, fy)
+    return DisturbanceBox(widths[0], widths[1], switch, design)
 
 
 #: How a value of each leaf type is read (the value, its dotted path).

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from humanoid_srf.disturbance import DisturbanceBox
+from humanoid_srf.disturbance import DESIGN_FACTOR, DisturbanceBox
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.tolerances import GEOMETRY_TOL, RATIO_TOL, ROUNDING_TOL
 
@@ -499,9 +499,13 @@ def _positive(name: str, value: Any) -> None:
 def _to_plain(obj: Any) -> Any:
     if isinstance(obj, Polygon):
         return {"A": [list(r) for r in obj.A], "b": list(obj.b)}
-    if isinstance(obj, DisturbanceBox):  # the switch box only when there is one
-        plain = {"x": list(obj.x), "y": list(obj.y)}
-        return plain if obj.switch is None else {**plain, "switch": _to_plain(obj.switch)}
+    if isinstance(obj, DisturbanceBox):  # the switch box and the design only when not the defaults
+        plain: dict[str, Any] = {"x": list(obj.x), "y": list(obj.y)}
+        if obj.switch is not None:
+            plain["switch"] = _to_plain(obj.switch)
+        if obj.design != (DESIGN_FACTOR, DESIGN_FACTOR):
+            plain["design"] = list(obj.design)
+        return plain
     if dataclasses.is_dataclass(obj):
         return {f.name: _to_plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
     if isinstance(obj, tuple):
