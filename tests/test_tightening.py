@@ -192,6 +192,24 @@ def test_the_disturbance_table_round_trips_and_bad_values_name_their_field():
         config_from_dict(data)
 
 
+def test_the_design_factor_round_trips_defaults_to_1_01_and_its_bad_values_name_their_field():
+    """``[disturbance] design``: a factor per axis on the box the tightening is designed for; absent,
+    1.01 each (and not hashed, so a box without it keeps its certificate); below 1 refused."""
+    config = preset("talos_robust")
+    data = tomllib.loads(to_toml(config))
+    assert data["disturbance"]["design"] == [1.01, 1.232]
+    assert config_from_dict(data) == config
+    del data["disturbance"]["design"], data["disturbance"]["switch"]["design"]
+    plain = config_from_dict(data)
+    assert plain.disturbance.design == (DESIGN_FACTOR, DESIGN_FACTOR)
+    assert plain.certificate_hash() != config.certificate_hash()
+    assert "design" not in plain.to_dict()["disturbance"]
+    for bad, reason in (([0.9, 1.2], ">= 1"), ([1.1], "2 factors"), ("x", "2 factors")):
+        data["disturbance"]["design"] = bad
+        with pytest.raises(ConfigError, match=rf"disturbance\.design.*{reason}"):
+            config_from_dict(data)
+
+
 def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_field():
     config = preset("talos_robust")
     data = tomllib.loads(to_toml(config))
