@@ -136,10 +136,10 @@ class DisturbanceBox:
         return DisturbanceBox(x, y, switch, self.design)  # type: ignore[arg-type]
 
     @property
-    def has_default_design(self) -> bool:
-        """Both axes (and the switch box's) at :data:`DESIGN_FACTOR`."""
-        default = self.design == (DESIGN_FACTOR, DESIGN_FACTOR)
-        return default and (self.switch is None or self.switch.has_default_design)
+    def default_design(self) -> bool:
+        """This box's :attr:`design` is :data:`DESIGN_FACTOR` on both axes (then it is neither written
+        nor hashed)."""
+        return self.design == (DESIGN_FACTOR, DESIGN_FACTOR)
 
     def designed(self) -> DisturbanceBox:
         """The box the tightening is designed for: each axis scaled by its :attr:`design` factor (the
@@ -172,7 +172,7 @@ class DisturbanceBox:
         }
         if self.switch is not None:
             out["switch"] = self.switch.to_json_dict()
-        if self.design != (DESIGN_FACTOR, DESIGN_FACTOR):
+        if not self.default_design:
             out["design"] = list(self.design)
         return out
 
@@ -183,7 +183,7 @@ class DisturbanceBox:
             f"{axis}: " + " ".join(f"{n}={h:g}" for n, h in zip(COORDINATES, w, strict=True))
             for axis, w in zip(AXES, (self.x, self.y), strict=True)
         )
-        if self.design != (DESIGN_FACTOR, DESIGN_FACTOR):
+        if not self.default_design:
             text += f" (tightened for {self.design[0]:g} x, {self.design[1]:g} y)"
         return text if self.switch is None else f"{text}; at a switch {self.switch.label()}"
 

@@ -61,6 +61,7 @@ from humanoid_srf.disturbance import DisturbanceBox, half_widths
 from humanoid_srf.lipm import axis_dynamics, cop_row
 from humanoid_srf.params import MPCParameters, WalkingConfig
 from humanoid_srf.schedule import Phase
+from humanoid_srf.yaw import rotation
 
 __all__ = [
     "DESIGN_FACTOR",
@@ -167,12 +168,21 @@ class StageMargins:
     ``cop[k, a]`` and ``com[k, a]`` [m] (the margin of a row with normal ``n`` is
     ``|n_x| mu[k, 0] + |n_y| mu[k, 1]`` when every error is measured in the frame of the rows), and
     the part of each transition: ``cop_parts[i - 1, k, a]`` (``com_parts``), the term
-    ``h_(D_i)(a' R L_(k-i))`` of transition ``i = 1..N`` (zero for ``k < i``)."""
+    ``h_(D_i)(a' R L_(k-i))`` of transition ``i = 1..N`` (zero for ``k < i``), whose sum over the
+    transitions ``mu`` is."""
 
-    cop: np.ndarray
-    com: np.ndarray
     cop_parts: np.ndarray
     com_parts: np.ndarray
+
+    @functools.cached_property
+    def cop(self) -> np.ndarray:
+        """``mu`` of the CoP rows (10): ``cop_parts`` summed over the transitions."""
+        return self.cop_parts.sum(axis=0)
+
+    @functools.cached_property
+    def com(self) -> np.ndarray:
+        """``mu`` of the CoM rows (11): ``com_parts`` summed over the transitions."""
+        return self.com_parts.sum(axis=0)
 
     def tables(self, group: str | ConstraintGroup) -> tuple[np.ndarray, np.ndarray]:
         """``(mu, parts)`` of ``group``: ``(cop, cop_parts)`` or ``(com, com_parts)`` by its
@@ -202,15 +212,8 @@ class StageMargins:
         if frames is None or not np.any(frames):
             return np.abs(normals) @ mu[k]
         parts = all_parts[:k, k]  # (k, 2)
-        cos, sin = np.cos(frames), np.sin(frames)
-        # R(-theta_i) n for every transition i (rows) and normal r: (k, r, 2)
-        turned = np.stack(
-            [
-                cos[:, None] * normals[:, 0] + sin[:, None] * normals[:, 1],
-                -sin[:, None] * normals[:, 0] + cos[:, None] * normals[:, 1],
-            ],
-            axis=-1,
-        )
+        # R(-theta_i) n for every transition i and normal r: (k, r, 2)
+        turned = np.stack([normals @ rotation(-theta).T for theta in frames])
         return np.einsum("irc,ic->r", np.abs(turned), parts)
 
 
@@ -256,7 +259,7 @@ def _margins(
     n = min(RESPONSE_SAMPLES, horizon)
     response = disturbance_response(sampling_time, omega, n)  # (3, n+1, 3)
     boxes = transition_boxes(box)
-    tables, parts = [], []
+    parts = []
     for row in (cop_row(omega)[0], np.array([1.0, 0.0, 0.0])):
         lag_gain = np.abs(response @ row).T  # (n+1, coordinate): |a' R L_j e_i| per lag j
         per_lag = {kind: _lag_support(lag_gain, b, horizon) for kind, b in boxes.items()}
@@ -264,9 +267,8 @@ def _margins(
         for i in range(1, horizon + 1):  # transition i's term of mu_k: h_(D_i)(a' R L_(k-i)), k >= i
             part[i - 1, i:] = per_lag[switches[i - 1]][: horizon + 1 - i]
         part.setflags(write=False)
-        tables.append(part.sum(axis=0))
         parts.append(part)
-    return StageMargins(cop=tables[0], com=tables[1], cop_parts=parts[0], com_parts=parts[1])
+    return StageMargins(cop_parts=parts[0], com_parts=parts[1])
 
 
 def _lag_support(lag_gain: np.ndarray, box: DisturbanceBox, horizon: int) -> np.ndarray:

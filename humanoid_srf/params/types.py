@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from humanoid_srf.disturbance import DESIGN_FACTOR, DisturbanceBox
+from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.errors import HumanoidSRFError
 from humanoid_srf.tolerances import GEOMETRY_TOL, RATIO_TOL, ROUNDING_TOL
 
@@ -503,7 +503,7 @@ def _to_plain(obj: Any) -> Any:
         plain: dict[str, Any] = {"x": list(obj.x), "y": list(obj.y)}
         if obj.switch is not None:
             plain["switch"] = _to_plain(obj.switch)
-        if obj.design != (DESIGN_FACTOR, DESIGN_FACTOR):
+        if not obj.default_design:
             plain["design"] = list(obj.design)
         return plain
     if dataclasses.is_dataclass(obj):
