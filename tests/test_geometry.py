@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from humanoid_srf.walking.geometry import (
+    clamp_to_polygon,
     convex_hull,
     outside_distance,
     outside_distances,
@@ -167,15 +168,37 @@ def test_outside_distance_is_the_per_edge_formula_to_the_last_bit():
             assert outside_distance(point, hull) == _reference_outside_distance(point, hull)
 
 
-def test_the_clamps_mean_and_edge_lengths_are_numpys_to_the_last_bit():
-    """clamp_to_polygon spells out polygon.mean(axis=0) and np.linalg.norm(edges, axis=1) (their
-    wrappers cost more than the clamp's arithmetic): the same reductions, the same numbers."""
+def _reference_clamp(point: np.ndarray, polygon: np.ndarray, margin: float) -> np.ndarray:
+    """clamp_to_polygon as array expressions: the mean, the unit outward normals, the offsets and the
+    alternating projections on the most violated edge."""
+    point = np.array(point, dtype=float)
+    edges = np.roll(polygon, -1, axis=0) - polygon
+    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / np.linalg.norm(edges, axis=1, keepdims=True)
+    offsets = np.einsum("ij,ij->i", normals, polygon) - margin
+    if margin == 0.0 and (normals @ point - offsets).max() <= 0.0:
+        return point
+    centre = polygon.mean(axis=0)
+    if (normals @ centre > offsets).any():
+        return centre
+    for _ in range(20):
+        excess = normals @ point - offsets
+        worst = int(excess.argmax())
+        if excess[worst] <= 1e-12:
+            break
+        point -= excess[worst] * normals[worst]
+    return point
+
+
+def test_the_clamp_is_its_array_expressions_to_the_last_bits():
+    """clamp_to_polygon, on Python floats, gives the array expressions' point (products summed in
+    another order by BLAS: within 2 ulp of the coordinates), inside, outside, and too small."""
     rng = np.random.default_rng(2)
-    for a, _ in _random_polygons(rng, 200):
-        edges = np.roll(a, -1, axis=0) - a
-        np.testing.assert_array_equal(np.add.reduce(a, axis=0) / len(a), a.mean(axis=0))
-        lengths = np.sqrt(np.add.reduce(edges * edges, axis=1, keepdims=True))
-        np.testing.assert_array_equal(lengths, np.linalg.norm(edges, axis=1, keepdims=True))
+    for i, (a, _) in enumerate(_random_polygons(rng, 300)):
+        margin = (0.0, 0.005, 0.02, 0.5)[i % 4]
+        centre = a.mean(axis=0)
+        for point in (centre, centre + rng.normal(scale=0.3, size=2)):
+            expected = _reference_clamp(point, a, margin)
+            np.testing.assert_allclose(clamp_to_polygon(point, a, margin), expected, rtol=0, atol=5e-16)
 
 
 def test_sole_axes_are_the_rotation_rows_and_keep_the_sign_of_zero():

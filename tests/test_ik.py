@@ -5,10 +5,11 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pinocchio as pin
+import proxsuite
 import pytest
 
 from humanoid_srf.params import builtin_spec
-from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
+from humanoid_srf.robot.ik import KKT_STATUS, IKTargets, WholeBodyIK, equality_constrained_minimum
 from humanoid_srf.robot.mjcf import FLOOR_GEOM, load_mujoco_model
 from humanoid_srf.robot.model import JointMap, RobotModel, load_robot_model
 from humanoid_srf.robot.swing import pose_from_xy_yaw, swing_foot_trajectory
@@ -293,3 +294,57 @@ def test_orientation_task_jacobian(robot: RobotModel, offset: float) -> None:
     np.testing.assert_allclose(exact, -derivative, atol=1e-7)
     error = np.linalg.norm(pin.log3(rotation.T @ target))
     assert np.abs(J + derivative).max() <= max(error * np.abs(J).max(), 1e-7)
+
+
+def _random_equality_qp(rng: np.random.Generator, n: int = 12, m: int = 4) -> tuple[np.ndarray, ...]:
+    J = rng.normal(size=(2 * n, n))
+    return J.T @ J + 1e-3 * np.eye(n), rng.normal(size=n), rng.normal(size=(m, n)), rng.normal(size=m)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_kkt_minimum_meets_the_equalities_and_the_optimality_conditions(seed: int) -> None:
+    """``equality_constrained_minimum`` is the minimiser: ``A v = b`` and ``H v + g`` in the row
+    space of ``A`` (a multiplier exists), to rounding; and it is proxsuite's solution without bounds."""
+    H, g, A, b = _random_equality_qp(np.random.default_rng(seed))
+    v = equality_constrained_minimum(H, g, A, b)
+    assert v is not None
+    np.testing.assert_allclose(A @ v, b, atol=1e-9)
+    gradient = H @ v + g
+    multiplier = np.linalg.lstsq(A.T, -gradient, rcond=None)[0]
+    np.testing.assert_allclose(gradient + A.T @ multiplier, 0.0, atol=1e-8)
+    qp = proxsuite.proxqp.dense.QP(H.shape[0], A.shape[0], 0)
+    qp.settings.eps_abs = 1e-12
+    qp.init(H, g, A, b, None, None, None)
+    qp.solve()
+    np.testing.assert_allclose(v, qp.results.x, atol=1e-7)
+
+
+def test_the_kkt_minimum_of_dependent_equalities() -> None:
+    """A repeated equality row makes the KKT system singular: consistent, the minimiser is the one of
+    the rows without the repeat; inconsistent (the repeat asks for another value), there is none, and
+    the IK falls back to proxsuite (which finds the closest feasible point)."""
+    H, g, A, b = _random_equality_qp(np.random.default_rng(3))
+    once = equality_constrained_minimum(H, g, A, b)
+    twice = equality_constrained_minimum(H, g, np.vstack([A, A[:1]]), np.concatenate([b, b[:1]]))
+    assert once is not None and twice is not None
+    np.testing.assert_allclose(twice, once, atol=1e-9)
+    assert equality_constrained_minimum(H, g, np.vstack([A, A[:1]]), np.concatenate([b, b[:1] + 0.1])) is None
+
+
+def test_the_ik_takes_the_kkt_minimum_only_inside_the_bounds(robot: RobotModel) -> None:
+    """Standing, no bound is active: the step is the KKT solution (0 iterations).  With a joint's
+    velocity limit cut to almost nothing, the KKT minimum leaves the box and proxsuite solves it, within
+    the bound."""
+    q = robot.q_ref.copy()
+    left, right = robot.frame_pose(q, robot.left_sole_id), robot.frame_pose(q, robot.right_sole_id)
+    targets = IKTargets(robot.com(q) + np.array([0.02, 0.03, -0.02]), left, right)
+    free = WholeBodyIK(robot, IK_DT)
+    _, v_free, info = free.solve(q, targets)
+    assert info.status == KKT_STATUS and info.qp_iterations == 0
+    moving = int(np.argmax(np.abs(v_free[6:])))
+    bounded = WholeBodyIK(robot, IK_DT)
+    bounded._neg_vmax[moving] = -0.1 * abs(v_free[6 + moving])
+    bounded._vmax[moving] = 0.1 * abs(v_free[6 + moving])
+    _, v, info = bounded.solve(q, targets)
+    assert info.status != KKT_STATUS
+    assert abs(v[6 + moving]) <= 0.1 * abs(v_free[6 + moving]) + 1e-9

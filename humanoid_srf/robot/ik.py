@@ -4,8 +4,12 @@
     s.t.    J_stance v = e_stance                      (stance sole(s) fixed, 6 rows each)
             q_lo <= q + v dt <= q_hi,  |v| <= v_max    (actuated joints, as box bounds)
 
-solved with proxsuite dense, warm started from the previous solution. The configuration is then
-integrated on the manifold: ``q_next = integrate(q, v dt)``.
+solved in two ways.  Walking, the bounds are almost never active (a 6 s walk at 0.3 m/s touches one
+in about 0.5 % of its steps): the minimum of the cost under the equalities alone comes from one linear
+solve of its KKT system (:func:`equality_constrained_minimum`), and when it keeps every bound it is the
+QP's solution, exactly (to rounding, where an iterative solver stops at its tolerance).  Otherwise
+the QP is solved with proxsuite dense, warm started from its previous solution.  The configuration is
+then integrated on the manifold: ``q_next = integrate(q, v dt)``.
 """
 
 from __future__ import annotations
@@ -19,12 +23,50 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 import proxsuite
+from scipy.linalg import lapack
 
 from humanoid_srf.params.gains import IKWeights
 from humanoid_srf.robot.model import RobotModel
 from humanoid_srf.robot.tasks import ComTask, FramePoseTask, Kinematics, OrientationTask, PostureTask, Task
 
 _BIG = 1e10
+#: :attr:`IKInfo.status` of a step solved by :func:`equality_constrained_minimum` (no bound active).
+KKT_STATUS = "solved by the KKT system (no bound active)"
+#: Largest residual of the KKT system, relative to its right-hand side, at which its LU solution is
+#: taken (:func:`equality_constrained_minimum`): a well-posed IK step meets it to ~1e-15, inconsistent
+#: equalities miss it by their inconsistency.
+KKT_RESIDUAL_TOL = 1e-9
+
+
+def equality_constrained_minimum(
+    H: np.ndarray, g: np.ndarray, A: np.ndarray, b: np.ndarray, buffers: dict[int, np.ndarray] | None = None
+) -> np.ndarray | None:
+    """``argmin_v 1/2 v^T H v + g^T v`` subject to ``A v = b`` (``H`` positive definite, ``A`` of full
+    row rank), from its KKT system ``[[H, A^T], [A, 0]] [v; lambda] = [-g; b]`` (LAPACK ``dgesv``: LU with
+    partial pivoting, called directly since its wrappers cost more than the solve).  The solution is
+    kept only when it meets the KKT system to :data:`KKT_RESIDUAL_TOL` (relative), so that it is the
+    minimiser whatever the conditioning: None for inconsistent equalities, a singular system or a
+    solution that is not finite.
+    ``buffers``: KKT matrices kept per size between calls (every entry is rewritten)."""
+    n, m = H.shape[0], A.shape[0]
+    size = n + m
+    K = None if buffers is None else buffers.get(size)
+    if K is None:
+        K = np.zeros((size, size))
+        if buffers is not None:
+            buffers[size] = K
+    K[:n, :n] = H
+    K[:n, n:] = A.T
+    K[n:, :n] = A
+    K[n:, n:] = 0.0
+    rhs = np.concatenate((-g, b))
+    _, _, solution, info = lapack.dgesv(K, rhs)
+    if info != 0 or not np.isfinite(solution).all():  # info > 0: a zero pivot
+        return None
+    residual = K @ solution - rhs
+    if np.abs(residual).max() > KKT_RESIDUAL_TOL * (1.0 + np.abs(rhs).max()):
+        return None
+    return solution[:n]
 
 
 @dataclass
@@ -116,6 +158,7 @@ class WholeBodyIK:
     _l_box: np.ndarray = field(init=False, repr=False)
     _u_box: np.ndarray = field(init=False, repr=False)
     _cost_rows: dict[int, tuple[np.ndarray, np.ndarray]] = field(init=False, repr=False, default_factory=dict)
+    _kkt: dict[int, np.ndarray] = field(init=False, repr=False, default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.weights is None:
@@ -169,18 +212,28 @@ class WholeBodyIK:
         kin = Kinematics(self.robot.model, self._data, q, self.dt)
         H, g, A, b = self._assemble(kin, tasks)
         l_box, u_box = self._velocity_box(q)
-        qp = self._solve_qp(A.shape[0], H, g, A, b, l_box, u_box)
-        v = np.array(qp.results.x)
+        v, iterations, status = self._solve(H, g, A, b, l_box, u_box)
         # Box bounds hold to solver tolerance; clip so that q_next is always within the joint limits.
         v[6:].clip(l_box[6:], u_box[6:], out=v[6:])
         q_next = pin.integrate(self.robot.model, q, v * self.dt)
         info = IKInfo(
             solve_time=time.perf_counter() - t0,
-            qp_iterations=int(qp.results.info.iter),
-            status=str(qp.results.info.status),
+            qp_iterations=iterations,
+            status=status,
             residuals=functools.partial(self._residuals, q_next, tasks),
         )
         return q_next, v, info
+
+    def _solve(
+        self, H: np.ndarray, g: np.ndarray, A: np.ndarray, b: np.ndarray, l_box: np.ndarray, u_box: np.ndarray
+    ) -> tuple[np.ndarray, int, str]:
+        """``(v, iterations, status)`` of the QP: the minimum under the equalities alone when it keeps
+        every bound (0 iterations, status :data:`KKT_STATUS`), else proxsuite's (module docstring)."""
+        v = equality_constrained_minimum(H, g, A, b, self._kkt)
+        if v is not None and bool((v >= l_box).all() and (v <= u_box).all()):
+            return v, 0, KKT_STATUS
+        qp = self._solve_qp(A.shape[0], H, g, A, b, l_box, u_box)
+        return np.array(qp.results.x), int(qp.results.info.iter), str(qp.results.info.status)
 
     def _assemble(
         self, kin: Kinematics, tasks: list[Task]
@@ -209,9 +262,9 @@ class WholeBodyIK:
             np.multiply(s, e, out=ec[start:stop])
             start = stop
         H = Jc.T @ Jc
-        H.flat[:: nv + 1] += self.task_weights.damping
+        H.ravel()[:: nv + 1] += self.task_weights.damping  # the diagonal, through a view
         g = -(Jc.T @ ec)
-        A = np.vstack(eq_J) if eq_J else np.zeros((0, nv))
+        A = np.concatenate(eq_J) if eq_J else np.zeros((0, nv))
         b = np.concatenate(eq_e) if eq_e else np.zeros(0)
         return H, g, A, b
 

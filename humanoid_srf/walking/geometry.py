@@ -167,22 +167,37 @@ def outside_distance(point: np.ndarray, polygon: np.ndarray) -> float:
 def clamp_to_polygon(point: np.ndarray, polygon: np.ndarray, margin: float) -> np.ndarray:
     """``point`` moved into the convex polygon (counter-clockwise (k, 2)) shrunk by ``margin``: the
     closest point of that region when outside (by alternating projections on the violated edges),
-    ``point`` itself when inside.  A polygon too small for the margin shrinks to its centroid."""
-    point = np.array(point, dtype=float)
-    centre = np.add.reduce(polygon, axis=0) / len(polygon)  # what polygon.mean(axis=0) computes
-    if margin == 0.0 and outside_distance(point, polygon) == 0.0:
-        return point
-    edges = _next_vertices(polygon) - polygon
-    # The unit normals as np.linalg.norm(edges, axis=1) would scale them, without its overhead.
-    lengths = np.sqrt(np.add.reduce(edges * edges, axis=1, keepdims=True))
-    normals = _outward(edges) / lengths
-    offsets = np.einsum("ij,ij->i", normals, polygon) - margin
-    if (normals @ centre > offsets).any():
-        return centre
+    ``point`` itself when inside.  A polygon too small for the margin shrinks to its centroid.
+
+    On Python floats (the stabilizer clamps twice per control tick, into polygons of 4 to 8 vertices,
+    where numpy's per-call cost is most of the time): the centroid summed vertex by vertex, each edge's
+    unit outward normal ``(e_y, -e_x) / |e|`` and offset ``n . a - margin``, the violations ``n . p -
+    offset`` written out (the same numbers as the array expressions, to the last bit or the last one;
+    ``tests/test_geometry.py``)."""
+    vertices = np.asarray(polygon, dtype=float).tolist()
+    px, py = (float(v) for v in np.asarray(point, dtype=float)[:2])
+    count = len(vertices)
+    cx, cy = vertices[0]
+    for x, y in vertices[1:]:
+        cx, cy = cx + x, cy + y
+    cx, cy = cx / count, cy / count
+    edges = []  # (n_x, n_y, offset) of each edge
+    for (x, y), (x_next, y_next) in zip(vertices, vertices[1:] + vertices[:1], strict=True):
+        ex, ey = x_next - x, y_next - y
+        length = math.sqrt(ex * ex + ey * ey)
+        nx, ny = ey / length, -ex / length
+        edges.append((nx, ny, nx * x + ny * y - margin))
+    if margin == 0.0 and all(nx * px + ny * py - offset <= 0.0 for nx, ny, offset in edges):
+        return np.array([px, py])
+    if any(nx * cx + ny * cy > offset for nx, ny, offset in edges):
+        return np.array([cx, cy])
     for _ in range(20):
-        excess = normals @ point - offsets
-        worst = int(excess.argmax())
-        if excess[worst] <= 1e-12:
+        excess, worst = -math.inf, edges[0]  # the most violated edge, the first of equals
+        for edge in edges:
+            violation = edge[0] * px + edge[1] * py - edge[2]
+            if violation > excess:
+                excess, worst = violation, edge
+        if excess <= 1e-12:
             break
-        point -= excess[worst] * normals[worst]
-    return point
+        px, py = px - excess * worst[0], py - excess * worst[1]
+    return np.array([px, py])

@@ -68,6 +68,11 @@ class RobotPlant:
     pushed_body: int
     #: Why the simulation diverged ("" while it has not): the state is the last one before it.
     divergence: str = field(default="", init=False)
+    #: MuJoCo's counters of the :data:`DIVERGED` warnings: views of ``mj_data``, fetched once.
+    _divergence_warnings: tuple[mujoco.MjWarningStat, ...] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._divergence_warnings = tuple(self.mj_data.warning[int(w)] for w in DIVERGED)
 
     @classmethod
     def load(cls, spec: RobotSpec, control_period: float, errors: ModelErrors | None = None) -> RobotPlant:
@@ -118,7 +123,7 @@ class RobotPlant:
 
     def _diverged(self) -> bool:
         data = self.mj_data
-        warned = any(data.warning[int(w)].number for w in DIVERGED)
+        warned = any(warning.number for warning in self._divergence_warnings)
         return warned or not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all())
 
     def apply_wrench(self, wrench: np.ndarray) -> None:
