@@ -20,6 +20,7 @@ from humanoid_srf.params import (
     RobotGeometry,
     StabilizerGains,
     WalkingConfig,
+    YawParameters,
     builtin_spec,
     check_walkable,
     g1,
@@ -65,7 +66,8 @@ def test_the_certificate_hashes_of_the_presets_are_those_before_the_robot_spec()
 
 def test_the_configuration_schema_is_that_of_the_dataclasses() -> None:
     keys = schema(WalkingConfig)
-    assert list(keys) == ["robot", "mpc", "disturbance"]
+    assert list(keys) == ["robot", "mpc", "disturbance", "yaw"]
+    assert keys["yaw"] == {f.name: None for f in dataclasses.fields(YawParameters)}
     assert list(keys["robot"]) == [f.name for f in dataclasses.fields(RobotGeometry)]
     assert keys["robot"]["sole"] == {"A": None, "b": None}
     assert keys["disturbance"] == {

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import dataclasses
 import os
 import signal
 import sys
@@ -412,23 +413,32 @@ class InterruptSignals:
 signals = InterruptSignals()
 
 
-def parse_levels(spec: str, flag: str) -> YawParameters:
-    """Theta from ``spec``: ``default`` (the walk's default Theta) or comma-separated yaw increments
-    [rad per step]; a bad list is a :class:`ConfigError` naming ``flag`` (exit 2)."""
+#: What ``default`` means to a Theta option (:func:`parse_levels`), for its help.
+DEFAULT_THETA_HELP = (
+    "the configuration's Theta, [yaw] levels; 0,+-0.1,+-0.2,+-0.3 unless the configuration sets it"
+)
+
+
+def parse_levels(spec: str, flag: str, config: WalkingConfig) -> YawParameters:
+    """Theta from ``spec``: ``default`` (the configuration's, ``config.yaw``, with its limits) or
+    comma-separated yaw increments [rad per step], which replace the levels of ``config.yaw`` only (its
+    inward and outward limits and its dither are kept); a bad list is a :class:`ConfigError` naming
+    ``flag`` (exit 2)."""
     if spec.strip() == "default":
-        return YawParameters().validate()
+        return config.yaw
     try:
         levels = tuple(float(v) for v in spec.split(","))
     except ValueError:
         expected = "'default' or numbers like -0.2,0,0.2"
         raise ConfigError(flag, f"expected {expected}, got {spec!r}") from None
     try:
-        return YawParameters(levels=levels).validate()
+        return dataclasses.replace(config.yaw, levels=levels).validate()
     except ConfigError as error:
         raise ConfigError(flag, error.reason) from None
 
 
 __all__ = [
+    "DEFAULT_THETA_HELP",
     "EXIT_BAD_INPUT",
     "EXIT_BROKEN_PIPE",
     "EXIT_FAIL",

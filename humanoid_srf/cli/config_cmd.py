@@ -17,7 +17,7 @@ from humanoid_srf.cli.common import (
     overrides_from_arguments,
     write_output,
 )
-from humanoid_srf.params import LoadedConfig, to_toml
+from humanoid_srf.params import LoadedConfig, to_toml, written_tables
 
 if TYPE_CHECKING:
     from humanoid_srf.cli.common import Subparsers
@@ -47,7 +47,7 @@ def explain(loaded: LoadedConfig, changes: dict[str, Any], args: argparse.Namesp
     else:
         source, header = f"preset {loaded.base}", f"# preset {loaded.base}"
     rows = []
-    for path, value in _leaves(config.to_dict()):
+    for path, value in _leaves(written_tables(config, loaded.base)):
         field = path.removeprefix("mpc.")
         if path.startswith("mpc.") and field in changes:
             origin = override_flag(field)

@@ -80,10 +80,9 @@ def envelope_report(config: WalkingConfig, envelope: CommandEnvelope) -> str:
 
 
 def yaw_rate_lines(config: WalkingConfig) -> list[str]:
-    """The turning limits the walk applies (the yaw schedule's defaults, :mod:`humanoid_srf.yaw`)."""
-    from humanoid_srf.params import YawParameters
-
-    yaw = YawParameters()
+    """The turning limits the walk applies: the yaw schedule (:mod:`humanoid_srf.yaw`) of the
+    configuration's Theta and limits (``config.yaw``, its ``[yaw]`` table)."""
+    yaw = config.yaw
     t_s = config.mpc.step_duration
     levels = ", ".join(f"{v:+g}" for v in yaw.levels)
     return [

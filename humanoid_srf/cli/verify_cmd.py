@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from humanoid_srf.cli.common import (
+    DEFAULT_THETA_HELP,
     EXIT_FAIL,
     EXIT_OK,
     add_cache_arguments,
@@ -135,7 +136,7 @@ def verify_turning(config: WalkingConfig, args: argparse.Namespace) -> int:
     from humanoid_srf.feasibility.turning import certify_turning, turning_schedule
     from humanoid_srf.walking.gate import store_turning_certificate, turning_walk_certificate
 
-    yaw_parameters = parse_levels(args.turning, "--turning")
+    yaw_parameters = parse_levels(args.turning, "--turning", config)
     check_output(args.json, None, "--json", stdout=True)
     check_output_dir(args.export, "--export")
     cache_dir, say = cache_from_arguments(args), messages(args)
@@ -217,8 +218,9 @@ def register(subparsers: Subparsers) -> None:
         "--turning",
         metavar="LEVELS",
         help="certify turning instead: every transition (walking and stopping) the yaw schedule can produce "
-        "with Theta = LEVELS (comma-separated yaw increments per step [rad], or 'default' for the walk's "
-        "Theta); the verdict goes to the walk gate's certificate cache",
+        "with Theta = LEVELS (comma-separated yaw increments per step [rad], within the configuration's "
+        f"inward and outward limits, or 'default': {DEFAULT_THETA_HELP}); the verdict goes to the walk "
+        "gate's certificate cache",
     )
     add_cache_arguments(p, "--turning: ")
     add_engine_arguments(p)  # --turning only: its transitions run through the one executor

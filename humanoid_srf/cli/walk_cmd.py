@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from humanoid_srf.cli.common import (
+    DEFAULT_THETA_HELP,
     EXIT_FAIL,
     EXIT_INTERRUPTED,
     EXIT_OK,
@@ -170,7 +171,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
         speed=speed,
         lateral=args.lateral,
         yaw_rate=check_yaw_rate(args.yaw_rate, "--yaw-rate"),
-        yaw=parse_levels(args.yaw_levels, "--yaw-levels"),
+        yaw=parse_levels(args.yaw_levels, "--yaw-levels", config),
         commands=commands,
         stop_at=args.stop_at,
         pushes=tuple(args.push),
@@ -296,8 +297,9 @@ def register(subparsers: Subparsers) -> None:
         metavar="LEVELS",
         default="default",
         help="Theta, the yaw increments per step the yaw command is quantised to (comma-separated [rad], "
-        "sorted, with 0; default 'default': 0,+-0.1,+-0.2,+-0.3); its certificate of turning is read from "
-        "the cache, or computed there first (on --workers / --ray)",
+        "sorted, with 0, within the configuration's inward and outward limits; default: "
+        f"{DEFAULT_THETA_HELP}); its certificate of turning is read from the cache, or computed there "
+        "first (on --workers / --ray)",
     )
     p.add_argument(
         "--uncertified-turning",

@@ -18,6 +18,7 @@ from humanoid_srf.params.gains import ActuatorGains, FallLimits, IKWeights, Stab
 from humanoid_srf.params.presets import (
     PRESETS,
     TALOS_DISTURBANCE,
+    TALOS_ROBUST_YAW,
     g1,
     hrp2,
     preset,
@@ -43,6 +44,7 @@ from humanoid_srf.params.toml_io import (
     read_config_dict,
     save_config,
     to_toml,
+    written_tables,
 )
 from humanoid_srf.params.types import (
     CONSTRAINT_SAMPLES,
@@ -75,6 +77,7 @@ __all__ = [
     "MAX_SAMPLES_PER_STEP",
     "PRESETS",
     "TALOS_DISTURBANCE",
+    "TALOS_ROBUST_YAW",
     "TERMINAL_CONSTRAINTS",
     "YAW_INWARD_LIMIT",
     "YAW_LEVELS",
@@ -109,4 +112,5 @@ __all__ = [
     "talos_hexagonal",
     "talos_robust",
     "to_toml",
+    "written_tables",
 ]

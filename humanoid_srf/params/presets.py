@@ -15,6 +15,7 @@ from humanoid_srf.params.types import (
     Polygon,
     RobotGeometry,
     WalkingConfig,
+    YawParameters,
 )
 
 
@@ -95,6 +96,15 @@ TALOS_DISTURBANCE = DisturbanceBox(
 )
 
 
+#: Theta of :func:`talos_robust`: yaw increments of 0, +-0.1 and +-0.2 rad per step, the default
+#: limits.  With the default Theta (+-0.3 too), the y design that the turned entering steps need
+#: (:data:`TALOS_DISTURBANCE`, ``design``) empties the tightened MPC's W at a turned entering step:
+#: nominal SRF fails at ``left:0/2 [+0.30/+0.20 -> +0.20]`` (designed for 1.21 D and for 1.26 D;
+#: 1.16 D leaves the robust radius at 0.939).  +-0.2 holds, nominal and robust, at all 694 transitions
+#: of turning (cycle and stop), certified radius 1.0014 (``docs/robust.md``, Turning robustly).
+TALOS_ROBUST_YAW = YawParameters(levels=(-0.2, -0.1, 0.0, 0.1, 0.2))
+
+
 def robust(base: WalkingConfig, name: str, disturbance: DisturbanceBox) -> WalkingConfig:
     """``base`` renamed ``name``, with its MPC tightened for, and certified against, ``disturbance``,
     and the paper's terminal constraint (13) (``"capture_point"``) instead of ``"rest"`` (see
@@ -110,8 +120,12 @@ def talos_robust() -> WalkingConfig:
     rest at N, the phase whose last step carries one sample before N has no lateral room left for the
     tightening (a lateral box of (1 mm, 12 mm/s) empties W there), while (13) asks only for the capture
     point on the last foot.  (13) alone is not invariant (the nominal ``talos`` with it fails (6) by
-    3e-7 m); the tightening's margins absorb that, and the certificate proves it at every transition."""
-    return robust(talos(), "talos_robust", TALOS_DISTURBANCE)
+    3e-7 m); the tightening's margins absorb that, and the certificate proves it at every transition.
+
+    Its walks turn by :data:`TALOS_ROBUST_YAW` (the ``[yaw]`` table: Theta = 0, +-0.1, +-0.2 rad per
+    step): with +-0.3 the tightened MPC's W is empty at a turned entering step, so the certificate of
+    turning holds for +-0.2 only (at all 694 transitions, radius 1.0014)."""
+    return robust(talos(), "talos_robust", TALOS_DISTURBANCE).with_yaw(TALOS_ROBUST_YAW)
 
 
 #: Chamfer [m] of the two toe corners of :func:`talos_hexagonal` (along each edge).
@@ -169,6 +183,7 @@ def preset(name: str) -> WalkingConfig:
 __all__ = [
     "PRESETS",
     "TALOS_DISTURBANCE",
+    "TALOS_ROBUST_YAW",
     "TALOS_TOE_CHAMFER",
     "WALKING_WEIGHTS",
     "g1",

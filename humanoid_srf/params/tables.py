@@ -34,6 +34,10 @@ OPTIONAL_SUBTABLES = {
     "disturbance.switch": "the box of [disturbance] at every transition",
     "disturbance.design": "1.01 on each axis",
     "disturbance.switch.design": "1.01 on each axis",
+    "yaw": "Theta = 0, +-0.1, +-0.2, +-0.3 rad per step and the default limits (YawParameters())",
+    "yaw.inward_limit": "0.349 rad (YAW_INWARD_LIMIT)",
+    "yaw.outward_limit": "0.2 rad",
+    "yaw.dither": "true",
 }
 
 

@@ -7,7 +7,7 @@ every bad value is a :class:`~humanoid_srf.params.types.ConfigError` naming its 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -33,8 +33,9 @@ _ZERO_TABLES: dict[str, Any] = {"disturbance": {"x": [0.0, 0.0, 0.0], "y": [0.0,
 def to_toml(config: WalkingConfig, base: str | None = None) -> str:
     """The configuration as a TOML document that :func:`load_config` reads back unchanged.
 
-    Every field is written; ``base`` (a preset name) is written too, as ``base = "..."``, so that the
-    file says which preset it started from (and a field deleted from it is filled from that preset).
+    Every field is written (the optional ``[yaw]`` only when it is not the default, or when ``base``
+    has one of its own); ``base`` (a preset name) is written too, as ``base = "..."``, so that the file
+    says which preset it started from (and a field deleted from it is filled from that preset).
     """
     lines = [
         "# humanoid_srf walking configuration (regions in H-form A p <= b, for support on the right foot)"
@@ -44,10 +45,21 @@ def to_toml(config: WalkingConfig, base: str | None = None) -> str:
             raise ConfigError("base", f"unknown preset {base!r}; known: {', '.join(sorted(PRESETS))}")
         lines.append("# a key missing from this file is taken from the preset named by base")
         lines.append(f"base = {toml_value(base)}")
-    plain = config.to_dict()
+    plain = written_tables(config, base)
     for table in schema(WalkingConfig):
-        toml_tables(lines, table, plain[table])
+        if table in plain:
+            toml_tables(lines, table, plain[table])
     return "\n".join(lines) + "\n"
+
+
+def written_tables(config: WalkingConfig, base: str | None = None) -> dict[str, Any]:
+    """The tables a file of ``config`` gives: :meth:`~humanoid_srf.params.types.WalkingConfig.to_dict`,
+    with the default ``[yaw]`` written out when the preset ``base`` has a ``[yaw]`` of its own (left
+    out, reading the file back would take the base's Theta)."""
+    plain = config.to_dict()
+    if base is not None and "yaw" not in plain and "yaw" in preset(base).to_dict():
+        plain["yaw"] = asdict(config.yaw)
+    return plain
 
 
 @dataclass(frozen=True)
@@ -115,4 +127,5 @@ __all__ = [
     "read_config_dict",
     "save_config",
     "to_toml",
+    "written_tables",
 ]

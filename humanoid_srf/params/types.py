@@ -348,76 +348,13 @@ class MPCParameters:
 
 
 @dataclass(frozen=True)
-class WalkingConfig:
-    """Everything the MPC and its certificate depend on.
-
-    ``disturbance`` is the box ``D`` of one-step errors the MPC is designed for: its constraints are
-    tightened for it (:mod:`humanoid_srf.tightening`) and the certificate proves robust SRF against it;
-    ``D = 0`` (the default, and a TOML file without a ``[disturbance]`` table) is the paper's nominal
-    formulation.
-
-    Attributes:
-        robot: the robot's geometry (:class:`RobotGeometry`, TOML table ``[robot]``).
-        mpc: the MPC's settings (:class:`MPCParameters`, TOML table ``[mpc]``).
-        disturbance: the box D (:class:`~humanoid_srf.disturbance.DisturbanceBox`, TOML table
-            ``[disturbance]``, optional).
-    """
-
-    robot: RobotGeometry
-    mpc: MPCParameters
-    disturbance: DisturbanceBox = field(default_factory=DisturbanceBox)
-
-    def validate(self) -> WalkingConfig:
-        self.robot.validate()
-        self.mpc.validate()
-        if not isinstance(self.disturbance, DisturbanceBox):
-            raise ConfigError("disturbance", f"must be a DisturbanceBox, got {self.disturbance!r:.60}")
-        return self
-
-    def replace_mpc(self, **changes: Any) -> WalkingConfig:
-        """A validated copy with some MPC fields changed (``horizon``, ``steps``, ...)."""
-        return WalkingConfig(
-            self.robot, dataclasses.replace(self.mpc, **changes), self.disturbance
-        ).validate()
-
-    def with_disturbance(self, disturbance: DisturbanceBox) -> WalkingConfig:
-        """A validated copy designed for the disturbance box ``disturbance``."""
-        return WalkingConfig(self.robot, self.mpc, disturbance).validate()
-
-    def to_dict(self) -> dict[str, Any]:
-        """Every field as plain data; the disturbance box's ``switch`` only when there is one (so a
-        box without it reads and hashes as before it existed)."""
-        return _to_plain(self)
-
-    def parameter_hash(self) -> str:
-        """SHA-256 of the canonical JSON of all the parameters (what a walk or a campaign ran with)."""
-        return _canonical_hash(self.to_dict())
-
-    def certificate_hash(self) -> str:
-        """SHA-256 of the canonical JSON of the parameters that decide the certificate: all of them but
-        the cost weights and the name of the simulated robot (the key of cached certificates).
-
-        Strong recursive feasibility (Definition 1) is a property of the constraints (10)-(13) and of
-        the terminal constraint alone: the cost only picks one point of the feasible set, so retuning
-        ``mpc.weights`` keeps every certificate, the hour-long certificate of turning included.
-        """
-        fields = self.to_dict()
-        fields["mpc"] = {k: v for k, v in fields["mpc"].items() if k != "weights"}
-        fields["robot"] = {k: v for k, v in fields["robot"].items() if k != "model"}
-        return _canonical_hash(fields)
-
-
-def _canonical_hash(fields: dict[str, Any]) -> str:
-    text = json.dumps(fields, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
-@dataclass(frozen=True)
 class YawParameters:
     """Turning: the yaw schedule decided before the position QP (:mod:`humanoid_srf.yaw`).
 
-    Not part of :class:`WalkingConfig` (whose hash keys the certificates of the zero-yaw cycle): the
-    walk carries it in its settings.
+    The ``[yaw]`` table of a configuration (:attr:`WalkingConfig.yaw`, optional: these defaults
+    without it).  Not part of :meth:`WalkingConfig.certificate_hash`, which keys the certificates of the
+    zero-yaw cycle: the certificate of turning is keyed by the configuration's hash and these
+    parameters together (:func:`humanoid_srf.walking.gate.turning_digest`).
 
     Attributes:
         levels: Theta, the finite set of yaw increments per step [rad] the command is quantised to;
@@ -485,6 +422,89 @@ class YawParameters:
         return min(best(1.0), best(-1.0)) / step_duration
 
 
+@dataclass(frozen=True)
+class WalkingConfig:
+    """Everything the MPC and its certificate depend on.
+
+    ``disturbance`` is the box ``D`` of one-step errors the MPC is designed for: its constraints are
+    tightened for it (:mod:`humanoid_srf.tightening`) and the certificate proves robust SRF against it;
+    ``D = 0`` (the default, and a TOML file without a ``[disturbance]`` table) is the paper's nominal
+    formulation.  ``yaw`` is the set Theta of yaw increments a walk turns by, whose certificate of
+    turning the walk gate requires before a turned step (:func:`humanoid_srf.walking.gate.
+    certified_turning`); it does not change the zero-yaw cycle, so :meth:`certificate_hash` leaves it out.
+
+    Attributes:
+        robot: the robot's geometry (:class:`RobotGeometry`, TOML table ``[robot]``).
+        mpc: the MPC's settings (:class:`MPCParameters`, TOML table ``[mpc]``).
+        disturbance: the box D (:class:`~humanoid_srf.disturbance.DisturbanceBox`, TOML table
+            ``[disturbance]``, optional).
+        yaw: Theta and the limits of the yaw schedule (:class:`YawParameters`, TOML table ``[yaw]``,
+            optional: without it Theta = 0, +-0.1, +-0.2, +-0.3 rad per step and the default limits).
+    """
+
+    robot: RobotGeometry
+    mpc: MPCParameters
+    disturbance: DisturbanceBox = field(default_factory=DisturbanceBox)
+    yaw: YawParameters = field(default_factory=YawParameters)
+
+    def validate(self) -> WalkingConfig:
+        self.robot.validate()
+        self.mpc.validate()
+        if not isinstance(self.disturbance, DisturbanceBox):
+            raise ConfigError("disturbance", f"must be a DisturbanceBox, got {self.disturbance!r:.60}")
+        if not isinstance(self.yaw, YawParameters):
+            raise ConfigError("yaw", f"must be YawParameters, got {self.yaw!r:.60}")
+        self.yaw.validate()
+        return self
+
+    def replace_mpc(self, **changes: Any) -> WalkingConfig:
+        """A validated copy with some MPC fields changed (``horizon``, ``steps``, ...)."""
+        return dataclasses.replace(self, mpc=dataclasses.replace(self.mpc, **changes)).validate()
+
+    def with_disturbance(self, disturbance: DisturbanceBox) -> WalkingConfig:
+        """A validated copy designed for the disturbance box ``disturbance``."""
+        return dataclasses.replace(self, disturbance=disturbance).validate()
+
+    def with_yaw(self, yaw: YawParameters) -> WalkingConfig:
+        """A validated copy whose walks turn by ``yaw`` (its Theta and limits)."""
+        return dataclasses.replace(self, yaw=yaw).validate()
+
+    @property
+    def default_yaw(self) -> bool:
+        """This configuration's :attr:`yaw` is ``YawParameters()`` (then it is neither written to its
+        dictionary nor hashed, so a configuration without ``[yaw]`` keeps the hash it had before)."""
+        return self.yaw == YawParameters()
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every field as plain data; the disturbance box's ``switch`` only when there is one, its
+        ``design`` and the configuration's ``yaw`` only when not the defaults (so a configuration
+        without them reads and hashes as before they existed)."""
+        return _to_plain(self)
+
+    def parameter_hash(self) -> str:
+        """SHA-256 of the canonical JSON of all the parameters (what a walk or a campaign ran with)."""
+        return _canonical_hash(self.to_dict())
+
+    def certificate_hash(self) -> str:
+        """SHA-256 of the canonical JSON of the parameters that decide the certificate: all of them but
+        the cost weights, the name of the simulated robot and ``yaw`` (the key of cached certificates).
+
+        Strong recursive feasibility (Definition 1) is a property of the constraints (10)-(13) and of
+        the terminal constraint alone: the cost only picks one point of the feasible set, so retuning
+        ``mpc.weights`` keeps every certificate, the hour-long certificate of turning included.
+        """
+        fields = self.to_dict()
+        fields.pop("yaw", None)  # Theta: the certificate of turning has its own key (gate.turning_digest)
+        fields["mpc"] = {k: v for k, v in fields["mpc"].items() if k != "weights"}
+        fields["robot"] = {k: v for k, v in fields["robot"].items() if k != "model"}
+        return _canonical_hash(fields)
+
+
+def _canonical_hash(fields: dict[str, Any]) -> str:
+    text = json.dumps(fields, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
 def _is_number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
@@ -506,6 +526,8 @@ def _to_plain(obj: Any) -> Any:
         if not obj.default_design:
             plain["design"] = list(obj.design)
         return plain
+    if isinstance(obj, WalkingConfig) and obj.default_yaw:  # Theta only when not the default
+        return {f.name: _to_plain(getattr(obj, f.name)) for f in dataclasses.fields(obj) if f.name != "yaw"}
     if dataclasses.is_dataclass(obj):
         return {f.name: _to_plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
     if isinstance(obj, tuple):

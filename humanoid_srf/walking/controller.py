@@ -75,7 +75,7 @@ class WalkingController:
         self.planner = PlannerStep(
             config,
             gait,
-            settings.yaw,
+            settings.yaw_parameters(config),
             settings.project_every_sample,
             settings.step_gain(config),
             settings.step_commitment(config, spec.walk.landing_commitment),
@@ -86,7 +86,8 @@ class WalkingController:
         self.command_clipped = False
         if envelope is not None:
             timeline, self.command_clipped = timeline.saturated(envelope)
-        timeline, self.yaw_clipped = timeline.yaw_limited(settings.yaw.max_rate(config.mpc.step_duration))
+        max_yaw_rate = settings.yaw_parameters(config).max_rate(config.mpc.step_duration)
+        timeline, self.yaw_clipped = timeline.yaw_limited(max_yaw_rate)
         self.timeline = timeline
         self.supervisor = Supervisor(settings, self.ik_dt, timeline)
         self.metrics = WalkMetrics(disturbance=config.disturbance)

@@ -403,14 +403,15 @@ def certified_turning(
     certificate does not hold."""
     if not settings.turns():
         return None
-    if uncertified and cached_turning_certificate(config, settings.yaw, cache_dir, progress) is None:
+    yaw_parameters = settings.yaw_parameters(config)
+    if uncertified and cached_turning_certificate(config, yaw_parameters, cache_dir, progress) is None:
         if progress:
             progress("--uncertified-turning: walking with turned steps the certificate does not cover")
         return None
-    verdict = turning_walk_certificate(config, settings.yaw, cache_dir, progress, workers, meter)
+    verdict = turning_walk_certificate(config, yaw_parameters, cache_dir, progress, workers, meter)
     if not verdict.holds:
         raise CertificateRefusedError(verdict)
-    return settings.yaw.levels
+    return yaw_parameters.levels
 
 
 def turning_walk_certificate(

@@ -90,7 +90,8 @@ class PlannerStep:
         self.config = config
         #: Plan from the projection of every measured state (True), or only on the fault path (False).
         self.project_every_sample = project_every_sample
-        self.yaw = YawParameters() if yaw is None else yaw
+        #: Theta and the limits of the yaw schedule (None: the configuration's, ``config.yaw``).
+        self.yaw = config.yaw if yaw is None else yaw
         #: Yaw increments of the m predicted steps (support frame) the next plan is made with.
         self.increments = zero_increments(config.mpc)
         #: Increment of the current support foot relative to the foot before it.

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -91,7 +91,9 @@ class WalkSettings:
             the support foot (forward, leftward).
         yaw_rate: constant yaw-rate command [rad/s] (counter-clockwise), reached after ``ramp``; the
             walk quantises it to the increments per step of ``yaw`` (:mod:`humanoid_srf.yaw`).
-        yaw: the yaw schedule's set Theta of increments and its inward/outward limits.
+        yaw: the yaw schedule's set Theta of increments and its inward/outward limits; None (the
+            default): the configuration's (:attr:`~humanoid_srf.params.WalkingConfig.yaw`, its
+            ``[yaw]`` table), see :meth:`yaw_parameters`.
         commands: a command timeline instead (:class:`~humanoid_srf.walking.commands.CommandTimeline`,
             its own ramp between entries); ``speed``, ``lateral`` and ``yaw_rate`` are then ignored.
         stop_at: time [s, from the start of walking] of a stop command (None: never).
@@ -189,7 +191,7 @@ class WalkSettings:
     lateral_step_gain: float | None = None
     model_errors: ModelErrors | None = None
     yaw_rate: float = 0.0
-    yaw: YawParameters = field(default_factory=YawParameters)
+    yaw: YawParameters | None = None
     landing_commitment: float | None = None
     landing_commitment_samples: int | None = None
 
@@ -229,6 +231,11 @@ class WalkSettings:
         if self.lateral_step_gain is not None:
             return self.lateral_step_gain
         return lateral_step_gain(config)
+
+    def yaw_parameters(self, config: WalkingConfig) -> YawParameters:
+        """The Theta and limits this walk turns by: ``yaw`` when given, else ``config.yaw`` (the
+        configuration's ``[yaw]``)."""
+        return config.yaw if self.yaw is None else self.yaw
 
     def turns(self) -> bool:
         """Whether the walk is commanded to turn (a yaw rate anywhere in its timeline)."""
@@ -284,9 +291,9 @@ class WalkSettings:
             if not math.isfinite(getattr(self, name)):
                 raise ConfigError(f"walk.{name}", f"must be finite, got {getattr(self, name)}")
         check_yaw_rate(self.yaw_rate, "walk.yaw_rate")
-        if not isinstance(self.yaw, YawParameters):
-            raise ConfigError("walk.yaw", f"must be YawParameters, got {self.yaw!r:.60}")
-        self.yaw.validate()
+        if self.yaw is not None and not isinstance(self.yaw, YawParameters):
+            raise ConfigError("walk.yaw", f"must be YawParameters or None, got {self.yaw!r:.60}")
+        self.yaw_parameters(config).validate()
         self._validate_events()
         self._validate_rates(config)
         return self
