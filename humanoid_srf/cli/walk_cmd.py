@@ -297,7 +297,7 @@ def register(subparsers: Subparsers) -> None:
         metavar="LEVELS",
         default="default",
         help="Theta, the yaw increments per step the yaw command is quantised to (comma-separated [rad], "
-        "sorted, with 0, within the configuration's inward and outward limits; default: "
+        "sorted, with 0, keeping the configuration's inward and outward limits; default: "
         f"{DEFAULT_THETA_HELP}); its certificate of turning is read from the cache, or computed there "
         "first (on --workers / --ray)",
     )
