@@ -218,7 +218,7 @@ def register(subparsers: Subparsers) -> None:
         "--turning",
         metavar="LEVELS",
         help="certify turning instead: every transition (walking and stopping) the yaw schedule can produce "
-        "with Theta = LEVELS (comma-separated yaw increments per step [rad], within the configuration's "
+        "with Theta = LEVELS (comma-separated yaw increments per step [rad], keeping the configuration's "
         f"inward and outward limits, or 'default': {DEFAULT_THETA_HELP}); the verdict goes to the walk "
         "gate's certificate cache",
     )
