@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from humanoid_srf.walking.estimator import _hull_of_rectangle
 from humanoid_srf.walking.geometry import (
     clamp_to_polygon,
     convex_hull,
@@ -226,3 +227,13 @@ def test_the_batched_distances_are_those_of_each_pair_to_the_last_bit():
     points = rng.normal(scale=0.3, size=(len(soles), 2))
     one_by_one = [_reference_outside_distance(p, a) for p, (a, _) in zip(points, soles, strict=True)]
     np.testing.assert_array_equal(outside_distances(points, left), one_by_one)
+
+
+def test_the_hull_of_one_sole_is_its_rectangle_from_the_lowest_corner():
+    """Single support: the support polygon skips the monotone chain and is its result to the bit, the
+    rectangle's corners from the lowest in (x, y), whatever the yaw (axis-aligned ties included)."""
+    rng = np.random.default_rng(5)
+    yaws = [0.0, -0.0, np.pi / 2, -np.pi / 2, np.pi, *rng.uniform(-np.pi, np.pi, 300)]
+    for yaw in yaws:
+        corners = sole_rectangle(rng.normal(size=2), 0.1104, 0.0672, yaw)
+        np.testing.assert_array_equal(_hull_of_rectangle(corners), convex_hull(corners))

@@ -85,21 +85,34 @@ def test_ik_swing_foot_and_limits(robot: RobotModel) -> None:
     assert np.all(np.isfinite(q))
 
 
-def _reference_qp(ik: WholeBodyIK, q: np.ndarray, targets: IKTargets) -> tuple[np.ndarray, ...]:
-    """The QP of one step written out directly: the cost rows stacked by ``np.vstack``."""
+def _reference_qp(
+    ik: WholeBodyIK, q: np.ndarray, targets: IKTargets, *, all_rows: bool = False
+) -> tuple[np.ndarray, ...]:
+    """The QP of one step written out directly: the cost rows stacked by ``np.vstack``, the posture
+    task's as its weight on the joints' diagonal (``all_rows``: stacked with the others, as the
+    definition ``sum_k w_k ||J_k v - e_k||^2`` reads)."""
     kin = Kinematics(ik.robot.model, ik.robot.model.createData(), q, ik.dt)
     rows = [(task, *task.rows(kin)) for task in ik.walking_tasks(targets)]
-    cost = [(np.sqrt(t.weight) * J, np.sqrt(t.weight) * e) for t, J, e in rows if not t.equality]
+    kept = [(t, J, e) for t, J, e in rows if all_rows or not isinstance(t, PostureTask)]
+    stacked = [(t, J, e) for t, J, e in kept if not t.equality]
+    cost = [(np.sqrt(t.weight) * J, np.sqrt(t.weight) * e) for t, J, e in stacked]
     Jc, ec = np.vstack([J for J, _ in cost]), np.concatenate([e for _, e in cost])
     H = Jc.T @ Jc
     H[np.diag_indices(ik.robot.nv)] += ik.weights.damping
+    g = -(Jc.T @ ec)
+    if not all_rows:
+        for t, _, e in rows:
+            if isinstance(t, PostureTask):
+                H[np.diag_indices(ik.robot.nv)[0][6:], np.diag_indices(ik.robot.nv)[1][6:]] += t.weight
+                g[6:] -= t.weight * e
     A = np.vstack([J for t, J, _ in rows if t.equality])
-    return H, -(Jc.T @ ec), A, np.concatenate([e for t, _, e in rows if t.equality])
+    return H, g, A, np.concatenate([e for t, _, e in rows if t.equality])
 
 
 def test_the_qp_written_into_kept_buffers_is_the_stacked_one_to_the_last_bit(robot: RobotModel) -> None:
     """The IK writes the cost rows into a buffer kept per row count (double and single support have
-    different counts): the QP is the one stacked afresh, bit for bit, whichever layout came before."""
+    different counts): the QP is the one stacked afresh, bit for bit, whichever layout came before; and
+    the posture task on the diagonal is its 32 rows in the product, to rounding."""
     ik = WholeBodyIK(robot, IK_DT)
     q = robot.q_ref.copy()
     left, right = robot.frame_pose(q, robot.left_sole_id), robot.frame_pose(q, robot.right_sole_id)
@@ -116,6 +129,8 @@ def test_the_qp_written_into_kept_buffers_is_the_stacked_one_to_the_last_bit(rob
         built = ik._assemble(kin, ik.walking_tasks(targets))
         for actual, expected in zip(built, _reference_qp(ik, q, targets), strict=True):
             np.testing.assert_array_equal(actual, expected)
+        for actual, expected in zip(built, _reference_qp(ik, q, targets, all_rows=True), strict=True):
+            np.testing.assert_allclose(actual, expected, rtol=1e-12, atol=1e-9)
         q, _, info = ik.solve(q, targets)
     assert info.com_error > 0.0 and 0.0 < info.stance_error < 0.05  # the residuals, computed when read
 

@@ -27,7 +27,15 @@ from scipy.linalg import lapack
 
 from humanoid_srf.params.gains import IKWeights
 from humanoid_srf.robot.model import RobotModel
-from humanoid_srf.robot.tasks import ComTask, FramePoseTask, Kinematics, OrientationTask, PostureTask, Task
+from humanoid_srf.robot.tasks import (
+    ComTask,
+    FramePoseTask,
+    Kinematics,
+    OrientationTask,
+    PostureTask,
+    Task,
+    actuated_rows,
+)
 
 _BIG = 1e10
 #: :attr:`IKInfo.status` of a step solved by :func:`equality_constrained_minimum` (no bound active).
@@ -239,15 +247,21 @@ class WholeBodyIK:
         self, kin: Kinematics, tasks: list[Task]
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The QP's ``(H, g, A, b)``: the cost ``sum_k w_k ||J_k v - e_k||^2 + damping ||v||^2`` as
-        ``H = Jc^T Jc + damping I``, ``g = -Jc^T ec`` (``Jc``, ``ec``: the rows of the cost tasks scaled
-        by ``sqrt(w_k)``, written into a buffer kept per row count), the equality tasks as ``A v = b``."""
+        ``H = Jc^T Jc + damping I + sum_p w_p S^T S``, ``g = -Jc^T ec - sum_p w_p S^T e_p`` (``Jc``,
+        ``ec``: the rows of the cost tasks scaled by ``sqrt(w_k)``, written into a buffer kept per row
+        count; ``S``: the rows that select the actuated joints, :func:`actuated_rows`, whose tasks add
+        their weight to the joints' diagonal instead of 32 rows to the product), the equality tasks as
+        ``A v = b``."""
         nv = self.robot.nv
-        cost, eq_J, eq_e = [], [], []
+        selection = actuated_rows(nv)
+        cost, eq_J, eq_e, selected = [], [], [], []
         for task in tasks:
             J, e = task.rows(kin)
             if task.equality:
                 eq_J.append(J)
                 eq_e.append(e)
+            elif J is selection:
+                selected.append((task.weight, e))
             else:
                 cost.append((math.sqrt(task.weight), J, e))
         n_rows = sum(J.shape[0] for _, J, _ in cost)
@@ -262,8 +276,12 @@ class WholeBodyIK:
             np.multiply(s, e, out=ec[start:stop])
             start = stop
         H = Jc.T @ Jc
-        H.ravel()[:: nv + 1] += self.task_weights.damping  # the diagonal, through a view
+        diagonal = H.ravel()[:: nv + 1]  # a view
+        diagonal += self.task_weights.damping
         g = -(Jc.T @ ec)
+        for weight, e in selected:
+            diagonal[6:] += weight
+            g[6:] -= weight * e
         A = np.concatenate(eq_J) if eq_J else np.zeros((0, nv))
         b = np.concatenate(eq_e) if eq_e else np.zeros(0)
         return H, g, A, b
@@ -327,10 +345,9 @@ class WholeBodyIK:
 
 
 def _mean_yaw_rotation(rot_a: np.ndarray, rot_b: np.ndarray) -> np.ndarray:
-    """Upright rotation whose yaw is the circular mean of the two rotations' yaws."""
-    # Both yaws, sines and cosines in one call each (element by element the scalar results).
-    yaws = np.arctan2((rot_a[1, 0], rot_b[1, 0]), (rot_a[0, 0], rot_b[0, 0]))
-    sines, cosines = np.sin(yaws), np.cos(yaws)
-    yaw = np.arctan2(sines[0] + sines[1], cosines[0] + cosines[1])
-    c, s = np.cos(yaw), np.sin(yaw)
+    """Upright rotation whose yaw is the circular mean of the two rotations' yaws (on Python floats:
+    a few scalars, where numpy's per-call cost would be most of the time)."""
+    yaw_a, yaw_b = math.atan2(rot_a[1, 0], rot_a[0, 0]), math.atan2(rot_b[1, 0], rot_b[0, 0])
+    yaw = math.atan2(math.sin(yaw_a) + math.sin(yaw_b), math.cos(yaw_a) + math.cos(yaw_b))
+    c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])

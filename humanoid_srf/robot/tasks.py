@@ -27,6 +27,13 @@ def clip_norm(vec: np.ndarray, limit: float) -> np.ndarray:
     return vec if norm <= limit else vec * (limit / norm)
 
 
+def _clip_norm_in_place(vec: np.ndarray, limit: float) -> None:
+    """:func:`clip_norm` of ``vec`` written into ``vec`` (a view: one of the halves of a 6-D error)."""
+    norm = math.sqrt(vec @ vec)
+    if norm > limit:
+        vec *= limit / norm
+
+
 @dataclass
 class Kinematics:
     """Kinematic quantities at one configuration, computed once per IK step and shared by all tasks."""
@@ -93,8 +100,8 @@ class FramePoseTask:
         err = pin.log6(relative).vector
         J = pin.Jlog6(relative) @ kin.frame_jacobian(self.frame_id)
         e = self.gain * err / kin.dt
-        e[:3] = clip_norm(e[:3], MAX_LINEAR_SPEED)
-        e[3:] = clip_norm(e[3:], MAX_ANGULAR_SPEED)
+        _clip_norm_in_place(e[:3], MAX_LINEAR_SPEED)
+        _clip_norm_in_place(e[3:], MAX_ANGULAR_SPEED)
         if self.velocity is not None:
             rot_t = pose.rotation.T
             e = e + np.concatenate([rot_t @ self.velocity[:3], rot_t @ self.velocity[3:]])

@@ -77,7 +77,17 @@ class Measurement:
     def _support_polygon(self) -> np.ndarray:
         contacts = (self.contacts.left, self.contacts.right)
         touching = [r for r, t in zip(self.sole_rectangles, contacts, strict=True) if t]
+        if len(touching) == 1:
+            return _hull_of_rectangle(touching[0])
         return convex_hull(np.vstack(touching or self.sole_rectangles))
+
+
+def _hull_of_rectangle(corners: np.ndarray) -> np.ndarray:
+    """:func:`~humanoid_srf.walking.geometry.convex_hull` of a rectangle's corners (4, 2), counter-
+    clockwise: the same corners in the same order, from the lowest in (x, y) (where the monotone chain
+    starts), without sorting them."""
+    first = min(range(4), key=lambda i: (corners[i, 0], corners[i, 1]))
+    return np.concatenate((corners[first:], corners[:first]))
 
 
 class StateEstimator:

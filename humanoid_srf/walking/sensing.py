@@ -92,30 +92,31 @@ class Sensors:
 
     def contacts(self, mj_data: mujoco.MjData) -> ContactState:
         """CoP of the floor contact forces (``sum f_z p / sum f_z``), per foot and for both, the force of
-        each foot, and which geoms touch the floor.  The contact list is read as arrays (a
-        ``mj_data.contact[i]`` costs more than the force it leads to) and the forces of all sole
-        contacts are rotated to the world at once; each foot's sums run contact by contact, in
-        MuJoCo's order (:func:`_sum_in_order`)."""
+        each foot, and which geoms touch the floor.  A sole contact's force (MuJoCo's, in the contact
+        frame) is rotated to the world and summed into its foot's force and moment ``f_z p`` contact by
+        contact, in MuJoCo's order, on Python floats (a sole has at most a few contacts: numpy's
+        per-call cost would be most of the time)."""
         feet, others = self._floor_contacts(mj_data)
-        rows = feet[0] + feet[1]
-        # Per foot: the world force (3) and the moment f_z p (2) of its contacts, summed.
-        sums = [np.zeros(5), np.zeros(5)]
-        if rows:
-            contact = mj_data.contact
-            local = np.empty((len(rows), 6))
-            for wrench, i in zip(local, rows, strict=True):
-                mujoco.mj_contactForce(self.mj_model, mj_data, i, wrench)
-            frames = contact.frame[rows].reshape(-1, 3, 3)
-            world = np.empty((len(rows), 5))
-            world[:, :3] = (frames.transpose(0, 2, 1) @ local[:, :3, None])[..., 0]
-            world[:, 2] = np.abs(world[:, 2])
-            world[:, 3:] = world[:, 2:3] * contact.pos[rows, :2]
-            left = len(feet[0])
-            sums = [_sum_in_order(world[:left]), _sum_in_order(world[left:])]
-        sole = [FootContact(f[:3], f[3:] / f[2] if f[2] > 1e-6 else None) for f in sums]
-        total = sums[0][2] + sums[1][2]
-        cop = (sums[0][3:] + sums[1][3:]) / total if total > 1e-6 else None
-        return ContactState(cop, total, bool(feet[0]), bool(feet[1]), others, sole[0], sole[1])
+        sums = [[0.0] * 5, [0.0] * 5]  # per foot: the world force (3) and the moment f_z p (2)
+        if feet[0] or feet[1]:
+            contact, wrench = mj_data.contact, self._force
+            frames, positions = contact.frame.tolist(), contact.pos.tolist()
+            for total, rows in zip(sums, feet, strict=True):
+                for i in rows:
+                    mujoco.mj_contactForce(self.mj_model, mj_data, i, wrench)
+                    f0, f1, f2 = wrench[:3].tolist()
+                    r = frames[i]  # rows: the contact normal and tangents in the world
+                    force = (r[0] * f0 + r[3] * f1 + r[6] * f2, r[1] * f0 + r[4] * f1 + r[7] * f2)
+                    normal = abs(r[2] * f0 + r[5] * f1 + r[8] * f2)
+                    x, y = positions[i][:2]
+                    for k, value in enumerate((*force, normal, normal * x, normal * y)):
+                        total[k] += value
+        sole = [_foot_contact(total) for total in sums]
+        normal = sums[0][2] + sums[1][2]
+        cop = None
+        if normal > 1e-6:
+            cop = np.array([(sums[0][3] + sums[1][3]) / normal, (sums[0][4] + sums[1][4]) / normal])
+        return ContactState(cop, normal, bool(feet[0]), bool(feet[1]), others, sole[0], sole[1])
 
     def _floor_contacts(self, mj_data: mujoco.MjData) -> tuple[tuple[list[int], list[int]], tuple[str, ...]]:
         """The indices of the contacts of the (left, right) sole boxes with the floor, and the names of
@@ -138,11 +139,11 @@ class Sensors:
         return feet, tuple(others)
 
 
-def _sum_in_order(rows: np.ndarray) -> np.ndarray:
-    """``0 + rows[0] + rows[1] + ...`` (k, n) -> (n,), added left to right as a loop of ``+=`` from zero
-    would (``add.accumulate`` is sequential; ``sum`` may pair the terms differently)."""
-    total = np.zeros(rows.shape[1])
-    return total + np.add.accumulate(rows, axis=0)[-1] if len(rows) else total
+def _foot_contact(total: list[float]) -> FootContact:
+    """The contact of one foot from its summed world force (3) and moment ``f_z p`` (2)."""
+    normal = total[2]
+    cop = np.array([total[3] / normal, total[4] / normal]) if normal > 1e-6 else None
+    return FootContact(np.array(total[:3]), cop)
 
 
 def trunk_tilt(mj_data: mujoco.MjData) -> float:

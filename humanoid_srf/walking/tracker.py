@@ -22,7 +22,7 @@
 
 from __future__ import annotations
 
-import dataclasses
+import copy
 import math
 from dataclasses import dataclass, field
 
@@ -130,7 +130,9 @@ def stabilized_targets(targets: IKTargets, stabilized: StabilizerOutput) -> IKTa
         if tilt[0] != 0.0 or tilt[1] != 0.0:
             pose.rotation = pose.rotation @ pin.rpy.rpyToMatrix(float(tilt[0]), float(tilt[1]), 0.0)
         feet[i] = pose
-    return dataclasses.replace(targets, com=com, left_foot=feet[0], right_foot=feet[1])
+    moved = copy.copy(targets)  # a shallow copy: every field but these three is shared, as replace would
+    moved.com, moved.left_foot, moved.right_foot = com, feet[0], feet[1]
+    return moved
 
 
 @dataclass
