@@ -3,6 +3,8 @@ makes hold by construction."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import tomllib
@@ -208,6 +210,22 @@ def test_the_design_factor_round_trips_defaults_to_1_01_and_its_bad_values_name_
         data["disturbance"]["design"] = bad
         with pytest.raises(ConfigError, match=rf"disturbance\.design.*{reason}"):
             config_from_dict(data)
+
+
+def test_a_default_design_written_against_a_designed_base_reads_back_as_the_default():
+    """A file that names ``base = "talos_robust"`` (designed 1.01 x 1.232) and leaves ``design`` out
+    would read back with the base's design: the default is written out there, on both boxes."""
+    config = preset("talos_robust")
+    box = dataclasses.replace(
+        config.disturbance,
+        design=(DESIGN_FACTOR, DESIGN_FACTOR),
+        switch=dataclasses.replace(config.disturbance.switch, design=(DESIGN_FACTOR, DESIGN_FACTOR)),
+    )
+    plain = config.with_disturbance(box)
+    data = tomllib.loads(to_toml(plain, base="talos_robust"))
+    assert data["disturbance"]["design"] == data["disturbance"]["switch"]["design"] == [DESIGN_FACTOR] * 2
+    assert config_from_dict(data) == plain
+    assert "design" not in tomllib.loads(to_toml(plain))["disturbance"]  # no base: left out, the default
 
 
 def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_field():

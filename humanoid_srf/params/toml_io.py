@@ -54,11 +54,26 @@ def to_toml(config: WalkingConfig, base: str | None = None) -> str:
 
 def written_tables(config: WalkingConfig, base: str | None = None) -> dict[str, Any]:
     """The tables a file of ``config`` gives: :meth:`~humanoid_srf.params.types.WalkingConfig.to_dict`,
-    with the default ``[yaw]`` written out when the preset ``base`` has a ``[yaw]`` of its own (left
-    out, reading the file back would take the base's Theta)."""
+    with each optional value it leaves out at its default (``[yaw]``, ``disturbance.design``,
+    ``disturbance.switch.design``) written out when the preset ``base`` has one of its own (left out,
+    reading the file back would take the base's)."""
     plain = config.to_dict()
-    if base is not None and "yaw" not in plain and "yaw" in preset(base).to_dict():
-        plain["yaw"] = asdict(config.yaw)
+    if base is None:
+        return plain
+    based = preset(base).to_dict()
+    box = config.disturbance
+    defaults: list[tuple[tuple[str, ...], Any]] = [
+        (("yaw",), asdict(config.yaw)),
+        (("disturbance", "design"), list(box.design)),
+    ]
+    if box.switch is not None:
+        defaults.append((("disturbance", "switch", "design"), list(box.switch.design)))
+    for path, value in defaults:
+        table, based_table = plain, based
+        for key in path[:-1]:
+            table, based_table = table.get(key, {}), based_table.get(key, {})
+        if path[-1] in based_table and path[-1] not in table:
+            table[path[-1]] = value
     return plain
 
 
