@@ -3,10 +3,13 @@
 The robot's state one MPC sample after a plan is not the LIPM successor (1) but that plus an error
 ``w`` (measured by the walk: ``w_t = x_measured(t+1) - (A x(t) + B kappa(t))``).  ``D`` bounds it by a
 half-width per axis and per state coordinate ``(c, c', c'')`` of (16), optionally with a box of its
-own for the transitions at a foot switch (:attr:`DisturbanceBox.switch`).  It is part of the
-configuration (:class:`~humanoid_srf.params.WalkingConfig`, TOML table ``[disturbance]``): the MPC's
-constraints are tightened for it (:mod:`humanoid_srf.tightening`) and the verifier certifies robust SRF
-against it (:mod:`humanoid_srf.feasibility.robust`).  ``D = 0`` is the paper's nominal formulation.
+own for the transitions at a foot switch (:attr:`DisturbanceBox.switch`), or with a box for each
+sample of the step a walking transition leads into (:attr:`DisturbanceBox.by_sample`: the errors are
+phase-locked, and a box sized per phase leaves the tightening room where the errors are large).  It
+is part of the configuration (:class:`~humanoid_srf.params.WalkingConfig`, TOML table
+``[disturbance]``): the MPC's constraints are tightened for it (:mod:`humanoid_srf.tightening`) and
+the verifier certifies robust SRF against it (:mod:`humanoid_srf.feasibility.robust`).  ``D = 0``
+is the paper's nominal formulation.
 """
 
 from __future__ import annotations
@@ -14,12 +17,20 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-__all__ = ["AXES", "COORDINATES", "DESIGN_FACTOR", "UNIT_HALF_WIDTHS", "DisturbanceBox", "half_widths"]
+__all__ = [
+    "AXES",
+    "COORDINATES",
+    "DESIGN_FACTOR",
+    "UNIT_HALF_WIDTHS",
+    "DisturbanceBox",
+    "SampleBoxes",
+    "half_widths",
+]
 
 #: Spec keys of the state coordinates of one axis, in the order of x (16): position, velocity, acceleration.
 COORDINATES = ("c", "v", "a")
@@ -39,6 +50,46 @@ def half_widths(values: Iterable[float]) -> tuple[float, float, float]:
 
 
 @dataclass(frozen=True)
+class SampleBoxes:
+    """The boxes of the walking transitions by the sample of the step they lead into: row ``s`` of
+    :attr:`x` and :attr:`y` holds the half-widths ``[c, v, a]`` of the transitions into sample ``s``
+    (``s = 0``: the foot switch, the landing error in it; ``P - 1``: the last sample before the next
+    switch), one row per sample of the step (``P`` rows, checked against the MPC by
+    :meth:`~humanoid_srf.params.WalkingConfig.validate`).
+
+    Attributes:
+        x: half-widths ``[c, v, a]`` of the error on the x axis, per sample [m, m/s, m/s^2].
+        y: half-widths ``[c, v, a]`` of the error on the y axis, per sample [m, m/s, m/s^2].
+    """
+
+    x: tuple[tuple[float, float, float], ...]
+    y: tuple[tuple[float, float, float], ...]
+
+    def __post_init__(self) -> None:
+        if len(self.x) != len(self.y) or not self.x:
+            raise ValueError(f"x and y need one row per sample each, got {len(self.x)} and {len(self.y)}")
+        for s in range(len(self.x)):
+            DisturbanceBox(self.x[s], self.y[s])  # each row checked as a box
+
+    def __len__(self) -> int:
+        return len(self.x)
+
+    def box(self, sample: int) -> DisturbanceBox:
+        """The box of the transitions into ``sample`` (0 <= sample < :func:`len`)."""
+        return DisturbanceBox(self.x[sample], self.y[sample])
+
+    def scaled(self, fx: float, fy: float) -> SampleBoxes:
+        """Every row's x half-widths times ``fx``, its y half-widths times ``fy``."""
+        x = tuple(tuple(fx * h for h in row) for row in self.x)
+        y = tuple(tuple(fy * h for h in row) for row in self.y)
+        return SampleBoxes(x, y)  # type: ignore[arg-type]
+
+    @property
+    def is_zero(self) -> bool:
+        return not any(any(row) for row in (*self.x, *self.y))
+
+
+@dataclass(frozen=True)
 class DisturbanceBox:
     """The box ``D = {w : |w[3 a + k]| <= half_widths[a][k]}`` for axis ``a`` (x, y) and coordinate
     ``k`` (c, c', c'') in the units of x (16): m, m/s, m/s^2.  ``D = 0`` is the nominal certificate.
@@ -54,6 +105,9 @@ class DisturbanceBox:
         y: half-widths ``[c, v, a]`` of the error on the y axis [m, m/s, m/s^2].
         switch: the box at a foot switch (TOML sub-table ``[disturbance.switch]``, optional: without
             it, the box above holds at every transition).
+        by_sample: a box per sample of the step (TOML sub-table ``[disturbance.by_sample]``, optional,
+            not with ``switch``): a walking transition into sample ``s`` has box ``s``; ``x`` and ``y``
+            above are then the box of a robot standing still.
         design: the factor on each axis (x, y) of the box the MPC's constraints are tightened for, the
             box being certified [-] (optional key, default 1.01 each, :data:`DESIGN_FACTOR`): a factor
             above that buys the robust proof slack the tightening's design argument does not give,
@@ -64,13 +118,19 @@ class DisturbanceBox:
     y: tuple[float, float, float] = (0.0, 0.0, 0.0)
     switch: DisturbanceBox | None = None
     design: tuple[float, float] = (DESIGN_FACTOR, DESIGN_FACTOR)
+    by_sample: SampleBoxes | None = field(default=None, metadata={"outermost": True})
 
     def __post_init__(self) -> None:
+        if self.by_sample is not None:
+            if not isinstance(self.by_sample, SampleBoxes):
+                raise ValueError(f"by_sample must be SampleBoxes or None, got {self.by_sample!r:.60}")
+            if self.switch is not None:
+                raise ValueError("a box per sample holds the switch's (sample 0): no switch box beside it")
         if self.switch is not None:
             if not isinstance(self.switch, DisturbanceBox):
                 raise ValueError(f"switch must be a DisturbanceBox or None, got {self.switch!r:.60}")
-            if self.switch.switch is not None:
-                raise ValueError("the switch box cannot have a switch box of its own")
+            if self.switch.switch is not None or self.switch.by_sample is not None:
+                raise ValueError("the switch box cannot have a switch box of its own, nor boxes per sample")
         if len(self.design) != 2 or not all(
             isinstance(f, int | float) and math.isfinite(f) and f >= 1.0 for f in self.design
         ):
@@ -119,7 +179,9 @@ class DisturbanceBox:
 
     @property
     def is_zero(self) -> bool:
-        """No error at any transition (the switch box included)."""
+        """No error at any transition (the switch box and the boxes per sample included)."""
+        if self.by_sample is not None and not self.by_sample.is_zero:
+            return False
         return not np.any(self.vector) and (self.switch is None or self.switch.is_zero)
 
     def at_transition(self, switch: bool) -> DisturbanceBox:
@@ -129,11 +191,27 @@ class DisturbanceBox:
             return self.switch
         return DisturbanceBox(self.x, self.y)
 
+    def at_sample(self, sample: int | None, switch: bool) -> DisturbanceBox:
+        """The box of one transition: with :attr:`by_sample`, that of the sample of the step it leads
+        into (``sample``; None for a robot standing still, whose box is the ordinary one); without,
+        :meth:`at_transition` of ``switch``.  (``sample`` and ``switch`` of a transition:
+        :func:`humanoid_srf.schedule.transition_sample`.)"""
+        if self.by_sample is not None and sample is not None:
+            return self.by_sample.box(sample)
+        return self.at_transition(switch)
+
+    @property
+    def boxes(self) -> tuple[DisturbanceBox, ...]:
+        """Every box a transition can have: the ordinary one, the switch box, the boxes per sample."""
+        extra = () if self.by_sample is None else tuple(map(self.by_sample.box, range(len(self.by_sample))))
+        return (self.at_transition(False), self.at_transition(True), *extra)
+
     def scaled(self, r: float) -> DisturbanceBox:
         """``r D`` (the switch box scaled too)."""
         switch = None if self.switch is None else self.switch.scaled(r)
+        by_sample = None if self.by_sample is None else self.by_sample.scaled(r, r)
         x, y = tuple(r * h for h in self.x), tuple(r * h for h in self.y)
-        return DisturbanceBox(x, y, switch, self.design)  # type: ignore[arg-type]
+        return DisturbanceBox(x, y, switch, self.design, by_sample)  # type: ignore[arg-type]
 
     @property
     def default_design(self) -> bool:
@@ -146,9 +224,10 @@ class DisturbanceBox:
         switch box by its own), with the default design."""
         fx, fy = self.design
         switch = None if self.switch is None else self.switch.designed()
+        by_sample = None if self.by_sample is None else self.by_sample.scaled(fx, fy)
         x = tuple(fx * h for h in self.x)
         y = tuple(fy * h for h in self.y)
-        return DisturbanceBox(x, y, switch)  # type: ignore[arg-type]
+        return DisturbanceBox(x, y, switch, by_sample=by_sample)  # type: ignore[arg-type]
 
     def corners(self, state_cols: np.ndarray) -> np.ndarray:
         """Corners of D restricted to the coordinates ``state_cols`` (rows, in that order): every sign
@@ -172,6 +251,8 @@ class DisturbanceBox:
         }
         if self.switch is not None:
             out["switch"] = self.switch.to_json_dict()
+        if self.by_sample is not None:
+            out["by_sample"] = [self.by_sample.box(s).to_json_dict() for s in range(len(self.by_sample))]
         if not self.default_design:
             out["design"] = list(self.design)
         return out
@@ -183,6 +264,10 @@ class DisturbanceBox:
             f"{axis}: " + " ".join(f"{n}={h:g}" for n, h in zip(COORDINATES, w, strict=True))
             for axis, w in zip(AXES, (self.x, self.y), strict=True)
         )
+        if self.by_sample is not None:
+            text = f"standing {text}; into sample " + "; ".join(
+                f"{s}: {self.by_sample.box(s).label()}" for s in range(len(self.by_sample))
+            )
         if not self.default_design:
             text += f" (tightened for {self.design[0]:g} x, {self.design[1]:g} y)"
         return text if self.switch is None else f"{text}; at a switch {self.switch.label()}"

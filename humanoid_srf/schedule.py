@@ -123,6 +123,15 @@ def is_switch(phase: Phase, following: Phase) -> bool:
     return following.support != phase.support
 
 
+def transition_sample(phase: Phase, following: Phase) -> tuple[int | None, bool]:
+    """``(sample, switch)`` of the transition ``phase -> following``, what its disturbance box depends
+    on (:meth:`~humanoid_srf.disturbance.DisturbanceBox.at_sample`): the sample of the step it leads
+    into (None when the robot stands still: no step in use after it and no foot switch), and whether
+    it switches the support foot."""
+    switch = is_switch(phase, following)
+    return (following.sample if following.steps > 0 or switch else None), switch
+
+
 def transition_kind(phase: Phase, mpc: MPCParameters, walking: bool = True) -> TransitionKind:
     """Kind of the transition ``phase -> next_phase(phase)``; a switch takes precedence."""
     following = next_phase(phase, mpc, walking)

@@ -15,7 +15,8 @@ The design argument
     ``i``: D's switch box (:attr:`~humanoid_srf.disturbance.DisturbanceBox.switch`) at the foot switches
     of the schedule (:func:`switch_samples`), D at the others, and the smallest box holding both at a
     switch due at sample N, which happens when the robot walks on but not when it stops
-    (:func:`transition_boxes`; with a single box, ``mu_k = sum_(j < k) h_D(a' R L_j)``).
+    (:func:`transition_boxes`; with a single box, ``mu_k = sum_(j < k) h_D(a' R L_j)``); or, with a
+    box per sample of the step, that of the sample transition ``i`` leads into (:func:`horizon_boxes`).
 
     The candidate at t+1 (the tail of the plan at t plus the response to ``w``) then meets the
     tightened row at sample k, because it met the row of sample ``k + 1`` at t, whose tightening is
@@ -60,7 +61,7 @@ from humanoid_srf.disturbance import DESIGN_FACTOR as _DEFAULT_DESIGN_FACTOR
 from humanoid_srf.disturbance import DisturbanceBox, half_widths
 from humanoid_srf.lipm import axis_dynamics, cop_row
 from humanoid_srf.params import MPCParameters, WalkingConfig
-from humanoid_srf.schedule import Phase
+from humanoid_srf.schedule import Phase, next_phase, transition_sample
 from humanoid_srf.yaw import rotation
 
 __all__ = [
@@ -69,6 +70,7 @@ __all__ = [
     "RESPONSE_SAMPLES",
     "StageMargins",
     "disturbance_response",
+    "horizon_boxes",
     "response_jerks",
     "stage_margins",
     "switch_samples",
@@ -235,8 +237,36 @@ def stage_margins(config: WalkingConfig, phase: Phase) -> StageMargins | None:
     if box.is_zero:
         return None
     mpc, omega = config.mpc, config.robot.omega
-    switches = switch_samples(phase, mpc) if box.switch is not None else (False,) * mpc.horizon
-    return _margins(mpc.sampling_time, omega, mpc.horizon, box.designed(), switches)
+    return _margins(mpc.sampling_time, omega, mpc.horizon, horizon_boxes(phase, mpc, box.designed()))
+
+
+def horizon_boxes(phase: Phase, mpc: MPCParameters, box: DisturbanceBox) -> tuple[DisturbanceBox, ...]:
+    """The box ``D_i`` of each transition ``i = 1..N`` of ``phase``'s horizon, sound for every future
+    of the schedule (walking on, or a stop from any sample on):
+
+    * without boxes per sample, by :func:`switch_samples` and :func:`transition_boxes`;
+    * with :attr:`~humanoid_srf.disturbance.DisturbanceBox.by_sample`, the box of the sample of the
+      step transition ``i`` leads into, ``(phase.sample + i) mod P`` (the same in every future while
+      the robot steps), joined with the standing box (the ordinary one) from the first transition at
+      which a stop commanded now would have the robot standing still: a stop commanded later stands
+      later, so from there on both can happen, and before it neither future stands.  A robot
+      standing still stands on (the certified schedules do not start a walk): the standing box."""
+    N = mpc.horizon
+    if box.by_sample is None:
+        kinds = switch_samples(phase, mpc) if box.switch is not None else (False,) * N
+        boxes = transition_boxes(box)
+        return tuple(boxes[kind] for kind in kinds)
+    P, standing_box = mpc.samples_per_step, box.at_transition(False)
+    if phase.steps == 0:  # standing still: a stop stands on, and no certified future starts walking
+        return (standing_box,) * N
+    out, stop = [], phase
+    for i in range(1, N + 1):
+        following = next_phase(stop, mpc, walking=False)
+        walking_box = box.by_sample.box((phase.sample + i) % P)
+        standing = transition_sample(stop, following)[0] is None
+        out.append(_joined(walking_box, standing_box) if standing else walking_box)
+        stop = following
+    return tuple(out)
 
 
 def transition_boxes(box: DisturbanceBox) -> dict[bool | None, DisturbanceBox]:
@@ -244,28 +274,30 @@ def transition_boxes(box: DisturbanceBox) -> dict[bool | None, DisturbanceBox]:
     box (True), and, when the phase does not decide (None), the smallest box holding both (their
     half-widths' maxima), which makes the margins sound for either future."""
     ordinary, switch = box.at_transition(False), box.at_transition(True)
-    either = DisturbanceBox(
-        half_widths(np.maximum(ordinary.x, switch.x)),
-        half_widths(np.maximum(ordinary.y, switch.y)),
+    return {False: ordinary, True: switch, None: _joined(ordinary, switch)}
+
+
+def _joined(first: DisturbanceBox, second: DisturbanceBox) -> DisturbanceBox:
+    """The smallest box holding both (their half-widths' maxima)."""
+    return DisturbanceBox(
+        half_widths(np.maximum(first.x, second.x)), half_widths(np.maximum(first.y, second.y))
     )
-    return {False: ordinary, True: switch, None: either}
 
 
 @functools.lru_cache(maxsize=64)
 def _margins(
-    sampling_time: float, omega: float, horizon: int, box: DisturbanceBox, switches: tuple[bool | None, ...]
+    sampling_time: float, omega: float, horizon: int, boxes: tuple[DisturbanceBox, ...]
 ) -> StageMargins:
-    """``mu_k`` of the module docstring, ``switches[i - 1]`` the kind of the transition into sample i."""
+    """``mu_k`` of the module docstring, ``boxes[i - 1]`` the box of the transition into sample i."""
     n = min(RESPONSE_SAMPLES, horizon)
     response = disturbance_response(sampling_time, omega, n)  # (3, n+1, 3)
-    boxes = transition_boxes(box)
     parts = []
     for row in (cop_row(omega)[0], np.array([1.0, 0.0, 0.0])):
         lag_gain = np.abs(response @ row).T  # (n+1, coordinate): |a' R L_j e_i| per lag j
-        per_lag = {kind: _lag_support(lag_gain, b, horizon) for kind, b in boxes.items()}
+        per_lag = {b: _lag_support(lag_gain, b, horizon) for b in set(boxes)}
         part = np.zeros((horizon, horizon + 1, 2))
         for i in range(1, horizon + 1):  # transition i's term of mu_k: h_(D_i)(a' R L_(k-i)), k >= i
-            part[i - 1, i:] = per_lag[switches[i - 1]][: horizon + 1 - i]
+            part[i - 1, i:] = per_lag[boxes[i - 1]][: horizon + 1 - i]
         part.setflags(write=False)
         parts.append(part)
     return StageMargins(cop_parts=parts[0], com_parts=parts[1])

@@ -86,7 +86,9 @@ def test_every_key_of_a_robot_spec_is_documented() -> None:
 def test_every_configuration_key_is_documented() -> None:
     keys = config_keys()
     leaves = {k.path for k in keys if k.kind != "table"}
-    assert leaves == _leaves(schema(WalkingConfig)) == _leaves(preset("talos_robust").to_dict())
+    assert leaves == _leaves(schema(WalkingConfig))
+    written = set().union(*(_leaves(preset(name).to_dict()) for name in PRESETS))
+    assert written <= leaves and {"disturbance.by_sample.x", "disturbance.switch.x"} <= leaves
     assert undocumented_keys(keys) == []
     text = config_reference()
     for key in keys:

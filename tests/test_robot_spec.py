@@ -73,8 +73,9 @@ def test_the_configuration_schema_is_that_of_the_dataclasses() -> None:
     assert keys["disturbance"] == {
         "x": None,
         "y": None,
-        "switch": {"x": None, "y": None, "design": None},
+        "switch": {"x": None, "y": None, "design": None},  # no boxes per sample in a switch box
         "design": None,
+        "by_sample": {"x": None, "y": None},
     }
     assert set(keys["mpc"]["weights"]) == {"velocity", "cop", "jerk", "footstep"}
 

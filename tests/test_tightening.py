@@ -10,7 +10,7 @@ import pytest
 import tomllib
 
 from humanoid_srf.constraints import build_constraints
-from humanoid_srf.disturbance import DisturbanceBox
+from humanoid_srf.disturbance import DisturbanceBox, SampleBoxes
 from humanoid_srf.feasibility import certify
 from humanoid_srf.lipm import axis_dynamics, cop_row
 from humanoid_srf.params import (
@@ -20,11 +20,20 @@ from humanoid_srf.params import (
     preset,
     to_toml,
 )
-from humanoid_srf.schedule import Phase, Side, cycle_phases, is_switch, next_phase, stopping_phases
+from humanoid_srf.schedule import (
+    Phase,
+    Side,
+    cycle_phases,
+    is_switch,
+    next_phase,
+    stopping_phases,
+    transition_sample,
+)
 from humanoid_srf.tightening import (
     DESIGN_FACTOR,
     RESPONSE_SAMPLES,
     disturbance_response,
+    horizon_boxes,
     stage_margins,
     switch_samples,
     transition_boxes,
@@ -294,3 +303,65 @@ def test_a_walk_certified_for_a_box_without_acceleration_errors_plans_from_the_p
     with_acceleration = preset("talos").with_disturbance(DisturbanceBox.uniform(0.001, 0.01, 0.1))
     assert WalkSettings().acceleration_share(with_acceleration) == MEASURED_ACCELERATION
     assert WalkSettings(measured_acceleration=0.3).acceleration_share(preset("talos_robust")) == 0.3
+
+
+def _sample_box_config():
+    """talos_robust with a box per sample of the step: large around the switch, small mid-step."""
+    config = preset("talos_robust")
+    P = config.mpc.samples_per_step
+    x = tuple((0.004 if s == 0 else 0.001, 0.02 if s in (0, 1, 5) else 0.012, 0.0) for s in range(P))
+    y = tuple((0.005 if s == 0 else 0.001, 0.025 if s in (0, 1, P - 1) else 0.008, 0.0) for s in range(P))
+    box = DisturbanceBox((0.001, 0.02, 0.0), (0.001, 0.02, 0.0), by_sample=SampleBoxes(x, y))
+    return config.with_disturbance(box)
+
+
+@pytest.mark.parametrize("walking", [True, False], ids=["walking", "stopping"])
+def test_boxes_per_sample_keep_the_margins_shift_sound(walking):
+    """With a box per sample, ``mu_t(k + 1) >= h_(D_1)(a' R L_k) + mu_(t+1)(k)`` at every phase (the
+    box of t -> t+1 that of the sample it leads into, the standing box when it leaves the robot
+    standing), with equality while no stop could have the robot standing."""
+    config = _sample_box_config()
+    mpc, omega = config.mpc, config.robot.omega
+    designed = config.disturbance.designed()
+    for phase in cycle_phases(mpc) if walking else stopping_phases(mpc):
+        following = next_phase(phase, mpc, walking)
+        box = designed.at_sample(*transition_sample(phase, following))
+        now, later = stage_margins(config, phase), stage_margins(config, following)
+        for group, row in (("cop", cop_row(omega)[0]), ("com", np.array([1.0, 0.0, 0.0]))):
+            h = _lag_supports(config, box, row)
+            a, b = getattr(now, group), getattr(later, group)
+            assert np.all(a[1:] >= h[:-1] + b[:-1] - 1e-15), f"{phase.label()} {group}"
+    phase = Phase(3, Side.RIGHT, mpc.steps)
+    boxes = horizon_boxes(phase, mpc, config.disturbance)
+    assert boxes[0] == config.disturbance.by_sample.box(4)  # the transition into sample 4
+    assert boxes[4] == config.disturbance.by_sample.box(0)  # into sample 0: the foot switch
+
+
+def test_the_robust_check_uses_the_box_of_the_sample_a_transition_leads_into():
+    config = _sample_box_config()
+    switch, ordinary = Phase(7, Side.RIGHT, 2), Phase(3, Side.RIGHT, 2)
+    cert = certify(config, disturbance=config.disturbance, phases=[switch, ordinary], proof="vertices")
+    boxes = {t.phase.label(): t.robust.box for t in cert.transitions}
+    assert boxes[switch.label()] == config.disturbance.by_sample.box(0)
+    assert boxes[ordinary.label()] == config.disturbance.by_sample.box(4)
+
+
+def test_boxes_per_sample_round_trip_and_bad_rows_name_their_field():
+    config = _sample_box_config()
+    data = tomllib.loads(to_toml(config))
+    assert len(data["disturbance"]["by_sample"]["x"]) == config.mpc.samples_per_step
+    assert config_from_dict(data) == config
+    assert config.parameter_hash() != preset("talos_robust").parameter_hash()
+    data["disturbance"]["by_sample"]["y"] = data["disturbance"]["by_sample"]["y"][:-1]
+    with pytest.raises(ConfigError, match=r"disturbance\.by_sample.*as many rows"):
+        config_from_dict(data)
+    data["disturbance"]["by_sample"]["x"] = data["disturbance"]["by_sample"]["x"][:-1]
+    with pytest.raises(ConfigError, match=r"disturbance\.by_sample.*one row per sample of the step \(8"):
+        config_from_dict(data)
+    data["disturbance"]["by_sample"]["x"][2] = [0.001, -0.01, 0.0]
+    with pytest.raises(ConfigError, match=r"disturbance\.by_sample\.x\[2\].*>= 0"):
+        config_from_dict(data)
+    data = tomllib.loads(to_toml(config))
+    data["disturbance"]["switch"] = {"x": [0.001, 0.01, 0.0], "y": [0.001, 0.01, 0.0]}
+    with pytest.raises(ConfigError, match=r"disturbance\.switch.*one or the other"):
+        config_from_dict(data)

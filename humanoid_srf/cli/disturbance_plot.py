@@ -2,7 +2,8 @@
 
 The errors ``w`` are phase-locked (``docs/robust.md``, Sizing D): their largest value at each sample
 of the step (``WalkSummary.disturbance_max_by_sample``) against the half-width the certificate covers
-there (D's switch box at sample 0, right after a foot switch; D at the others) says at a glance which
+there (D's switch box at sample 0, right after a foot switch, and D at the others; or D's box of each
+sample) says at a glance which
 coordinate, at which moment of the step, leaves what is proven.
 """
 
@@ -38,14 +39,14 @@ def plot_one_step_errors(summary: dict[str, Any], title: str, path: Path) -> boo
 
     by_sample = summary["disturbance_max_by_sample"]
     box = summary["disturbance_box"]
-    switch_box = box.get("switch", box)
     samples = np.arange(len(by_sample))
+    boxes = box.get("by_sample") or [box.get("switch", box) if k == 0 else box for k in samples]
     figure = Figure(figsize=(9, 5), layout="constrained")
     FigureCanvasAgg(figure)
     for panel, (axis, coordinate, label, scale, unit) in enumerate(PANELS):
         ax = figure.add_subplot(2, 2, panel + 1)
         measured = [scale * s[axis][coordinate] if s else np.nan for s in by_sample]
-        covered = [scale * (switch_box if k == 0 else box)[axis][coordinate] for k in samples]
+        covered = [scale * boxes[k][axis][coordinate] for k in samples]
         outside = [m > c for m, c in zip(measured, covered, strict=True)]
         ax.bar(
             samples, measured, color=["tab:red" if o else "tab:blue" for o in outside], label="largest |w|"

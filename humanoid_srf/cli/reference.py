@@ -28,7 +28,7 @@ from typing import Any
 from humanoid_srf.cli import common
 from humanoid_srf.cli.verify_cmd import EXIT_NO_VIOLATION_FOUND
 from humanoid_srf.params import PRESETS, RobotSpec, WalkingConfig, builtin_spec, preset, spec_names
-from humanoid_srf.params.tables import field_types, nested_dataclass
+from humanoid_srf.params.tables import table_fields
 
 #: Every exit code of ``humanoid-srf`` and what it means (the CLI reference lists them).
 EXIT_CODES = (
@@ -229,12 +229,9 @@ def config_keys(cls: type = WalkingConfig, prefix: str = "", outer: tuple[type, 
     type as one it is inside (the switch box of the disturbance box) has no such table itself."""
     docs = attribute_docs(cls)
     keys: list[ConfigKey] = []
-    for name, annotation in field_types(cls).items():  # the fields a file gives
+    for name, annotation, nested in table_fields(cls, outer):  # the fields a file gives
         path = f"{prefix}.{name}" if prefix else name
         unit, meaning = split_unit(_plain(docs.get(name, "")))
-        nested = nested_dataclass(annotation)
-        if nested is not None and nested in outer:
-            continue
         keys.append(ConfigKey(path, "table" if nested else _kind(annotation), unit, meaning.strip()))
         if nested is not None:
             keys += config_keys(nested, path, (*outer, cls))

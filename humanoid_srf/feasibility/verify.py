@@ -61,7 +61,7 @@ from humanoid_srf.feasibility.vertex_proof import vertex_block
 from humanoid_srf.feasibility.witness import shifted_candidate, successor_on_z, witness_rows
 from humanoid_srf.lipm import STATE_DIM
 from humanoid_srf.params import WalkingConfig
-from humanoid_srf.schedule import Phase, TransitionKind, cycle_phases, stopping_phases
+from humanoid_srf.schedule import Phase, cycle_phases, stopping_phases, transition_sample
 from humanoid_srf.tolerances import VERDICT_TOL
 
 #: Default tolerance on the margin: (6) holds at a vertex iff margin <= TOL (metres), the package's
@@ -170,7 +170,11 @@ def certify_transition(
     start = time.perf_counter()
     transition = build_transition(config, phase, walking, increments, entering)
     blocks = _split_blocks(transition, method, decouple, random_per_axis)
-    box = None if disturbance is None else disturbance.at_transition(transition.kind is TransitionKind.SWITCH)
+    box = (
+        None
+        if disturbance is None
+        else disturbance.at_sample(*transition_sample(phase, transition.following.phase))
+    )
     curve: list[tuple[int, int]] = []
     candidate = None
     try:

@@ -20,7 +20,7 @@ import typing
 from pathlib import Path
 from typing import Any, TypeGuard
 
-from humanoid_srf.disturbance import DESIGN_FACTOR, DisturbanceBox, half_widths
+from humanoid_srf.disturbance import DESIGN_FACTOR, DisturbanceBox, SampleBoxes, half_widths
 from humanoid_srf.input_io import InputFileError, decode_text, read_bytes
 from humanoid_srf.params.types import MAX_CONFIG_BYTES, ConfigError, Polygon
 
@@ -34,6 +34,7 @@ OPTIONAL_SUBTABLES = {
     "disturbance.switch": "the box of [disturbance] at every transition",
     "disturbance.design": "1.01 on each axis",
     "disturbance.switch.design": "1.01 on each axis",
+    "disturbance.by_sample": "no box per sample of the step ([disturbance] and its switch box)",
     "yaw": "Theta = 0, +-0.1, +-0.2, +-0.3 rad per step and the default limits (YawParameters())",
     "yaw.inward_limit": "0.349 rad (YAW_INWARD_LIMIT)",
     "yaw.outward_limit": "0.2 rad",
@@ -65,17 +66,31 @@ def field_types(cls: type) -> dict[str, Any]:
     return {f.name: hints[f.name] for f in dataclasses.fields(cls) if f.metadata.get("toml", True)}
 
 
-def schema(cls: type, outer: tuple[type, ...] = ()) -> dict[str, Any]:
-    """The keys of the table of dataclass ``cls``: ``None`` for a value, a dictionary for a sub-table.
-    A table of the same type as one it is inside (the switch box of a disturbance box) has no such
-    table itself."""
-    keys: dict[str, Any] = {}
+def table_fields(cls: type, outer: tuple[type, ...] = ()) -> list[tuple[str, Any, type | None]]:
+    """``(name, annotation, nested dataclass or None)`` of each field a file gives in the table of
+    ``cls`` inside tables of the types ``outer``.  A table of the same type as one it is inside (the
+    switch box of a disturbance box) has no such table itself, nor a field whose metadata says
+    ``outermost: True`` (the disturbance box's boxes per sample)."""
+    nested_in_own_type = cls in outer
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    out = []
     for name, annotation in field_types(cls).items():
         nested = nested_dataclass(annotation)
         if nested is not None and nested in outer:
             continue
-        keys[name] = None if nested is None else schema(nested, (*outer, cls))
-    return keys
+        if nested_in_own_type and fields[name].metadata.get("outermost", False):
+            continue
+        out.append((name, annotation, nested))
+    return out
+
+
+def schema(cls: type, outer: tuple[type, ...] = ()) -> dict[str, Any]:
+    """The keys of the table of dataclass ``cls`` (:func:`table_fields`): ``None`` for a value, a
+    dictionary for a sub-table."""
+    return {
+        name: None if nested is None else schema(nested, (*outer, cls))
+        for name, _, nested in table_fields(cls, outer)
+    }
 
 
 def _join(path: str, key: str) -> str:
@@ -175,16 +190,11 @@ def _disturbance(data: dict[str, Any], path: str = "disturbance") -> Disturbance
     """``[disturbance]``: ``x`` and ``y``, three half-widths ``[c, v, a]`` each (m, m/s, m/s^2), and the
     optional ``[disturbance.switch]`` of the same form (the box at a foot switch)."""
     switch = _disturbance(data["switch"], f"{path}.switch") if "switch" in data else None
-    widths = []
-    for axis in ("x", "y"):
-        value = data[axis]
-        field_name = f"{path}.{axis}"
-        if not isinstance(value, list | tuple) or len(value) != 3:
-            raise ConfigError(field_name, f"must be a list of 3 half-widths [c, v, a], got {value!r:.60}")
-        numbers = tuple(_float(v, field_name, "a number") for v in value)
-        if not all(math.isfinite(v) and v >= 0.0 for v in numbers):
-            raise ConfigError(field_name, f"half-widths must be finite numbers >= 0, got {list(numbers)}")
-        widths.append(half_widths(numbers))
+    widths = [_half_widths(data[axis], f"{path}.{axis}") for axis in ("x", "y")]
+    by_sample = _sample_boxes(data["by_sample"], f"{path}.by_sample") if "by_sample" in data else None
+    if by_sample is not None and (switch is not None or path.endswith(".switch")):
+        where = f"{path}.by_sample" if switch is None else f"{path}.switch"
+        raise ConfigError(where, "a box per sample holds the switch's (sample 0): give one or the other")
     design = (DESIGN_FACTOR, DESIGN_FACTOR)
     if "design" in data:
         factors = data["design"]
@@ -195,7 +205,31 @@ def _disturbance(data: dict[str, Any], path: str = "disturbance") -> Disturbance
         if not all(math.isfinite(f) and f >= 1.0 for f in (fx, fy)):
             raise ConfigError(where, f"factors must be finite numbers >= 1, got {[fx, fy]}")
         design = (fx, fy)
-    return DisturbanceBox(widths[0], widths[1], switch, design)
+    return DisturbanceBox(widths[0], widths[1], switch, design, by_sample)
+
+
+def _half_widths(value: Any, field_name: str) -> tuple[float, float, float]:
+    """Three half-widths ``[c, v, a]`` (finite, >= 0) at ``field_name``."""
+    if not isinstance(value, list | tuple) or len(value) != 3:
+        raise ConfigError(field_name, f"must be a list of 3 half-widths [c, v, a], got {value!r:.60}")
+    numbers = tuple(_float(v, field_name, "a number") for v in value)
+    if not all(math.isfinite(v) and v >= 0.0 for v in numbers):
+        raise ConfigError(field_name, f"half-widths must be finite numbers >= 0, got {list(numbers)}")
+    return half_widths(numbers)
+
+
+def _sample_boxes(data: Any, path: str) -> SampleBoxes:
+    """``[disturbance.by_sample]``: ``x`` and ``y``, one row ``[c, v, a]`` per sample of the step each."""
+    rows = []
+    for axis in ("x", "y"):
+        value = data[axis]
+        where = f"{path}.{axis}"
+        if not isinstance(value, list | tuple) or not value:
+            raise ConfigError(where, f"must be a list of rows [c, v, a], one per sample, got {value!r:.60}")
+        rows.append(tuple(_half_widths(row, f"{where}[{s}]") for s, row in enumerate(value)))
+    if len(rows[0]) != len(rows[1]):
+        raise ConfigError(path, f"x and y need as many rows, got {len(rows[0])} and {len(rows[1])}")
+    return SampleBoxes(rows[0], rows[1])
 
 
 #: How a value of each leaf type is read (the value, its dotted path).

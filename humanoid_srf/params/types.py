@@ -452,6 +452,13 @@ class WalkingConfig:
         self.mpc.validate()
         if not isinstance(self.disturbance, DisturbanceBox):
             raise ConfigError("disturbance", f"must be a DisturbanceBox, got {self.disturbance!r:.60}")
+        by_sample = self.disturbance.by_sample
+        if by_sample is not None and len(by_sample) != self.mpc.samples_per_step:
+            raise ConfigError(
+                "disturbance.by_sample",
+                f"needs one row per sample of the step ({self.mpc.samples_per_step}: step_duration / "
+                f"sampling_time), got {len(by_sample)}",
+            )
         if not isinstance(self.yaw, YawParameters):
             raise ConfigError("yaw", f"must be YawParameters, got {self.yaw!r:.60}")
         self.yaw.validate()
@@ -523,6 +530,11 @@ def _to_plain(obj: Any) -> Any:
         plain: dict[str, Any] = {"x": list(obj.x), "y": list(obj.y)}
         if obj.switch is not None:
             plain["switch"] = _to_plain(obj.switch)
+        if obj.by_sample is not None:
+            plain["by_sample"] = {
+                "x": [list(r) for r in obj.by_sample.x],
+                "y": [list(r) for r in obj.by_sample.y],
+            }
         if not obj.default_design:
             plain["design"] = list(obj.design)
         return plain

@@ -2,7 +2,7 @@
 
 The robust certificate (:mod:`humanoid_srf.feasibility.robust`) covers a transition whose one-step
 error ``w`` lies in the box of that transition (:meth:`~humanoid_srf.disturbance.DisturbanceBox.
-at_transition`).  :func:`disturbance_coverage` counts, over the walking samples, those outside it, per
+at_sample`).  :func:`disturbance_coverage` counts, over the walking samples, those outside it, per
 state coordinate and per sample of the step (the errors are phase-locked), and the smallest scale ``r``
 of D that would have held every error (``r <= 1``: the walk stayed inside D).
 """
@@ -66,12 +66,14 @@ class DisturbanceCoverage:
 def disturbance_coverage(
     errors: Sequence[np.ndarray], switches: Sequence[bool], samples: Sequence[int], box: DisturbanceBox
 ) -> DisturbanceCoverage:
-    """The coverage of the one-step errors ``errors`` (|w|, (6,) each), ``switches[i]`` whether the
-    transition of error ``i`` was a foot switch and ``samples[i]`` its sample in the step, by ``box``."""
+    """The coverage of the one-step errors ``errors`` (|w|, (6,) each) of walking samples,
+    ``switches[i]`` whether the transition of error ``i`` was a foot switch and ``samples[i]`` the
+    sample of the step it led into, by ``box`` (:meth:`~humanoid_srf.disturbance.DisturbanceBox.
+    at_sample`)."""
     if not errors:
         return DisturbanceCoverage(0, 0, dict.fromkeys(COORDINATE_NAMES, 0), [], 0.0, "")
     w = np.abs(np.array(errors, dtype=float))
-    widths = np.array([box.at_transition(bool(s)).vector for s in switches])
+    widths = np.array([box.at_sample(k, bool(s)).vector for s, k in zip(switches, samples, strict=True)])
     beyond = w > widths
     by_sample = [0] * (max(samples) + 1)
     for sample, out in zip(samples, beyond.any(axis=1), strict=True):

@@ -155,10 +155,13 @@ def _per_axis(errors: list[np.ndarray], statistic: Callable[..., np.ndarray]) ->
 
 
 def _box_lists(box: DisturbanceBox) -> dict[str, Any]:
-    """``{"x": [c, c', c''], "y": [...]}`` of ``box`` (and ``"switch"`` in that form, when it has one)."""
+    """``{"x": [c, c', c''], "y": [...]}`` of ``box`` (and ``"switch"`` in that form, when it has one;
+    ``"by_sample"``, a list of that form per sample of the step, when it has boxes per sample)."""
     out: dict[str, Any] = {"x": list(box.x), "y": list(box.y)}
     if box.switch is not None:
         out["switch"] = _box_lists(box.switch)
+    if box.by_sample is not None:
+        out["by_sample"] = [_box_lists(box.by_sample.box(s)) for s in range(len(box.by_sample))]
     return out
 
 

@@ -209,8 +209,7 @@ class WalkSettings:
         if self.measured_acceleration is not None:
             return self.measured_acceleration
         box = config.disturbance
-        boxes = (box.at_transition(False), box.at_transition(True))
-        if not box.is_zero and all(b.x[2] == 0.0 and b.y[2] == 0.0 for b in boxes):
+        if not box.is_zero and all(b.x[2] == 0.0 and b.y[2] == 0.0 for b in box.boxes):
             return 0.0
         return MEASURED_ACCELERATION
 
