@@ -4,6 +4,7 @@ makes hold by construction."""
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,6 +18,7 @@ from humanoid_srf.params import (
     TALOS_DISTURBANCE,
     ConfigError,
     config_from_dict,
+    load_config,
     preset,
     to_toml,
 )
@@ -365,3 +367,12 @@ def test_boxes_per_sample_round_trip_and_bad_rows_name_their_field():
     data["disturbance"]["switch"] = {"x": [0.001, 0.01, 0.0], "y": [0.001, 0.01, 0.0]}
     with pytest.raises(ConfigError, match=r"disturbance\.switch.*one or the other"):
         config_from_dict(data)
+
+
+def test_the_box_per_sample_of_the_certificate_page_is_robustly_certified():
+    """``tests/data/talos_robust_by_sample.toml`` (``docs/robust.md``, A box per sample of the step):
+    robust SRF at every transition of the cycle and of a stop, radius at least 1."""
+    config = load_config(Path(__file__).parent / "data" / "talos_robust_by_sample.toml")
+    assert config.disturbance.by_sample is not None and config.disturbance.switch is None
+    cert = certify(config, disturbance=config.disturbance, stopping=True)
+    assert cert.holds and cert.robust_holds and cert.disturbance_radius >= 1.0
