@@ -76,14 +76,14 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: a behaviour change: re-record them in the same commit and say so (the values of earlier versions of
 #: the controller are in CHANGELOG.md).
 GOLDEN_4S = {
-    "distance_m": (1.0173706, 1e-3),
-    "lateral_m": (-0.0286097, 1e-3),
-    "cop_tracking_median_m": (0.0329557, 1e-4),
-    "cop_tracking_p95_m": (0.0643522, 1e-4),
-    "tracked_cop_median_m": (0.0112172, 1e-4),
-    "tracked_cop_p95_m": (0.0265641, 1e-4),
-    "max_com_error_m": (0.0027370, 1e-4),
-    "final_com_speed_mps": (0.4385256, 1e-3),
+    "distance_m": (1.0112927, 1e-3),
+    "lateral_m": (-0.0236803, 1e-3),
+    "cop_tracking_median_m": (0.0264069, 1e-4),
+    "cop_tracking_p95_m": (0.0518524, 1e-4),
+    "tracked_cop_median_m": (0.0080155, 1e-4),
+    "tracked_cop_p95_m": (0.0201606, 1e-4),
+    "max_com_error_m": (0.0014561, 1e-4),
+    "final_com_speed_mps": (0.4327501, 1e-3),
 }
 
 

@@ -308,7 +308,7 @@ def test_velocity_integral_leaks_with_its_time_constant() -> None:
 def _planner_and_tracker(settings: WalkSettings) -> tuple[PlannerStep, Tracker]:
     config = talos()
     planner = PlannerStep(config, GaitState(Phase(0, Side.RIGHT, config.mpc.steps), RIGHT.copy()))
-    tracker = Tracker(config, settings, LEFT, RIGHT, sole_center_x=CENTER_X)
+    tracker = Tracker(config, settings, LEFT, RIGHT, sole_center_x=CENTER_X, double_support=0.1)
     x0 = np.zeros(6)
     x0[[0, 3]] = RIGHT + 0.25 * (LEFT - RIGHT)
     planner.solve(x0, np.array([0.2, 0.0]))

@@ -369,9 +369,10 @@ class PushCampaign:
 
     def grid(self, config: WalkingConfig) -> tuple[tuple[float, ...], tuple[PushPhase, ...]]:
         """The directions [deg] and the phases of the campaign."""
+        from humanoid_srf.params import check_walkable
         from humanoid_srf.walking.settings import WalkSettings
 
-        double_support = WalkSettings().double_support
+        double_support = WalkSettings().double_support_time(check_walkable(config).walk)
         phases = phase_grid(self.phases, config.mpc.step_duration, double_support)
         return direction_grid(self.directions), phases
 

@@ -87,11 +87,13 @@ def talos() -> WalkingConfig:
 #: certifies (with y's velocity at 27 mm/s, or the switch box's y position at 5.5 mm, the radius
 #: drops below 1), so the lateral velocity of the sideways walks and the diagonal landing leave it.
 #: The tightening is designed for 1.232 y (``design``): the robust proof of a turned step entering the
-#: horizon needs that slack (1.01 y certifies turning for 0.796 D only).  ``docs/robust.md``, Sizing D.
+#: horizon needs that slack (1.01 y certifies turning for 0.796 D only).  The switch box's x velocity is
+#: 26 mm/s: with Talos's 0.05 s of double support the 0.3 m/s walk's switches reach 23 mm/s (22 mm/s
+#: left one of its 199 samples outside).  ``docs/robust.md``, Sizing D.
 TALOS_DISTURBANCE = DisturbanceBox(
     x=(0.0025, 0.027, 0.0),
     y=(0.002, 0.026, 0.0),
-    switch=DisturbanceBox(x=(0.0035, 0.022, 0.0), y=(0.005, 0.019, 0.0), design=(1.01, 1.232)),
+    switch=DisturbanceBox(x=(0.0035, 0.026, 0.0), y=(0.005, 0.019, 0.0), design=(1.01, 1.232)),
     design=(1.01, 1.232),
 )
 

@@ -180,11 +180,15 @@ class WalkTuning:
         landing_commitment: weight of the MPC's pin of the landing step [-] (the units of
             ``CostWeights.footstep``): the default of ``WalkSettings.landing_commitment``, where its
             meaning and Talos's sensitivity are.  Default 1e4 (Talos).
+        double_support: the time at both ends of a step during which the swing foot stays on the
+            ground [s], the default of ``WalkSettings.double_support``.  Default 0.1 (G1); Talos 0.05
+            (its ``robot.toml`` gives the sensitivity).
         stabilizer: the stabilizer's gains (:class:`~humanoid_srf.params.gains.StabilizerGains`).
     """
 
     speed: float = 0.3
     landing_commitment: float = 1e4
+    double_support: float = 0.1
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
 
 
@@ -288,6 +292,7 @@ class RobotSpec:
         self.ik.validate()
         check_non_negative(self.walk.speed, "walk.speed")
         check_non_negative(self.walk.landing_commitment, "walk.landing_commitment")
+        check_non_negative(self.walk.double_support, "walk.double_support")
         self.walk.stabilizer.validate()
         self.fall.validate()
         self.geometry().validate()

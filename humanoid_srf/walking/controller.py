@@ -78,10 +78,18 @@ class WalkingController:
             settings.yaw_parameters(config),
             settings.project_every_sample,
             settings.step_gain(config),
-            settings.step_commitment(config, spec.walk.landing_commitment),
+            settings.step_commitment(config, spec.walk),
         )
         self.fall_limits = spec.fall
-        self.tracker = Tracker(config, settings, left, right, envelope, sole_center_x=spec.sole.center_x)
+        self.tracker = Tracker(
+            config,
+            settings,
+            left,
+            right,
+            envelope,
+            sole_center_x=spec.sole.center_x,
+            double_support=settings.double_support_time(spec.walk),
+        )
         timeline = settings.timeline()
         self.command_clipped = False
         if envelope is not None:

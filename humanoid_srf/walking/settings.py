@@ -10,6 +10,7 @@ import numpy as np
 from humanoid_srf.mpc import StepCommitment
 from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
 from humanoid_srf.params.gains import StabilizerGains
+from humanoid_srf.params.spec import WalkTuning
 from humanoid_srf.simulation import lateral_step_gain
 from humanoid_srf.tolerances import RATIO_TOL, TIME_TOL
 from humanoid_srf.walking.commands import CommandTimeline
@@ -99,7 +100,8 @@ class WalkSettings:
         stop_at: time [s, from the start of walking] of a stop command (None: never).
         ik_rate: IK (and actuator target) rate [Hz]; a multiple of 1/T.
         swing_height: apex height of the swing foot [m].
-        double_support: time at both ends of a step during which the swing foot stays on the ground [s].
+        double_support: time at both ends of a step during which the swing foot stays on the ground [s]
+            (None: the robot spec's ``walk.double_support``, Talos 0.05, G1 0.1).
         weight_shift: duration of the initial CoM shift over the first support foot [s].
         record_rate: rate of the emitted frames [Hz]; at most ``ik_rate``.
         ramp: time over which the velocity command rises from 0 to (speed, lateral) [s].
@@ -172,7 +174,7 @@ class WalkSettings:
     commands: CommandTimeline | None = None
     ik_rate: float = 100.0
     swing_height: float = 0.05
-    double_support: float = 0.1
+    double_support: float | None = None
     weight_shift: float = 1.5
     record_rate: float = 50.0
     ramp: float = 1.0
@@ -213,15 +215,19 @@ class WalkSettings:
             return 0.0
         return MEASURED_ACCELERATION
 
-    def step_commitment(self, config: WalkingConfig, robot_weight: float) -> StepCommitment:
+    def double_support_time(self, walk: WalkTuning) -> float:
+        """``double_support`` [s], or the robot's (``walk``: its spec's tuning) when None."""
+        return walk.double_support if self.double_support is None else self.double_support
+
+    def step_commitment(self, config: WalkingConfig, walk: WalkTuning) -> StepCommitment:
         """The MPC's pin of the landing step (:class:`~humanoid_srf.mpc.StepCommitment`):
-        ``landing_commitment`` (None: ``robot_weight``, the robot spec's) over
-        ``landing_commitment_samples`` samples (None: those that end in the double support before a
-        switch, ``round(double_support / T)``)."""
+        ``landing_commitment`` (None: the robot's, ``walk.landing_commitment``) over
+        ``landing_commitment_samples`` samples (None: the samples that lie in the double support before
+        a switch, ``round(double_support / T)``: none for Talos's 0.05 s at T = 0.1 s)."""
         samples = self.landing_commitment_samples
         if samples is None:
-            samples = round(self.double_support / config.mpc.sampling_time)
-        weight = robot_weight if self.landing_commitment is None else self.landing_commitment
+            samples = round(self.double_support_time(walk) / config.mpc.sampling_time)
+        weight = walk.landing_commitment if self.landing_commitment is None else self.landing_commitment
         return StepCommitment(weight, samples)
 
     def step_gain(self, config: WalkingConfig) -> float:
@@ -328,7 +334,7 @@ class WalkSettings:
             raise ConfigError("walk.ik_rate", f"{self.ik_rate} Hz is not a multiple of 1/T = {1 / T:g} Hz")
         if self.record_rate > self.ik_rate:
             raise ConfigError("walk.record_rate", f"must be at most ik_rate = {self.ik_rate} Hz")
-        if not 0.0 <= self.double_support < config.mpc.step_duration / 2:
+        if self.double_support is not None and not 0.0 <= self.double_support < config.mpc.step_duration / 2:
             raise ConfigError(
                 "walk.double_support", f"must be in [0, t_s / 2 = {config.mpc.step_duration / 2} s)"
             )

@@ -207,11 +207,14 @@ class Tracker:
         envelope: CommandEnvelope | None = None,
         *,
         sole_center_x: float,
+        double_support: float,
     ):
         self.config = config
         self.settings = settings
         #: Where the sole box centre lies ahead of the sole frame [m] (the spec's ``sole.center_x``).
         self.sole_center_x = sole_center_x
+        #: Both feet on the ground at each end of a step [s] (``WalkSettings.double_support_time``).
+        self.double_support = double_support
         self.ik_dt = 1.0 / settings.ik_rate
         #: Sole centres in the IK's world, where the stance feet are held.
         self.ik_feet = {Side.LEFT: np.array(left, dtype=float), Side.RIGHT: np.array(right, dtype=float)}
@@ -372,7 +375,7 @@ class Tracker:
     ) -> None:
         """Swing-foot pose, velocity and contact at ``t_step`` into the step (IK world), in place."""
         swing = gait.phase.support.other
-        t_s, ds = self.config.mpc.step_duration, self.settings.double_support
+        t_s, ds = self.config.mpc.step_duration, self.double_support
         target = plan.footsteps[0] + self.ik_offset
         target_yaw = float(plan.footstep_yaws[0]) if len(plan.footstep_yaws) else 0.0
         if ds < t_step < t_s - ds:
