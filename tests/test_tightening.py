@@ -243,7 +243,7 @@ def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_fi
     config = preset("talos_robust")
     data = tomllib.loads(to_toml(config))
     assert data["disturbance"]["switch"] == {
-        "x": [0.0035, 0.022, 0.0],
+        "x": [0.0035, 0.026, 0.0],
         "y": [0.005, 0.019, 0.0],
         "design": [1.01, 1.232],
     }

@@ -47,7 +47,7 @@ def test_a_configuration_without_yaw_has_the_default_theta_and_keeps_its_hashes(
     assert turned.to_dict()["yaw"]["levels"] == [-0.15, 0.0, 0.15]
     assert turned.certificate_hash() == config.certificate_hash()
     assert turned.parameter_hash() != config.parameter_hash()
-    assert talos_robust().certificate_hash().startswith("49c12fecbb2a")  # as with Theta a walk setting
+    assert talos_robust().certificate_hash().startswith("2b337bfeff41")  # its D and MPC; Theta is not in it
 
 
 def test_the_yaw_table_round_trips_through_toml(tmp_path):
