@@ -246,6 +246,23 @@ def test_random_timeline_is_seeded_inside_the_walk_polygon_and_holds_3_to_5_s():
         random_timeline(ENVELOPE, 0.0, np.random.default_rng(0))
 
 
+def test_a_random_timeline_turns_within_its_yaw_rate_and_keeps_its_velocities_without(tmp_path):
+    """``yaw_rate``: every entry turns at a rate drawn in +-yaw_rate, both ways; without it nothing is
+    drawn, the timeline of the seed is the one without the option, and a bad rate names its field."""
+    plain = random_timeline(ENVELOPE, 60.0, np.random.default_rng(7))
+    assert random_timeline(ENVELOPE, 60.0, np.random.default_rng(7), yaw_rate=0.0) == plain
+    turning = random_timeline(ENVELOPE, 60.0, np.random.default_rng(7), yaw_rate=0.25)
+    rates = [e.yaw_rate for e in turning.entries]
+    assert all(abs(r) <= 0.25 for r in rates) and min(rates) < 0.0 < max(rates)
+    assert all(ENVELOPE.contains(e.velocity, ENVELOPE.walk_fraction) for e in turning.entries)
+    path = tmp_path / "turning.toml"
+    path.write_text(turning.to_toml())
+    assert CommandTimeline.load(path) == turning
+    for bad in (-0.1, float("nan")):
+        with pytest.raises(ConfigError, match="yaw_rate"):
+            random_timeline(ENVELOPE, 10.0, np.random.default_rng(0), yaw_rate=bad)
+
+
 def test_commands_import_no_simulator():
     """Pure numpy: importing the timelines (and the envelope) loads neither MuJoCo nor Pinocchio."""
     script = (

@@ -118,6 +118,8 @@ def cmd_envelope(args: argparse.Namespace) -> int:
             raise ConfigError("--duration", f"must be a finite time > 0 s, got {args.duration}")
         if args.seed < 0:
             raise ConfigError("--seed", f"must be >= 0, got {args.seed}")
+        if not (math.isfinite(args.yaw_rate_max) and args.yaw_rate_max >= 0.0):
+            raise ConfigError("--yaw-rate-max", f"must be a finite rate >= 0 rad/s, got {args.yaw_rate_max}")
     envelope = command_envelope(config, fraction)
     with report_stream(args.json):
         print(envelope_report(config, envelope))
@@ -129,7 +131,8 @@ def cmd_envelope(args: argparse.Namespace) -> int:
         else:
             print(f"no plot: {NO_MATPLOTLIB}", file=sys.stderr)
     if args.random_timeline is not None:
-        timeline = random_timeline(envelope, args.duration, np.random.default_rng(args.seed))
+        rng = np.random.default_rng(args.seed)
+        timeline = random_timeline(envelope, args.duration, rng, yaw_rate=args.yaw_rate_max)
         text = timeline.to_toml() if args.random_timeline.suffix == ".toml" else timeline.to_csv()
         write_output(args.random_timeline, text)
     return EXIT_OK
@@ -188,4 +191,12 @@ def register(subparsers: Subparsers) -> None:
     )
     p.add_argument("--duration", type=float, default=60.0, help="random timeline: length [s] (default 60)")
     p.add_argument("--seed", type=int, default=0, help="random timeline: seed (default 0)")
+    p.add_argument(
+        "--yaw-rate-max",
+        type=float,
+        default=0.0,
+        metavar="RATE",
+        help="random timeline: each command also turns at a rate drawn in [-RATE, RATE] [rad/s] "
+        "(default 0: no turning)",
+    )
     p.set_defaults(func=cmd_envelope)

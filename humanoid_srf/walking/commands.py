@@ -338,12 +338,17 @@ def random_timeline(
     rng: np.random.Generator,
     hold: tuple[float, float] = (3.0, 5.0),
     ramp: float = 1.0,
+    yaw_rate: float = 0.0,
 ) -> CommandTimeline:
     """A seeded random timeline over ``duration`` [s]: commands drawn uniformly inside the walk polygon
     (``envelope.walk_fraction`` times the border, by rejection in its bounding box), each held for a
-    time drawn uniformly in ``hold`` [s]; the first entry at 0."""
+    time drawn uniformly in ``hold`` [s]; the first entry at 0.  ``yaw_rate`` > 0 [rad/s]: each entry
+    also turns at a rate drawn uniformly in ``[-yaw_rate, yaw_rate]`` (after its velocity; nothing is
+    drawn for 0, so a seed's timeline without turning does not depend on the option)."""
     if not (math.isfinite(duration) and duration > 0.0):
         raise ConfigError("duration", f"must be a finite time > 0 s, got {duration}")
+    if not (math.isfinite(yaw_rate) and yaw_rate >= 0.0):
+        raise ConfigError("yaw_rate", f"must be a finite rate >= 0 rad/s, got {yaw_rate}")
     low, high = (float(h) for h in hold)
     if not (math.isfinite(high) and 0.0 < low <= high):
         raise ConfigError("hold", f"must be (low, high) with 0 < low <= high, got {hold}")
@@ -355,7 +360,8 @@ def random_timeline(
             v = rng.uniform(lower, upper)
             if envelope.contains(v, envelope.walk_fraction):
                 break
-        entries.append(CommandEntry(t, float(v[0]), float(v[1])))
+        turn = float(rng.uniform(-yaw_rate, yaw_rate)) if yaw_rate > 0.0 else 0.0
+        entries.append(CommandEntry(t, float(v[0]), float(v[1]), turn))
         t += float(rng.uniform(low, high))
     return CommandTimeline(tuple(entries), ramp)
 
