@@ -196,7 +196,7 @@ def register(subparsers: Subparsers) -> None:
         type=float,
         default=0.0,
         metavar="RATE",
-        help="random timeline: each command also turns at a rate drawn in [-RATE, RATE] [rad/s] "
-        "(default 0: no turning)",
+        help="random timeline: each command also turns at a rate drawn uniformly between -RATE and "
+        "RATE [rad/s] (default 0: no turning)",
     )
     p.set_defaults(func=cmd_envelope)
