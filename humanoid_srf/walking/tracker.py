@@ -23,6 +23,7 @@
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -93,18 +94,15 @@ def settle_path(
     start, velocity, goal = (np.asarray(v, dtype=float) for v in (start, velocity, goal))
     delta = start + velocity / omega - goal  # xi_0 - goal
     if duration > 0.0:
-        # sigma as a polynomial in t: its coefficients in s = t / duration, rescaled
-        sigma = np.polynomial.Polynomial([1.0, 0.0, 0.0, -10.0, 15.0, -6.0])
-        sigma = sigma(np.polynomial.Polynomial([0.0, 1.0 / duration]))
-        c_p = sum(((-1.0 / omega) ** k) * sigma.deriv(k) for k in range(1, 6)) + sigma
+        c_p, c_p_rate, c_p_curvature = _settle_shape(duration, omega)
         tau = min(max(t, 0.0), duration)
-        shape = (c_p(tau), c_p.deriv()(tau), c_p.deriv(2)(tau))
-        decay, late = math.exp(-omega * tau), max(t - duration, 0.0)
+        shape = (c_p(tau), c_p_rate(tau), c_p_curvature(tau))
+        decay, late, c_p_start = math.exp(-omega * tau), max(t - duration, 0.0), c_p(0.0)
     else:
-        shape, decay, late = (0.0, 0.0, 0.0), 1.0, max(t, 0.0)
+        shape, decay, late, c_p_start = (0.0, 0.0, 0.0), 1.0, max(t, 0.0), 0.0
     # The CoM's offset from the goal: delta * c_p(t) plus the homogeneous part, which starts at the
     # CoM's own offset less delta * c_p(0); after the end (c_p = 0 there), an exponential approach.
-    homogeneous = (start - goal - delta * (c_p(0.0) if duration > 0.0 else 0.0)) * decay
+    homogeneous = (start - goal - delta * c_p_start) * decay
     offset = delta * shape[0] + homogeneous
     rate = delta * shape[1] - omega * homogeneous
     curvature = delta * shape[2] + omega**2 * homogeneous
@@ -112,6 +110,19 @@ def settle_path(
         fade = math.exp(-omega * late)
         offset, rate, curvature = offset * fade, -omega * offset * fade, omega**2 * offset * fade
     return goal + offset, rate, curvature
+
+
+@functools.lru_cache(maxsize=8)
+def _settle_shape(
+    duration: float, omega: float
+) -> tuple[np.polynomial.Polynomial, np.polynomial.Polynomial, np.polynomial.Polynomial]:
+    """``c_p`` of :func:`settle_path` and its first two derivatives, polynomials in t [s]: they depend
+    on the settle's duration and omega only, and the settle asks for them at every tick."""
+    # sigma as a polynomial in t: its coefficients in s = t / duration, rescaled
+    sigma = np.polynomial.Polynomial([1.0, 0.0, 0.0, -10.0, 15.0, -6.0])
+    sigma = sigma(np.polynomial.Polynomial([0.0, 1.0 / duration]))
+    c_p = sum(((-1.0 / omega) ** k) * sigma.deriv(k) for k in range(1, 6)) + sigma
+    return c_p, c_p.deriv(), c_p.deriv(2)
 
 
 def stabilized_targets(targets: IKTargets, stabilized: StabilizerOutput) -> IKTargets:
