@@ -192,9 +192,10 @@ def _disturbance(data: dict[str, Any], path: str = "disturbance") -> Disturbance
     switch = _disturbance(data["switch"], f"{path}.switch") if "switch" in data else None
     widths = [_half_widths(data[axis], f"{path}.{axis}") for axis in ("x", "y")]
     by_sample = _sample_boxes(data["by_sample"], f"{path}.by_sample") if "by_sample" in data else None
-    if by_sample is not None and (switch is not None or path.endswith(".switch")):
-        where = f"{path}.by_sample" if switch is None else f"{path}.switch"
-        raise ConfigError(where, "a box per sample holds the switch's (sample 0): give one or the other")
+    if by_sample is not None and switch is not None:  # (a switch box has no by_sample key: the schema)
+        raise ConfigError(
+            f"{path}.switch", "a box per sample holds the switch's (sample 0): give one or the other"
+        )
     design = (DESIGN_FACTOR, DESIGN_FACTOR)
     if "design" in data:
         factors = data["design"]
