@@ -103,7 +103,7 @@ TALOS_DISTURBANCE = DisturbanceBox(
 #: (:data:`TALOS_DISTURBANCE`, ``design``) empties the tightened MPC's W at a turned entering step:
 #: nominal SRF fails at ``left:0/2 [+0.30/+0.20 -> +0.20]`` (designed for 1.21 D and for 1.26 D;
 #: 1.16 D leaves the robust radius at 0.939).  +-0.2 holds, nominal and robust, at all 694 transitions
-#: of turning (cycle and stop), certified radius 1.0014 (``docs/robust.md``, Turning robustly).
+#: of turning (cycle and stop), certified radius 1.0004 (``docs/robust.md``, Turning robustly).
 TALOS_ROBUST_YAW = YawParameters(levels=(-0.2, -0.1, 0.0, 0.1, 0.2))
 
 
@@ -126,7 +126,7 @@ def talos_robust() -> WalkingConfig:
 
     Its walks turn by :data:`TALOS_ROBUST_YAW` (the ``[yaw]`` table: Theta = 0, +-0.1, +-0.2 rad per
     step): with +-0.3 the tightened MPC's W is empty at a turned entering step, so the certificate of
-    turning holds for +-0.2 only (at all 694 transitions, radius 1.0014)."""
+    turning holds for +-0.2 only (at all 694 transitions, radius 1.0004)."""
     return robust(talos(), "talos_robust", TALOS_DISTURBANCE).with_yaw(TALOS_ROBUST_YAW)
 
 

@@ -1,10 +1,12 @@
 """Support-polygon geometry of the walking loop (pure functions of sole centres, world frame).
 
-The loop calls these at every control tick, so they work on whole polygons at once (no Python loop
-over vertices or edges) while computing each number exactly as the one-edge-at-a-time formulas do:
-every per-edge dot product is the same BLAS ``dot`` (``np.vecdot``, a batched ``@``) on the same
-operands, so the results are the same to the last bit (``tests/test_geometry.py`` checks this
-against the scalar formulas on random polygons).
+The loop calls these at every control tick, so the distances work on whole polygons, or batches of
+them, at once (no Python loop over vertices or edges) while computing each number exactly as the
+one-edge-at-a-time formulas do: every per-edge dot product is the same BLAS ``dot`` (``np.vecdot``, a
+batched ``@``) on the same operands, so the results are the same to the last bit
+(``tests/test_geometry.py`` checks this against the scalar formulas on random polygons).  The clamp of
+one point into one small polygon, where numpy's per-call cost is most of the time, runs on Python
+floats instead (:func:`clamp_to_polygon`).
 """
 
 from __future__ import annotations

@@ -160,8 +160,9 @@ class WalkSettings:
             outside D 23 / 13 / 13 / 13 of 199; 0.15 m/s sideways 36 / 36 / 24 / 24; 2 samples instead
             of 1 change neither (``docs/walking.md``, Landing where the step is).  None: the robot
             spec's ``walk.landing_commitment`` (Talos 1e4, G1 100).
-        landing_commitment_samples: the last samples of a step the pin acts in (None: those that end in
-            the double support before the switch, ``round(double_support / T)``, 1 by default).
+        landing_commitment_samples: the last samples of a step the pin acts in (None: those that lie in
+            the double support before the switch, ``round(double_support / T)``: 1 for G1's 0.1 s, none
+            for Talos's 0.05 s).
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.
