@@ -479,13 +479,13 @@ class WalkingConfig:
     @property
     def default_yaw(self) -> bool:
         """This configuration's :attr:`yaw` is ``YawParameters()`` (then it is neither written to its
-        dictionary nor hashed, so a configuration without ``[yaw]`` keeps the hash it had before)."""
+        dictionary nor hashed: a configuration without ``[yaw]`` hashes as if the table did not exist)."""
         return self.yaw == YawParameters()
 
     def to_dict(self) -> dict[str, Any]:
-        """Every field as plain data; the disturbance box's ``switch`` only when there is one, its
-        ``design`` and the configuration's ``yaw`` only when not the defaults (so a configuration
-        without them reads and hashes as before they existed)."""
+        """Every field as plain data; the disturbance box's ``switch`` and ``by_sample`` only when there
+        are some, its ``design`` and the configuration's ``yaw`` only when not the defaults (so a
+        configuration without them reads and hashes as if those fields did not exist)."""
         return _to_plain(self)
 
     def parameter_hash(self) -> str:
