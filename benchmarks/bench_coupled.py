@@ -31,7 +31,7 @@ from humanoid_srf.feasibility.coupled import enumerate_coupled
 from humanoid_srf.feasibility.exact import enumerate_vertices
 from humanoid_srf.feasibility.polytope import full_block
 from humanoid_srf.feasibility.verify import certify
-from humanoid_srf.params import load_config, preset, talos
+from humanoid_srf.params import load_config, preset, talos_nominal
 from humanoid_srf.schedule import cycle_phases
 
 
@@ -75,7 +75,7 @@ def _one(config, index: int) -> None:
 
 
 def _decoupled(repeat: int) -> None:
-    config = talos()
+    config = talos_nominal()
     for label, decouple in (("axis-wise (qhull per axis)", True), ("coupled method, decouple=False", False)):
         runs = []
         for _ in range(repeat):

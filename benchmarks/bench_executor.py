@@ -29,7 +29,7 @@ from pathlib import Path
 
 from humanoid_srf.campaigns import montecarlo as mc
 from humanoid_srf.executor import Engine, RayEngine, connect_ray, run_cases
-from humanoid_srf.params import talos, to_toml
+from humanoid_srf.params import talos_nominal, to_toml
 
 
 @dataclass(frozen=True)
@@ -48,7 +48,7 @@ def _walks(engine: Engine, cases: list[mc.MonteCarloCase], root: Path, run: str)
     out = root / run
     out.mkdir()
     config_path = out / "config.toml"
-    config_path.write_text(to_toml(talos()))
+    config_path.write_text(to_toml(talos_nominal()))
     start = time.perf_counter()
     rows = mc.run_campaign(cases, out, config_path, engine)
     wall = time.perf_counter() - start
@@ -106,7 +106,7 @@ def main() -> None:
     start = time.perf_counter()
     connect_ray(ray_engine)
     print(f"local Ray started in {time.perf_counter() - start:.1f} s (2 CPUs; kept for every run below)")
-    cases = mc.draw_cases(talos(), 2 * args.cases, 0, args.duration, pushes=False)
+    cases = mc.draw_cases(talos_nominal(), 2 * args.cases, 0, args.duration, pushes=False)
     try:
         with tempfile.TemporaryDirectory() as tmp:
             root = Path(tmp)

@@ -31,7 +31,7 @@ from humanoid_srf.params import Polygon, YawParameters, preset
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.yaw import is_inward, rotation
 
-CONFIG = preset("talos")
+CONFIG = preset("talos_nominal")
 #: The builder's turned step region (only the no-crossing edge moved in).
 BUILDER = constraints.turned_step_region
 WIDE = YawParameters(outward_limit=0.6)

@@ -85,7 +85,7 @@ RESPONSE_SAMPLES = 8
 POSITION_WEIGHT = 0.1
 #: The tightening is designed for ``DESIGN_FACTOR * D`` [-] on each axis unless the box says otherwise
 #: (:attr:`~humanoid_srf.disturbance.DisturbanceBox.design`), so a box certified at radius 1 holds by a
-#: margin, not by the LP tolerance: 1.01.  With 1, the capture-point terminal of ``talos_robust``
+#: margin, not by the LP tolerance: 1.01.  With 1, the capture-point terminal of ``talos``
 #: failed robust SRF by 3.9e-9 m at radius 1.0 (the verdict tolerance is 1e-9 m).
 DESIGN_FACTOR = _DEFAULT_DESIGN_FACTOR
 _AXIS = 3

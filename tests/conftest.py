@@ -16,10 +16,10 @@ def certificate_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 @pytest.fixture(scope="session")
 def talos_cache(certificate_cache: Path) -> Path:
-    """:func:`certificate_cache` holding the certificate of ``talos`` (computed here when no test did
+    """:func:`certificate_cache` holding the certificate of ``talos_nominal`` (computed here when no test did
     it before), for the tests that walk it."""
-    from humanoid_srf.params import talos
+    from humanoid_srf.params import talos_nominal
     from humanoid_srf.walking.gate import walking_certificate
 
-    assert walking_certificate(talos(), certificate_cache).holds
+    assert walking_certificate(talos_nominal(), certificate_cache).holds
     return certificate_cache

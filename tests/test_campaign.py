@@ -66,7 +66,7 @@ def test_one_and_two_workers_give_the_same_rows(campaigns):
 
 
 def test_cases_are_drawn_from_the_seed_and_index_alone():
-    config = preset("talos")
+    config = preset("talos_nominal")
     from humanoid_srf.envelope import command_envelope
 
     envelope = command_envelope(config)
@@ -149,7 +149,7 @@ def test_wilson_interval_by_hand():
 def test_model_errors_are_validated_naming_the_field(field, value):
     errors = ModelErrors(**{field: value})
     with pytest.raises(ConfigError) as raised:
-        WalkSettings(model_errors=errors).validate(preset("talos"))
+        WalkSettings(model_errors=errors).validate(preset("talos_nominal"))
     assert raised.value.field == f"walk.model_errors.{field}"
 
 
@@ -196,7 +196,7 @@ def test_velocity_noise_is_seeded_and_latency_delays_the_measurement():
     noisy = [StateEstimator(plant.sensors, 0.05, 3).measure(plant.mj_data).com_velocity for _ in range(2)]
     np.testing.assert_array_equal(noisy[0], noisy[1])
     assert np.abs(noisy[0][:2] - clean[:2]).max() > 1e-4 and noisy[0][2] == clean[2]
-    config = preset("talos")
+    config = preset("talos_nominal")
     late = WalkingController(
         config,
         WalkSettings(model_errors=ModelErrors(latency=True)),

@@ -25,7 +25,7 @@ def test_bad_input_exits_2_with_the_field_named(tmp_path, capsys):
 
 
 def test_simulate_walks_and_stops(capsys):
-    assert main(["simulate", "--preset", "talos", "--duration", "8", "--stop-at", "5"]) == 0
+    assert main(["simulate", "--preset", "talos_nominal", "--duration", "8", "--stop-at", "5"]) == 0
     out = capsys.readouterr().out
     assert "standing: True" in out
 

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from humanoid_srf.envelope import command_envelope
-from humanoid_srf.params import ConfigError, talos
+from humanoid_srf.params import ConfigError, talos_nominal
 from humanoid_srf.walking.commands import CommandEntry, CommandTimeline, random_timeline
 
-ENVELOPE = command_envelope(talos())
+ENVELOPE = command_envelope(talos_nominal())
 CONTROL_PERIOD = 0.01
 
 TOML = """

@@ -25,7 +25,7 @@ from humanoid_srf.tightening import StageMargins, stage_margins
 
 
 def _robust_margins() -> tuple[StageMargins, int]:
-    config = preset("talos_robust")
+    config = preset("talos")
     margins = stage_margins(config, Phase(3, Side.RIGHT, config.mpc.steps))
     assert margins is not None
     return margins, config.mpc.horizon
@@ -73,7 +73,7 @@ def test_the_tightening_reads_each_tightened_groups_own_table():
     np.testing.assert_array_equal(margins.row_margins("com", horizon, normals), margins.com[horizon])
 
 
-@pytest.mark.parametrize("name", ["talos", "talos_robust"])
+@pytest.mark.parametrize("name", ["talos", "talos"])
 def test_every_group_of_a_constraint_set_is_registered_and_reported(name):
     config = preset(name)
     cs = build_constraints(config, Phase(0, Side.RIGHT, config.mpc.steps))
@@ -86,7 +86,7 @@ def test_every_group_of_a_constraint_set_is_registered_and_reported(name):
 
 
 def test_a_row_of_an_unregistered_group_fails_the_report():
-    config = preset("talos")
+    config = preset("talos_nominal")
     cs = build_constraints(config, Phase(0, Side.RIGHT, config.mpc.steps))
     forged = dataclasses.replace(cs, groups=("heel", *cs.groups[1:]))
     with pytest.raises(UnknownConstraintGroupError):

@@ -15,7 +15,7 @@ from humanoid_srf.feasibility import Verdict, certify, certify_transition, expor
 from humanoid_srf.feasibility.exact import VertexSet
 from humanoid_srf.feasibility.exact_dd import ExactPolytope
 from humanoid_srf.feasibility.polytope import decompose
-from humanoid_srf.params import builtin_spec, load_config, talos, talos_hexagonal
+from humanoid_srf.params import builtin_spec, load_config, talos_hexagonal, talos_nominal
 from humanoid_srf.schedule import cycle_phases
 
 DATA = Path(__file__).parent / "data"
@@ -143,7 +143,7 @@ def test_rotated_config_regions_are_the_rotated_talos_regions():
 def test_hexagonal_preset_couples_the_axes():
     config = talos_hexagonal()
     assert len(config.robot.sole.vertices()) == 6
-    assert config.robot.com_region == talos().robot.com_region
+    assert config.robot.com_region == talos_nominal().robot.com_region
     assert [b.name for b in decompose(build_transition(config, cycle_phases(config.mpc)[0]))] == ["full"]
 
 
@@ -251,7 +251,7 @@ def test_a_cut_that_fails_at_the_default_tolerance_is_retried_strictly() -> None
     from humanoid_srf.params import preset
     from humanoid_srf.schedule import stopping_phases
 
-    config = preset("talos")
+    config = preset("talos_nominal")
     phase = next(p for p in stopping_phases(config.mpc) if p.label() == "left:4/2")
     cert = certify_transition(
         config, phase, walking=False, increments=(-0.1, -0.2), tol=1e-8, proof="vertices"

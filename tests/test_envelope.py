@@ -27,11 +27,11 @@ from humanoid_srf.envelope import (
 from humanoid_srf.gait import advance_gait, initial_gait
 from humanoid_srf.lipm import axis_dynamics, two_axis
 from humanoid_srf.mpc import NOMINAL_STEP_MARGIN, InfeasibleMPCError, WalkingMPC
-from humanoid_srf.params import ConfigError, Polygon, hrp2, talos
+from humanoid_srf.params import ConfigError, Polygon, hrp2, talos_nominal
 from humanoid_srf.simulation import standing_state
 from humanoid_srf.walking.commands import CommandTimeline
 
-PRESETS = {"talos": talos(), "hrp2": hrp2()}
+PRESETS = {"talos": talos_nominal(), "hrp2": hrp2()}
 
 
 def _same_polygon(vertices: np.ndarray, expected: list[list[float]], atol: float = 1e-7) -> bool:
@@ -503,7 +503,7 @@ def test_cli_writes_a_random_timeline_inside_the_walk_polygon(tmp_path):
 
 
 def test_cli_bad_inputs_exit_2(tmp_path, capsys):
-    assert main(["envelope", "--preset", "talos", "--walk-fraction", "0"]) == 2
+    assert main(["envelope", "--preset", "talos_nominal", "--walk-fraction", "0"]) == 2
     assert "--walk-fraction" in capsys.readouterr().err
     assert main(["envelope", "--random-timeline", str(tmp_path / "t.txt")]) == 2
     assert "--random-timeline" in capsys.readouterr().err

@@ -49,7 +49,7 @@ def test_a_basis_that_is_not_optimal_gives_an_upper_bound_and_no_lower_bound() -
 
 
 def test_exact_margin_agrees_with_the_float_margin_on_talos() -> None:
-    config = preset("talos")
+    config = preset("talos_nominal")
     cert = certify_transition(config, cycle_phases(config.mpc)[0], proof="vertices")
     assert cert.verdict == "holds"
     assert len(cert.vertices) > 0  # the loop below checks something
@@ -71,7 +71,7 @@ def test_a_turned_stop_with_no_slack_is_decided_exactly() -> None:
     by an independent HiGHS LP at 1e-10 tolerances)."""
     from humanoid_srf.schedule import stopping_phases
 
-    config = preset("talos")
+    config = preset("talos_nominal")
     phase = next(p for p in stopping_phases(config.mpc) if p.label() == "left:7/1")
     cert = certify_transition(config, phase, walking=False, increments=(0.0, 0.1), entering=None)
     assert cert.verdict == "holds"

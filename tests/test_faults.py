@@ -25,7 +25,7 @@ import pytest
 from humanoid_srf import atomic_io
 from humanoid_srf.cli import main
 from humanoid_srf.feasibility.lp import LPFailedError
-from humanoid_srf.params import talos, to_toml
+from humanoid_srf.params import talos_nominal, to_toml
 from humanoid_srf.walking.gate import cache_entry_name, code_fingerprint
 
 REPO = Path(__file__).resolve().parent.parent
@@ -44,7 +44,7 @@ class Case:
 def _talos_text(drop: tuple[str, ...] = (), replace: dict[str, str] | None = None) -> str:
     """The talos TOML without the lines (or ``[table]`` sections) in ``drop``, with lines replaced."""
     lines, skipping = [], False
-    for line in to_toml(talos()).splitlines():
+    for line in to_toml(talos_nominal()).splitlines():
         if line.startswith("["):
             skipping = line in drop
         key = line.split(" = ")[0]
@@ -232,7 +232,7 @@ def test_an_lp_failure_is_a_refused_verdict(tmp_path: Path, monkeypatch, capsys)
 @pytest.mark.slow
 def test_a_long_horizon_with_stops_is_decided_or_refused(capsys) -> None:
     """N = 128 with stops makes HiGHS fail a margin LP: the transition is refused, one line, exit 1."""
-    code = main(["verify", "--preset", "talos", "--stopping", "--horizon", "128"])
+    code = main(["verify", "--preset", "talos_nominal", "--stopping", "--horizon", "128"])
     out = capsys.readouterr().out
     assert code == 1
     assert "refused: margin LP failed" in out
@@ -291,7 +291,7 @@ def _failing_talos():
     (``tests/test_feasibility.py::test_wide_lateral_com_region_fails_at_new_step``)."""
     from humanoid_srf.params import Polygon, WalkingConfig
 
-    base = talos()
+    base = talos_nominal()
     robot = dataclasses.replace(
         base.robot,
         com_region=Polygon.centred_rectangle(0.36, 0.3),
@@ -333,9 +333,9 @@ def shared_cache(tmp_path_factory) -> Path:
     from humanoid_srf.walking.gate import walking_certificate
 
     cache = tmp_path_factory.mktemp("certificates")
-    entry = cache / cache_entry_name(talos().certificate_hash(), code_fingerprint())
+    entry = cache / cache_entry_name(talos_nominal().certificate_hash(), code_fingerprint())
     entry.write_text("[1, 2, 3]")  # valid JSON, not an object: a miss, not a block
-    verdict = walking_certificate(talos(), cache)
+    verdict = walking_certificate(talos_nominal(), cache)
     assert verdict.holds and not verdict.cached
     return cache
 
@@ -343,9 +343,9 @@ def shared_cache(tmp_path_factory) -> Path:
 def test_a_walk_is_never_blocked_by_a_bad_cache_entry(shared_cache: Path) -> None:
     from humanoid_srf.walking.gate import walking_certificate
 
-    entry = shared_cache / cache_entry_name(talos().certificate_hash(), code_fingerprint())
+    entry = shared_cache / cache_entry_name(talos_nominal().certificate_hash(), code_fingerprint())
     assert json.loads(entry.read_text())["holds"] is True  # the bad entry was replaced, atomically
-    assert walking_certificate(talos(), shared_cache).cached
+    assert walking_certificate(talos_nominal(), shared_cache).cached
     assert not _no_partial_files(shared_cache)
 
 

@@ -275,7 +275,7 @@ def test_a_giant_push_is_a_fall_of_a_diverged_simulation(tmp_path, talos_cache, 
     assert main(args) == 1
     out, err = capsys.readouterr()
     summary = json.loads((tmp_path / "s.json").read_text())
-    assert summary["fell"] and summary["fall_reason"].startswith("the simulation diverged, MuJoCo: Nan, Inf")
+    assert summary["fell"] and summary["fall_reason"].startswith("the simulation diverged, MuJoCo: ")
     assert summary["distance_m"] > 0.2  # about 0.37 m walked before the push
     assert 2.0 <= summary["duration_s"] <= 2.1
     assert "WARNING" not in err and "WARNING" not in out

@@ -22,7 +22,7 @@ from humanoid_srf.feasibility import (
 )
 from humanoid_srf.feasibility.polytope import decompose
 from humanoid_srf.feasibility.robust import DisturbanceBox
-from humanoid_srf.params import Polygon, WalkingConfig, hrp2, talos
+from humanoid_srf.params import Polygon, WalkingConfig, hrp2, talos_nominal
 from humanoid_srf.schedule import Side, cycle_phases
 
 LINPROG_OPTIONS = {"primal_feasibility_tolerance": 1e-10, "dual_feasibility_tolerance": 1e-10}
@@ -36,7 +36,7 @@ def hrp2_cert():
 
 @pytest.fixture(scope="module")
 def talos_cert():
-    return certify(talos())
+    return certify(talos_nominal())
 
 
 def _linprog_margin(transition, x_next: np.ndarray) -> float:
@@ -136,7 +136,7 @@ def test_demo_config_certified_at_every_transition(talos_cert):
 
 def test_demo_config_certified_through_a_stop():
     """The 34 transitions of a stop (commanded at any phase, then standing) hold too; they are labelled."""
-    cert = certify(talos(), stopping=True)
+    cert = certify(talos_nominal(), stopping=True)
     stops = [t for t in cert.transitions if not t.walking]
     assert len(cert.transitions) == 16 + len(stops) and len(stops) == 34
     assert cert.holds and cert.complete
@@ -164,7 +164,7 @@ def test_wide_lateral_com_region_fails_at_new_step():
     """Talos with C = +-0.15 m laterally and a narrow S (lateral reach 0.2456 m): the new step cannot
     capture a CoM thrown 0.13 m outside the stance foot; the counterexample is re-checked with scipy.
     (With the preset's S, reaching 0.45 m, a wider C holds: see the preset certificate.)"""
-    base = talos()
+    base = talos_nominal()
     robot = dataclasses.replace(
         base.robot, com_region=Polygon.centred_rectangle(0.36, 0.3), step_region=NARROW_STEP_REGION
     )

@@ -9,11 +9,11 @@ import pytest
 from humanoid_srf.constraints import build_constraints, com_region, sole_region, step_region
 from humanoid_srf.lipm import capture_point_row, cop_row, simulate
 from humanoid_srf.mpc import FeasibleStateProjector, InfeasibleMPCError, StepCommitment, WalkingMPC
-from humanoid_srf.params import hrp2, talos
+from humanoid_srf.params import hrp2, talos, talos_nominal
 from humanoid_srf.schedule import Phase, Side, foot_indices
 from humanoid_srf.simulation import VelocityCommand, simulate_lipm
 
-CONFIG = talos()
+CONFIG = talos_nominal()
 T = CONFIG.mpc.sampling_time
 FORWARD_END, LATERAL_END, DURATION = 14.0, 18.0, 25.0
 TOL = 1e-6
@@ -205,7 +205,7 @@ def test_qp_matrices_are_the_documented_cost(preset, phase):
 def test_nominal_separation_keeps_the_trailing_nominal_step_in_s() -> None:
     from humanoid_srf.mpc import NOMINAL_STEP_MARGIN, nominal_separation
 
-    config = talos()  # S laterally [0.1544, 0.2456] around delta = 0.2, t_s = 0.8 s
+    config = talos_nominal()  # S laterally [0.1544, 0.2456] around delta = 0.2, t_s = 0.8 s
     assert nominal_separation(config, 0.0) == config.robot.feet_separation
     assert nominal_separation(config, 0.02) == config.robot.feet_separation  # 0.2 - 0.016 > 0.1644
     s = nominal_separation(config, -0.05)
@@ -216,7 +216,7 @@ def test_nominal_separation_keeps_the_trailing_nominal_step_in_s() -> None:
 def test_the_separation_enters_the_gradient_linearly() -> None:
     """``g_0`` is the configured separation's term: ``G_s delta == g_0``, and a plan with
     ``separation=delta`` is the default plan."""
-    config = talos()
+    config = talos_nominal()
     mpc = WalkingMPC(config)
     phase = Phase(3, Side.RIGHT, 2)
     data = mpc._phase_qp(phase)
@@ -240,7 +240,7 @@ def test_the_solved_rows_are_the_builders_bit_for_bit() -> None:
     reused; through a walk of keys crossing a foot switch and changes of the increments (each solved
     from a state), the rows they hold and the bounds they solve with equal a fresh
     ``build_constraints`` exactly, and each plan meets the fresh rows."""
-    config = talos()
+    config = talos_nominal()
     P = config.mpc.samples_per_step
     keys = [
         (Phase(P - 2, Side.RIGHT, 2), (0.0, 0.0)),
@@ -275,7 +275,7 @@ def test_the_lateral_step_gain_scales_the_lateral_step_pull_alone() -> None:
     column and its velocity terms are those of ``k = 1``, the lateral step pull is ``k`` times."""
     from humanoid_srf.mpc import nominal_separation
 
-    config, k, phase = talos(), 1.6, Phase(3, Side.RIGHT, 2)
+    config, k, phase = talos_nominal(), 1.6, Phase(3, Side.RIGHT, 2)
     plain, gained = WalkingMPC(config), WalkingMPC(config, lateral_step_gain=k)
     a, b = plain._phase_qp(phase), gained._phase_qp(phase)
     np.testing.assert_array_equal(a.G_v[:, 0], b.G_v[:, 0])
@@ -296,7 +296,7 @@ def test_the_calibrated_lateral_step_gain_walks_the_largest_lateral_command() ->
     from humanoid_srf.envelope import command_envelope
     from humanoid_srf.simulation import lateral_step_gain, lateral_walking_ratio
 
-    config = talos()
+    config = talos_nominal()
     envelope = command_envelope(config)
     v = envelope.walk_fraction * envelope.radius(np.array([0.0, 1.0]))
     k = lateral_step_gain(config)

@@ -21,6 +21,7 @@ from humanoid_srf.params import (
     read_config_dict,
     save_config,
     talos,
+    talos_nominal,
     to_toml,
 )
 
@@ -158,7 +159,7 @@ def test_mirror_maps_y_to_minus_y(polygon):
 
 
 def test_talos_preset_uses_the_talos_constants():
-    robot = talos().robot
+    robot = talos_nominal().robot
     assert robot.sole == Polygon.centred_rectangle(0.2208, 0.1344)
     spec = builtin_spec("talos")
     assert robot.sole == Polygon.centred_rectangle(spec.sole.length, spec.sole.width)
@@ -171,27 +172,27 @@ def test_talos_preset_uses_the_talos_constants():
 def test_without_base_every_field_is_required():
     """No library default is chosen for the user: a missing table or key is named."""
     for path in (("mpc", "weights"), ("mpc", "terminal"), ("robot", "gravity"), ("robot", "name")):
-        data = talos().to_dict()
+        data = talos_nominal().to_dict()
         del data[path[0]][path[1]]
         with pytest.raises(ConfigError, match=rf"{path[0]}\.{path[1]}: missing.*base") as error:
             config_from_dict(data)
         assert error.value.field == ".".join(path)
     with pytest.raises(ConfigError, match=r"^mpc: missing table"):
-        config_from_dict({"robot": talos().to_dict()["robot"]})
+        config_from_dict({"robot": talos_nominal().to_dict()["robot"]})
 
 
 def test_a_base_preset_fills_the_missing_keys_and_says_which():
-    data = talos().to_dict()
+    data = talos_nominal().to_dict()
     del data["mpc"]["weights"]
     del data["mpc"]["terminal"]
     data["robot"]["sole"] = {"b": [0.1, 0.1, 0.06, 0.06]}
     data["mpc"]["horizon"] = 12
-    loaded = read_config_dict({"base": "talos", **data})
-    assert loaded.base == "talos"
-    assert loaded.config.mpc.weights == talos().mpc.weights  # the preset's, not CostWeights()
+    loaded = read_config_dict({"base": "talos_nominal", **data})
+    assert loaded.base == "talos_nominal"
+    assert loaded.config.mpc.weights == talos_nominal().mpc.weights  # the preset's, not CostWeights()
     assert loaded.config.mpc.terminal == "rest"  # not the library default "capture_point"
     assert loaded.config.mpc.horizon == 12
-    assert loaded.config.robot.sole.A == talos().robot.sole.A
+    assert loaded.config.robot.sole.A == talos_nominal().robot.sole.A
     assert loaded.config.robot.sole.b == (0.1, 0.1, 0.06, 0.06)
     assert set(loaded.from_base) == {
         "robot.sole.A",
@@ -234,7 +235,7 @@ def test_an_unknown_base_is_refused(base, message):
     ],
 )
 def test_robot_names_are_printable_strings(name, message):
-    data = talos().to_dict()
+    data = talos_nominal().to_dict()
     data["robot"]["name"] = name
     with pytest.raises(ConfigError) as error:
         config_from_dict(data)
@@ -243,7 +244,7 @@ def test_robot_names_are_printable_strings(name, message):
 
 
 def test_unicode_names_are_accepted():
-    data = talos().to_dict()
+    data = talos_nominal().to_dict()
     data["robot"]["name"] = "タロス 🤖"
     assert config_from_dict(data).robot.name == "タロス 🤖"
 
@@ -298,7 +299,7 @@ def test_reading_a_config_names_every_way_it_can_fail(tmp_path, monkeypatch):
     def unreadable(*args, **kwargs):
         raise PermissionError(13, "Permission denied")
 
-    (tmp_path / "locked.toml").write_text(to_toml(talos()))
+    (tmp_path / "locked.toml").write_text(to_toml(talos_nominal()))
     monkeypatch.setattr("humanoid_srf.input_io.open", unreadable, raising=False)
     with pytest.raises(ConfigError, match=r"cannot read .*locked\.toml.*Permission denied"):
         load_config(tmp_path / "locked.toml")
@@ -314,7 +315,7 @@ def test_save_config_is_atomic(tmp_path, monkeypatch):
 
     monkeypatch.setattr("humanoid_srf.params.toml_io.to_toml", broken)
     with pytest.raises(RuntimeError):
-        save_config(talos(), path)
+        save_config(talos_nominal(), path)
     assert path.read_text() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c.toml"]
 

@@ -15,12 +15,12 @@ from scipy.optimize import linprog
 
 from humanoid_srf.constraints import ConstraintSet, build_constraints
 from humanoid_srf.mpc import PROJECTION_WEIGHTS, FeasibleStateProjector, WalkingMPC, support_frame_state
-from humanoid_srf.params import hrp2, talos
+from humanoid_srf.params import hrp2, talos_nominal
 from humanoid_srf.schedule import Phase, Side
 
 #: Weight of ``||U||^2`` in the projector's objective (``H[n_x:, n_x:] = 1e-6 I``).
 U_WEIGHT = 1e-6
-PRESETS = {"talos": talos(), "hrp2": hrp2()}
+PRESETS = {"talos": talos_nominal(), "hrp2": hrp2()}
 #: An ordinary phase, the new-step phase (sample 0, left support) and the last sample before a switch.
 PHASES = [Phase(3, Side.RIGHT, 2), Phase(0, Side.LEFT, 2), Phase(7, Side.RIGHT, 2)]
 #: Support-frame states: at rest on the foot, at rest between the feet (CoP off the sole), thrown.
@@ -122,7 +122,7 @@ def test_state_outside_x_is_moved_into_it(preset):
 def test_state_inside_x_is_returned_unchanged():
     """A CoM at rest on the foot, 1.7 cm inside every row: the membership QP returns it as it is (the
     projection QP's 1e-6 ||U||^2 regulariser alone would move its acceleration by 0.06 m/s^2)."""
-    config = talos()
+    config = talos_nominal()
     phase = PHASES[0]
     x = STATES[0]
     assert _largest_uniform_slack(build_constraints(config, phase), x) > 0.01
@@ -133,14 +133,14 @@ def test_state_inside_x_is_returned_unchanged():
 
 def test_bad_projector_settings_are_refused():
     with pytest.raises(ValueError, match="weights"):
-        FeasibleStateProjector(talos(), weights=(1.0, 0.0, 1.0))
+        FeasibleStateProjector(talos_nominal(), weights=(1.0, 0.0, 1.0))
     with pytest.raises(ValueError, match="margin"):
-        FeasibleStateProjector(talos(), margin=-1e-3)
+        FeasibleStateProjector(talos_nominal(), margin=-1e-3)
 
 
 def test_a_failed_solve_is_retried_cold_and_never_returned() -> None:
     """A solve that returns NaN (seen once in a long walk) is not passed on, nor used as a warm start."""
-    config = talos()
+    config = talos_nominal()
     phase, foot = PHASES[0], np.array([0.1, -0.1])
     x = np.array([0.1, 0.2, 0.0, 0.1, 0.0, 0.0])  # at rest between the feet: outside X, projected
     reference = FeasibleStateProjector(config).project(x, foot, phase)
@@ -161,4 +161,4 @@ def test_a_failed_solve_is_retried_cold_and_never_returned() -> None:
 
 def test_the_mpc_refuses_a_non_finite_state() -> None:
     with pytest.raises(ValueError, match="finite"):
-        WalkingMPC(talos()).plan(np.full(6, np.nan), np.zeros(2), PHASES[0], np.zeros(2))
+        WalkingMPC(talos_nominal()).plan(np.full(6, np.nan), np.zeros(2), PHASES[0], np.zeros(2))

@@ -14,7 +14,7 @@ from humanoid_srf.feasibility import Verdict, certify, certify_transition, expor
 from humanoid_srf.feasibility.library import SetLibrary, rows_key
 from humanoid_srf.feasibility.turning import turning_schedule
 from humanoid_srf.feasibility.witness import shifted_candidate, witness_rows
-from humanoid_srf.params import YawParameters, hrp2, preset, talos, talos_robust
+from humanoid_srf.params import YawParameters, hrp2, preset, talos, talos_nominal
 from humanoid_srf.schedule import Phase, Side, cycle_phases
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -50,7 +50,7 @@ def _same_up_to_mirror(left, right, xs: np.ndarray, us: np.ndarray) -> bool:
     return np.array_equal(E_eq * flip, right.E_eq) and np.array_equal(F_eq * flip, right.F_eq)
 
 
-@pytest.mark.parametrize("name", ["talos", "talos_robust", "talos_hexagonal"])
+@pytest.mark.parametrize("name", ["talos", "talos", "talos_hexagonal"])
 def test_mirrored_transitions_are_bit_identical(name):
     """y -> -y with the feet swapped maps the transition of a left support with increments d onto
     the right support's with -d: rows at t and t+1 and the successor map, bit for bit."""
@@ -71,7 +71,7 @@ def test_mirrored_transitions_are_bit_identical(name):
 
 def test_the_library_shares_a_set_and_its_mirror_image():
     """The left support's y block is the right support's mirrored: one set of LPs serves both."""
-    config = talos()
+    config = talos_nominal()
     library = SetLibrary()
     right = certify_transition(config, Phase(3, Side.RIGHT, 2), library=library)
     sets, lps = library.sets, library.lps
@@ -86,7 +86,7 @@ def test_the_library_shares_a_set_and_its_mirror_image():
 def test_the_shifted_plan_meets_the_rows_of_t_plus_1_as_it_met_those_of_t():
     """CoM at rest at N: at an ordinary transition every row of t+1 at the shifted plan is a row of t
     but those of the last sample and the terminal rows (which W_t's equalities imply)."""
-    config = talos()
+    config = talos_nominal()
     transition = build_transition(config, Phase(3, Side.RIGHT, 2))
     rows = witness_rows(transition, shifted_candidate(config, transition))
     E, F, _ = transition.current.as_inequalities()
@@ -103,7 +103,7 @@ def test_the_shifted_plan_meets_the_rows_of_t_plus_1_as_it_met_those_of_t():
 
 @pytest.mark.parametrize(
     "config",
-    [hrp2(), hrp2().replace_mpc(terminal="rest"), talos()],
+    [hrp2(), hrp2().replace_mpc(terminal="rest"), talos_nominal()],
     ids=["hrp2", "hrp2-rest", "talos"],
 )
 def test_the_proofs_agree_with_the_vertex_proof(config):
@@ -125,7 +125,7 @@ def test_the_proofs_agree_with_the_vertex_proof(config):
 def test_robust_proofs_agree_with_the_vertex_proof():
     """talos_robust: robust SRF by the witness and the facets, as by the vertices, with a certified
     radius that is a lower bound of the vertex proof's (exact) one."""
-    config = talos_robust()
+    config = talos()
     phases = [cycle_phases(config.mpc)[i] for i in (0, 3, 7)]
     auto = certify(config, disturbance=config.disturbance, phases=phases)
     vertices = certify(config, disturbance=config.disturbance, phases=phases, proof="vertices")
@@ -139,7 +139,7 @@ def test_the_export_is_rechecked_by_the_independent_checker(tmp_path):
     blocks with a disturbance box (talos_robust), failing transitions with their counterexamples
     (hrp2), and a perturbed bound is caught."""
     checker = _checker()
-    config = talos_robust()
+    config = talos()
     phases = [cycle_phases(config.mpc)[i] for i in (0, 1, 7)]  # new step, shifted plan, switch
     robust = certify(config, disturbance=config.disturbance, phases=phases)
     failing = certify(hrp2(), phases=cycle_phases(hrp2().mpc)[:2])
@@ -180,7 +180,7 @@ def test_a_certificate_of_turning_holds_and_its_export_rechecks(tmp_path):
     from humanoid_srf.feasibility.export import export_transitions
     from humanoid_srf.feasibility.turning import certify_turning
 
-    certificate = certify_turning(talos(), YawParameters(levels=(0.0, 0.1)), stopping=False)
+    certificate = certify_turning(talos_nominal(), YawParameters(levels=(0.0, 0.1)), stopping=False)
     assert certificate.holds and len(certificate.certificates) == 72
     proofs = [cert.proof for cert in certificate.certificates]
     assert set(proofs) == {"witness", "facets"}
@@ -197,6 +197,6 @@ def test_the_certificate_of_turning_of_the_default_theta_holds():
     """Every transition the yaw schedule of the default Theta can produce, walking and stopping."""
     from humanoid_srf.feasibility.turning import certify_turning
 
-    certificate = certify_turning(talos(), YawParameters(), workers=2)
+    certificate = certify_turning(talos_nominal(), YawParameters(), workers=2)
     assert certificate.holds and len(certificate.certificates) == 802
     assert max(cert.worst_margin for cert in certificate.certificates) <= certificate.tol

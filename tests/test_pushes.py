@@ -111,7 +111,7 @@ def test_phases_cover_both_steps_of_the_cycle_with_their_labels():
 
 
 def test_a_case_walks_until_3_s_after_an_exact_impulse():
-    config = preset("talos")
+    config = preset("talos_nominal")
     cases = PushCampaign(directions=4, phases=8, steady_cycles=1).cases(config)
     assert len({c.case_id for c in cases}) == 32
     case = next(c for c in cases if c.direction_deg == 90.0 and c.phase.index == 0)
@@ -126,7 +126,7 @@ def test_a_case_walks_until_3_s_after_an_exact_impulse():
 
 
 def test_campaign_settings_are_validated():
-    config = preset("talos")
+    config = preset("talos_nominal")
     for field, value in (("directions", 0), ("phases", 0), ("push_duration", 0.0), ("resolution", -1.0)):
         with pytest.raises(ConfigError, match=f"pushes.{field}"):
             PushCampaign(**{field: value}).validate(config)
@@ -146,7 +146,7 @@ def test_campaign_settings_are_validated():
     ],
 )
 def test_bad_input_exits_2_naming_the_flag(flag, value, capsys):
-    assert main(["pushes", "--preset", "talos", flag, value]) == 2
+    assert main(["pushes", "--preset", "talos_nominal", flag, value]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and flag in err[0]
 
@@ -157,7 +157,7 @@ def test_bad_input_exits_2_naming_the_flag(flag, value, capsys):
 def _fake_result(tmp_path) -> PushCampaignResult:
     """A campaign of 2 directions x 2 phases, one of which failed, built without walking."""
     campaign = PushCampaign(directions=2, phases=2)
-    config = preset("talos")
+    config = preset("talos_nominal")
     directions, phases = campaign.grid(config)
     values = {(0.0, 0): 30.0, (0.0, 1): 25.0, (180.0, 0): 40.0}
     results = []
@@ -230,7 +230,9 @@ def test_a_case_that_raises_is_reported_and_the_campaign_goes_on(monkeypatch):
         return PushResult(case.case_id, case.direction_deg, case.phase, case.push_time_s, 12.0, 13.0, "x", 1)
 
     monkeypatch.setattr(pushes, "run_push_case", run)
-    result = pushes.run_campaign(preset("talos"), PushCampaign(directions=2, phases=1), baseline=False)
+    result = pushes.run_campaign(
+        preset("talos_nominal"), PushCampaign(directions=2, phases=1), baseline=False
+    )
     assert [r.error for r in result.results] == ["", "RuntimeError: no robot today"]
     assert result.worst_impulse_Ns == 12.0
 
@@ -242,7 +244,7 @@ def test_a_tiny_campaign_in_mujoco(tmp_path, capsys):
     """2 directions x 1 phase on 2 workers, resolution 8 N s, 1 s of walking after the push: a table,
     the JSON with its keys, a push survived and one not survived with its reason."""
     out = tmp_path / "run"
-    args = ["pushes", "--preset", "talos", "--directions", "2", "--phases", "1", "--resolution", "8"]
+    args = ["pushes", "--preset", "talos_nominal", "--directions", "2", "--phases", "1", "--resolution", "8"]
     args += ["--survive", "1", "--steady-cycles", "1", "--max-impulse", "128", "--workers", "2"]
     assert main([*args, "--out", str(out), "--cache-dir", str(tmp_path / "cache")]) == 0
     captured = capsys.readouterr()

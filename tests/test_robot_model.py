@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from humanoid_srf.params import Polygon, builtin_spec, talos
+from humanoid_srf.params import Polygon, builtin_spec, talos_nominal
 from humanoid_srf.robot.mjcf import (
     FLOOR_GEOM,
     MESHDIR_PLACEHOLDER,
@@ -169,7 +169,7 @@ def test_stands_for_two_seconds(mj_model: mujoco.MjModel) -> None:
 def test_mpc_sole_is_the_simulated_sole_box(mj_model: mujoco.MjModel) -> None:
     """One source of truth: the talos preset's support polygon P and CoM height are the MJCF's sole box
     (both feet, as loaded in MuJoCo) and the robot layer's walking height."""
-    config = talos()
+    config = talos_nominal()
     for name in SOLE_BOX_GEOMS:
         half_length, half_width, _ = mj_model.geom_size[mj_model.geom(name).id]
         assert config.robot.sole == Polygon.centred_rectangle(2 * half_length, 2 * half_width)

@@ -29,8 +29,8 @@ from humanoid_srf.params import (
     preset,
     schema,
     spec_names,
-    talos,
     talos_hexagonal,
+    talos_nominal,
     to_toml,
 )
 from humanoid_srf.params.presets import robust
@@ -47,21 +47,22 @@ def _spec_data(path: Path = TALOS_SPEC) -> dict:
 
 
 def test_the_certificate_hashes_of_the_presets_are_those_before_the_robot_spec() -> None:
-    """The split of the parameters and ``robot.model`` change no certificate: the cached verdicts of
-    every existing preset stay valid (``robot.model`` is not hashed), and a disturbance box at the
-    default design hashes as before the design existed (the box ``talos_robust`` had then)."""
-    assert talos().certificate_hash().startswith("762bf50ad9c6")
+    """``robot.model`` is not hashed (the split of the parameters and the spec changed no certificate),
+    and a disturbance box at the default design hashes as before the design existed."""
+    assert talos_nominal().certificate_hash().startswith("e09d51e1933e")
     assert hrp2().certificate_hash().startswith("d9243e80815e")
     earlier = DisturbanceBox(
         x=(0.004, 0.06, 0.0),
         y=(0.002, 0.026, 0.0),
         switch=DisturbanceBox(x=(0.012, 0.04, 0.0), y=(0.005, 0.018, 0.0)),
     )
-    assert robust(talos(), "talos_robust", earlier).certificate_hash().startswith("f7fd0ac5a3e9")
+    assert robust(talos_nominal(), "talos_robust", earlier).certificate_hash().startswith("f7fd0ac5a3e9")
     assert talos_hexagonal().certificate_hash().startswith("2f28b73e32e6")
-    elsewhere = dataclasses.replace(talos(), robot=dataclasses.replace(talos().robot, model="g1"))
-    assert elsewhere.certificate_hash() == talos().certificate_hash()
-    assert elsewhere.parameter_hash() != talos().parameter_hash()
+    elsewhere = dataclasses.replace(
+        talos_nominal(), robot=dataclasses.replace(talos_nominal().robot, model="g1")
+    )
+    assert elsewhere.certificate_hash() == talos_nominal().certificate_hash()
+    assert elsewhere.parameter_hash() != talos_nominal().parameter_hash()
 
 
 def test_the_configuration_schema_is_that_of_the_dataclasses() -> None:
@@ -81,10 +82,10 @@ def test_the_configuration_schema_is_that_of_the_dataclasses() -> None:
 
 
 def test_every_preset_names_its_robot() -> None:
-    assert {name: preset(name).robot.model for name in ("hrp2", "talos", "talos_robust", "g1")} == {
+    assert {name: preset(name).robot.model for name in ("hrp2", "talos", "talos_nominal", "g1")} == {
         "hrp2": "hrp2",
         "talos": "talos",
-        "talos_robust": "talos",
+        "talos_nominal": "talos",
         "g1": "g1",
     }
     assert spec_names() == ("g1", "talos")
@@ -96,7 +97,7 @@ def test_every_preset_names_its_robot() -> None:
 def test_the_specs_give_their_robots_geometry() -> None:
     spec = builtin_spec("talos")
     assert (spec.sole.length, spec.sole.width, spec.sole.center_x) == (0.2208, 0.1344, -0.0059)
-    assert talos().robot == spec.geometry()
+    assert talos_nominal().robot == dataclasses.replace(spec.geometry(), name="talos_nominal")
     assert spec.walk.stabilizer == StabilizerGains()  # Talos's are the defaults
     g1_spec = builtin_spec("g1")
     assert g1().robot.sole == Polygon.centred_rectangle(0.18, 0.06)
@@ -137,11 +138,11 @@ def test_a_bad_spec_field_is_named(change, field: str, reason: str) -> None:
 
 
 def test_walk_accepts_a_configuration_of_its_robot() -> None:
-    assert check_walkable(talos()).name == "talos"
+    assert check_walkable(talos_nominal()).name == "talos"
     assert check_walkable(talos_hexagonal()).name == "talos"  # chamfered corners, inside the box
     assert check_walkable(g1()).name == "g1"
-    higher = dataclasses.replace(talos().robot, com_height=0.85 + COM_HEIGHT_TOLERANCE / 2)
-    assert check_walkable(dataclasses.replace(talos(), robot=higher)).name == "talos"
+    higher = dataclasses.replace(talos_nominal().robot, com_height=0.85 + COM_HEIGHT_TOLERANCE / 2)
+    assert check_walkable(dataclasses.replace(talos_nominal(), robot=higher)).name == "talos"
 
 
 @pytest.mark.parametrize(
@@ -150,16 +151,22 @@ def test_walk_accepts_a_configuration_of_its_robot() -> None:
         (hrp2(), "robot.model"),
         (dataclasses.replace(hrp2(), robot=dataclasses.replace(hrp2().robot, model="")), "robot.model"),
         (
-            dataclasses.replace(talos(), robot=dataclasses.replace(talos().robot, sole=hrp2().robot.sole)),
+            dataclasses.replace(
+                talos_nominal(), robot=dataclasses.replace(talos_nominal().robot, sole=hrp2().robot.sole)
+            ),
             "robot.sole",
         ),
         (
-            dataclasses.replace(talos(), robot=dataclasses.replace(talos().robot, com_height=0.8)),
+            dataclasses.replace(
+                talos_nominal(), robot=dataclasses.replace(talos_nominal().robot, com_height=0.8)
+            ),
             "robot.com_height",
         ),
         (dataclasses.replace(g1(), robot=dataclasses.replace(g1().robot, model="talos")), "robot.sole"),
         (
-            dataclasses.replace(talos(), robot=dataclasses.replace(talos().robot, gravity=9.8)),
+            dataclasses.replace(
+                talos_nominal(), robot=dataclasses.replace(talos_nominal().robot, gravity=9.8)
+            ),
             "robot.gravity",
         ),
     ],
@@ -186,7 +193,7 @@ def test_walk_of_hrp2_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys)
 
 
 def test_walk_of_talos_with_another_sole_exits_2(tmp_path, capsys) -> None:
-    data = tomllib.loads(to_toml(talos(), "talos"))
+    data = tomllib.loads(to_toml(talos_nominal(), "talos"))
     data["robot"]["sole"]["b"] = [0.12, 0.12, 0.07, 0.07]
     path = tmp_path / "other_sole.toml"
     path.write_text(to_toml(load_config_dict(data)))

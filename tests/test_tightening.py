@@ -71,10 +71,10 @@ def _lag_supports(config, box: DisturbanceBox, row: np.ndarray) -> np.ndarray:
 
 
 def test_margins_start_at_zero_and_sample_1_pays_the_error_itself():
-    config = preset("talos_robust")
+    config = preset("talos")
     phase = Phase(3, Side.RIGHT, config.mpc.steps)  # the transition into sample 1 is not a switch
     margins = stage_margins(config, phase)
-    assert margins is not None and stage_margins(preset("talos"), phase) is None
+    assert margins is not None and stage_margins(preset("talos_nominal"), phase) is None
     for table in (margins.cop, margins.com):
         assert table.shape == (config.mpc.horizon + 1, 2)
         np.testing.assert_array_equal(table[0], 0.0)
@@ -83,7 +83,7 @@ def test_margins_start_at_zero_and_sample_1_pays_the_error_itself():
     omega = config.robot.omega
     h = TALOS_DISTURBANCE.designed().vector
     np.testing.assert_allclose(
-        h, np.r_[1.01 * TALOS_DISTURBANCE.vector[:3], 1.232 * TALOS_DISTURBANCE.vector[3:]]
+        h, np.r_[1.01 * TALOS_DISTURBANCE.vector[:3], 1.26 * TALOS_DISTURBANCE.vector[3:]]
     )
     expected = [abs(cop_row(omega)[0]) @ h[:3], abs(cop_row(omega)[0]) @ h[3:]]
     np.testing.assert_allclose(margins.cop[1], expected)
@@ -92,7 +92,7 @@ def test_margins_start_at_zero_and_sample_1_pays_the_error_itself():
 def test_turned_transitions_pay_the_support_of_their_turned_box():
     """A row's margin sums each transition's part on the normal turned into that transition's frame:
     unturned it is ``|n| . mu_k``; a quarter turn of every frame swaps the axes."""
-    config = preset("talos_robust")
+    config = preset("talos")
     margins = stage_margins(config, Phase(3, Side.RIGHT, config.mpc.steps))
     assert margins is not None
     k = 6
@@ -117,7 +117,7 @@ def test_the_margins_shift_by_the_support_of_the_next_transitions_box(walking):
     """The design identity of the module docstring, at every phase of the cycle (and of a stop):
     ``mu_t(k + 1) = h_(D_1)(a' R L_k) + mu_(t+1)(k)``, ``D_1`` the box of the transition t -> t+1 (the
     switch box at a foot switch), so the tail of the plan at t plus the response meets t+1's rows."""
-    config = preset("talos_robust")
+    config = preset("talos")
     mpc, omega = config.mpc, config.robot.omega
     phases = cycle_phases(mpc) if walking else stopping_phases(mpc)
     for phase in phases:
@@ -136,7 +136,7 @@ def test_the_margins_shift_by_the_support_of_the_next_transitions_box(walking):
 
 
 def test_a_switch_due_at_sample_n_is_undecided_and_pays_the_larger_box():
-    config = preset("talos_robust")
+    config = preset("talos")
     mpc = config.mpc
     assert switch_samples(Phase(0, Side.RIGHT, 2), mpc)[-1] is None  # step 2 would start at N
     assert switch_samples(Phase(0, Side.RIGHT, 2), mpc)[7] is True  # step 1 lands at sample 8
@@ -150,18 +150,19 @@ def test_a_switch_due_at_sample_n_is_undecided_and_pays_the_larger_box():
 def test_the_switch_box_is_paid_at_the_switches_only():
     """A switch box of its own tightens less than the smallest single box holding both boxes, which
     would pay the landing error at every sample."""
-    config = preset("talos_robust")
+    config = preset("talos")
     phase = Phase(3, Side.RIGHT, config.mpc.steps)
     mixed = stage_margins(config, phase)
-    uniform = stage_margins(config.with_disturbance(transition_boxes(config.disturbance)[None]), phase)
+    joined = dataclasses.replace(transition_boxes(config.disturbance)[None], design=config.disturbance.design)
+    uniform = stage_margins(config.with_disturbance(joined), phase)
     for group in ("cop", "com"):
         a, b = getattr(mixed, group), getattr(uniform, group)
         assert np.all(a <= b + 1e-15) and np.any(a < b - 1e-4), group
 
 
 def test_tightening_moves_only_the_cop_and_com_offsets_by_the_margins():
-    robust = preset("talos_robust")
-    nominal = preset("talos").replace_mpc(terminal=robust.mpc.terminal)
+    robust = preset("talos")
+    nominal = preset("talos_nominal").replace_mpc(terminal=robust.mpc.terminal)
     phase = Phase(3, Side.RIGHT, robust.mpc.steps)
     margins = stage_margins(robust, phase)
     a, b = build_constraints(nominal, phase), build_constraints(robust, phase)
@@ -182,17 +183,17 @@ def test_the_tightened_mpc_is_robustly_certified_and_the_nominal_one_is_not():
     below DESIGN_FACTOR: the margins are as large as needed for that box, less what the capture-point
     terminal set (13), which is not invariant, takes at the lateral binding phase) and fails without
     it (a vertex on the boundary of X)."""
-    robust = certify(preset("talos_robust"), disturbance=TALOS_DISTURBANCE)
+    robust = certify(preset("talos"), disturbance=TALOS_DISTURBANCE)
     assert robust.holds and robust.robust_holds
     assert 1.005 < robust.disturbance_radius <= DESIGN_FACTOR + 1e-9
     phase = [Phase(0, Side.RIGHT, 2)]
-    nominal = certify(preset("talos"), disturbance=TALOS_DISTURBANCE, phases=phase)
+    nominal = certify(preset("talos_nominal"), disturbance=TALOS_DISTURBANCE, phases=phase)
     assert nominal.holds and nominal.robust_holds is False
     assert nominal.disturbance_radius < 1e-3
 
 
 def test_the_disturbance_table_round_trips_and_bad_values_name_their_field():
-    config = preset("talos_robust")
+    config = preset("talos")
     data = tomllib.loads(to_toml(config))
     assert config_from_dict(data) == config
     del data["disturbance"]
@@ -208,9 +209,9 @@ def test_the_disturbance_table_round_trips_and_bad_values_name_their_field():
 def test_the_design_factor_round_trips_defaults_to_1_01_and_its_bad_values_name_their_field():
     """``[disturbance] design``: a factor per axis on the box the tightening is designed for; absent,
     1.01 each (and not hashed, so a box without it keeps its certificate); below 1 refused."""
-    config = preset("talos_robust")
+    config = preset("talos")
     data = tomllib.loads(to_toml(config))
-    assert data["disturbance"]["design"] == [1.01, 1.232]
+    assert data["disturbance"]["design"] == [1.01, 1.26]
     assert config_from_dict(data) == config
     del data["disturbance"]["design"], data["disturbance"]["switch"]["design"]
     plain = config_from_dict(data)
@@ -224,28 +225,28 @@ def test_the_design_factor_round_trips_defaults_to_1_01_and_its_bad_values_name_
 
 
 def test_a_default_design_written_against_a_designed_base_reads_back_as_the_default():
-    """A file that names ``base = "talos_robust"`` (designed 1.01 x 1.232) and leaves ``design`` out
+    """A file that names ``base = "talos"`` (designed 1.01 x 1.26) and leaves ``design`` out
     would read back with the base's design: the default is written out there, on both boxes."""
-    config = preset("talos_robust")
+    config = preset("talos")
     box = dataclasses.replace(
         config.disturbance,
         design=(DESIGN_FACTOR, DESIGN_FACTOR),
         switch=dataclasses.replace(config.disturbance.switch, design=(DESIGN_FACTOR, DESIGN_FACTOR)),
     )
     plain = config.with_disturbance(box)
-    data = tomllib.loads(to_toml(plain, base="talos_robust"))
+    data = tomllib.loads(to_toml(plain, base="talos"))
     assert data["disturbance"]["design"] == data["disturbance"]["switch"]["design"] == [DESIGN_FACTOR] * 2
     assert config_from_dict(data) == plain
     assert "design" not in tomllib.loads(to_toml(plain))["disturbance"]  # no base: left out, the default
 
 
 def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_field():
-    config = preset("talos_robust")
+    config = preset("talos")
     data = tomllib.loads(to_toml(config))
     assert data["disturbance"]["switch"] == {
         "x": [0.0035, 0.026, 0.0],
-        "y": [0.005, 0.019, 0.0],
-        "design": [1.01, 1.232],
+        "y": [0.0044, 0.0182, 0.0],
+        "design": [1.01, 1.26],
     }
     del data["disturbance"]["switch"]
     single = config_from_dict(data).disturbance
@@ -266,7 +267,7 @@ def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_fi
 def test_the_robust_check_of_a_switch_uses_the_switch_box():
     """At a foot switch the corners are those of the switch box (its 12 mm landing error), elsewhere
     those of D; the certified radius scales both."""
-    config = preset("talos_robust")
+    config = preset("talos")
     switch, ordinary = Phase(7, Side.RIGHT, 2), Phase(3, Side.RIGHT, 2)
     cert = certify(config, disturbance=config.disturbance, phases=[switch, ordinary], proof="vertices")
     boxes = {t.phase.label(): t.robust.box for t in cert.transitions}
@@ -300,16 +301,16 @@ def test_a_walk_certified_for_a_box_without_acceleration_errors_plans_from_the_p
     the default share; a given share is used as given."""
     from humanoid_srf.walking.settings import MEASURED_ACCELERATION, WalkSettings
 
-    assert WalkSettings().acceleration_share(preset("talos_robust")) == 0.0
-    assert WalkSettings().acceleration_share(preset("talos")) == MEASURED_ACCELERATION
-    with_acceleration = preset("talos").with_disturbance(DisturbanceBox.uniform(0.001, 0.01, 0.1))
+    assert WalkSettings().acceleration_share(preset("talos")) == 0.0
+    assert WalkSettings().acceleration_share(preset("talos_nominal")) == MEASURED_ACCELERATION
+    with_acceleration = preset("talos_nominal").with_disturbance(DisturbanceBox.uniform(0.001, 0.01, 0.1))
     assert WalkSettings().acceleration_share(with_acceleration) == MEASURED_ACCELERATION
-    assert WalkSettings(measured_acceleration=0.3).acceleration_share(preset("talos_robust")) == 0.3
+    assert WalkSettings(measured_acceleration=0.3).acceleration_share(preset("talos")) == 0.3
 
 
 def _sample_box_config():
     """talos_robust with a box per sample of the step: large around the switch, small mid-step."""
-    config = preset("talos_robust")
+    config = preset("talos")
     P = config.mpc.samples_per_step
     x = tuple((0.004 if s == 0 else 0.001, 0.02 if s in (0, 1, 5) else 0.012, 0.0) for s in range(P))
     y = tuple((0.005 if s == 0 else 0.001, 0.025 if s in (0, 1, P - 1) else 0.008, 0.0) for s in range(P))
@@ -353,7 +354,7 @@ def test_boxes_per_sample_round_trip_and_bad_rows_name_their_field():
     data = tomllib.loads(to_toml(config))
     assert len(data["disturbance"]["by_sample"]["x"]) == config.mpc.samples_per_step
     assert config_from_dict(data) == config
-    assert config.parameter_hash() != preset("talos_robust").parameter_hash()
+    assert config.parameter_hash() != preset("talos").parameter_hash()
     data["disturbance"]["by_sample"]["y"] = data["disturbance"]["by_sample"]["y"][:-1]
     with pytest.raises(ConfigError, match=r"disturbance\.by_sample.*as many rows"):
         config_from_dict(data)
@@ -370,9 +371,9 @@ def test_boxes_per_sample_round_trip_and_bad_rows_name_their_field():
 
 
 def test_the_box_per_sample_of_the_certificate_page_is_robustly_certified():
-    """``tests/data/talos_robust_by_sample.toml`` (``docs/robust.md``, A box per sample of the step):
+    """``tests/data/talos_by_sample.toml`` (``docs/robust.md``, A box per sample of the step):
     robust SRF at every transition of the cycle and of a stop, radius at least 1."""
-    config = load_config(Path(__file__).parent / "data" / "talos_robust_by_sample.toml")
+    config = load_config(Path(__file__).parent / "data" / "talos_by_sample.toml")
     assert config.disturbance.by_sample is not None and config.disturbance.switch is None
     cert = certify(config, disturbance=config.disturbance, stopping=True)
     assert cert.holds and cert.robust_holds and cert.disturbance_radius >= 1.0

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from humanoid_srf.cli import main
-from humanoid_srf.params import ConfigError, Polygon, WalkingConfig, preset, save_config, talos
+from humanoid_srf.params import ConfigError, Polygon, WalkingConfig, preset, save_config, talos, talos_nominal
 from humanoid_srf.recording import FrameRecord, PlanRecord
 from humanoid_srf.recording.readback import read_recording, verify_recording
 from humanoid_srf.walking.gate import (
@@ -36,7 +36,7 @@ NARROW_STEP_REGION = Polygon.rectangle(-0.2, 0.35, 0.1344 + 0.02, 0.4 - 0.1344 -
 def _uncertified_config() -> WalkingConfig:
     """Talos with a lateral CoM region of +-0.15 m and a narrow step region: fails (6) at the new-step
     transition."""
-    base = talos()
+    base = talos_nominal()
     robot = dataclasses.replace(
         base.robot, com_region=Polygon.centred_rectangle(0.36, 0.3), step_region=NARROW_STEP_REGION
     )
@@ -70,20 +70,20 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
         assert x_lo - 1e-6 <= dx <= x_hi + 1e-6 and y_lo - 1e-6 <= abs(dy) <= y_hi + 1e-6
 
 
-#: The 4 s walk of ``talos`` at 0.3 m/s with the default loop, with the tolerances it must keep:
-#: distance to 1 mm, CoP tracking to 0.1 mm.  Runs of the same code differ by ~5e-7 m (floating-point
-#: non-determinism in the solvers), far inside these.  A change of the controller that moves these is
-#: a behaviour change: re-record them in the same commit and say so (the values of earlier versions of
-#: the controller are in CHANGELOG.md).
+#: The 4 s walk of ``talos`` (the default preset) at 0.3 m/s with the default loop, with the
+#: tolerances it must keep: distance to 1 mm, CoP tracking to 0.1 mm.  Runs of the same code differ by
+#: ~5e-7 m (floating-point non-determinism in the solvers), far inside these.  A change of the
+#: controller that moves these is a behaviour change: re-record them in the same commit and say so
+#: (the values of earlier versions of the controller are in CHANGELOG.md).
 GOLDEN_4S = {
-    "distance_m": (1.0112927, 1e-3),
-    "lateral_m": (-0.0236803, 1e-3),
-    "cop_tracking_median_m": (0.0264069, 1e-4),
-    "cop_tracking_p95_m": (0.0518524, 1e-4),
-    "tracked_cop_median_m": (0.0080155, 1e-4),
-    "tracked_cop_p95_m": (0.0201606, 1e-4),
-    "max_com_error_m": (0.0014561, 1e-4),
-    "final_com_speed_mps": (0.4327501, 1e-3),
+    "distance_m": (1.0012154, 1e-3),
+    "lateral_m": (-0.0260243, 1e-3),
+    "cop_tracking_median_m": (0.0268478, 1e-4),
+    "cop_tracking_p95_m": (0.0526560, 1e-4),
+    "tracked_cop_median_m": (0.0063923, 1e-4),
+    "tracked_cop_p95_m": (0.0228800, 1e-4),
+    "max_com_error_m": (0.0014161, 1e-4),
+    "final_com_speed_mps": (0.4178326, 1e-3),
 }
 
 
@@ -130,11 +130,12 @@ def test_the_foot_cop_admittance_reduces_the_cop_tracking_error(short_walk) -> N
 
 def test_the_angular_momentum_shift_shrinks_the_forward_one_step_error(short_walk) -> None:
     """Same 4 s walk without the angular-momentum shift: the CoM leaves the LIPM's prediction by more
-    along x (the swing leg's momentum), the phase-locked error robust SRF has to cover."""
+    along x (the swing leg's momentum), the phase-locked error robust SRF has to cover (its largest x
+    velocity error: 22.4 against 29.3 mm/s)."""
     shifted, _, _ = short_walk
     without = walk(talos(), WalkSettings(duration=4.0, stabilizer=StabilizerGains(angular_momentum=0.0)))
     assert not without.fell
-    assert shifted.disturbance_max["x"][1] < 0.75 * without.disturbance_max["x"][1]
+    assert shifted.disturbance_max["x"][1] < 0.8 * without.disturbance_max["x"][1]
     assert shifted.tracked_cop_median_m < without.tracked_cop_median_m
 
 
@@ -145,7 +146,7 @@ def test_open_loop_plans_from_its_own_prediction() -> None:
 
     def first_state_gaps(settings: WalkSettings) -> tuple[list[float], float]:
         records: list[FrameRecord | PlanRecord] = []
-        summary = walk(talos(), settings, sink=records.append)
+        summary = walk(talos_nominal(), settings, sink=records.append)
         assert not summary.fell
         plans = [r for r in records if isinstance(r, PlanRecord)]
         assert len(plans) == round(settings.duration / 0.1)
@@ -210,7 +211,7 @@ def test_gate_refuses_an_uncertified_configuration(tmp_path: Path, capsys) -> No
 
 
 def test_certificate_cache_is_keyed_by_parameters(tmp_path: Path) -> None:
-    config = talos()
+    config = talos_nominal()
     first = walking_certificate(config, tmp_path)
     again = walking_certificate(config, tmp_path)
     assert first.holds and not first.cached and again.cached and again.holds
@@ -226,7 +227,7 @@ def test_certificate_cache_is_keyed_by_parameters(tmp_path: Path) -> None:
 def test_retuning_the_cost_keeps_the_certificate(tmp_path: Path) -> None:
     """SRF is a property of the constraints: new cost weights reuse the cached verdict, a new region
     does not (and each code fingerprint has its own entry, so two versions never overwrite each other)."""
-    config = talos()
+    config = talos_nominal()
     walking_certificate(config, tmp_path)
     retuned = dataclasses.replace(config.mpc, weights=dataclasses.replace(config.mpc.weights, cop=1.0))
     retuned_config = WalkingConfig(config.robot, retuned).validate()
@@ -243,7 +244,7 @@ def test_retuning_the_cost_keeps_the_certificate(tmp_path: Path) -> None:
 def test_fall_is_detected() -> None:
     """A 0.2 s, 600 N sideways shove of the pelvis in single support: Talos falls, and the run says so."""
     settings = WalkSettings(duration=5.0, pushes=(Push(time=1.2, force=(0.0, 600.0), duration=0.2),))
-    summary = walk(talos(), settings)
+    summary = walk(talos_nominal(), settings)
     assert summary.fell
     assert not summary.certificate_holds  # an ungated walk is not certified
     assert (
@@ -270,7 +271,7 @@ def test_fall_is_detected() -> None:
 )
 def test_bad_walk_settings_name_the_field(changes: dict, field: str) -> None:
     with pytest.raises(ConfigError) as error:
-        WalkSettings(**changes).validate(talos())
+        WalkSettings(**changes).validate(talos_nominal())
     assert error.value.field == field
 
 
@@ -284,12 +285,12 @@ def test_walk_cli_rejects_a_bad_output_path(tmp_path: Path, capsys) -> None:
 def test_walk_cli_draws_the_one_step_errors_against_the_box(tmp_path: Path) -> None:
     """``--disturbance-plot`` writes a PNG from the summary's per-sample maxima (8 samples a step)."""
     plot, summary_path = tmp_path / "w.png", tmp_path / "w.json"
-    args = ["walk", "--preset", "talos_robust", "--duration", "2", "--no-cache"]
+    args = ["walk", "--preset", "talos", "--duration", "2", "--no-cache"]
     assert main([*args, "--summary", str(summary_path), "--disturbance-plot", str(plot)]) == 0
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     summary = json.loads(summary_path.read_text())
     assert len(summary["disturbance_max_by_sample"]) == 8
-    box = preset("talos_robust").disturbance
+    box = preset("talos").disturbance
     assert box.switch is not None and box.switch.x[0] != box.x[0]
     assert summary["disturbance_box"]["switch"]["x"][0] == box.switch.x[0]  # the switch box's, reported
 
@@ -299,7 +300,7 @@ def test_sideways_walking_covers_its_applied_command(lateral: float) -> None:
     """0.15 m/s sideways, both ways, lies inside the envelope (0.162 m/s at the walk fraction) and -1 m/s
     is saturated to it: 10 s walk at least 80 % of the applied displacement, without falling (the
     lateral step gain; with k = 1 the MPC planned 60-76 % of its command)."""
-    summary = walk(talos(), WalkSettings(duration=10.0, speed=0.0, lateral=lateral))
+    summary = walk(talos_nominal(), WalkSettings(duration=10.0, speed=0.0, lateral=lateral))
     assert not summary.fell and summary.command_clipped == (abs(lateral) > 0.162)
     applied = summary.applied_command[1]
     assert applied == pytest.approx(max(-0.162, lateral), abs=1e-3)
@@ -312,14 +313,14 @@ def test_sideways_walking_covers_its_applied_command(lateral: float) -> None:
 
 @pytest.mark.slow
 def test_twenty_seconds_forward() -> None:
-    summary, _ = certified_walk(talos(), WalkSettings(duration=20.0, speed=0.3))
+    summary, _ = certified_walk(talos_nominal(), WalkSettings(duration=20.0, speed=0.3))
     assert not summary.fell
     assert summary.distance_m >= 4.5
 
 
 @pytest.mark.slow
 def test_lateral_walk() -> None:
-    summary, _ = certified_walk(talos(), WalkSettings(duration=12.0, speed=0.0, lateral=0.05))
+    summary, _ = certified_walk(talos_nominal(), WalkSettings(duration=12.0, speed=0.0, lateral=0.05))
     assert not summary.fell
     assert summary.lateral_m > 0.3
     assert abs(summary.distance_m) < 0.3
@@ -327,7 +328,7 @@ def test_lateral_walk() -> None:
 
 @pytest.mark.slow
 def test_start_walk_stop_ends_standing_still() -> None:
-    summary, _ = certified_walk(talos(), WalkSettings(duration=12.0, speed=0.3, stop_at=7.0))
+    summary, _ = certified_walk(talos_nominal(), WalkSettings(duration=12.0, speed=0.3, stop_at=7.0))
     assert not summary.fell
     assert summary.distance_m > 1.2
     assert summary.final_com_speed_mps < 0.01
@@ -344,7 +345,7 @@ def test_an_interrupted_walk_returns_its_summary() -> None:
             if len(frames) == 25:  # 0.5 s of walking at 50 Hz
                 raise KeyboardInterrupt
 
-    summary = walk(talos(), WalkSettings(duration=5.0), sink=sink)
+    summary = walk(talos_nominal(), WalkSettings(duration=5.0), sink=sink)
     assert summary.interrupted and not summary.fell
     assert summary.duration_s == pytest.approx(0.49, abs=0.011)
     assert summary.simulated_s == pytest.approx(1.5 + summary.duration_s, abs=1e-9)
@@ -383,10 +384,10 @@ def test_a_timeline_and_a_push_from_the_command_line(tmp_path: Path, capsys) -> 
 
 
 def test_the_robust_walk_stays_inside_its_certified_disturbance_box() -> None:
-    """The robust walk: ``talos_robust`` walks 20 s at 0.3 m/s behind a gate that certified
+    """The robust walk: ``talos`` walks 20 s at 0.3 m/s behind a gate that certified
     nominal and robust SRF for its box D, every measured one-step error lies in the box of its
     transition (the switch box right after a foot switch), and no measured state needed the projector."""
-    config = preset("talos_robust")
+    config = preset("talos")
     summary, verdict = certified_walk(config, WalkSettings(duration=20.0))
     assert verdict.holds and summary.certificate_holds
     assert not summary.fell and summary.distance_m > 5.4

@@ -10,7 +10,7 @@ import pytest
 from humanoid_srf.gait import GaitState
 from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
 from humanoid_srf.mpc import InfeasibleMPCError, StateProjection, WalkingMPC
-from humanoid_srf.params import builtin_spec, talos
+from humanoid_srf.params import builtin_spec, talos_nominal
 from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.estimator import Measurement, lipm_state
@@ -24,6 +24,7 @@ from humanoid_srf.walking.tracker import (
     Tracker,
     TrackingReference,
     VelocityIntegral,
+    WorldMap,
     settle_path,
     sole_pose,
     stabilized_targets,
@@ -306,7 +307,7 @@ def test_velocity_integral_leaks_with_its_time_constant() -> None:
 
 
 def _planner_and_tracker(settings: WalkSettings) -> tuple[PlannerStep, Tracker]:
-    config = talos()
+    config = talos_nominal()
     planner = PlannerStep(config, GaitState(Phase(0, Side.RIGHT, config.mpc.steps), RIGHT.copy()))
     tracker = Tracker(config, settings, LEFT, RIGHT, sole_center_x=CENTER_X, double_support=0.1)
     x0 = np.zeros(6)
@@ -317,7 +318,7 @@ def _planner_and_tracker(settings: WalkSettings) -> tuple[PlannerStep, Tracker]:
 
 def test_planner_step_predicts_by_equation_15_and_lands_on_the_measured_sole() -> None:
     planner, _ = _planner_and_tracker(WalkSettings())
-    A0, B0 = axis_dynamics(talos().mpc.sampling_time)
+    A0, B0 = axis_dynamics(talos_nominal().mpc.sampling_time)
     expected = two_axis(A0) @ planner.x_plan + two_axis(B0) @ planner.plan.jerk
     np.testing.assert_allclose(planner.predicted_state(), expected)
     np.testing.assert_allclose(planner.predicted_state(), planner.plan.states[1], atol=1e-12)
@@ -344,7 +345,7 @@ def test_planner_plans_from_the_measured_state_and_projects_only_on_a_fault() ->
     pushed = planner.predicted_state()
     pushed[1] += 2.0
     with pytest.raises(InfeasibleMPCError) as probe:  # the probe alone: no fallback, no diagnosis
-        WalkingMPC(talos()).plan(
+        WalkingMPC(talos_nominal()).plan(
             pushed, planner.gait.support_foot, planner.gait.phase, np.zeros(2), probe=True
         )
     assert probe.value.groups == {}
@@ -357,14 +358,53 @@ def test_planner_plans_from_the_measured_state_and_projects_only_on_a_fault() ->
 def test_tracker_reference_is_the_plan_at_the_next_sample() -> None:
     settings = WalkSettings()
     planner, tracker = _planner_and_tracker(settings)
-    last = round(settings.ik_rate * talos().mpc.sampling_time) - 1  # tau = T
+    last = round(settings.ik_rate * talos_nominal().mpc.sampling_time) - 1  # tau = T
     reference = tracker.reference(0.0, last, planner.plan, planner.x_plan, planner.gait)
     x1 = planner.plan.states[1]
     np.testing.assert_allclose(reference.com[:2], x1[[0, 3]], atol=1e-12)
-    np.testing.assert_allclose(reference.cop, state_cop(x1, talos().robot.omega), atol=1e-12)
+    np.testing.assert_allclose(reference.cop, state_cop(x1, talos_nominal().robot.omega), atol=1e-12)
     # Sample 0 of the step is double support: both feet are held where the IK has them.
     assert reference.targets.left_contact and reference.targets.right_contact
     np.testing.assert_allclose(reference.targets.com[:2], reference.com[:2])  # no offset, no lag yet
+
+
+def test_world_map_is_the_rigid_motion_of_the_support_sole_and_its_inverse() -> None:
+    """``to_ik`` takes the measured support sole onto the IK's and turns about it by ``yaw``; ``to_mpc``
+    undoes it; ``turn_to_ik`` turns a vector without moving it; the default is the identity."""
+    world = WorldMap((1.0, 2.0), (1.1, 1.9), 0.5)
+    assert world.to_ik(1.0, 2.0) == pytest.approx((1.1, 1.9))
+    x, y = world.to_ik(1.3, 2.0)  # 0.3 m ahead of the sole, turned by 0.5 rad
+    assert (x, y) == pytest.approx((1.1 + 0.3 * np.cos(0.5), 1.9 + 0.3 * np.sin(0.5)))
+    assert world.to_mpc(x, y) == pytest.approx((1.3, 2.0), abs=1e-15)
+    assert world.turn_to_ik(0.3, 0.0) == pytest.approx((x - 1.1, y - 1.9))
+    assert WorldMap().to_ik(0.2, -0.4) == (0.2, -0.4)
+
+
+def test_reanchor_turns_the_map_by_the_yaw_misalignment_averaged_over_two_switches() -> None:
+    """Both soles measured 0.02 rad further round than the IK holds them: the map turns by -0.02 about
+    the support sole, and the next swing foot is sent to its plan's yaw less that.  At the next switch
+    the soles are 0.01 rad short: the map turns by the mean of the two switches, -0.005."""
+    _, tracker = _planner_and_tracker(WalkSettings())
+    support = RIGHT + np.array([0.01, 0.0])
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.RIGHT, support, 0.1, (0.02, 0.12))
+    assert tracker.foot_yaws[Side.RIGHT] == pytest.approx(0.1)
+    assert tracker.world.yaw == pytest.approx(-0.02)
+    assert tracker.world.to_ik(*support) == pytest.approx(tuple(RIGHT))
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.LEFT, LEFT.copy(), 0.2, (0.17, 0.09))
+    assert tracker.foot_yaws[Side.LEFT] == pytest.approx(0.18)  # sent 0.02 rad short of its plan
+    assert tracker.world.yaw == pytest.approx(-0.005)
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.RIGHT, RIGHT.copy(), 0.3)
+    assert tracker.world.yaw == 0.0  # no measured yaws: a map without rotation
+
+
+def test_reanchor_compares_the_yaws_modulo_a_full_turn() -> None:
+    """Past half a turn the measured yaws wrap to -pi while the IK's go on: 3.15 rad held, -3.13 rad
+    measured is -0.0032 rad of misalignment, not 2 pi more (the mean of two switches, one
+    wrapped, would turn the map by half a turn)."""
+    _, tracker = _planner_and_tracker(WalkSettings())
+    tracker.foot_yaws = {Side.LEFT: 3.1, Side.RIGHT: 3.1}
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.RIGHT, RIGHT.copy(), 3.15, (3.1, -3.13))
+    assert tracker.world.yaw == pytest.approx(0.5 * (3.15 + 3.13 - 2 * np.pi))
 
 
 def test_tracker_lifts_the_swing_foot_mid_step() -> None:

@@ -26,7 +26,7 @@ from humanoid_srf.params import (
     YawParameters,
     builtin_spec,
     spec_names,
-    talos,
+    talos_nominal,
 )
 from humanoid_srf.schedule import Phase, Side, cycle_phases, foot_sides
 from humanoid_srf.yaw import (
@@ -42,7 +42,7 @@ from humanoid_srf.yaw import (
     yaw_schedule,
 )
 
-CONFIG = talos()
+CONFIG = talos_nominal()
 YAW = YawParameters()
 #: The schedule's mechanics with both feet allowed +-0.3 (the default limits turning outward to 0.2).
 WIDE = YawParameters(outward_limit=0.6)

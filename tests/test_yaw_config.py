@@ -1,5 +1,5 @@
-"""The configuration's Theta: the optional ``[yaw]`` table, talos_robust's Theta = +-0.2, and the walk
-and verify options whose ``default`` is the configuration's Theta."""
+"""The configuration's Theta: the optional ``[yaw]`` table, a configuration carrying Theta = +-0.2, and
+the walk and verify options whose ``default`` is the configuration's Theta."""
 
 from __future__ import annotations
 
@@ -12,7 +12,6 @@ from humanoid_srf.cli import main
 from humanoid_srf.cli.common import parse_levels
 from humanoid_srf.cli.envelope_cmd import yaw_rate_lines
 from humanoid_srf.params import (
-    TALOS_ROBUST_YAW,
     ConfigError,
     YawParameters,
     config_from_dict,
@@ -20,7 +19,7 @@ from humanoid_srf.params import (
     read_config_dict,
     save_config,
     talos,
-    talos_robust,
+    talos_nominal,
     to_toml,
 )
 from humanoid_srf.walking.settings import WalkSettings
@@ -30,6 +29,8 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+#: Theta = +-0.2 rad per step, the default limits.
+NARROW = YawParameters(levels=(-0.2, -0.1, 0.0, 0.1, 0.2))
 #: A Theta and limits other than the defaults on every field.
 TURNED = YawParameters(levels=(-0.15, 0.0, 0.15), inward_limit=0.3, outward_limit=0.15, dither=False)
 
@@ -38,16 +39,16 @@ def test_a_configuration_without_yaw_has_the_default_theta_and_keeps_its_hashes(
     """No ``[yaw]``: ``YawParameters()``, left out of the dictionary, so that the parameter hash is the
     one the configuration had before Theta was part of it (its prefix pinned), and Theta changes the
     parameter hash but never the certificate's."""
-    config = talos()
-    assert config.yaw == YawParameters() and config.default_yaw
+    config = talos_nominal()
+    assert config.yaw == YawParameters() and config.default_yaw and talos().default_yaw
     assert "yaw" not in config.to_dict() and "[yaw]" not in to_toml(config)
     assert config_from_dict(config.to_dict()).yaw == YawParameters()
-    assert config.parameter_hash().startswith("e8c00eb6d777")
+    assert config.parameter_hash().startswith("dc00c4760cbf")
     turned = config.with_yaw(TURNED)
     assert turned.to_dict()["yaw"]["levels"] == [-0.15, 0.0, 0.15]
     assert turned.certificate_hash() == config.certificate_hash()
     assert turned.parameter_hash() != config.parameter_hash()
-    assert talos_robust().certificate_hash().startswith("2b337bfeff41")  # its D and MPC; Theta is not in it
+    assert talos().with_yaw(NARROW).certificate_hash().startswith("61f51e91e2e0")  # Theta is not in it
 
 
 def test_the_yaw_table_round_trips_through_toml(tmp_path):
@@ -96,26 +97,23 @@ def test_a_bad_yaw_table_exits_2_with_one_line_naming_it(tmp_path, capsys):
     assert "yaw.levels: must contain 0" in err and len(err.strip().splitlines()) == 1
 
 
-def test_talos_robust_carries_theta_0_2_and_its_files_keep_it():
-    config = talos_robust()
-    assert config.yaw == TALOS_ROBUST_YAW and config.yaw.levels == (-0.2, -0.1, 0.0, 0.1, 0.2)
+def test_a_configuration_carrying_theta_0_2_keeps_it_in_its_files():
+    config = talos().with_yaw(NARROW)
     assert config.yaw.max_rate(config.mpc.step_duration) == pytest.approx(0.25)
-    data = tomllib.loads(to_toml(config, base="talos_robust"))
+    data = tomllib.loads(to_toml(config, base="talos"))
     assert data["yaw"]["levels"] == [-0.2, -0.1, 0.0, 0.1, 0.2]
     assert config_from_dict(data) == config
-    # A file on talos_robust without [yaw] takes its Theta; one that sets the default keeps the default.
-    loaded = read_config_dict({"base": "talos_robust"})
-    assert loaded.config.yaw == TALOS_ROBUST_YAW and "yaw.levels" in loaded.from_base
-    straight = config.with_yaw(YawParameters())
-    assert config_from_dict(tomllib.loads(to_toml(straight, base="talos_robust"))) == straight
+    # A file on talos without [yaw] takes its (default) Theta.
+    loaded = read_config_dict({"base": "talos"})
+    assert loaded.config.yaw == YawParameters()
     assert "Theta = {-0.3, -0.2, -0.1, +0, +0.1, +0.2, +0.3} rad" in "\n".join(yaw_rate_lines(talos()))
     assert "Theta = {-0.2, -0.1, +0, +0.1, +0.2} rad" in "\n".join(yaw_rate_lines(config))
 
 
 def test_walk_settings_resolve_to_the_configuration_s_theta():
-    config = talos_robust()
+    config = talos().with_yaw(NARROW)
     settings = WalkSettings(yaw_rate=0.2).validate(config)
-    assert settings.yaw is None and settings.yaw_parameters(config) == TALOS_ROBUST_YAW
+    assert settings.yaw is None and settings.yaw_parameters(config) == NARROW
     assert settings.yaw_parameters(talos()) == YawParameters()
     own = WalkSettings(yaw=TURNED).validate(config)
     assert own.yaw_parameters(config) == TURNED
@@ -125,7 +123,7 @@ def test_walk_settings_resolve_to_the_configuration_s_theta():
 
 def test_parse_levels_defaults_to_the_configuration_and_keeps_its_limits():
     config = talos().with_yaw(TURNED)
-    assert parse_levels("default", "--yaw-levels", talos_robust()) == TALOS_ROBUST_YAW
+    assert parse_levels("default", "--yaw-levels", talos().with_yaw(NARROW)) == NARROW
     assert parse_levels(" default ", "--turning", config) == TURNED
     levels = parse_levels("-0.1,0,0.1", "--yaw-levels", config)
     assert levels == dataclasses.replace(TURNED, levels=(-0.1, 0.0, 0.1))
@@ -135,8 +133,10 @@ def test_parse_levels_defaults_to_the_configuration_and_keeps_its_limits():
         assert error.value.field == "--yaw-levels" and reason in str(error.value)
 
 
-def test_talos_robust_certifies_its_own_theta_without_a_flag(certificate_cache, monkeypatch, capsys):
-    """The gate and ``verify --turning default`` ask the certificate of turning for talos_robust's
+def test_a_configuration_certifies_its_own_theta_without_a_flag(
+    certificate_cache, monkeypatch, capsys, tmp_path
+):
+    """The gate and ``verify --turning default`` ask the certificate of turning for the configuration's
     Theta (here a stand-in verdict: the real one is 694 transitions, ``docs/robust.md``); explicit
     levels replace the levels only."""
     from humanoid_srf.feasibility.turning import TurningCertificate
@@ -150,13 +150,15 @@ def test_talos_robust_certifies_its_own_theta_without_a_flag(certificate_cache, 
         return TurningCertificate(yaw_parameters.levels, [], [], 1.0)
 
     monkeypatch.setattr(gate, "certify_turning", stand_in)
-    config = talos_robust()
+    config = talos().with_yaw(NARROW)
+    path = tmp_path / "narrow.toml"
+    save_config(config, path)
     settings = WalkSettings(speed=0.0, yaw_rate=0.25).validate(config)
     theta = gate.certified_turning(config, settings, certificate_cache)
-    assert theta == TALOS_ROBUST_YAW.levels and asked == [TALOS_ROBUST_YAW]
-    assert gate.cached_turning_certificate(config, TALOS_ROBUST_YAW, certificate_cache) is not None
-    args = ["verify", "--preset", "talos_robust", "--cache-dir", str(certificate_cache), "--workers", "1"]
+    assert theta == NARROW.levels and asked == [NARROW]
+    assert gate.cached_turning_certificate(config, NARROW, certificate_cache) is not None
+    args = ["verify", "--config", str(path), "--cache-dir", str(certificate_cache), "--workers", "1"]
     assert main([*args, "--turning", "default"]) == 0 and len(asked) == 1  # the cached verdict
     assert main([*args, "--turning=-0.1,0,0.1"]) == 0
-    assert asked[1] == dataclasses.replace(TALOS_ROBUST_YAW, levels=(-0.1, 0.0, 0.1))
+    assert asked[1] == dataclasses.replace(NARROW, levels=(-0.1, 0.0, 0.1))
     capsys.readouterr()

@@ -18,13 +18,12 @@ from humanoid_srf.params.gains import ActuatorGains, FallLimits, IKWeights, Stab
 from humanoid_srf.params.presets import (
     PRESETS,
     TALOS_DISTURBANCE,
-    TALOS_ROBUST_YAW,
     g1,
     hrp2,
     preset,
     talos,
     talos_hexagonal,
-    talos_robust,
+    talos_nominal,
 )
 from humanoid_srf.params.spec import (
     COM_HEIGHT_TOLERANCE,
@@ -77,7 +76,6 @@ __all__ = [
     "MAX_SAMPLES_PER_STEP",
     "PRESETS",
     "TALOS_DISTURBANCE",
-    "TALOS_ROBUST_YAW",
     "TERMINAL_CONSTRAINTS",
     "YAW_INWARD_LIMIT",
     "YAW_LEVELS",
@@ -110,7 +108,7 @@ __all__ = [
     "spec_names",
     "talos",
     "talos_hexagonal",
-    "talos_robust",
+    "talos_nominal",
     "to_toml",
     "written_tables",
 ]

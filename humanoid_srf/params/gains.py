@@ -161,7 +161,7 @@ class StabilizerGains:
             worse at 0.3 m/s, 4.3 mm at 0.4 m/s).
         angular_momentum: share [-] of the angular-momentum shift added to the tracked ZMP
             (:mod:`~humanoid_srf.walking.momentum`; 0: the LIPM's CoP, 1: the ZMP with which the whole
-            body's CoM accelerates as the plan's), in [0, 1].  1: 20 s of ``talos_robust`` at 0.3 m/s,
+            body's CoM accelerates as the plan's), in [0, 1].  1: 20 s of ``talos`` at 0.3 m/s,
             the largest x velocity one-step error is 43.8 / 27.4 / 17.9 mm/s with 0 / 0.5 / 1 (with the
             filter below), and the median distance of the measured CoP to the ZMP tracked 15.7 / 11.0 /
             10.7 mm; 0.45 m/s: 58 mm/s with 0, 24 with 1.  Sideways (0.15 m/s) it changes the lateral

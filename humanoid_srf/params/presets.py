@@ -15,7 +15,6 @@ from humanoid_srf.params.types import (
     Polygon,
     RobotGeometry,
     WalkingConfig,
-    YawParameters,
 )
 
 
@@ -66,68 +65,69 @@ def walking_preset(robot: str, step_duration: float, horizon: int = 16) -> Walki
     return WalkingConfig(builtin_spec(robot).geometry(), mpc).validate()
 
 
-def talos() -> WalkingConfig:
-    """Talos of example-robot-data (``talos_reduced.urdf``): the sole box, CoM height and regions of
-    ``models/talos/robot.toml`` (their reasons are there, and in ``docs/walking.md``, Regions that fit
-    Talos), with 0.8 s steps, N = 16 samples of 0.1 s and m = 2 steps, and the CoM at rest at N.
+def talos_nominal() -> WalkingConfig:
+    """The paper's nominal formulation on Talos of example-robot-data (``talos_reduced.urdf``): the sole
+    box, CoM height and regions of ``models/talos/robot.toml`` (their reasons are there, and in
+    ``docs/walking.md``, Regions that fit Talos), with 0.8 s steps, N = 16 samples of 0.1 s and m = 2
+    steps, the CoM at rest at N, the cost :data:`WALKING_WEIGHTS`, D = 0 and the default Theta.
 
-    The cost is :data:`WALKING_WEIGHTS`.
+    Its certificate is nominal: it covers no one-step error.  :func:`talos`, the default, is this MPC
+    tightened for and certified against :data:`TALOS_DISTURBANCE`.
     """
-    return walking_preset("talos", step_duration=0.8)
+    return _renamed(walking_preset("talos", step_duration=0.8), "talos_nominal")
 
 
-#: The disturbance box of :func:`talos_robust` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
+def _renamed(config: WalkingConfig, name: str) -> WalkingConfig:
+    return dataclasses.replace(config, robot=dataclasses.replace(config.robot, name=name))
+
+
+#: The disturbance box of :func:`talos` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
 #: its own for the transitions at a foot switch (whose error holds the landing error of the new
-#: foot).  Sized from the one-step errors of 20 s walks (``humanoid-srf walk --preset talos_robust
+#: foot).  Sized from the one-step errors of 20 s walks (``humanoid-srf walk --preset talos
 #: --duration 20 --summary s.json``: ``switch_disturbance_max``, ``disturbance_max``) at 0.3 m/s,
 #: 0.45 m/s (saturated), (0.3, 0.1) m/s and 0.15 m/s sideways, with the stabilizer's angular-momentum
 #: shift and the landing step's pin: largest |w| after a switch x 2.9 mm, 18.4 mm/s, y 5.5 mm,
 #: 28.4 mm/s; at the other samples x 2.2 mm, 23.8 mm/s, y 2.8 mm, 28.7 mm/s (c'' 0: the loop plans
-#: from the plan's own acceleration).  x is above all of them; y is as large as the tightened MPC
-#: certifies (with y's velocity at 27 mm/s, or the switch box's y position at 5.5 mm, the radius
-#: drops below 1), so the lateral velocity of the sideways walks and the diagonal landing leave it.
-#: The tightening is designed for 1.232 y (``design``): the robust proof of a turned step entering the
-#: horizon needs that slack (1.01 y certifies turning for 0.796 D only).  The switch box's x velocity is
-#: 26 mm/s: with Talos's 0.05 s of double support the 0.3 m/s walk's switches reach 23 mm/s (22 mm/s
-#: left one of its 199 samples outside).  ``docs/robust.md``, Sizing D.
+#: from the plan's own acceleration).  x is above all of them: with Talos's 0.05 s of double support the
+#: 0.3 m/s walk's switches reach 23 mm/s of x velocity (22 mm/s left one of its 199 samples outside).
+#: y is as large as the tightened MPC certifies while turning by the default Theta (+-0.3 rad per
+#: step): the tightening is designed for 1.26 y (``design``), the slack the robust proof of a turned
+#: step entering the horizon needs, and a design above 1.16 times the y box of (2 mm, 26 mm/s; switch
+#: 5 mm, 19 mm/s) empties W at ``left:0/2 [+0.30/+0.20 -> +0.20]``, so y is that box times 0.92 (1.0
+#: times it, designed for 1.16, leaves the radius at 0.939), but for the switch box's y: (4.4 mm,
+#: 18.2 mm/s) instead of (4.6 mm, 17.5 mm/s), where the 0.3 m/s walk's switches reach 17.7 mm/s
+#: (certified radius 1.002 at all 802 transitions of turning, both).  The lateral velocity of the
+#: sideways walks and the diagonal landing leave it.
+#: ``docs/robust.md``, Sizing D.
 TALOS_DISTURBANCE = DisturbanceBox(
     x=(0.0025, 0.027, 0.0),
-    y=(0.002, 0.026, 0.0),
-    switch=DisturbanceBox(x=(0.0035, 0.026, 0.0), y=(0.005, 0.019, 0.0), design=(1.01, 1.232)),
-    design=(1.01, 1.232),
+    y=(0.00184, 0.02392, 0.0),
+    switch=DisturbanceBox(x=(0.0035, 0.026, 0.0), y=(0.0044, 0.0182, 0.0), design=(1.01, 1.26)),
+    design=(1.01, 1.26),
 )
-
-
-#: Theta of :func:`talos_robust`: yaw increments of 0, +-0.1 and +-0.2 rad per step, the default
-#: limits.  With the default Theta (+-0.3 too), the y design that the turned entering steps need
-#: (:data:`TALOS_DISTURBANCE`, ``design``) empties the tightened MPC's W at a turned entering step:
-#: nominal SRF fails at ``left:0/2 [+0.30/+0.20 -> +0.20]`` (designed for 1.21 D and for 1.26 D;
-#: 1.16 D leaves the robust radius at 0.939).  +-0.2 holds, nominal and robust, at all 694 transitions
-#: of turning (cycle and stop), certified radius 1.0004 (``docs/robust.md``, Turning robustly).
-TALOS_ROBUST_YAW = YawParameters(levels=(-0.2, -0.1, 0.0, 0.1, 0.2))
 
 
 def robust(base: WalkingConfig, name: str, disturbance: DisturbanceBox) -> WalkingConfig:
     """``base`` renamed ``name``, with its MPC tightened for, and certified against, ``disturbance``,
     and the paper's terminal constraint (13) (``"capture_point"``) instead of ``"rest"`` (see
-    :func:`talos_robust` for why)."""
+    :func:`talos` for why)."""
     robot = dataclasses.replace(base.robot, name=name)
     mpc = dataclasses.replace(base.mpc, terminal="capture_point")
     return WalkingConfig(robot, mpc, disturbance).validate()
 
 
-def talos_robust() -> WalkingConfig:
-    """:func:`talos` with its MPC tightened for, and certified against, :data:`TALOS_DISTURBANCE`, and
-    the paper's terminal constraint (13) (``"capture_point"``) instead of ``"rest"``: with the CoM at
-    rest at N, the phase whose last step carries one sample before N has no lateral room left for the
-    tightening (a lateral box of (1 mm, 12 mm/s) empties W there), while (13) asks only for the capture
-    point on the last foot.  (13) alone is not invariant (the nominal ``talos`` with it fails (6) by
-    3e-7 m); the tightening's margins absorb that, and the certificate proves it at every transition.
+def talos() -> WalkingConfig:
+    """The default: Talos (:func:`talos_nominal`'s robot, steps and horizon) with its MPC tightened
+    for, and certified against, :data:`TALOS_DISTURBANCE`, and the paper's terminal constraint (13)
+    (``"capture_point"``) instead of ``"rest"``: with the CoM at rest at N, the phase whose last step
+    carries one sample before N has no lateral room left for the tightening (a lateral box of (1 mm,
+    12 mm/s) empties W there), while (13) asks only for the capture point on the last foot.  (13) alone
+    is not invariant (the nominal MPC with it fails (6) by 3e-7 m); the tightening's margins absorb
+    that, and the certificate proves it at every transition.
 
-    Its walks turn by :data:`TALOS_ROBUST_YAW` (the ``[yaw]`` table: Theta = 0, +-0.1, +-0.2 rad per
-    step): with +-0.3 the tightened MPC's W is empty at a turned entering step, so the certificate of
-    turning holds for +-0.2 only (at all 694 transitions, radius 1.0004)."""
-    return robust(talos(), "talos_robust", TALOS_DISTURBANCE).with_yaw(TALOS_ROBUST_YAW)
+    Its walks turn by the default Theta (0, +-0.1, +-0.2, +-0.3 rad per step): the certificate of
+    turning holds robustly at all 802 transitions (cycle and stop), certified radius 1.002."""
+    return robust(talos_nominal(), "talos", TALOS_DISTURBANCE)
 
 
 #: Chamfer [m] of the two toe corners of :func:`talos_hexagonal` (along each edge).
@@ -135,11 +135,11 @@ TALOS_TOE_CHAMFER = 0.03
 
 
 def talos_hexagonal() -> WalkingConfig:
-    """:func:`talos` with a hexagonal sole: the two toe corners chamfered by :data:`TALOS_TOE_CHAMFER`
+    """:func:`talos_nominal` with a hexagonal sole: the two toe corners chamfered by :data:`TALOS_TOE_CHAMFER`
     (rows ``x +- y <= L/2 + W/2 - chamfer``), so that the CoP constraint (10) couples x and y and the
     verifier cannot split W_kappa by axis (its coupled, exact method certifies it).  Everything else is
-    the talos preset."""
-    base = talos()
+    the talos_nominal preset."""
+    base = talos_nominal()
     half_l, half_w = builtin_spec("talos").sole.half_size
     toe = half_l + half_w - TALOS_TOE_CHAMFER
     sole = Polygon(
@@ -152,7 +152,7 @@ def talos_hexagonal() -> WalkingConfig:
 
 def g1() -> WalkingConfig:
     """Unitree G1 of example-robot-data (``g1_29dof_rev_1_0.urdf``): the sole box, CoM height and
-    regions of ``models/g1/robot.toml`` (their reasons are there), with the talos preset's cost and
+    regions of ``models/g1/robot.toml`` (their reasons are there), with the talos_nominal preset's cost and
     terminal constraint and a step timing for its size.
 
     Steps of 0.7 s: the LIPM time constant ``sqrt(h / g)`` is 0.259 s at 0.66 m against Talos's 0.294 s
@@ -168,7 +168,7 @@ def g1() -> WalkingConfig:
 PRESETS = {
     "hrp2": hrp2,
     "talos": talos,
-    "talos_robust": talos_robust,
+    "talos_nominal": talos_nominal,
     "talos_hexagonal": talos_hexagonal,
     "g1": g1,
 }
@@ -185,7 +185,6 @@ def preset(name: str) -> WalkingConfig:
 __all__ = [
     "PRESETS",
     "TALOS_DISTURBANCE",
-    "TALOS_ROBUST_YAW",
     "TALOS_TOE_CHAMFER",
     "WALKING_WEIGHTS",
     "g1",
@@ -194,6 +193,6 @@ __all__ = [
     "robust",
     "talos",
     "talos_hexagonal",
-    "talos_robust",
+    "talos_nominal",
     "walking_preset",
 ]

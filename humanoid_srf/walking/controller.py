@@ -224,6 +224,7 @@ class WalkingController:
             support,
             measured,
             self.planner.gait.support_yaw,
+            (self.measurement.left_yaw, self.measurement.right_yaw),
         )
         self.planner.land(measured)
         self.metrics.steps += 1

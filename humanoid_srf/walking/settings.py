@@ -154,7 +154,7 @@ class WalkSettings:
             StepCommitment`, the units of ``CostWeights.footstep``) over the last samples of a step: the
             step is held where the swing sole touched down (else at the last plan's step), since a step
             moved once the foot is landing becomes a landing error.  A cost term: the certificate does
-            not depend on it.  1e4 (the footstep weight 10 times 1000): 20 s of ``talos_robust`` at
+            not depend on it.  1e4 (the footstep weight 10 times 1000): 20 s of ``talos`` at
             (0.3, 0.1) m/s, the switch's position error (the landing error) is 11.9 / 3.1 / 2.9 / 2.8
             mm along x and 15.4 / 5.7 / 5.5 / 5.5 mm along y with 0 / 1e3 / 1e4 / 1e5, the samples
             outside D 23 / 13 / 13 / 13 of 199; 0.15 m/s sideways 36 / 36 / 24 / 24; 2 samples instead
@@ -162,7 +162,10 @@ class WalkSettings:
             spec's ``walk.landing_commitment`` (Talos 1e4, G1 100).
         landing_commitment_samples: the last samples of a step the pin acts in (None: those that lie in
             the double support before the switch, ``round(double_support / T)``: 1 for G1's 0.1 s, none
-            for Talos's 0.05 s).
+            for Talos's 0.05 s).  Sensitivity, ``talos`` 20 s (``docs/walking.md``, Landing where the
+            step is), samples outside D of 199 with 0 / 1 samples: 0.3 m/s 1 / 0, 0.45 m/s 6 / 23, the
+            turn in place at 0.3 rad/s 0 / 8, the circle at (0.2 m/s, 0.2 rad/s) 14 / 11: 1 moves the
+            errors, it does not remove them.
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.

@@ -5,8 +5,10 @@
 * **Swing foot**: lifts off after ``double_support``, follows :func:`~humanoid_srf.robot.swing.
   swing_foot_trajectory` to the plan's first footstep and lands ``double_support`` before the switch.
 * **Two worlds**: the IK integrates its own model (open-loop kinematics, stiff servos), which drifts from
-  MuJoCo's by small foot slips.  References are passed relative to the support foot, shifted by
-  ``ik_offset = IK support sole - measured support sole``, and re-anchored at every foot switch.
+  MuJoCo's by small foot slips, in position and in yaw.  References are passed relative to the support
+  foot by :class:`WorldMap`, the planar rigid motion that takes the measured support sole onto the IK's
+  (its position and its yaw), re-anchored at every foot switch: the swing foot lands where the plan put
+  it, at the plan's yaw, in MuJoCo's world, and the yaw slips of the stance feet do not accumulate.
 * **Lag compensation**: the position servos lag the IK; a fraction of the measured lag (measured CoM
   minus IK model CoM, in the MPC's world) is anticipated in the CoM target.
 * **Velocity integral**: the full robot's CoP differs from the LIPM's by slowly varying offsets, which a
@@ -52,6 +54,43 @@ WEIGHT_SHIFT_FRACTION = 0.25
 
 _NO_HEIGHT = np.zeros(1)
 _NO_HEIGHT.flags.writeable = False
+
+
+@dataclass(frozen=True)
+class WorldMap:
+    """The planar rigid motion from the MPC's world (MuJoCo's, measured) into the IK's: ``to_ik(p) =
+    ik_anchor + R(yaw) (p - mpc_anchor)``, ``yaw`` the IK's yaw of the support sole minus its measured
+    yaw [rad], the anchors the support sole centre in each world (m).  The identity by default."""
+
+    mpc_anchor: tuple[float, float] = (0.0, 0.0)
+    ik_anchor: tuple[float, float] = (0.0, 0.0)
+    yaw: float = 0.0
+
+    @functools.cached_property
+    def _rotation(self) -> tuple[float, float]:
+        return math.cos(self.yaw), math.sin(self.yaw)
+
+    def to_ik(self, x: float, y: float) -> tuple[float, float]:
+        """The IK world's point of the MPC world's ``(x, y)``."""
+        c, s = self._rotation
+        dx, dy = x - self.mpc_anchor[0], y - self.mpc_anchor[1]
+        return self.ik_anchor[0] + c * dx - s * dy, self.ik_anchor[1] + s * dx + c * dy
+
+    def turn_to_ik(self, x: float, y: float) -> tuple[float, float]:
+        """The IK world's vector of the MPC world's vector ``(x, y)`` (a velocity: turned, not moved)."""
+        c, s = self._rotation
+        return c * x - s * y, s * x + c * y
+
+    def to_mpc(self, x: float, y: float) -> tuple[float, float]:
+        """The MPC world's point of the IK world's ``(x, y)`` (the inverse of :meth:`to_ik`)."""
+        c, s = self._rotation
+        dx, dy = x - self.ik_anchor[0], y - self.ik_anchor[1]
+        return self.mpc_anchor[0] + c * dx + s * dy, self.mpc_anchor[1] - s * dx + c * dy
+
+
+def _angle(difference: float) -> float:
+    """A difference of yaws [rad] brought into [-pi, pi]."""
+    return math.remainder(difference, math.tau)
 
 
 def _horizontal(xy: np.ndarray) -> np.ndarray:
@@ -229,10 +268,12 @@ class Tracker:
         self.ik_dt = 1.0 / settings.ik_rate
         #: Sole centres in the IK's world, where the stance feet are held.
         self.ik_feet = {Side.LEFT: np.array(left, dtype=float), Side.RIGHT: np.array(right, dtype=float)}
-        #: The planned yaws [rad] the feet are held at (world).
+        #: The yaws [rad] the feet are held at (IK world).
         self.foot_yaws = {Side.LEFT: 0.0, Side.RIGHT: 0.0}
-        #: IK support sole minus measured support sole (maps the MPC's world into the IK's).
-        self.ik_offset = np.zeros(2)
+        #: The MPC's world into the IK's, re-anchored at the support sole at every foot switch.
+        self.world = WorldMap()
+        #: The yaw misalignment of the worlds measured at the last foot switch (None before the first).
+        self._misalignment: float | None = None
         #: Measured CoM minus the IK model's CoM at the last MPC sample (servo lag and compliance).
         self.lag = np.zeros(2)
         self.velocity_integral = VelocityIntegral(
@@ -263,13 +304,29 @@ class Tracker:
         support: Side,
         measured: np.ndarray,
         support_yaw: float = 0.0,
+        measured_yaws: tuple[float, float] | None = None,
     ) -> None:
         """After a foot switch: the IK holds its feet where its model has them (the new support foot at
-        its planned yaw ``support_yaw``), and the offset between the worlds is re-measured at the new
-        support sole (``measured``, MPC world)."""
+        the yaw it was sent to land at: its planned yaw ``support_yaw`` in the IK's world), and the map
+        between the worlds is re-measured at the new support sole (``measured``, MPC world), turned by
+        the yaw misalignment of the worlds: the IK's yaw minus the measured one (``measured_yaws``, left
+        and right; None: a map without rotation), averaged over both soles and over this switch and the
+        one before.  Walking straight, the whole robot swings in yaw by about +-8 mrad, one way on a
+        left step and the other on a right one (the swing leg's moment about the vertical): turning by
+        that, a step late, doubled it; averaged over two switches it cancels, and what remains is the
+        drift that a turning robot's slips accumulate."""
         self.ik_feet = {Side.LEFT: ik_left, Side.RIGHT: ik_right}
-        self.foot_yaws[support] = float(support_yaw)
-        self.ik_offset = self.ik_feet[support] - measured
+        self.foot_yaws[support] = float(support_yaw) + self.world.yaw
+        yaw = 0.0
+        if measured_yaws is not None:
+            left, right = measured_yaws  # in (-pi, pi]; the IK's yaws are unwrapped: differences mod 2 pi
+            now = 0.5 * (
+                _angle(self.foot_yaws[Side.LEFT] - left) + _angle(self.foot_yaws[Side.RIGHT] - right)
+            )
+            before, self._misalignment = self._misalignment, now
+            yaw = now if before is None else 0.5 * (now + before)
+        ik = self.ik_feet[support].tolist()
+        self.world = WorldMap((float(measured[0]), float(measured[1])), (ik[0], ik[1]), yaw)
 
     def start_settling(self, t: float, measurement: Measurement) -> None:
         """The robot stands on its last support foot from ``t`` on: settle between both feet."""
@@ -278,7 +335,7 @@ class Tracker:
 
     def update_lag(self, measured_com: np.ndarray, ik_com: np.ndarray) -> None:
         """Re-measure the servo lag from the measured CoM and the IK model's CoM (3,)."""
-        self.lag = measured_com[:2] - (ik_com[:2] - self.ik_offset)
+        self.lag = measured_com[:2] - np.array(self.world.to_mpc(float(ik_com[0]), float(ik_com[1])))
 
     def velocity_reference(
         self, command: np.ndarray, measured_velocity: np.ndarray, stopping: bool, yaw: float = 0.0
@@ -354,21 +411,20 @@ class Tracker:
             self._swing(
                 gait, gait.phase.sample * self.config.mpc.sampling_time + tau, plan, poses, contact, velocity
             )
-        # The IK's CoM target (the reference shifted into the IK's world, less the lag), its velocity and
-        # the plan's CoP (9) element by element in Python floats: the operations of the array
-        # expressions (``com_ref + (ik_offset - w lag, 0)``, lipm.cop), in their order.
+        # The IK's CoM target (the reference less the lag, in the IK's world), its velocity and the plan's
+        # CoP (9) element by element in Python floats.
         x, (cx, cy, cz) = x_ref.tolist(), com_ref.tolist()
-        offset = [
-            o - lag_weight * lag for o, lag in zip(self.ik_offset.tolist(), self.lag.tolist(), strict=True)
-        ]
+        lag_x, lag_y = self.lag.tolist()
+        ik_x, ik_y = self.world.to_ik(cx - lag_weight * lag_x, cy - lag_weight * lag_y)
+        vx, vy = self.world.turn_to_ik(x[1], x[4])
         omega2 = self.config.robot.omega**2
         targets = IKTargets(
-            com=np.array([cx + offset[0], cy + offset[1], cz + 0.0]),
+            com=np.array([ik_x, ik_y, cz]),
             left_foot=poses[Side.LEFT],
             right_foot=poses[Side.RIGHT],
             left_contact=contact[Side.LEFT],
             right_contact=contact[Side.RIGHT],
-            com_velocity=np.array([x[1], x[4], 0.0]),
+            com_velocity=np.array([vx, vy, 0.0]),
             left_foot_velocity=velocity[Side.LEFT],
             right_foot_velocity=velocity[Side.RIGHT],
         )
@@ -387,8 +443,8 @@ class Tracker:
         """Swing-foot pose, velocity and contact at ``t_step`` into the step (IK world), in place."""
         swing = gait.phase.support.other
         t_s, ds = self.config.mpc.step_duration, self.double_support
-        target = plan.footsteps[0] + self.ik_offset
-        target_yaw = float(plan.footstep_yaws[0]) if len(plan.footstep_yaws) else 0.0
+        target = np.array(self.world.to_ik(*plan.footsteps[0].tolist()))
+        target_yaw = (float(plan.footstep_yaws[0]) if len(plan.footstep_yaws) else 0.0) + self.world.yaw
         if ds < t_step < t_s - ds:
             contact[swing] = False
             sample = swing_foot_trajectory(
