@@ -20,7 +20,7 @@ import numpy as np
 
 from humanoid_srf.gait import initial_gait
 from humanoid_srf.lipm import axis_dynamics, two_axis
-from humanoid_srf.params import talos_nominal
+from humanoid_srf.params import talos
 from humanoid_srf.simulation import standing_state
 from humanoid_srf.walking.planner_step import PlannerStep
 
@@ -31,7 +31,7 @@ def sample_times(
     speed: float, yaw_rate: float, duration: float, every_sample: bool
 ) -> tuple[np.ndarray, np.ndarray]:
     """Milliseconds of every planner sample, and whether its (phase, increments) was seen before."""
-    config = talos_nominal()
+    config = talos()
     A0, B0 = axis_dynamics(config.mpc.sampling_time)
     A, B = two_axis(A0), two_axis(B0)
     gait = initial_gait(config)

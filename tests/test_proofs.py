@@ -123,7 +123,7 @@ def test_the_proofs_agree_with_the_vertex_proof(config):
 
 
 def test_robust_proofs_agree_with_the_vertex_proof():
-    """talos_robust: robust SRF by the witness and the facets, as by the vertices, with a certified
+    """talos: robust SRF by the witness and the facets, as by the vertices, with a certified
     radius that is a lower bound of the vertex proof's (exact) one."""
     config = talos()
     phases = [cycle_phases(config.mpc)[i] for i in (0, 3, 7)]
@@ -136,7 +136,7 @@ def test_robust_proofs_agree_with_the_vertex_proof():
 
 def test_the_export_is_rechecked_by_the_independent_checker(tmp_path):
     """From the files alone (examples/recheck_export.py: scipy and numpy): witness and containment
-    blocks with a disturbance box (talos_robust), failing transitions with their counterexamples
+    blocks with a disturbance box (talos), failing transitions with their counterexamples
     (hrp2), and a perturbed bound is caught."""
     checker = _checker()
     config = talos()

@@ -309,7 +309,7 @@ def test_a_walk_certified_for_a_box_without_acceleration_errors_plans_from_the_p
 
 
 def _sample_box_config():
-    """talos_robust with a box per sample of the step: large around the switch, small mid-step."""
+    """talos with a box per sample of the step: large around the switch, small mid-step."""
     config = preset("talos")
     P = config.mpc.samples_per_step
     x = tuple((0.004 if s == 0 else 0.001, 0.02 if s in (0, 1, 5) else 0.012, 0.0) for s in range(P))
