@@ -200,3 +200,16 @@ def test_the_certificate_of_turning_of_the_default_theta_holds():
     certificate = certify_turning(talos_nominal(), YawParameters(), workers=2)
     assert certificate.holds and len(certificate.certificates) == 802
     assert max(cert.worst_margin for cert in certificate.certificates) <= certificate.tol
+
+
+@pytest.mark.slow
+def test_the_default_preset_turns_robustly_by_the_default_theta():
+    """The default ``talos``: nominal and robust SRF for its D at all 802 transitions of turning by the
+    default Theta, certified radius at least 1 (1.002)."""
+    from humanoid_srf.feasibility.turning import certify_turning
+
+    config = talos()
+    certificate = certify_turning(config, config.yaw, workers=2, disturbance=config.disturbance)
+    assert certificate.holds and len(certificate.certificates) == 802
+    radius = certificate.disturbance_radius
+    assert radius is not None and 1.0 <= radius < 1.01

@@ -76,14 +76,14 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: controller that moves these is a behaviour change: re-record them in the same commit and say so
 #: (the values of earlier versions of the controller are in CHANGELOG.md).
 GOLDEN_4S = {
-    "distance_m": (1.0012154, 1e-3),
-    "lateral_m": (-0.0260243, 1e-3),
-    "cop_tracking_median_m": (0.0268478, 1e-4),
-    "cop_tracking_p95_m": (0.0526560, 1e-4),
-    "tracked_cop_median_m": (0.0063923, 1e-4),
-    "tracked_cop_p95_m": (0.0228800, 1e-4),
-    "max_com_error_m": (0.0014161, 1e-4),
-    "final_com_speed_mps": (0.4178326, 1e-3),
+    "distance_m": (1.0013609, 1e-3),
+    "lateral_m": (-0.0263485, 1e-3),
+    "cop_tracking_median_m": (0.0269441, 1e-4),
+    "cop_tracking_p95_m": (0.0526686, 1e-4),
+    "tracked_cop_median_m": (0.0064464, 1e-4),
+    "tracked_cop_p95_m": (0.0229750, 1e-4),
+    "max_com_error_m": (0.0014154, 1e-4),
+    "final_com_speed_mps": (0.4180192, 1e-3),
 }
 
 
@@ -313,14 +313,14 @@ def test_sideways_walking_covers_its_applied_command(lateral: float) -> None:
 
 @pytest.mark.slow
 def test_twenty_seconds_forward() -> None:
-    summary, _ = certified_walk(talos_nominal(), WalkSettings(duration=20.0, speed=0.3))
+    summary, _ = certified_walk(talos(), WalkSettings(duration=20.0, speed=0.3))
     assert not summary.fell
     assert summary.distance_m >= 4.5
 
 
 @pytest.mark.slow
 def test_lateral_walk() -> None:
-    summary, _ = certified_walk(talos_nominal(), WalkSettings(duration=12.0, speed=0.0, lateral=0.05))
+    summary, _ = certified_walk(talos(), WalkSettings(duration=12.0, speed=0.0, lateral=0.05))
     assert not summary.fell
     assert summary.lateral_m > 0.3
     assert abs(summary.distance_m) < 0.3
@@ -328,7 +328,7 @@ def test_lateral_walk() -> None:
 
 @pytest.mark.slow
 def test_start_walk_stop_ends_standing_still() -> None:
-    summary, _ = certified_walk(talos_nominal(), WalkSettings(duration=12.0, speed=0.3, stop_at=7.0))
+    summary, _ = certified_walk(talos(), WalkSettings(duration=12.0, speed=0.3, stop_at=7.0))
     assert not summary.fell
     assert summary.distance_m > 1.2
     assert summary.final_com_speed_mps < 0.01

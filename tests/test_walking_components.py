@@ -380,31 +380,32 @@ def test_world_map_is_the_rigid_motion_of_the_support_sole_and_its_inverse() -> 
     assert WorldMap().to_ik(0.2, -0.4) == (0.2, -0.4)
 
 
-def test_reanchor_turns_the_map_by_the_yaw_misalignment_averaged_over_two_switches() -> None:
-    """Both soles measured 0.02 rad further round than the IK holds them: the map turns by -0.02 about
-    the support sole, and the next swing foot is sent to its plan's yaw less that.  At the next switch
-    the soles are 0.01 rad short: the map turns by the mean of the two switches, -0.005."""
+def test_reanchor_turns_the_map_by_the_stance_slips_averaged_over_two_switches() -> None:
+    """The map turns by what the stance feet slipped while the IK held them (measured yaw at the next
+    switch minus at their landing), averaged over this switch and the one before; a landing's own
+    yaw is not a slip.  The swing foot is sent to its plan's yaw plus the map's."""
     _, tracker = _planner_and_tracker(WalkSettings())
-    support = RIGHT + np.array([0.01, 0.0])
-    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.RIGHT, support, 0.1, (0.02, 0.12))
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.RIGHT, RIGHT.copy(), 0.1, (0.0, 0.12))
+    assert tracker.world.yaw == 0.0  # the left sole has not landed yet: nothing slipped
     assert tracker.foot_yaws[Side.RIGHT] == pytest.approx(0.1)
-    assert tracker.world.yaw == pytest.approx(-0.02)
-    assert tracker.world.to_ik(*support) == pytest.approx(tuple(RIGHT))
-    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.LEFT, LEFT.copy(), 0.2, (0.17, 0.09))
-    assert tracker.foot_yaws[Side.LEFT] == pytest.approx(0.18)  # sent 0.02 rad short of its plan
-    assert tracker.world.yaw == pytest.approx(-0.005)
-    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.RIGHT, RIGHT.copy(), 0.3)
+    support = LEFT + np.array([0.01, 0.0])
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.LEFT, support, 0.2, (0.2, 0.14))
+    assert tracker.world.yaw == pytest.approx(-0.01)  # the right sole slipped 0.02: (-0.02 + 0) / 2
+    assert tracker.world.to_ik(*support) == pytest.approx(tuple(LEFT))
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.RIGHT, RIGHT.copy(), 0.3, (0.23, 0.3))
+    assert tracker.foot_yaws[Side.RIGHT] == pytest.approx(0.29)  # sent with the map's -0.01
+    assert tracker.world.yaw == pytest.approx(-0.035)  # the left sole slipped 0.03: (-0.05 - 0.02) / 2
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.LEFT, LEFT.copy(), 0.4)
     assert tracker.world.yaw == 0.0  # no measured yaws: a map without rotation
 
 
 def test_reanchor_compares_the_yaws_modulo_a_full_turn() -> None:
-    """Past half a turn the measured yaws wrap to -pi while the IK's go on: 3.15 rad held, -3.13 rad
-    measured is -0.0032 rad of misalignment, not 2 pi more (the mean of two switches, one
-    wrapped, would turn the map by half a turn)."""
+    """Past half a turn the measured yaws wrap to -pi: a sole that landed at 3.13 rad and is measured
+    at -3.13 rad slipped 0.0232 rad, not 2 pi less that."""
     _, tracker = _planner_and_tracker(WalkSettings())
-    tracker.foot_yaws = {Side.LEFT: 3.1, Side.RIGHT: 3.1}
-    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.RIGHT, RIGHT.copy(), 3.15, (3.1, -3.13))
-    assert tracker.world.yaw == pytest.approx(0.5 * (3.15 + 3.13 - 2 * np.pi))
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.RIGHT, RIGHT.copy(), 3.13, (3.1, 3.13))
+    tracker.reanchor(LEFT.copy(), RIGHT.copy(), Side.LEFT, LEFT.copy(), 3.2, (3.2, -3.13))
+    assert tracker.world.yaw == pytest.approx(-0.5 * (2 * np.pi - 6.26))
 
 
 def test_tracker_lifts_the_swing_foot_mid_step() -> None:

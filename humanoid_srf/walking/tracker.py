@@ -272,8 +272,10 @@ class Tracker:
         self.foot_yaws = {Side.LEFT: 0.0, Side.RIGHT: 0.0}
         #: The MPC's world into the IK's, re-anchored at the support sole at every foot switch.
         self.world = WorldMap()
-        #: The yaw misalignment of the worlds measured at the last foot switch (None before the first).
-        self._misalignment: float | None = None
+        #: The yaw misalignment of the worlds [rad], IK minus MuJoCo: what the stance feet slipped.
+        self._misalignment = 0.0
+        #: The measured yaw of each sole when it last landed (None before its first landing).
+        self._landed_yaw: dict[Side, float | None] = {Side.LEFT: None, Side.RIGHT: None}
         #: Measured CoM minus the IK model's CoM at the last MPC sample (servo lag and compliance).
         self.lag = np.zeros(2)
         self.velocity_integral = VelocityIntegral(
@@ -309,22 +311,29 @@ class Tracker:
         """After a foot switch: the IK holds its feet where its model has them (the new support foot at
         the yaw it was sent to land at: its planned yaw ``support_yaw`` in the IK's world), and the map
         between the worlds is re-measured at the new support sole (``measured``, MPC world), turned by
-        the yaw misalignment of the worlds: the IK's yaw minus the measured one (``measured_yaws``, left
-        and right; None: a map without rotation), averaged over both soles and over this switch and the
-        one before.  Walking straight, the whole robot swings in yaw by about +-8 mrad, one way on a
-        left step and the other on a right one (the swing leg's moment about the vertical): turning by
-        that, a step late, doubled it; averaged over two switches it cancels, and what remains is the
-        drift that a turning robot's slips accumulate."""
+        the yaw misalignment of the worlds (``measured_yaws``, the measured yaws of the left and right
+        soles; None: a map without rotation).
+
+        The misalignment is what the stance feet slipped: the IK holds a stance foot still, so the turn
+        of its measured yaw from its landing to the next switch turns MuJoCo's world against the IK's
+        (a turning Talos: about 3 mrad per step, always the same way).  A landing's own twist is not
+        in it: sent to a yaw, a G1 sole lands a few mrad off it every step, and counting that as a
+        misalignment wound the map up by that at every step.  The map turns by the mean of the
+        misalignment at this switch and the one before: walking straight at 0.45 m/s, Talos's stance
+        foot swings +-17 mrad in yaw, one way on a left step and the other on a right one, which a map
+        turned a step late would double."""
         self.ik_feet = {Side.LEFT: ik_left, Side.RIGHT: ik_right}
         self.foot_yaws[support] = float(support_yaw) + self.world.yaw
         yaw = 0.0
         if measured_yaws is not None:
-            left, right = measured_yaws  # in (-pi, pi]; the IK's yaws are unwrapped: differences mod 2 pi
-            now = 0.5 * (
-                _angle(self.foot_yaws[Side.LEFT] - left) + _angle(self.foot_yaws[Side.RIGHT] - right)
-            )
-            before, self._misalignment = self._misalignment, now
-            yaw = now if before is None else 0.5 * (now + before)
+            measured_yaw = {Side.LEFT: measured_yaws[0], Side.RIGHT: measured_yaws[1]}
+            stance = support.other
+            landed = self._landed_yaw[stance]
+            before = self._misalignment
+            if landed is not None:  # yaws in (-pi, pi]: their difference mod 2 pi
+                self._misalignment = before - _angle(measured_yaw[stance] - landed)
+            self._landed_yaw[support] = measured_yaw[support]
+            yaw = 0.5 * (self._misalignment + before)
         ik = self.ik_feet[support].tolist()
         self.world = WorldMap((float(measured[0]), float(measured[1])), (ik[0], ik[1]), yaw)
 
