@@ -73,7 +73,7 @@ def test_the_tightening_reads_each_tightened_groups_own_table():
     np.testing.assert_array_equal(margins.row_margins("com", horizon, normals), margins.com[horizon])
 
 
-@pytest.mark.parametrize("name", ["talos", "talos"])
+@pytest.mark.parametrize("name", ["talos_nominal", "talos"])
 def test_every_group_of_a_constraint_set_is_registered_and_reported(name):
     config = preset(name)
     cs = build_constraints(config, Phase(0, Side.RIGHT, config.mpc.steps))

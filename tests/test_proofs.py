@@ -50,7 +50,7 @@ def _same_up_to_mirror(left, right, xs: np.ndarray, us: np.ndarray) -> bool:
     return np.array_equal(E_eq * flip, right.E_eq) and np.array_equal(F_eq * flip, right.F_eq)
 
 
-@pytest.mark.parametrize("name", ["talos", "talos", "talos_hexagonal"])
+@pytest.mark.parametrize("name", ["talos_nominal", "talos", "talos_hexagonal"])
 def test_mirrored_transitions_are_bit_identical(name):
     """y -> -y with the feet swapped maps the transition of a left support with increments d onto
     the right support's with -d: rows at t and t+1 and the successor map, bit for bit."""
@@ -162,6 +162,19 @@ def test_the_export_is_rechecked_by_the_independent_checker(tmp_path):
     np.savez(bad, **data)
     with pytest.raises(AssertionError):
         checker.recheck_file(bad, directions=0)
+
+
+def test_a_tight_robust_turn_is_decided_by_its_facets_with_exact_member_margins():
+    """``right:4/2 [-0.10/+0.00]`` of the default ``talos``, robust for its D: P's vertices are members of
+    X_(t+1) within 1.6e-9 m by their floats, above the tolerance; decided again exactly, they are
+    within it, and the facets prove the transition (the vertex proof, which this replaces, took 15-25 s)."""
+    config = talos()
+    (case,) = [c for c in turning_schedule(config, config.yaw) if c.label() == "right:4/2 [-0.10/+0.00]"]
+    cert = certify_transition(
+        config, case.phase, increments=case.increments, entering=case.entering, disturbance=config.disturbance
+    )
+    assert cert.verdict == Verdict.HOLDS and cert.proofs == ("facets",)
+    assert cert.worst_margin <= cert.tol and cert.robust.radius >= 1.01
 
 
 def test_a_transition_that_fails_by_the_facets_has_a_real_counterexample():

@@ -354,11 +354,15 @@ def _from_containment(
             block.name, "facets", SetStatus.BOUNDED, "", False, margin, (v, z), True, 0, containment=proof
         )
         return outcome, lps
-    if proof.margin > ctx.tol:
-        return None, 0  # P's vertices are members only within more than the tolerance
-    robust, lps = None, 0
+    margin, lps = proof.margin, 0
+    if margin > ctx.tol:  # P's vertices are members within more than the tolerance by their floats
+        margin, lps = _exact_member_margin(block, proof, ctx.tol)
+        if margin > ctx.tol:
+            return None, lps
+    robust = None
     if ctx.box is not None:
-        robust, lps = _robust_containment(ctx, block, proof)
+        robust, robust_lps = _robust_containment(ctx, block, proof, margin)
+        lps += robust_lps
         if robust is None:
             return None, lps
     point = _any_point(block, current)
@@ -368,7 +372,7 @@ def _from_containment(
         SetStatus.BOUNDED,
         "",
         True,
-        proof.margin,
+        margin,
         point,
         False,
         0,
@@ -378,17 +382,33 @@ def _from_containment(
     return outcome, lps
 
 
+def _exact_member_margin(block: Block, proof: ContainmentProof, tol: float) -> tuple[float, int]:
+    """The largest membership margin (8) of P's vertices in X_(t+1), those whose floating-point residual
+    is above ``tol`` decided again exactly near the tolerance (:meth:`~humanoid_srf.feasibility.margin.
+    MarginLP.margins`, the margin LP at the state itself), and the LPs it took.  A tight robust
+    transition of turning has P's vertices members within 1.6e-9 m by their floats (above the 1e-9
+    tolerance): this decides it by its facets, where the vertices cost 15-25 s."""
+    residuals = np.array(proof.polytope.member_residuals, dtype=float)
+    over = np.flatnonzero(residuals > tol)
+    n = block.E_next.shape[1]
+    margin_lp = MarginLP(block.E_next, block.F_next, block.d_next, np.eye(n), np.zeros(n))
+    exact = margin_lp.margins(proof.polytope.vertices[over], exact_above=tol)
+    residuals[over] = np.minimum(residuals[over], exact)
+    return float(np.max(residuals)), margin_lp.solves
+
+
 def _robust_containment(
-    ctx: ProofContext, block: Block, proof: ContainmentProof
+    ctx: ProofContext, block: Block, proof: ContainmentProof, margin: float
 ) -> tuple[RobustOutcome | None, int]:
-    """Robust SRF by the facets: contained with the box's support, or a real robust counterexample at
-    the worst facet's maximiser and the corner that pushes it out (None: undecided), and its LPs."""
+    """Robust SRF by the facets: contained with the box's support (``margin``: the largest membership
+    margin of P's vertices), or a real robust counterexample at the worst facet's maximiser and the
+    corner that pushes it out (None: undecided), and its LPs."""
     i = proof.worst_facet(robust=True)
     z = proof.points[i]
     v = z[block.projection]
     w = _corner(block, ctx, proof.polytope.normals[i])
     if proof.robust_contained:
-        return RobustOutcome(True, proof.margin, proof.radius(), (v, z, w), False), 0
+        return RobustOutcome(True, margin, proof.radius(), (v, z, w), False), 0
     margin, lps = _margin_at(block, v, ctx.tol, w)
     if margin <= ctx.tol:
         return None, lps
