@@ -164,10 +164,13 @@ def test_the_export_is_rechecked_by_the_independent_checker(tmp_path):
         checker.recheck_file(bad, directions=0)
 
 
-def test_a_tight_robust_turn_is_decided_by_its_facets_with_exact_member_margins():
+def test_a_tight_robust_turn_is_decided_by_its_facets_with_exact_member_margins(tmp_path):
     """``right:4/2 [-0.10/+0.00]`` of the default ``talos``, robust for its D: P's vertices are members of
     X_(t+1) within 1.6e-9 m by their floats, above the tolerance; decided again exactly, they are
-    within it, and the facets prove the transition (the vertex proof, which this replaces, took 15-25 s)."""
+    within it, and the facets prove the transition (the vertex proof takes 15-25 s).
+    The export carries the decided margins, and the independent checker re-derives the verdict."""
+    from humanoid_srf.feasibility.export import export_transitions
+
     config = talos()
     (case,) = [c for c in turning_schedule(config, config.yaw) if c.label() == "right:4/2 [-0.10/+0.00]"]
     cert = certify_transition(
@@ -175,6 +178,10 @@ def test_a_tight_robust_turn_is_decided_by_its_facets_with_exact_member_margins(
     )
     assert cert.verdict == Verdict.HOLDS and cert.proofs == ("facets",)
     assert cert.worst_margin <= cert.tol and cert.robust.radius >= 1.01
+    (path,) = export_transitions([cert], ["tight"], tmp_path, config.disturbance)
+    with np.load(path) as data:
+        assert np.max(data["full_next_member_margins"]) <= cert.tol
+    assert _checker().recheck_file(path, directions=5) == "holds"
 
 
 def test_a_transition_that_fails_by_the_facets_has_a_real_counterexample():

@@ -42,13 +42,16 @@ REFINE_BAND = 1e-7
 class ContainmentProof:
     """The containment proof on one block (module docstring): per facet of P, the rigorous upper bound
     of its maximum over the image of W_t (``bounds``), the maximiser (``points``, rows z of W_t, NaN
-    when unbounded) and the support of the facet's normal on the box (``support``)."""
+    when unbounded) and the support of the facet's normal on the box (``support``); per vertex of P,
+    the upper bound of its membership margin in X_(t+1) the proof relies on (``member_margins``: P's
+    floating-point residuals, some of them decided again exactly by the prover)."""
 
     polytope: StatePolytope
     bounds: np.ndarray
     points: np.ndarray
     support: np.ndarray
     lps: int
+    member_margins: np.ndarray
 
     @property
     def slack(self) -> np.ndarray:
@@ -66,8 +69,8 @@ class ContainmentProof:
     @property
     def margin(self) -> float:
         """Upper bound of the margin (8) over the successors when contained (the largest membership
-        residual of P's vertices)."""
-        return float(np.max(self.polytope.member_residuals))
+        margin of P's vertices)."""
+        return float(np.max(self.member_margins))
 
     def worst_facet(self, robust: bool) -> int:
         """The facet exceeded the most (with the box's support when ``robust``)."""
@@ -115,7 +118,8 @@ def prove_by_containment(
         if found.z is not None:
             points[i] = found.z
     support = np.abs(polytope.normals) @ half_widths
-    return ContainmentProof(polytope, bounds, points, support, lifted.solves - before)
+    members = np.array(polytope.member_residuals, dtype=float)
+    return ContainmentProof(polytope, bounds, points, support, lifted.solves - before, members)
 
 
 def search_counterexamples(

@@ -180,7 +180,8 @@ def _block_arrays(cert: TransitionCertificate) -> dict[str, np.ndarray]:
         if o.containment is not None:
             p = o.containment.polytope
             data.update(next_normals=p.normals, next_offsets=p.offsets, next_vertices=p.vertices)
-            data.update(next_member_margins=p.member_residuals, containment_bounds=o.containment.bounds)
+            margins = o.containment.member_margins
+            data.update(next_member_margins=margins, containment_bounds=o.containment.bounds)
             data.update(containment_support=o.containment.support)
         out.update({f"{b.name}_{key}": np.asarray(value) for key, value in data.items()})
     return out

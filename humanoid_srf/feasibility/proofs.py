@@ -354,14 +354,14 @@ def _from_containment(
             block.name, "facets", SetStatus.BOUNDED, "", False, margin, (v, z), True, 0, containment=proof
         )
         return outcome, lps
-    margin, lps = proof.margin, 0
-    if margin > ctx.tol:  # P's vertices are members within more than the tolerance by their floats
-        margin, lps = _exact_member_margin(block, proof, ctx.tol)
-        if margin > ctx.tol:
+    lps = 0
+    if proof.margin > ctx.tol:  # P's vertices are members within more than the tolerance by their floats
+        lps = _decide_member_margins(block, proof, ctx.tol)
+        if proof.margin > ctx.tol:
             return None, lps
     robust = None
     if ctx.box is not None:
-        robust, robust_lps = _robust_containment(ctx, block, proof, margin)
+        robust, robust_lps = _robust_containment(ctx, block, proof)
         lps += robust_lps
         if robust is None:
             return None, lps
@@ -372,7 +372,7 @@ def _from_containment(
         SetStatus.BOUNDED,
         "",
         True,
-        margin,
+        proof.margin,
         point,
         False,
         0,
@@ -382,33 +382,31 @@ def _from_containment(
     return outcome, lps
 
 
-def _exact_member_margin(block: Block, proof: ContainmentProof, tol: float) -> tuple[float, int]:
-    """The largest membership margin (8) of P's vertices in X_(t+1), those whose floating-point residual
-    is above ``tol`` decided again exactly near the tolerance (:meth:`~humanoid_srf.feasibility.margin.
-    MarginLP.margins`, the margin LP at the state itself), and the LPs it took.  A tight robust
-    transition of turning has P's vertices members within 1.6e-9 m by their floats (above the 1e-9
-    tolerance): this decides it by its facets, where the vertices cost 15-25 s."""
-    residuals = np.array(proof.polytope.member_residuals, dtype=float)
-    over = np.flatnonzero(residuals > tol)
+def _decide_member_margins(block: Block, proof: ContainmentProof, tol: float) -> int:
+    """The membership margins (8) of P's vertices in X_(t+1) above ``tol`` decided again exactly near
+    the tolerance (:meth:`~humanoid_srf.feasibility.margin.MarginLP.margins`, the margin LP at the state
+    itself) into ``proof.member_margins``; the LPs it took.  A tight robust transition of turning has
+    P's vertices members within 1.6e-9 m by their floats (above the 1e-9 tolerance): this decides it
+    by its facets, where the vertices cost 15-25 s."""
+    over = np.flatnonzero(proof.member_margins > tol)
     n = block.E_next.shape[1]
     margin_lp = MarginLP(block.E_next, block.F_next, block.d_next, np.eye(n), np.zeros(n))
     exact = margin_lp.margins(proof.polytope.vertices[over], exact_above=tol)
-    residuals[over] = np.minimum(residuals[over], exact)
-    return float(np.max(residuals)), margin_lp.solves
+    proof.member_margins[over] = np.minimum(proof.member_margins[over], exact)
+    return margin_lp.solves
 
 
 def _robust_containment(
-    ctx: ProofContext, block: Block, proof: ContainmentProof, margin: float
+    ctx: ProofContext, block: Block, proof: ContainmentProof
 ) -> tuple[RobustOutcome | None, int]:
-    """Robust SRF by the facets: contained with the box's support (``margin``: the largest membership
-    margin of P's vertices), or a real robust counterexample at the worst facet's maximiser and the
-    corner that pushes it out (None: undecided), and its LPs."""
+    """Robust SRF by the facets: contained with the box's support, or a real robust counterexample at
+    the worst facet's maximiser and the corner that pushes it out (None: undecided), and its LPs."""
     i = proof.worst_facet(robust=True)
     z = proof.points[i]
     v = z[block.projection]
     w = _corner(block, ctx, proof.polytope.normals[i])
     if proof.robust_contained:
-        return RobustOutcome(True, margin, proof.radius(), (v, z, w), False), 0
+        return RobustOutcome(True, proof.margin, proof.radius(), (v, z, w), False), 0
     margin, lps = _margin_at(block, v, ctx.tol, w)
     if margin <= ctx.tol:
         return None, lps
