@@ -78,6 +78,10 @@ class SampleBoxes:
         """The box of the transitions into ``sample`` (0 <= sample < :func:`len`)."""
         return DisturbanceBox(self.x[sample], self.y[sample])
 
+    def boxes(self) -> tuple[DisturbanceBox, ...]:
+        """The box of every sample of the step, in order (:meth:`box` of ``0 .. len - 1``)."""
+        return tuple(map(self.box, range(len(self))))
+
     def scaled(self, fx: float, fy: float) -> SampleBoxes:
         """Every row's x half-widths times ``fx``, its y half-widths times ``fy``."""
         x = tuple(tuple(fx * h for h in row) for row in self.x)
@@ -203,7 +207,7 @@ class DisturbanceBox:
     @property
     def boxes(self) -> tuple[DisturbanceBox, ...]:
         """Every box a transition can have: the ordinary one, the switch box, the boxes per sample."""
-        extra = () if self.by_sample is None else tuple(map(self.by_sample.box, range(len(self.by_sample))))
+        extra = () if self.by_sample is None else self.by_sample.boxes()
         return (self.at_transition(False), self.at_transition(True), *extra)
 
     def scaled(self, r: float) -> DisturbanceBox:
@@ -252,7 +256,7 @@ class DisturbanceBox:
         if self.switch is not None:
             out["switch"] = self.switch.to_json_dict()
         if self.by_sample is not None:
-            out["by_sample"] = [self.by_sample.box(s).to_json_dict() for s in range(len(self.by_sample))]
+            out["by_sample"] = [box.to_json_dict() for box in self.by_sample.boxes()]
         if not self.default_design:
             out["design"] = list(self.design)
         return out
@@ -266,7 +270,7 @@ class DisturbanceBox:
         )
         if self.by_sample is not None:
             text = f"standing {text}; into sample " + "; ".join(
-                f"{s}: {self.by_sample.box(s).label()}" for s in range(len(self.by_sample))
+                f"{s}: {box.label()}" for s, box in enumerate(self.by_sample.boxes())
             )
         if not self.default_design:
             text += f" (tightened for {self.design[0]:g} x, {self.design[1]:g} y)"

@@ -161,7 +161,7 @@ def _box_lists(box: DisturbanceBox) -> dict[str, Any]:
     if box.switch is not None:
         out["switch"] = _box_lists(box.switch)
     if box.by_sample is not None:
-        out["by_sample"] = [_box_lists(box.by_sample.box(s)) for s in range(len(box.by_sample))]
+        out["by_sample"] = [_box_lists(sample_box) for sample_box in box.by_sample.boxes()]
     return out
 
 
