@@ -7,16 +7,18 @@
 * **Two worlds**: the IK integrates its own model (open-loop kinematics, stiff servos), which drifts from
   MuJoCo's by small foot slips, in position and in yaw.  References are passed relative to the support
   foot by :class:`WorldMap`, the planar rigid motion that takes the measured support sole onto the IK's
-  (its position and its yaw), re-anchored at every foot switch: the swing foot lands where the plan put
-  it, at the plan's yaw, in MuJoCo's world, and the yaw slips of the stance feet do not accumulate.
+  and turns about it by what the stance feet slipped in yaw (:meth:`Tracker.reanchor`), re-anchored at
+  every foot switch: the swing foot lands where the plan put it, at the plan's yaw, in MuJoCo's world,
+  and the yaw slips of the stance feet do not accumulate.
 * **Lag compensation**: the position servos lag the IK; a fraction of the measured lag (measured CoM
   minus IK model CoM, in the MPC's world) is anticipated in the CoM target.
 * **Velocity integral**: the full robot's CoP differs from the LIPM's by slowly varying offsets, which a
   velocity-tracking MPC alone leaves as a steady-state velocity error; an integral of it is added to the
   MPC's velocity *reference* (never to its certified constraints).
-* **Turning**: each foot is held at its planned yaw (the stance feet where they landed, the swing foot
-  interpolating from its lift-off yaw to the plan's first footstep yaw); the IK's pelvis and torso
-  follow the mean heading of the feet.  Velocities are compared in the support foot's frame.
+* **Turning**: each foot is held at the yaw it was sent to (the stance feet where they landed, the
+  swing foot interpolating from its lift-off yaw to the plan's first footstep yaw, both in the IK's
+  world); the IK's pelvis and torso follow the mean heading of the feet.  Velocities are compared in
+  the support foot's frame.
 * **Settling**: standing after a stop, both feet stay down and the CoM, its velocity, acceleration and
   CoP follow :func:`settle_path`: the capture point caught where it is, then moved to the middle of
   the feet (a double support the MPC's LIPM does not model).
@@ -59,8 +61,9 @@ _NO_HEIGHT.flags.writeable = False
 @dataclass(frozen=True)
 class WorldMap:
     """The planar rigid motion from the MPC's world (MuJoCo's, measured) into the IK's: ``to_ik(p) =
-    ik_anchor + R(yaw) (p - mpc_anchor)``, ``yaw`` the IK's yaw of the support sole minus its measured
-    yaw [rad], the anchors the support sole centre in each world (m).  The identity by default."""
+    ik_anchor + R(yaw) (p - mpc_anchor)``, ``yaw`` [rad] how far the IK's world is turned against
+    MuJoCo's (:meth:`Tracker.reanchor`), the anchors the support sole centre in each world [m].  The
+    identity by default."""
 
     mpc_anchor: tuple[float, float] = (0.0, 0.0)
     ik_anchor: tuple[float, float] = (0.0, 0.0)
@@ -318,7 +321,7 @@ class Tracker:
         of its measured yaw from its landing to the next switch turns MuJoCo's world against the IK's
         (a turning Talos: about 3 mrad per step, always the same way).  A landing's own twist is not
         in it: sent to a yaw, a G1 sole lands a few mrad off it every step, and counting that as a
-        misalignment wound the map up by that at every step.  The map turns by the mean of the
+        misalignment would wind the map up by that at every step.  The map turns by the mean of the
         misalignment at this switch and the one before: walking straight at 0.45 m/s, Talos's stance
         foot swings +-17 mrad in yaw, one way on a left step and the other on a right one, which a map
         turned a step late would double."""
