@@ -83,7 +83,7 @@ def test_margins_start_at_zero_and_sample_1_pays_the_error_itself():
     omega = config.robot.omega
     h = TALOS_DISTURBANCE.designed().vector
     np.testing.assert_allclose(
-        h, np.r_[1.01 * TALOS_DISTURBANCE.vector[:3], 1.26 * TALOS_DISTURBANCE.vector[3:]]
+        h, np.r_[1.01 * TALOS_DISTURBANCE.vector[:3], 1.6 * TALOS_DISTURBANCE.vector[3:]]
     )
     expected = [abs(cop_row(omega)[0]) @ h[:3], abs(cop_row(omega)[0]) @ h[3:]]
     np.testing.assert_allclose(margins.cop[1], expected)
@@ -211,7 +211,7 @@ def test_the_design_factor_round_trips_defaults_to_1_01_and_its_bad_values_name_
     1.01 each (and not hashed, so a box without it keeps its certificate); below 1 refused."""
     config = preset("talos")
     data = tomllib.loads(to_toml(config))
-    assert data["disturbance"]["design"] == [1.01, 1.26]
+    assert data["disturbance"]["design"] == [1.01, 1.6]
     assert config_from_dict(data) == config
     del data["disturbance"]["design"], data["disturbance"]["switch"]["design"]
     plain = config_from_dict(data)
@@ -225,7 +225,7 @@ def test_the_design_factor_round_trips_defaults_to_1_01_and_its_bad_values_name_
 
 
 def test_a_default_design_written_against_a_designed_base_reads_back_as_the_default():
-    """A file that names ``base = "talos"`` (designed 1.01 x 1.26) and leaves ``design`` out
+    """A file that names ``base = "talos"`` (designed 1.01 x 1.6) and leaves ``design`` out
     would read back with the base's design: the default is written out there, on both boxes."""
     config = preset("talos")
     box = dataclasses.replace(
@@ -244,8 +244,8 @@ def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_fi
     config = preset("talos")
     data = tomllib.loads(to_toml(config))
     assert data["disturbance"]["switch"] == {
-        "x": [0.0035, 0.026, 0.0],
-        "y": [0.0044, 0.0182, 0.0],
+        "x": [0.006, 0.019, 0.0],
+        "y": [0.0065, 0.013, 0.0],
         "design": [1.01, 1.26],
     }
     del data["disturbance"]["switch"]
@@ -265,8 +265,8 @@ def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_fi
 
 
 def test_the_robust_check_of_a_switch_uses_the_switch_box():
-    """At a foot switch the corners are those of the switch box (its 12 mm landing error), elsewhere
-    those of D; the certified radius scales both."""
+    """At a foot switch the corners are those of the switch box (its x position 6 mm against D's
+    2.5 mm), elsewhere those of D; the certified radius scales both."""
     config = preset("talos")
     switch, ordinary = Phase(7, Side.RIGHT, 2), Phase(3, Side.RIGHT, 2)
     cert = certify(config, disturbance=config.disturbance, phases=[switch, ordinary], proof="vertices")
@@ -274,7 +274,7 @@ def test_the_robust_check_of_a_switch_uses_the_switch_box():
     assert boxes[switch.label()] == config.disturbance.at_transition(True)
     assert boxes[ordinary.label()] == config.disturbance.at_transition(False)
     corners = next(t for t in cert.transitions if t.phase == switch).robust.blocks[0].corners
-    assert np.max(np.abs(corners[:, 0])) == pytest.approx(0.0035)
+    assert np.max(np.abs(corners[:, 0])) == pytest.approx(config.disturbance.switch.x[0]) == 0.006
     assert DisturbanceBox.parse("c=0.001").scaled(2.0).switch is None
     assert config.disturbance.scaled(2.0).switch == config.disturbance.switch.scaled(2.0)
 

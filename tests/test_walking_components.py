@@ -10,10 +10,10 @@ import pytest
 from humanoid_srf.gait import GaitState
 from humanoid_srf.lipm import axis_dynamics, state_cop, two_axis
 from humanoid_srf.mpc import InfeasibleMPCError, StateProjection, WalkingMPC
-from humanoid_srf.params import builtin_spec, talos_nominal
+from humanoid_srf.params import ConfigError, builtin_spec, talos_nominal
 from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.schedule import Phase, Side
-from humanoid_srf.walking.estimator import Measurement, lipm_state
+from humanoid_srf.walking.estimator import Measurement, lipm_state, observed_velocity
 from humanoid_srf.walking.metrics import TickStatistics, WalkMetrics
 from humanoid_srf.walking.planner_step import PlannerStep
 from humanoid_srf.walking.sensing import ContactState
@@ -169,6 +169,40 @@ def test_fall_limits_are_parameters() -> None:
 def test_lipm_state_layout_is_that_of_equation_16() -> None:
     m = _measurement(com=(1.0, 2.0, 0.85), velocity=(3.0, 4.0, 0.5))
     np.testing.assert_array_equal(lipm_state(m, np.array([5.0, 6.0])), [1.0, 3.0, 5.0, 2.0, 4.0, 6.0])
+
+
+def test_observed_velocity_moves_only_the_velocity_by_its_gain() -> None:
+    predicted = np.array([1.0, 0.2, 3.0, 2.0, -0.1, 4.0])
+    measured = np.array([1.1, 0.4, 5.0, 2.1, 0.1, 6.0])
+    np.testing.assert_array_equal(observed_velocity(predicted, measured, 1.0), measured)
+    estimate = observed_velocity(predicted, measured, 0.25)
+    np.testing.assert_allclose(estimate, [1.1, 0.25, 5.0, 2.1, -0.05, 6.0])
+    np.testing.assert_array_equal(measured, [1.1, 0.4, 5.0, 2.1, 0.1, 6.0])  # not changed in place
+
+
+def test_the_observed_state_has_its_gain_times_the_measured_one_step_velocity_error() -> None:
+    """With the observer, the estimate's one-step error in ``c'`` is the gain times the measured one
+    (what the certificate's D bounds), and the position is the measured one."""
+    planner, _ = _planner_and_tracker(WalkSettings())
+    planner.advance(walking=True)
+    predicted = planner.predicted_state()
+    off = np.array([0.004, 0.03, 0.0, -0.002, -0.02, 0.0])
+    m = _measurement(
+        com=(predicted[0] + off[0], predicted[3] + off[3], 0.85),
+        velocity=(predicted[1] + off[1], predicted[4] + off[4], 0.0),
+    )
+    full = planner.one_step_error(planner.initial_state(m, None))
+    observed = planner.one_step_error(planner.initial_state(m, None, velocity_gain=0.3))
+    assert full is not None and observed is not None
+    np.testing.assert_allclose(observed[[1, 4]], 0.3 * full[[1, 4]], atol=1e-12)
+    np.testing.assert_allclose(observed[[0, 3]], full[[0, 3]], atol=1e-12)
+    np.testing.assert_allclose(full[[1, 4]], off[[1, 4]], atol=1e-12)
+
+
+@pytest.mark.parametrize("gain", [0.0, -0.1, 1.5, float("nan")])
+def test_velocity_observer_gain_outside_its_interval_is_refused(gain: float) -> None:
+    with pytest.raises(ConfigError, match="walk.velocity_observer_gain"):
+        WalkSettings(velocity_observer_gain=gain).validate(talos_nominal())
 
 
 def test_support_polygon_is_the_sole_in_contact() -> None:

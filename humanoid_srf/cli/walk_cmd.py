@@ -137,7 +137,9 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
                 "the certificate is nominal (D = 0): it covers no one-step error of the "
                 f"{summary.samples} walking samples"
             )
-        print(f"  {errors}; {summary.projections} projections{standing}")
+        gap = summary.velocity_estimate_gap_max_mps
+        observed = f"; the velocity planned from within {gap * 1000:.1f} mm/s of the measured" if gap else ""
+        print(f"  {errors}; {summary.projections} projections{standing}{observed}")
 
 
 def cmd_walk(args: argparse.Namespace) -> int:

@@ -84,26 +84,24 @@ def _renamed(config: WalkingConfig, name: str) -> WalkingConfig:
 #: The disturbance box of :func:`talos` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
 #: its own for the transitions at a foot switch (whose error holds the landing error of the new
 #: foot).  Sized from the one-step errors of 20 s walks (``humanoid-srf walk --preset talos
-#: --duration 20 --summary s.json``: ``switch_disturbance_max``, ``disturbance_max``) at 0.3 m/s,
-#: 0.45 m/s (saturated), (0.3, 0.1) m/s and 0.15 m/s sideways, with the stabilizer's angular-momentum
-#: shift and the landing step's pin: largest |w| after a switch x 2.9 mm, 18.4 mm/s, y 5.5 mm,
-#: 28.4 mm/s; at the other samples x 2.2 mm, 23.8 mm/s, y 2.8 mm, 28.7 mm/s (c'' 0: the loop plans
-#: from the plan's own acceleration).  x is above all of them: with Talos's 0.05 s of double support the
-#: 0.3 m/s walk's switches reach 23 mm/s of x velocity (22 mm/s left one of its 199 samples outside).
-#: y is as large as the tightened MPC certifies while turning by the default Theta (+-0.3 rad per
-#: step): the tightening is designed for 1.26 y (``design``), the slack the robust proof of a turned
-#: step entering the horizon needs, and a design above 1.16 times the y box of (2 mm, 26 mm/s; switch
-#: 5 mm, 19 mm/s) empties W at ``left:0/2 [+0.30/+0.20 -> +0.20]``, so y is that box times 0.92 (1.0
-#: times it, designed for 1.16, leaves the radius at 0.939), but for the switch box's y: (4.4 mm,
-#: 18.2 mm/s) instead of (4.6 mm, 17.5 mm/s), where the 0.3 m/s walk's switches reach 17.7 mm/s
-#: (certified radius 1.002 at all 802 transitions of turning, both).  The lateral velocity of the
-#: sideways walks and the diagonal landing leave it.
-#: ``docs/robust.md``, Sizing D.
+#: --duration 20 --summary s.json``: ``switch_disturbance_max``, ``disturbance_max_by_sample``) at
+#: 0.3 m/s, 0.45 m/s (saturated), (0.3, 0.1) m/s and 0.15 m/s sideways both ways, with the loop's
+#: velocity observer (Talos's gain 0.4): largest |w| after a switch x 5.1 mm, 15.8 mm/s, y 5.3 mm,
+#: 10.6 mm/s; at the other samples x 1.6 mm, 7.4 mm/s, y 1.9 mm, 9.9 mm/s (c'' 0: the loop plans from
+#: the plan's own acceleration).  A position error costs the MPC more than a velocity error (it moves
+#: the CoP of the next plan's first sample, p = c - c''/omega^2, which no control can move back), so
+#: the box is as small as those errors allow in position and takes the velocity room the observer
+#: leaves.  The tightening of the box is designed for 1.6 y (``design``): the slack the robust proof of
+#: a turned step entering the horizon needs is absolute, and 1.26 of this box (the design of a box with
+#: twice its velocity) leaves the radius over the default Theta at 0.835; the switch box, whose
+#: transitions all hold at 1.01 (its design), keeps 1.26.  Larger boxes empty W: (2.5 mm, 14 mm/s; y
+#: 2 mm, 15 mm/s; switch 7 mm, 20 mm/s; y 8 mm, 16 mm/s) at ``right:0/2`` of the cycle.  Certified
+#: radius 1.01 at all 802 transitions of turning.  ``docs/robust.md``, Sizing D.
 TALOS_DISTURBANCE = DisturbanceBox(
-    x=(0.0025, 0.027, 0.0),
-    y=(0.00184, 0.02392, 0.0),
-    switch=DisturbanceBox(x=(0.0035, 0.026, 0.0), y=(0.0044, 0.0182, 0.0), design=(1.01, 1.26)),
-    design=(1.01, 1.26),
+    x=(0.0025, 0.012, 0.0),
+    y=(0.002, 0.013, 0.0),
+    switch=DisturbanceBox(x=(0.006, 0.019, 0.0), y=(0.0065, 0.013, 0.0), design=(1.01, 1.26)),
+    design=(1.01, 1.6),
 )
 
 
@@ -126,7 +124,7 @@ def talos() -> WalkingConfig:
     that, and the certificate proves it at every transition.
 
     Its walks turn by the default Theta (0, +-0.1, +-0.2, +-0.3 rad per step): the certificate of
-    turning holds robustly at all 802 transitions (cycle and stop), certified radius 1.002."""
+    turning holds robustly at all 802 transitions (cycle and stop), certified radius 1.01."""
     return robust(talos_nominal(), "talos", TALOS_DISTURBANCE)
 
 

@@ -183,12 +183,16 @@ class WalkTuning:
         double_support: the time at both ends of a step during which the swing foot stays on the
             ground [s], the default of ``WalkSettings.double_support``.  Default 0.1 (G1); Talos 0.05
             (its ``robot.toml`` gives the sensitivity).
+        velocity_observer_gain: share [-] of the velocity innovation the MPC's initial state takes,
+            in (0, 1]: the default of ``WalkSettings.velocity_observer_gain``, where its meaning is.
+            Default 1 (the measured velocity, G1); Talos 0.4 (its ``robot.toml`` gives the reason).
         stabilizer: the stabilizer's gains (:class:`~humanoid_srf.params.gains.StabilizerGains`).
     """
 
     speed: float = 0.3
     landing_commitment: float = 1e4
     double_support: float = 0.1
+    velocity_observer_gain: float = 1.0
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
 
 
@@ -293,6 +297,10 @@ class RobotSpec:
         check_non_negative(self.walk.speed, "walk.speed")
         check_non_negative(self.walk.landing_commitment, "walk.landing_commitment")
         check_non_negative(self.walk.double_support, "walk.double_support")
+        if not 0.0 < check_positive(self.walk.velocity_observer_gain, "walk.velocity_observer_gain") <= 1.0:
+            raise ConfigError(
+                "walk.velocity_observer_gain", f"must be in (0, 1], got {self.walk.velocity_observer_gain}"
+            )
         self.walk.stabilizer.validate()
         self.fall.validate()
         self.geometry().validate()

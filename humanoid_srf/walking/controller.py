@@ -55,6 +55,8 @@ class WalkingController:
         self.record_every = max(1, round(settings.ik_rate / settings.record_rate))
         #: Share of the CoP-implied acceleration in the MPC's initial state (fixed for the walk).
         self.acceleration_share = settings.acceleration_share(config)
+        #: Share of the velocity innovation the MPC's initial state takes (the robot's by default).
+        self.velocity_gain = settings.observer_gain(plant.robot.spec.walk)
         # One Pinocchio data for the estimator, the IK and the controller's own queries of the IK's model
         # (its CoM, its soles): each computes what it reads from scratch, and one copy of the kinematics
         # stays in the cache instead of three (``model.createData()`` also costs more than a tick).
@@ -189,16 +191,19 @@ class WalkingController:
         if self.settings.feedback and mode is not WalkMode.STANDING:
             tracker.update_lag(measurement.com, self.plant.robot.com(self.q, self.kinematics))
         settings = self.settings
+        standing = mode is WalkMode.STANDING
         state = planner.initial_state(
             measurement,
             self.stabilizer.zmp_filtered,
             settings.feedback,
             self.acceleration_share,
             settings.acceleration_cop_margin,
+            velocity_gain=1.0 if standing else self.velocity_gain,
         )
+        self.metrics.record_velocity_estimate(measurement.com_velocity[:2] - state[[1, 4]], standing)
         self.metrics.record_one_step_error(
             planner.one_step_error(state),
-            standing=mode is WalkMode.STANDING,
+            standing=standing,
             switch=switched,
             sample=planner.gait.phase.sample,
         )
@@ -208,7 +213,7 @@ class WalkingController:
         swing = planner.gait.phase.support.other
         touching = measurement.contacts.left if swing is Side.LEFT else measurement.contacts.right
         output = planner.solve(state, reference, measurement.sole(swing) if touching else None)
-        self.metrics.record_plan(output.projection, output.milliseconds, standing=mode is WalkMode.STANDING)
+        self.metrics.record_plan(output.projection, output.milliseconds, standing=standing)
         if self.sink:
             self.sink(plan_record(t, output.plan, self.config.robot.com_height))
 

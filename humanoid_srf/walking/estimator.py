@@ -131,6 +131,22 @@ def lipm_state(measurement: Measurement, acceleration: np.ndarray) -> np.ndarray
     return np.array([c[0], v[0], acceleration[0], c[1], v[1], acceleration[1]], dtype=float)
 
 
+#: The velocity coordinates of the MPC state (16): ``c'_x`` and ``c'_y``.
+VELOCITY_COORDINATES = (1, 4)
+
+
+def observed_velocity(predicted: np.ndarray, measured: np.ndarray, gain: float) -> np.ndarray:
+    """The state (16) ``measured`` with its CoM velocity replaced by the observer's estimate: the
+    prediction (15) of the last plan, ``predicted``, moved by ``gain`` (0 to 1) of the way to the
+    measured velocity (a constant-gain observer of ``c'`` on the LIPM of the plan).  ``gain`` 1 is the
+    measured velocity itself.  The estimate's one-step error is ``gain`` times the measured one, and
+    what it leaves, ``(1 - gain)`` of it, decays by ``(1 - gain)`` per sample."""
+    state = np.array(measured, dtype=float)
+    velocity = list(VELOCITY_COORDINATES)
+    state[velocity] = predicted[velocity] + gain * (state[velocity] - predicted[velocity])
+    return state
+
+
 def cop_acceleration(
     com: np.ndarray,
     cop: np.ndarray,

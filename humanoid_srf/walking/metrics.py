@@ -60,7 +60,10 @@ class WalkSummary:
     that holds every error (None: none does) and ``worst_coordinate`` the coordinate that sets it
     (:mod:`~humanoid_srf.walking.coverage`); ``disturbance_max_by_sample``: the max of ``|w|`` per sample
     of the step (index 0: right after a switch), the errors being phase-locked (``docs/robust.md``, Sizing
-    D).
+    D); ``velocity_estimate_gap_max_mps``: the largest gap, per axis, between the measured CoM velocity
+    and the velocity the MPC planned from while walking (0 unless the velocity observer filters it,
+    ``WalkSettings.velocity_observer_gain``): the certificate covers the estimate, the robot is within
+    this gap of it.
 
     Turning: ``heading_change_rad`` is the change of the heading (the circular mean of the measured
     sole yaws, unwrapped tick by tick) over the walk, ``mean_yaw_rate_radps`` that change over
@@ -122,6 +125,7 @@ class WalkSummary:
     yaw_increments_used: list[float] = field(default_factory=list)
     yaw_command_clipped: bool = False
     turning_certificate: str = ""
+    velocity_estimate_gap_max_mps: float = 0.0
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
@@ -333,6 +337,8 @@ class WalkMetrics:
     projections: int = 0
     standing_projections: int = 0
     max_projection_velocity: float = 0.0
+    #: largest horizontal gap [m/s] between the measured CoM velocity and the one the MPC planned from
+    max_velocity_estimate_gap: float = 0.0
     #: the configuration's disturbance box D (with its switch box, if any)
     disturbance: DisturbanceBox = field(default_factory=DisturbanceBox)
     heading: float | None = None
@@ -393,6 +399,12 @@ class WalkMetrics:
         if max(projection.position_shift, projection.velocity_shift) > MOVED:
             self.projections += 1
             self.standing_projections += int(standing)
+
+    def record_velocity_estimate(self, gap: np.ndarray, standing: bool) -> None:
+        """The measured CoM velocity minus the one the MPC's initial state holds (2,) [m/s], at an MPC
+        sample (non-zero with ``WalkSettings.velocity_observer_gain`` below 1); walking only."""
+        if not standing:
+            self.max_velocity_estimate_gap = max(self.max_velocity_estimate_gap, float(np.abs(gap).max()))
 
     def record_one_step_error(
         self, error: np.ndarray | None, standing: bool, switch: bool = False, sample: int = 0
@@ -528,4 +540,5 @@ class WalkMetrics:
             disturbance_scale_needed=coverage.scale_needed,
             worst_coordinate=coverage.worst_coordinate,
             disturbance_max_by_sample=self._max_by_sample(),
+            velocity_estimate_gap_max_mps=self.max_velocity_estimate_gap,
         )

@@ -43,7 +43,7 @@ from humanoid_srf.mpc import (
 )
 from humanoid_srf.params import WalkingConfig, YawParameters
 from humanoid_srf.schedule import Phase, foot_sides, next_phase
-from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state
+from humanoid_srf.walking.estimator import Measurement, cop_acceleration, lipm_state, observed_velocity
 from humanoid_srf.yaw import (
     advance_increments,
     entering_step,
@@ -224,14 +224,17 @@ class PlannerStep:
         feedback: bool = True,
         measured_acceleration: float = 0.0,
         cop_margin: float = 0.01,
+        velocity_gain: float = 1.0,
     ) -> np.ndarray:
         """The state (world, 6,) the next plan starts from.
 
-        Closed loop (``feedback``, or before the first plan): the measured CoM position and velocity,
-        and an acceleration, which nothing measures directly: the last plan's prediction moved by
-        ``measured_acceleration`` (0: none, 1: all the way) towards the one the measured (filtered)
-        CoP ``cop`` implies (:func:`~humanoid_srf.walking.estimator.cop_acceleration`).  Open loop:
-        the last plan's prediction (a diagnostic of the tracking alone).
+        Closed loop (``feedback``, or before the first plan): the measured CoM position, a velocity,
+        the last plan's prediction (15) moved by ``velocity_gain`` (1: all the way) towards the
+        measured one (:func:`~humanoid_srf.walking.estimator.observed_velocity`), and an acceleration,
+        which nothing measures directly: the last plan's prediction moved by ``measured_acceleration``
+        (0: none, 1: all the way) towards the one the measured (filtered) CoP ``cop`` implies
+        (:func:`~humanoid_srf.walking.estimator.cop_acceleration`).  Open loop: the last plan's
+        prediction (a diagnostic of the tracking alone).
         """
         if not feedback and self.plan is not None:
             return self.predicted_state()
@@ -249,7 +252,10 @@ class PlannerStep:
                 half_size=measurement.sole_half_size,
             )
             acceleration = acceleration + measured_acceleration * (measured - acceleration)
-        return lipm_state(measurement, acceleration)
+        state = lipm_state(measurement, acceleration)
+        if velocity_gain != 1.0 and self.plan is not None:
+            state = observed_velocity(self.predicted_state(), state, velocity_gain)
+        return state
 
     def predicted_state(self) -> np.ndarray:
         """The state (world, 6,) the last plan predicts one sample after it was made, by (15)."""

@@ -166,6 +166,18 @@ class WalkSettings:
             step is), samples outside D of 199 with 0 / 1 samples: 0.3 m/s 1 / 0, 0.45 m/s 6 / 23, the
             turn in place at 0.3 rad/s 0 / 8, the circle at (0.2 m/s, 0.2 rad/s) 14 / 11: 1 moves the
             errors, it does not remove them.
+        velocity_observer_gain: share [-] of the velocity innovation (the measured CoM velocity minus
+            the last plan's prediction (15)) that the MPC's initial state takes at each sample while
+            walking (:func:`~humanoid_srf.walking.estimator.observed_velocity`; standing after a stop:
+            the measured velocity); 1: the measured velocity; None (the default): the robot spec's
+            ``walk.velocity_observer_gain`` (Talos 0.4, G1 1).  The certificate covers the state the MPC
+            plans from, the estimate; the summary's ``velocity_estimate_gap_max_mps`` says how far it
+            was from the measured velocity.  Sensitivity, ``talos``, 1 / 0.5 / 0.4 / 0.3: 20 s at 0.45
+            m/s, samples outside D of 199 6 / 2 / 2 / 3, the gap 0 / 20 / 24 / 27 mm/s; 15 s at 0.3 m/s
+            with 20 mm/s of velocity noise, the estimate's rms error to the true velocity 19.2 / 10.9 /
+            9.6 / 8.6 mm/s, samples outside D of 149 80 / 14 / 5 / 5; the model-error campaign, seed 0,
+            30 cases, samples outside D of 2970 1612 / 696 / 567 / 493 (``docs/walking.md``, The velocity
+            observer).
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.
@@ -200,6 +212,7 @@ class WalkSettings:
     yaw: YawParameters | None = None
     landing_commitment: float | None = None
     landing_commitment_samples: int | None = None
+    velocity_observer_gain: float | None = None
 
     def timeline(self) -> CommandTimeline:
         """The command timeline of this walk (the constant ``(speed, lateral)`` unless ``commands``)."""
@@ -222,6 +235,10 @@ class WalkSettings:
     def double_support_time(self, walk: WalkTuning) -> float:
         """``double_support`` [s], or the robot's (``walk``: its spec's tuning) when None."""
         return walk.double_support if self.double_support is None else self.double_support
+
+    def observer_gain(self, walk: WalkTuning) -> float:
+        """``velocity_observer_gain``, or the robot's (``walk``: its spec's tuning) when None."""
+        return walk.velocity_observer_gain if self.velocity_observer_gain is None else self.velocity_observer_gain
 
     def step_commitment(self, config: WalkingConfig, walk: WalkTuning) -> StepCommitment:
         """The MPC's pin of the landing step (:class:`~humanoid_srf.mpc.StepCommitment`):
@@ -271,6 +288,11 @@ class WalkSettings:
                 raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
         if self.stabilizer is not None:
             self.stabilizer.validate()
+        gain = self.velocity_observer_gain
+        if gain is not None and not (math.isfinite(gain) and 0.0 < gain <= 1.0):
+            raise ConfigError(
+                "walk.velocity_observer_gain", f"must be in (0, 1], got {self.velocity_observer_gain}"
+            )
         if self.measured_acceleration is not None and not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"
