@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from humanoid_srf.constraints import build_transition
+from humanoid_srf.disturbance import DisturbanceBox
 from humanoid_srf.feasibility import Verdict, certify, certify_transition, export_npz
 from humanoid_srf.feasibility.library import SetLibrary, rows_key
 from humanoid_srf.feasibility.turning import turning_schedule
@@ -164,20 +165,40 @@ def test_the_export_is_rechecked_by_the_independent_checker(tmp_path):
         checker.recheck_file(bad, directions=0)
 
 
-def test_a_tight_robust_turn_is_decided_by_its_facets_with_exact_member_margins(tmp_path):
-    """``right:4/2 [-0.10/+0.00]`` of the default ``talos``, robust for its D: P's vertices are members of
-    X_(t+1) within 1.6e-9 m by their floats, above the tolerance; decided again exactly, they are
-    within it, and the facets prove the transition (the vertex proof takes 15-25 s).
+#: A box of Talos, sized on the measured velocity (more velocity, less position than the default's),
+#: under which a robust turn of ``talos`` is tight by the floats of its facet polytope's vertices.
+TIGHT_TURN_BOX = DisturbanceBox(
+    x=(0.0025, 0.027, 0.0),
+    y=(0.00184, 0.02392, 0.0),
+    switch=DisturbanceBox(x=(0.0035, 0.026, 0.0), y=(0.0044, 0.0182, 0.0), design=(1.01, 1.26)),
+    design=(1.01, 1.26),
+)
+
+
+def test_a_tight_robust_turn_is_decided_by_its_facets_with_exact_member_margins(tmp_path, monkeypatch):
+    """``right:4/2 [-0.10/+0.00]`` of ``talos`` robust for :data:`TIGHT_TURN_BOX`: P's vertices are
+    members of X_(t+1) within 1.6e-9 m by their floats, above the tolerance; decided again exactly,
+    they are within it, and the facets prove the transition (the vertex proof takes 15-25 s).
     The export carries the decided margins, and the independent checker re-derives the verdict."""
+    from humanoid_srf.feasibility import proofs
     from humanoid_srf.feasibility.export import export_transitions
 
-    config = talos()
+    float_margins: list[float] = []
+    decide = proofs._decide_member_margins
+
+    def spy(block, proof, tol):  # the float margin the exact decision starts from
+        float_margins.append(float(proof.margin))
+        return decide(block, proof, tol)
+
+    monkeypatch.setattr(proofs, "_decide_member_margins", spy)
+    config = talos().with_disturbance(TIGHT_TURN_BOX)
     (case,) = [c for c in turning_schedule(config, config.yaw) if c.label() == "right:4/2 [-0.10/+0.00]"]
     cert = certify_transition(
         config, case.phase, increments=case.increments, entering=case.entering, disturbance=config.disturbance
     )
+    assert float_margins and min(float_margins) > cert.tol  # the floats alone do not decide it
     assert cert.verdict == Verdict.HOLDS and cert.proofs == ("facets",)
-    assert cert.worst_margin <= cert.tol and cert.robust.radius >= 1.01
+    assert cert.worst_margin <= cert.tol and cert.robust.radius >= 1.0
     (path,) = export_transitions([cert], ["tight"], tmp_path, config.disturbance)
     with np.load(path) as data:
         assert np.max(data["full_next_member_margins"]) <= cert.tol

@@ -201,7 +201,7 @@ def test_the_observed_state_has_its_gain_times_the_measured_one_step_velocity_er
 
 @pytest.mark.parametrize("gain", [0.0, -0.1, 1.5, float("nan")])
 def test_velocity_observer_gain_outside_its_interval_is_refused(gain: float) -> None:
-    with pytest.raises(ConfigError, match="walk.velocity_observer_gain"):
+    with pytest.raises(ConfigError, match=r"walk\.velocity_observer_gain"):
         WalkSettings(velocity_observer_gain=gain).validate(talos_nominal())
 
 

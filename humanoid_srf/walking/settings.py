@@ -172,12 +172,12 @@ class WalkSettings:
             the measured velocity); 1: the measured velocity; None (the default): the robot spec's
             ``walk.velocity_observer_gain`` (Talos 0.4, G1 1).  The certificate covers the state the MPC
             plans from, the estimate; the summary's ``velocity_estimate_gap_max_mps`` says how far it
-            was from the measured velocity.  Sensitivity, ``talos``, 1 / 0.5 / 0.4 / 0.3: 20 s at 0.45
-            m/s, samples outside D of 199 6 / 2 / 2 / 3, the gap 0 / 20 / 24 / 27 mm/s; 15 s at 0.3 m/s
+            was from the measured velocity.  Sensitivity, ``talos`` (its D sized with 0.4), 1 / 0.5 /
+            0.4 / 0.3: 20 s at 0.45 m/s, samples outside D of 199 72 / 1 / 0 / 0, the gap 0 / 20 / 27 /
+            31 mm/s, the CoP to the ZMP tracked 8.0 / 9.7 / 10.2 / 10.4 mm (median); 15 s at 0.3 m/s
             with 20 mm/s of velocity noise, the estimate's rms error to the true velocity 19.2 / 10.9 /
-            9.6 / 8.6 mm/s, samples outside D of 149 80 / 14 / 5 / 5; the model-error campaign, seed 0,
-            30 cases, samples outside D of 2970 1612 / 696 / 567 / 493 (``docs/walking.md``, The velocity
-            observer).
+            9.6 / 8.6 mm/s, samples outside D of 149 127 / 61 / 46 / 13 (``docs/walking.md``, The
+            velocity observer).
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.
@@ -238,7 +238,8 @@ class WalkSettings:
 
     def observer_gain(self, walk: WalkTuning) -> float:
         """``velocity_observer_gain``, or the robot's (``walk``: its spec's tuning) when None."""
-        return walk.velocity_observer_gain if self.velocity_observer_gain is None else self.velocity_observer_gain
+        gain = self.velocity_observer_gain
+        return walk.velocity_observer_gain if gain is None else gain
 
     def step_commitment(self, config: WalkingConfig, walk: WalkTuning) -> StepCommitment:
         """The MPC's pin of the landing step (:class:`~humanoid_srf.mpc.StepCommitment`):
