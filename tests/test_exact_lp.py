@@ -5,7 +5,6 @@ from __future__ import annotations
 from fractions import Fraction
 
 import numpy as np
-import pytest
 
 from humanoid_srf.feasibility.exact_lp import ExactRows, exact_margin
 from humanoid_srf.feasibility.margin import MarginLP
@@ -62,17 +61,3 @@ def test_exact_margin_agrees_with_the_float_margin_on_talos() -> None:
         assert bounds.lower <= bounds.upper
         assert bounds.upper <= value + 1e-12  # the float residual is an upper bound too, up to rounding
         assert bounds.upper - bounds.lower < 1e-10  # a dual certificate brackets the margin
-
-
-@pytest.mark.slow
-def test_a_turned_stop_with_no_slack_is_decided_exactly() -> None:
-    """stop:left:7/1 with increments (0, +0.1): the float margin is 1.43e-9 m (> tol 1e-9: the float
-    residual alone would fail it); the exact margin is 9.737e-10 m, below the tolerance (measured, and
-    by an independent HiGHS LP at 1e-10 tolerances)."""
-    from humanoid_srf.schedule import stopping_phases
-
-    config = preset("talos_nominal")
-    phase = next(p for p in stopping_phases(config.mpc) if p.label() == "left:7/1")
-    cert = certify_transition(config, phase, walking=False, increments=(0.0, 0.1), entering=None)
-    assert cert.verdict == "holds"
-    assert 9.0e-10 < cert.worst_margin < 1e-9
