@@ -38,6 +38,15 @@ def check_positive(value: object, field: str) -> float:
     return float(value)
 
 
+def check_share(value: object, field: str) -> float:
+    """``value`` as a finite share in (0, 1] (:func:`check_positive`, and at most 1), else a
+    :class:`ConfigError` naming ``field``."""
+    share = check_positive(value, field)
+    if share > 1.0:
+        raise ConfigError(field, f"must be in (0, 1], got {value!r}")
+    return share
+
+
 def check_bool(value: object, field: str) -> bool:
     """``value`` if it is a boolean, else a :class:`ConfigError` naming ``field``."""
     if not isinstance(value, bool):

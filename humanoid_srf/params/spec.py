@@ -30,6 +30,7 @@ from humanoid_srf.params.gains import (
     StabilizerGains,
     check_non_negative,
     check_positive,
+    check_share,
 )
 from humanoid_srf.params.tables import check_table, read_dataclass, read_toml, schema
 from humanoid_srf.params.types import GRAVITY, ConfigError, Polygon, RobotGeometry, WalkingConfig
@@ -297,10 +298,7 @@ class RobotSpec:
         check_non_negative(self.walk.speed, "walk.speed")
         check_non_negative(self.walk.landing_commitment, "walk.landing_commitment")
         check_non_negative(self.walk.double_support, "walk.double_support")
-        if not 0.0 < check_positive(self.walk.velocity_observer_gain, "walk.velocity_observer_gain") <= 1.0:
-            raise ConfigError(
-                "walk.velocity_observer_gain", f"must be in (0, 1], got {self.walk.velocity_observer_gain}"
-            )
+        check_share(self.walk.velocity_observer_gain, "walk.velocity_observer_gain")
         self.walk.stabilizer.validate()
         self.fall.validate()
         self.geometry().validate()

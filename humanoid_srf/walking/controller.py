@@ -22,7 +22,7 @@ from humanoid_srf.gait import GaitState
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
-from humanoid_srf.walking.estimator import StateEstimator
+from humanoid_srf.walking.estimator import VELOCITY_COORDINATES, StateEstimator
 from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary, turning_covered
 from humanoid_srf.walking.momentum import AngularMomentumFeedforward
 from humanoid_srf.walking.planner_step import PlannerStep
@@ -200,7 +200,8 @@ class WalkingController:
             settings.acceleration_cop_margin,
             velocity_gain=1.0 if standing else self.velocity_gain,
         )
-        self.metrics.record_velocity_estimate(measurement.com_velocity[:2] - state[[1, 4]], standing)
+        velocity = state[list(VELOCITY_COORDINATES)]
+        self.metrics.record_velocity_estimate(measurement.com_velocity[:2] - velocity, standing)
         self.metrics.record_one_step_error(
             planner.one_step_error(state),
             standing=standing,

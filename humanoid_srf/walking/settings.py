@@ -9,7 +9,7 @@ import numpy as np
 
 from humanoid_srf.mpc import StepCommitment
 from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
-from humanoid_srf.params.gains import StabilizerGains
+from humanoid_srf.params.gains import StabilizerGains, check_share
 from humanoid_srf.params.spec import WalkTuning
 from humanoid_srf.simulation import lateral_step_gain
 from humanoid_srf.tolerances import RATIO_TOL, TIME_TOL
@@ -289,11 +289,8 @@ class WalkSettings:
                 raise ConfigError(f"walk.{name}", f"must be a finite number >= 0, got {value}")
         if self.stabilizer is not None:
             self.stabilizer.validate()
-        gain = self.velocity_observer_gain
-        if gain is not None and not (math.isfinite(gain) and 0.0 < gain <= 1.0):
-            raise ConfigError(
-                "walk.velocity_observer_gain", f"must be in (0, 1], got {self.velocity_observer_gain}"
-            )
+        if self.velocity_observer_gain is not None:
+            check_share(self.velocity_observer_gain, "walk.velocity_observer_gain")
         if self.measured_acceleration is not None and not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"
