@@ -47,6 +47,14 @@ def check_share(value: object, field: str) -> float:
     return share
 
 
+def check_bound(value: object, field: str) -> float:
+    """``value`` as a bound > 0 that may be ``inf`` (no bound), else a :class:`ConfigError` naming
+    ``field``."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
+        raise ConfigError(field, f"must be a number > 0 (inf: no bound), got {value!r}")
+    return float(value)
+
+
 def check_bool(value: object, field: str) -> bool:
     """``value`` if it is a boolean, else a :class:`ConfigError` naming ``field``."""
     if not isinstance(value, bool):
@@ -251,6 +259,7 @@ __all__ = [
     "IKWeights",
     "StabilizerGains",
     "check_bool",
+    "check_bound",
     "check_non_negative",
     "check_positive",
 ]

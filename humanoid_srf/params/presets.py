@@ -83,24 +83,25 @@ def _renamed(config: WalkingConfig, name: str) -> WalkingConfig:
 
 #: The disturbance box of :func:`talos` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
 #: its own for the transitions at a foot switch (whose error holds the landing error of the new
-#: foot).  Sized from the one-step errors of 20 s walks (``humanoid-srf walk --preset talos
-#: --duration 20 --summary s.json``: ``switch_disturbance_max``, ``disturbance_max_by_sample``) at
-#: 0.3 m/s, 0.45 m/s (saturated), (0.3, 0.1) m/s and 0.15 m/s sideways both ways, with the loop's
-#: velocity observer (Talos's gain 0.4): largest |w| after a switch x 5.1 mm, 15.8 mm/s, y 5.3 mm,
-#: 10.6 mm/s; at the other samples x 1.6 mm, 7.4 mm/s, y 1.9 mm, 9.9 mm/s (c'' 0: the loop plans from
-#: the plan's own acceleration).  A position error costs the MPC more than a velocity error (it moves
-#: the CoP of the next plan's first sample, p = c - c''/omega^2, which no control can move back), so
-#: the box is as small as those errors allow in position and takes the velocity room the observer
-#: leaves.  The tightening of the box is designed for 1.6 y (``design``): the slack the robust proof of
-#: a turned step entering the horizon needs is absolute, and 1.26 of this box (the design of a box with
-#: twice its velocity) leaves the radius over the default Theta at 0.835; the switch box, whose
-#: transitions all hold at 1.01 (its design), keeps 1.26.  Larger boxes empty W: (2.5 mm, 14 mm/s; y
-#: 2 mm, 15 mm/s; switch 7 mm, 20 mm/s; y 8 mm, 16 mm/s) at ``right:0/2`` of the cycle.  Certified
-#: radius 1.01 at all 802 transitions of turning.  ``docs/robust.md``, Sizing D.
+#: foot).  Sized from the one-step errors of walks (``humanoid-srf walk --preset talos --summary
+#: s.json``: ``switch_disturbance_max``, ``disturbance_max_by_sample``): 20 s at 0.3 m/s, 0.45 m/s
+#: (saturated), (0.3, 0.1) m/s and 0.15 m/s sideways both ways, and three 60 s random timelines
+#: with yaw (seeds 7, 21, 33), with the loop's velocity observer (Talos's gain 0.2) and command
+#: acceleration (0.1 m/s^2): largest |w| after a switch x 6.7 mm, 9.3 mm/s, y 8.3 mm, 10.8 mm/s; at
+#: the other samples x 2.5 mm, 5.5 mm/s, y 3.8 mm, 7.2 mm/s (c'' 0: the loop plans from the plan's
+#: own acceleration).  A position error costs the MPC more than a velocity error (it moves the CoP of
+#: the next plan's first sample, p = c - c''/omega^2, which no control can move back), so the box
+#: takes the velocity room the observer leaves and is as large in position as turning allows: 2.5 mm
+#: along y leaves three samples of those walks outside.  The tightening of the box is designed for
+#: 1.6 y (``design``): the slack the robust proof of a turned step entering the horizon needs is
+#: absolute; the switch box, whose transitions all hold at 1.01 (its design), keeps 1.26.  Larger
+#: boxes empty W: y 2.8 mm at ``right:0/2`` turned by -0.3 then -0.2 rad (y 3 mm designed for 1.6
+#: at ``right:0/2`` of the cycle; designed for 1.3 it certifies turning only to radius 0.82).
+#: Certified radius 1.01 at all 802 transitions of turning.  ``docs/robust.md``, Sizing D.
 TALOS_DISTURBANCE = DisturbanceBox(
-    x=(0.0025, 0.012, 0.0),
-    y=(0.002, 0.013, 0.0),
-    switch=DisturbanceBox(x=(0.006, 0.019, 0.0), y=(0.0065, 0.013, 0.0), design=(1.01, 1.26)),
+    x=(0.0026, 0.006, 0.0),
+    y=(0.0025, 0.0085, 0.0),
+    switch=DisturbanceBox(x=(0.0075, 0.012, 0.0), y=(0.0085, 0.013, 0.0), design=(1.01, 1.26)),
     design=(1.01, 1.6),
 )
 

@@ -30,6 +30,7 @@ from humanoid_srf.params.gains import (
     StabilizerGains,
     check_non_negative,
     check_positive,
+    check_bound,
     check_share,
 )
 from humanoid_srf.params.tables import check_table, read_dataclass, read_toml, schema
@@ -187,6 +188,9 @@ class WalkTuning:
         velocity_observer_gain: share [-] of the velocity innovation the MPC's initial state takes,
             in (0, 1]: the default of ``WalkSettings.velocity_observer_gain``, where its meaning is.
             Default 1 (the measured velocity, G1); Talos 0.4 (its ``robot.toml`` gives the reason).
+        command_acceleration: the fastest [m/s^2] the velocity command is followed: the default of
+            ``WalkSettings.command_acceleration``, where its meaning is.  Default ``inf`` (as
+            commanded, G1); Talos 0.1 (its ``robot.toml`` gives the reason).
         stabilizer: the stabilizer's gains (:class:`~humanoid_srf.params.gains.StabilizerGains`).
     """
 
@@ -194,6 +198,7 @@ class WalkTuning:
     landing_commitment: float = 1e4
     double_support: float = 0.1
     velocity_observer_gain: float = 1.0
+    command_acceleration: float = math.inf
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
 
 
@@ -299,6 +304,7 @@ class RobotSpec:
         check_non_negative(self.walk.landing_commitment, "walk.landing_commitment")
         check_non_negative(self.walk.double_support, "walk.double_support")
         check_share(self.walk.velocity_observer_gain, "walk.velocity_observer_gain")
+        check_bound(self.walk.command_acceleration, "walk.command_acceleration")
         self.walk.stabilizer.validate()
         self.fall.validate()
         self.geometry().validate()

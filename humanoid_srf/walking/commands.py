@@ -366,4 +366,57 @@ def random_timeline(
     return CommandTimeline(tuple(entries), ramp)
 
 
-__all__ = ["MAX_TIMELINE_BYTES", "MAX_TIMELINE_ENTRIES", "CommandEntry", "CommandTimeline", "random_timeline"]
+class RateLimitedCommand:
+    """A timeline's velocity command followed at a bounded acceleration, on the grid of control periods.
+
+    The value at tick ``i`` (walking time ``i * period``) moves from the value at tick ``i - 1``
+    towards the timeline's by at most ``acceleration * period`` (the norm of the move); tick 0 takes the
+    timeline's value at 0.  Each value is a convex combination of the one before and the timeline's,
+    so a timeline inside a convex command polygon (the envelope, which holds 0) stays inside it.  The
+    yaw rate is the timeline's, unchanged (module docstring: a turn is quantised per step).  With
+    ``acceleration = inf`` the values are the timeline's.
+
+    Args:
+        timeline: the command timeline.
+        acceleration: [m/s^2], > 0 (``inf``: no bound).
+        period: the control period [s], > 0.
+    """
+
+    def __init__(self, timeline: CommandTimeline, acceleration: float, period: float) -> None:
+        if not acceleration > 0.0:
+            raise ValueError(f"the command acceleration must be > 0 m/s^2, got {acceleration}")
+        if not (math.isfinite(period) and period > 0.0):
+            raise ValueError(f"the control period must be a finite number > 0 s, got {period}")
+        self.timeline = timeline
+        self.acceleration = float(acceleration)
+        self.period = float(period)
+        self._values = [timeline.at(0.0)]
+
+    def at(self, t: float) -> np.ndarray:
+        """The command ``(vx, vy)`` [m/s] at walking time ``t`` >= 0 [s] (rounded to its tick)."""
+        tick = round(t / self.period)
+        if tick < 0:
+            return np.zeros(2)
+        if math.isinf(self.acceleration):
+            return self.timeline.at(tick * self.period)
+        largest = self.acceleration * self.period
+        while len(self._values) <= tick:
+            previous = self._values[-1]
+            move = self.timeline.at(len(self._values) * self.period) - previous
+            norm = float(np.hypot(move[0], move[1]))
+            self._values.append(previous + (move * (largest / norm) if norm > largest else move))
+        return self._values[tick].copy()
+
+    def yaw_at(self, t: float) -> float:
+        """The timeline's yaw-rate command [rad/s] at ``t`` (not limited)."""
+        return self.timeline.yaw_at(t)
+
+
+__all__ = [
+    "MAX_TIMELINE_BYTES",
+    "MAX_TIMELINE_ENTRIES",
+    "CommandEntry",
+    "CommandTimeline",
+    "RateLimitedCommand",
+    "random_timeline",
+]

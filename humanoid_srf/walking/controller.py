@@ -99,7 +99,8 @@ class WalkingController:
         max_yaw_rate = settings.yaw_parameters(config).max_rate(config.mpc.step_duration)
         timeline, self.yaw_clipped = timeline.yaw_limited(max_yaw_rate)
         self.timeline = timeline
-        self.supervisor = Supervisor(settings, self.ik_dt, timeline)
+        acceleration = settings.command_acceleration_bound(spec.walk)
+        self.supervisor = Supervisor(settings, self.ik_dt, timeline, acceleration)
         self.metrics = WalkMetrics(disturbance=config.disturbance)
         gains = spec.walk.stabilizer if settings.stabilizer is None else settings.stabilizer
         # The half sizes of the sole box MuJoCo simulates (the configuration's sole spans it: the gate).

@@ -9,7 +9,7 @@ import numpy as np
 
 from humanoid_srf.mpc import StepCommitment
 from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
-from humanoid_srf.params.gains import StabilizerGains, check_share
+from humanoid_srf.params.gains import StabilizerGains, check_bound, check_share
 from humanoid_srf.params.spec import WalkTuning
 from humanoid_srf.simulation import lateral_step_gain
 from humanoid_srf.tolerances import RATIO_TOL, TIME_TOL
@@ -178,6 +178,12 @@ class WalkSettings:
             with 20 mm/s of velocity noise, the estimate's rms error to the true velocity 19.2 / 10.9 /
             9.6 / 8.6 mm/s, samples outside D of 149 127 / 61 / 46 / 13 (``docs/walking.md``, The
             velocity observer).
+        command_acceleration: the fastest [m/s^2] the velocity command is followed (the norm of its
+            change per second; :class:`~humanoid_srf.walking.commands.RateLimitedCommand`): a change of
+            command (a timeline's entry, the ramp from rest) reaches the MPC no faster, a stop at once;
+            ``inf``: as commanded; None (the default): the robot spec's ``walk.command_acceleration``
+            (Talos 0.1, G1 ``inf``).  The MPC replans its steps from the command: a fast change moves
+            the landing step late and drives the whole body off the LIPM for a step.  SENSITIVITY.
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.
@@ -213,6 +219,7 @@ class WalkSettings:
     landing_commitment: float | None = None
     landing_commitment_samples: int | None = None
     velocity_observer_gain: float | None = None
+    command_acceleration: float | None = None
 
     def timeline(self) -> CommandTimeline:
         """The command timeline of this walk (the constant ``(speed, lateral)`` unless ``commands``)."""
@@ -235,6 +242,11 @@ class WalkSettings:
     def double_support_time(self, walk: WalkTuning) -> float:
         """``double_support`` [s], or the robot's (``walk``: its spec's tuning) when None."""
         return walk.double_support if self.double_support is None else self.double_support
+
+    def command_acceleration_bound(self, walk: WalkTuning) -> float:
+        """``command_acceleration`` [m/s^2], or the robot's (``walk``: its spec's tuning) when None."""
+        bound = self.command_acceleration
+        return walk.command_acceleration if bound is None else bound
 
     def observer_gain(self, walk: WalkTuning) -> float:
         """``velocity_observer_gain``, or the robot's (``walk``: its spec's tuning) when None."""
@@ -291,6 +303,8 @@ class WalkSettings:
             self.stabilizer.validate()
         if self.velocity_observer_gain is not None:
             check_share(self.velocity_observer_gain, "walk.velocity_observer_gain")
+        if self.command_acceleration is not None:
+            check_bound(self.command_acceleration, "walk.command_acceleration")
         if self.measured_acceleration is not None and not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"

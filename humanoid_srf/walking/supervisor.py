@@ -9,12 +9,13 @@ settles between both feet).  :func:`fall_reason` ends any of them.
 from __future__ import annotations
 
 import enum
+import math
 
 import numpy as np
 
 from humanoid_srf.params.gains import FallLimits
 from humanoid_srf.tolerances import TIME_TOL
-from humanoid_srf.walking.commands import CommandTimeline
+from humanoid_srf.walking.commands import CommandTimeline, RateLimitedCommand
 from humanoid_srf.walking.estimator import Measurement
 from humanoid_srf.walking.settings import WalkSettings
 
@@ -41,12 +42,22 @@ def fall_reason(measurement: Measurement, limits: FallLimits) -> str:
 
 
 class Supervisor:
-    """Decides the command and the mode of the walk from the time and the gait."""
+    """Decides the command and the mode of the walk from the time and the gait.
 
-    def __init__(self, settings: WalkSettings, control_period: float, timeline: CommandTimeline) -> None:
+    ``command_acceleration`` [m/s^2]: the velocity command follows ``timeline`` at most this fast
+    (:class:`~humanoid_srf.walking.commands.RateLimitedCommand`; ``inf``: as the timeline gives it)."""
+
+    def __init__(
+        self,
+        settings: WalkSettings,
+        control_period: float,
+        timeline: CommandTimeline,
+        command_acceleration: float = math.inf,
+    ) -> None:
         self.settings = settings
         self.control_period = control_period
         self.timeline = timeline
+        self.limited = RateLimitedCommand(timeline, command_acceleration, control_period)
         self.mode = WalkMode.WEIGHT_SHIFT
 
     def stop_commanded(self, t: float) -> bool:
@@ -56,10 +67,11 @@ class Supervisor:
 
     def command(self, t: float) -> np.ndarray:
         """The CoM velocity command (2,) [m/s] for the control period starting at ``t``: the timeline's
-        value at its end (it ramps from rest), zero once a stop is commanded."""
+        value at its end (it ramps from rest), followed at the bounded acceleration, zero once a stop is
+        commanded."""
         if self.stop_commanded(t):
             return np.zeros(2)
-        return self.timeline.at(t + self.control_period)
+        return self.limited.at(t + self.control_period)
 
     def yaw_rate(self, t: float) -> float:
         """The yaw-rate command [rad/s] for the control period starting at ``t`` (like
