@@ -115,6 +115,7 @@ def test_the_specs_give_their_robots_geometry() -> None:
         (lambda d: d["walk"].update(stabilizer={"gain": 1.0}), "walk.stabilizer.gain", "unknown key"),
         (lambda d: d["walk"].update(velocity_observer_gain=1.5), "walk.velocity_observer_gain", "(0, 1]"),
         (lambda d: d["walk"].update(velocity_observer_gain=0.0), "walk.velocity_observer_gain", "> 0"),
+        (lambda d: d["walk"].update(command_acceleration=0.0), "walk.command_acceleration", "inf: no bound"),
         (lambda d: d["sole"].update(width="wide"), "sole.width", "must be a number"),
         (lambda d: d["sole"].update(length=-0.2), "sole.length", "> 0"),
         (lambda d: d.pop("frames"), "frames", "missing"),

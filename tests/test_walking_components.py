@@ -13,6 +13,7 @@ from humanoid_srf.mpc import InfeasibleMPCError, StateProjection, WalkingMPC
 from humanoid_srf.params import ConfigError, builtin_spec, talos_nominal
 from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.schedule import Phase, Side
+from humanoid_srf.walking.commands import CommandEntry, CommandTimeline, RateLimitedCommand
 from humanoid_srf.walking.estimator import Measurement, lipm_state, observed_velocity
 from humanoid_srf.walking.metrics import TickStatistics, WalkMetrics
 from humanoid_srf.walking.planner_step import PlannerStep
@@ -133,6 +134,48 @@ def test_command_ramps_then_stops() -> None:
         WalkSettings(speed=0.2, ramp=0.0), 0.01, WalkSettings(speed=0.2, ramp=0.0).timeline()
     )
     np.testing.assert_array_equal(no_ramp.command(0.0), [0.2, 0.0])
+
+
+def test_rate_limited_command_moves_at_most_its_acceleration_towards_the_timeline() -> None:
+    # A reversal from (0.3, 0.1) to (-0.2, -0.1) at 2 s with a 1 s ramp: 0.54 m/s in 1 s, five times
+    # the bound of 0.1 m/s^2.
+    timeline = CommandTimeline((CommandEntry(0.0, 0.3, 0.1), CommandEntry(2.0, -0.2, -0.1)), ramp=1.0)
+    period, acceleration = 0.01, 0.1
+    limited = RateLimitedCommand(timeline, acceleration, period)
+    values = np.array([limited.at(i * period) for i in range(1201)])
+    moves = np.linalg.norm(np.diff(values, axis=0), axis=1)
+    assert moves.max() <= acceleration * period * (1 + 1e-12)
+    np.testing.assert_allclose(values[-1], [-0.2, -0.1], atol=1e-12)  # reached by 12 s
+    # each value lies on the segment from the one before to the timeline's (the envelope is convex)
+    for i in (50, 250, 400):
+        before, target, value = values[i - 1], timeline.at(i * period), values[i]
+        step = value - before
+        assert abs(step[0] * (target - before)[1] - step[1] * (target - before)[0]) < 1e-15
+    np.testing.assert_allclose(limited.at(3.0), values[300])  # any order of queries: the same values
+
+
+def test_rate_limited_command_without_a_bound_is_the_timeline() -> None:
+    timeline = CommandTimeline.constant(0.3, -0.1, ramp=1.0, yaw_rate=0.2)
+    limited = RateLimitedCommand(timeline, float("inf"), 0.01)
+    for t in (0.0, 0.37, 1.5):
+        np.testing.assert_array_equal(limited.at(t), timeline.at(t))
+    assert limited.yaw_at(0.5) == timeline.yaw_at(0.5) == 0.2
+    with pytest.raises(ValueError, match="acceleration"):
+        RateLimitedCommand(timeline, 0.0, 0.01)
+
+
+def test_supervisor_follows_the_command_at_its_acceleration_and_stops_at_once() -> None:
+    settings = WalkSettings(speed=0.3, ramp=0.0, stop_at=2.0)
+    supervisor = Supervisor(settings, 0.01, settings.timeline(), command_acceleration=0.1)
+    # the command of the period that ends at 1 s: 101 control periods from rest at 0.1 m/s^2
+    np.testing.assert_allclose(supervisor.command(0.99), [0.101, 0.0], atol=1e-12)
+    np.testing.assert_array_equal(supervisor.command(2.0), [0.0, 0.0])
+
+
+@pytest.mark.parametrize("bound", [0.0, -0.1, float("nan"), True])
+def test_command_acceleration_that_is_not_a_positive_bound_is_refused(bound: float) -> None:
+    with pytest.raises(ConfigError, match=r"walk\.command_acceleration"):
+        WalkSettings(command_acceleration=bound).validate(talos_nominal())
 
 
 def test_supervisor_modes_follow_the_stop_and_the_gait() -> None:

@@ -370,8 +370,8 @@ class RateLimitedCommand:
     """A timeline's velocity command followed at a bounded acceleration, on the grid of control periods.
 
     The value at tick ``i`` (walking time ``i * period``) moves from the value at tick ``i - 1``
-    towards the timeline's by at most ``acceleration * period`` (the norm of the move); tick 0 takes the
-    timeline's value at 0.  Each value is a convex combination of the one before and the timeline's,
+    towards the timeline's by at most ``acceleration * period`` (the norm of the move), from rest before
+    tick 0 (as the timeline, which is zero before 0).  Each value is a convex combination of the one before and the timeline's,
     so a timeline inside a convex command polygon (the envelope, which holds 0) stays inside it.  The
     yaw rate is the timeline's, unchanged (module docstring: a turn is quantised per step).  With
     ``acceleration = inf`` the values are the timeline's.
@@ -390,18 +390,19 @@ class RateLimitedCommand:
         self.timeline = timeline
         self.acceleration = float(acceleration)
         self.period = float(period)
-        self._values = [timeline.at(0.0)]
+        self._values: list[np.ndarray] = []
 
     def at(self, t: float) -> np.ndarray:
-        """The command ``(vx, vy)`` [m/s] at walking time ``t`` >= 0 [s] (rounded to its tick)."""
+        """The command ``(vx, vy)`` [m/s] at walking time ``t`` [s] (rounded to its tick; without a bound,
+        the timeline's at ``t`` itself)."""
+        if math.isinf(self.acceleration):
+            return self.timeline.at(t)
         tick = round(t / self.period)
         if tick < 0:
             return np.zeros(2)
-        if math.isinf(self.acceleration):
-            return self.timeline.at(tick * self.period)
         largest = self.acceleration * self.period
         while len(self._values) <= tick:
-            previous = self._values[-1]
+            previous = self._values[-1] if self._values else np.zeros(2)
             move = self.timeline.at(len(self._values) * self.period) - previous
             norm = float(np.hypot(move[0], move[1]))
             self._values.append(previous + (move * (largest / norm) if norm > largest else move))
