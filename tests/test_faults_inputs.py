@@ -276,7 +276,7 @@ def test_a_giant_push_is_a_fall_of_a_diverged_simulation(tmp_path, talos_cache, 
     out, err = capsys.readouterr()
     summary = json.loads((tmp_path / "s.json").read_text())
     assert summary["fell"] and summary["fall_reason"].startswith("the simulation diverged, MuJoCo: ")
-    assert summary["distance_m"] > 0.08  # about 0.13 m walked before the push (the command rises at 0.1 m/s^2)
+    assert summary["distance_m"] > 0.08  # about 0.13 m walked before the push (0.1 m/s^2 from rest)
     assert 2.0 <= summary["duration_s"] <= 2.1
     assert "WARNING" not in err and "WARNING" not in out
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.json"]  # no MUJOCO_LOG.TXT

@@ -28,9 +28,9 @@ from humanoid_srf.params.gains import (
     FallLimits,
     IKWeights,
     StabilizerGains,
+    check_bound,
     check_non_negative,
     check_positive,
-    check_bound,
     check_share,
 )
 from humanoid_srf.params.tables import check_table, read_dataclass, read_toml, schema

@@ -370,9 +370,10 @@ class RateLimitedCommand:
     """A timeline's velocity command followed at a bounded acceleration, on the grid of control periods.
 
     The value at tick ``i`` (walking time ``i * period``) moves from the value at tick ``i - 1``
-    towards the timeline's by at most ``acceleration * period`` (the norm of the move), from rest before
-    tick 0 (as the timeline, which is zero before 0).  Each value is a convex combination of the one before and the timeline's,
-    so a timeline inside a convex command polygon (the envelope, which holds 0) stays inside it.  The
+    towards the timeline's by at most ``acceleration * period`` (the norm of the move), from rest
+    before tick 0 (as the timeline, which is zero before 0).  Each value is a convex combination of the
+    one before and the timeline's, so a timeline inside a convex command polygon (the envelope, which
+    holds 0) stays inside it.  The
     yaw rate is the timeline's, unchanged (module docstring: a turn is quantised per step).  With
     ``acceleration = inf`` the values are the timeline's.
 
