@@ -373,9 +373,9 @@ class RateLimitedCommand:
     towards the timeline's by at most ``acceleration * period`` (the norm of the move), from rest
     before tick 0 (as the timeline, which is zero before 0).  Each value is a convex combination of the
     one before and the timeline's, so a timeline inside a convex command polygon (the envelope, which
-    holds 0) stays inside it.  The
-    yaw rate is the timeline's, unchanged (module docstring: a turn is quantised per step).  With
-    ``acceleration = inf`` the values are the timeline's.
+    holds 0) stays inside it.  The yaw rate is the timeline's, unchanged (module docstring: a turn is
+    quantised per step).  With ``acceleration = inf`` the values are the timeline's.  Only the last
+    value is kept: a query before it starts again from rest (a walk asks in order).
 
     Args:
         timeline: the command timeline.
@@ -391,7 +391,8 @@ class RateLimitedCommand:
         self.timeline = timeline
         self.acceleration = float(acceleration)
         self.period = float(period)
-        self._values: list[np.ndarray] = []
+        self._tick = -1
+        self._value = np.zeros(2)
 
     def at(self, t: float) -> np.ndarray:
         """The command ``(vx, vy)`` [m/s] at walking time ``t`` [s] (rounded to its tick; without a bound,
@@ -401,13 +402,15 @@ class RateLimitedCommand:
         tick = round(t / self.period)
         if tick < 0:
             return np.zeros(2)
+        if tick < self._tick:
+            self._tick, self._value = -1, np.zeros(2)
         largest = self.acceleration * self.period
-        while len(self._values) <= tick:
-            previous = self._values[-1] if self._values else np.zeros(2)
-            move = self.timeline.at(len(self._values) * self.period) - previous
+        while self._tick < tick:
+            self._tick += 1
+            move = self.timeline.at(self._tick * self.period) - self._value
             norm = float(np.hypot(move[0], move[1]))
-            self._values.append(previous + (move * (largest / norm) if norm > largest else move))
-        return self._values[tick].copy()
+            self._value = self._value + (move * (largest / norm) if norm > largest else move)
+        return self._value.copy()
 
     def yaw_at(self, t: float) -> float:
         """The timeline's yaw-rate command [rad/s] at ``t`` (not limited)."""
