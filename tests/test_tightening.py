@@ -244,8 +244,8 @@ def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_fi
     config = preset("talos")
     data = tomllib.loads(to_toml(config))
     assert data["disturbance"]["switch"] == {
-        "x": [0.0075, 0.012, 0.0],
-        "y": [0.0085, 0.013, 0.0],
+        "x": [0.0075, 0.005, 0.0],
+        "y": [0.0095, 0.0055, 0.0],
         "design": [1.01, 1.26],
     }
     del data["disturbance"]["switch"]
@@ -266,7 +266,7 @@ def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_fi
 
 def test_the_robust_check_of_a_switch_uses_the_switch_box():
     """At a foot switch the corners are those of the switch box (its x position 7.5 mm against D's
-    2.6 mm), elsewhere those of D; the certified radius scales both."""
+    3.1 mm), elsewhere those of D; the certified radius scales both."""
     config = preset("talos")
     switch, ordinary = Phase(7, Side.RIGHT, 2), Phase(3, Side.RIGHT, 2)
     cert = certify(config, disturbance=config.disturbance, phases=[switch, ordinary], proof="vertices")
@@ -282,10 +282,12 @@ def test_the_robust_check_of_a_switch_uses_the_switch_box():
 def test_the_walk_counts_the_samples_whose_error_left_the_box_of_their_transition():
     metrics = WalkMetrics(disturbance=TALOS_DISTURBANCE)
     inside = TALOS_DISTURBANCE.vector * 0.5
+    switch = TALOS_DISTURBANCE.switch
+    assert switch is not None and switch.x[0] > TALOS_DISTURBANCE.x[0]
     outside = inside.copy()
-    outside[4] = 0.03  # y velocity error of 3 cm/s > 26 mm/s (and > the switch box's 18 mm/s)
+    outside[4] = 2 * max(TALOS_DISTURBANCE.y[1], switch.y[1])  # y velocity outside both boxes
     landing = inside.copy()
-    landing[0] = 0.003  # x position error of 3 mm: outside D (2.5 mm), inside the switch box (3.5 mm)
+    landing[0] = (TALOS_DISTURBANCE.x[0] + switch.x[0]) / 2  # x position outside D, inside the switch box
     for w in (inside, -inside, outside, None):
         metrics.record_one_step_error(w, standing=False)
     metrics.record_one_step_error(landing, standing=False, switch=True)

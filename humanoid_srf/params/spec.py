@@ -187,7 +187,7 @@ class WalkTuning:
             (its ``robot.toml`` gives the sensitivity).
         velocity_observer_gain: share [-] of the velocity innovation the MPC's initial state takes,
             in (0, 1]: the default of ``WalkSettings.velocity_observer_gain``, where its meaning is.
-            Default 1 (the measured velocity, G1); Talos 0.4 (its ``robot.toml`` gives the reason).
+            Default 1 (the measured velocity, G1); Talos 0.05 (its ``robot.toml`` gives the reason).
         command_acceleration: the fastest [m/s^2] the velocity command is followed: the default of
             ``WalkSettings.command_acceleration``, where its meaning is.  Default ``inf`` (as
             commanded, G1); Talos 0.1 (its ``robot.toml`` gives the reason).
