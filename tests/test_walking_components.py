@@ -568,3 +568,13 @@ def test_one_step_error_is_measured_minus_nominal_successor_in_the_new_support_f
     w = planner.one_step_error(successor_world)
     np.testing.assert_allclose(w[[0, 3]], [-0.02, 0.01], atol=1e-12)
     np.testing.assert_allclose(w[[1, 2, 4, 5]], 0.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("value", ["0", "-0.1", "nan"])
+def test_a_bad_command_acceleration_exits_2_naming_the_flag(value: str, capsys) -> None:
+    from humanoid_srf.cli import main
+
+    args = ["walk", "--preset", "talos_nominal", "--duration", "1", "--command-acceleration", value]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "--command-acceleration" in err and "> 0" in err and "Traceback" not in err

@@ -39,6 +39,7 @@ from humanoid_srf.cli.common import (
     write_output,
 )
 from humanoid_srf.params import ConfigError, check_walkable
+from humanoid_srf.params.gains import check_bound
 from humanoid_srf.walking.commands import CommandTimeline
 from humanoid_srf.walking.model_errors import PAYLOAD_BODIES, ModelErrors
 from humanoid_srf.walking.settings import Push, check_yaw_rate
@@ -179,6 +180,9 @@ def cmd_walk(args: argparse.Namespace) -> int:
         pushes=tuple(args.push),
         model_errors=model_errors_from_arguments(args),
         lateral_step_gain=args.lateral_step_gain,
+        command_acceleration=None
+        if args.command_acceleration is None
+        else check_bound(args.command_acceleration, "--command-acceleration"),
     ).validate(config)
     cache, say = cache_from_arguments(args), messages(args)
     engine = engine_from_arguments(args)
@@ -281,6 +285,14 @@ def register(subparsers: Subparsers) -> None:
         help="gain on the lateral nominal step the MPC's cost pulls a sideways step towards (default: "
         "calibrated on the LIPM so that it walks the largest lateral command; talos 1.56; 1: the "
         "paper's nominal step); cost only, the certificate does not depend on it",
+    )
+    p.add_argument(
+        "--command-acceleration",
+        type=float,
+        metavar="A",
+        help="the fastest the velocity command is followed [m/s^2] ('inf': as commanded; default: the "
+        "robot's, talos 0.1: 0.3 m/s reached 3 s after the start); a faster change leaves D more often "
+        "(docs: Following the command)",
     )
     _add_model_error_arguments(p)
     p.add_argument("--out", type=Path, help="write a Rerun recording (.rrd)")
