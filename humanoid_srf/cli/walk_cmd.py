@@ -278,22 +278,7 @@ def register(subparsers: Subparsers) -> None:
         help="push the pelvis at walking time T [s] with the world force (FX, FY) [N] for DURATION [s] "
         "(default 0.1); repeatable",
     )
-    p.add_argument(
-        "--lateral-step-gain",
-        type=float,
-        metavar="K",
-        help="gain on the lateral nominal step the MPC's cost pulls a sideways step towards (default: "
-        "calibrated on the LIPM so that it walks the largest lateral command; talos 1.56; 1: the "
-        "paper's nominal step); cost only, the certificate does not depend on it",
-    )
-    p.add_argument(
-        "--command-acceleration",
-        type=float,
-        metavar="A",
-        help="the fastest the velocity command is followed [m/s^2] ('inf': as commanded; default: the "
-        "robot's, talos 0.1: 0.3 m/s reached 3 s after the start); a faster change leaves D more often "
-        "(docs: Following the command)",
-    )
+    _add_loop_arguments(p)
     _add_model_error_arguments(p)
     p.add_argument("--out", type=Path, help="write a Rerun recording (.rrd)")
     p.add_argument("--summary", type=Path, help="write the walk summary (.json; '-': stdout)")
@@ -323,6 +308,26 @@ def register(subparsers: Subparsers) -> None:
     )
     add_progress_arguments(p)
     p.set_defaults(func=cmd_walk)
+
+
+def _add_loop_arguments(p: argparse.ArgumentParser) -> None:
+    """The walking loop's tuning flags (cost and command shaping: the certificate depends on neither)."""
+    p.add_argument(
+        "--lateral-step-gain",
+        type=float,
+        metavar="K",
+        help="gain on the lateral nominal step the MPC's cost pulls a sideways step towards (default: "
+        "calibrated on the LIPM so that it walks the largest lateral command; talos 1.56; 1: the "
+        "paper's nominal step); cost only, the certificate does not depend on it",
+    )
+    p.add_argument(
+        "--command-acceleration",
+        type=float,
+        metavar="A",
+        help="the fastest the velocity command is followed [m/s^2] ('inf': as commanded; default: the "
+        "robot's, talos 0.1: 0.3 m/s reached 3 s after the start); a faster change leaves D more often "
+        "(docs: Following the command)",
+    )
 
 
 def _add_model_error_arguments(p: argparse.ArgumentParser) -> None:
