@@ -159,14 +159,14 @@ def test_rate_limited_command_without_a_bound_is_the_timeline() -> None:
     limited = RateLimitedCommand(timeline, float("inf"), 0.01)
     for t in (0.0, 0.37, 1.5):
         np.testing.assert_array_equal(limited.at(t), timeline.at(t))
-    assert limited.yaw_at(0.5) == timeline.yaw_at(0.5) == 0.2
     with pytest.raises(ValueError, match="acceleration"):
         RateLimitedCommand(timeline, 0.0, 0.01)
 
 
 def test_supervisor_follows_the_command_at_its_acceleration_and_stops_at_once() -> None:
-    settings = WalkSettings(speed=0.3, ramp=0.0, stop_at=2.0)
+    settings = WalkSettings(speed=0.3, ramp=0.0, stop_at=2.0, yaw_rate=0.2)
     supervisor = Supervisor(settings, 0.01, settings.timeline(), command_acceleration=0.1)
+    assert supervisor.yaw_rate(0.0) == 0.2  # the yaw rate steps: the bound is on the velocity
     # the command of the period that ends at 1 s: 101 control periods from rest at 0.1 m/s^2
     np.testing.assert_allclose(supervisor.command(0.99), [0.101, 0.0], atol=1e-12)
     np.testing.assert_array_equal(supervisor.command(2.0), [0.0, 0.0])

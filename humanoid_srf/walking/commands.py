@@ -373,9 +373,10 @@ class RateLimitedCommand:
     towards the timeline's by at most ``acceleration * period`` (the norm of the move), from rest
     before tick 0 (as the timeline, which is zero before 0).  Each value is a convex combination of the
     one before and the timeline's, so a timeline inside a convex command polygon (the envelope, which
-    holds 0) stays inside it.  The yaw rate is the timeline's, unchanged (module docstring: a turn is
-    quantised per step).  With ``acceleration = inf`` the values are the timeline's.  Only the last
-    value is kept: a query before it starts again from rest (a walk asks in order).
+    holds 0) stays inside it.  It bounds the velocity only: the yaw rate is the timeline's (module
+    docstring: a turn is quantised per step).  With ``acceleration = inf`` the values are the
+    timeline's.  Only the last value is kept: a query before it starts again from rest (a walk asks in
+    order).
 
     Args:
         timeline: the command timeline.
@@ -411,10 +412,6 @@ class RateLimitedCommand:
             norm = float(np.hypot(move[0], move[1]))
             self._value = self._value + (move * (largest / norm) if norm > largest else move)
         return self._value.copy()
-
-    def yaw_at(self, t: float) -> float:
-        """The timeline's yaw-rate command [rad/s] at ``t`` (not limited)."""
-        return self.timeline.yaw_at(t)
 
 
 __all__ = [
