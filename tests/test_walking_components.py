@@ -445,6 +445,22 @@ def test_tracker_reference_is_the_plan_at_the_next_sample() -> None:
     np.testing.assert_allclose(reference.targets.com[:2], reference.com[:2])  # no offset, no lag yet
 
 
+def test_tracker_sends_the_ik_the_com_offset_less_and_keeps_it_out_of_the_lag() -> None:
+    """The plan is of the robot's CoM, the IK's model has no payload: its CoM target is the reference
+    less the offset, and the lag (measured CoM, which carries the offset, less the IK's) does not
+    count the offset again."""
+    settings = WalkSettings()
+    planner, tracker = _planner_and_tracker(settings)
+    offset = np.array([0.01, -0.02])
+    tracker.com_offset = offset
+    ik_com = np.array([0.3, 0.1, 0.88])
+    tracker.update_lag(np.array([0.3 + 0.01 + 0.002, 0.1 - 0.02, 0.88]), ik_com)
+    np.testing.assert_allclose(tracker.lag, [0.002, 0.0], atol=1e-15)
+    reference = tracker.reference(0.0, 0, planner.plan, planner.x_plan, planner.gait)
+    expected = reference.com[:2] - offset - settings.lag_compensation * tracker.lag
+    np.testing.assert_allclose(reference.targets.com[:2], expected, atol=1e-15)
+
+
 def test_world_map_is_the_rigid_motion_of_the_support_sole_and_its_inverse() -> None:
     """``to_ik`` takes the measured support sole onto the IK's and turns about it by ``yaw``; ``to_mpc``
     undoes it; ``turn_to_ik`` turns a vector without moving it; the default is the identity."""

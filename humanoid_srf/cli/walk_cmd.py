@@ -141,6 +141,10 @@ def print_summary(config: WalkingConfig, summary: WalkSummary) -> None:
         gap = summary.velocity_estimate_gap_max_mps
         observed = f"; the velocity planned from within {gap * 1000:.1f} mm/s of the measured" if gap else ""
         print(f"  {errors}; {summary.projections} projections{standing}{observed}")
+    offset_x, offset_y = summary.com_offset_m
+    if offset_x or offset_y:
+        offset = f"({offset_x * 1e3:.1f}, {offset_y * 1e3:.1f}) mm"
+        print(f"  the robot's CoM estimated {offset} from its model's (the CoM offset observer)")
 
 
 def cmd_walk(args: argparse.Namespace) -> int:

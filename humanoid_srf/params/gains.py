@@ -55,6 +55,13 @@ def check_bound(value: object, field: str) -> float:
     return float(value)
 
 
+def check_count(value: object, field: str) -> int:
+    """``value`` as a whole number >= 0, else a :class:`ConfigError` naming ``field``."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ConfigError(field, f"must be a whole number >= 0, got {value!r}")
+    return value
+
+
 def check_bool(value: object, field: str) -> bool:
     """``value`` if it is a boolean, else a :class:`ConfigError` naming ``field``."""
     if not isinstance(value, bool):

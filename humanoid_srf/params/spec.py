@@ -29,6 +29,7 @@ from humanoid_srf.params.gains import (
     IKWeights,
     StabilizerGains,
     check_bound,
+    check_count,
     check_non_negative,
     check_positive,
     check_share,
@@ -191,6 +192,9 @@ class WalkTuning:
         command_acceleration: the fastest [m/s^2] the velocity command is followed: the default of
             ``WalkSettings.command_acceleration``, where its meaning is.  Default ``inf`` (as
             commanded, G1); Talos 0.1 (its ``robot.toml`` gives the reason).
+        com_offset_window: the window [steps] of the CoM offset observer, >= 0 (0: none): the default
+            of ``WalkSettings.com_offset_window``, where its meaning is.  Default 0 (G1); Talos 2 (its
+            ``robot.toml`` gives the reason).
         stabilizer: the stabilizer's gains (:class:`~humanoid_srf.params.gains.StabilizerGains`).
     """
 
@@ -199,6 +203,7 @@ class WalkTuning:
     double_support: float = 0.1
     velocity_observer_gain: float = 1.0
     command_acceleration: float = math.inf
+    com_offset_window: int = 0
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
 
 
@@ -305,6 +310,7 @@ class RobotSpec:
         check_non_negative(self.walk.double_support, "walk.double_support")
         check_share(self.walk.velocity_observer_gain, "walk.velocity_observer_gain")
         check_bound(self.walk.command_acceleration, "walk.command_acceleration")
+        check_count(self.walk.com_offset_window, "walk.com_offset_window")
         self.walk.stabilizer.validate()
         self.fall.validate()
         self.geometry().validate()

@@ -9,7 +9,15 @@ For a spec (:class:`~humanoid_srf.params.spec.RobotSpec`) the generator makes:
   spheres per foot);
 * a position actuator on each hinge joint (``[actuators]``: kp and kv per N m of effort limit on the
   legs, a fraction of both elsewhere), armature, joint damping;
-* ``implicitfast`` integrator, 2 ms timestep, floor plane, light, the reference posture as keyframe.
+* ``implicitfast`` integrator, 2 ms timestep, elliptic friction cones, floor plane, light, the
+  reference posture as keyframe.
+
+The cones are elliptic because MuJoCo's default pyramidal cone lets a loaded sole creep well inside
+its friction cone: on Talos at a floor friction of 0.47, whose walk asks for a tangential force of
+about 0.1 of the normal one, the support sole slid up to 17.6 mm in one step with a pyramidal cone
+and 3.9 mm with an elliptic one, as it does at a friction of 1 (2.0 mm across the step's direction).
+The friction coefficient then decides what it should, whether a sole slides once the contact force
+leaves the cone, and not how far it creeps.
 
 The committed XML has a placeholder ``meshdir``; :func:`load_mujoco_model` resolves it to the installed
 robots folder.  Regenerate with ``python -m humanoid_srf.robot.mjcf`` (every robot of ``models/``;
@@ -62,6 +70,7 @@ def build_spec(robot: RobotSpec) -> mujoco.MjSpec:
     spec.meshdir = str(robots_dir())
     spec.option.timestep = 0.002
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
 
     # Collision meshes out, visuals stay (group 1, contype = conaffinity = 0).
     for geom in list(spec.geoms):

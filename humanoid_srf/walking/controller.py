@@ -15,6 +15,8 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from humanoid_srf.envelope import CommandEnvelope
@@ -22,7 +24,8 @@ from humanoid_srf.gait import GaitState
 from humanoid_srf.params import WalkingConfig
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
-from humanoid_srf.walking.estimator import VELOCITY_COORDINATES, StateEstimator
+from humanoid_srf.walking.com_offset import ComOffsetObserver
+from humanoid_srf.walking.estimator import VELOCITY_COORDINATES, Measurement, StateEstimator
 from humanoid_srf.walking.metrics import WalkMetrics, WalkSummary, turning_covered
 from humanoid_srf.walking.momentum import AngularMomentumFeedforward
 from humanoid_srf.walking.planner_step import PlannerStep
@@ -67,7 +70,10 @@ class WalkingController:
         self.estimator = StateEstimator(plant.sensors, *noise)
         self.latency = errors is not None and errors.latency
         """One control period of latency: a tick uses the measurement of the tick before (a model error)."""
-        self.measurement = self.estimator.measure(plant.mj_data)
+        window = settings.com_offset_steps(plant.robot.spec.walk) * config.mpc.step_duration
+        self.com_offset = ComOffsetObserver(config.robot.omega, self.ik_dt, window) if window > 0.0 else None
+        """The CoM offset observer (None: the model's CoM is taken for the robot's)."""
+        self.measurement = self._observed(self.estimator.measure(plant.mj_data))
         self._latest = self.measurement
         self.q = plant.robot.q_ref.copy()
         self.base_start = plant.base_position()[:2]
@@ -125,6 +131,11 @@ class WalkingController:
             if self.fall:
                 break
         self.supervisor.mode = WalkMode.WALKING
+        if self.com_offset is not None:  # the walk plans the corrected CoM from its first sample
+            self.com_offset.latch()
+            offset = self.com_offset.applied
+            self.measurement = shifted_com(self.measurement, offset)
+            self._latest = shifted_com(self._latest, offset)
         return self.fall
 
     def tick(self, index: int) -> str:
@@ -190,6 +201,7 @@ class WalkingController:
         if mode is WalkMode.STANDING and not was_standing:
             tracker.start_settling(t, measurement)
         if self.settings.feedback and mode is not WalkMode.STANDING:
+            tracker.com_offset = self._offset()
             tracker.update_lag(measurement.com, self.plant.robot.com(self.q, self.kinematics))
         settings = self.settings
         standing = mode is WalkMode.STANDING
@@ -235,6 +247,8 @@ class WalkingController:
         )
         self.planner.land(measured)
         self.metrics.steps += 1
+        if self.com_offset is not None:
+            self.com_offset.latch()
 
     def _actuate(self, targets: IKTargets) -> None:
         """IK step to ``targets``, one control period of physics, then measure."""
@@ -245,8 +259,21 @@ class WalkingController:
         self.metrics.ik_ms.append(info.solve_time * 1e3)
         self.plant.actuate(q_previous, self.q)
         self.simulated += self.ik_dt
-        latest = self.estimator.measure(self.plant.mj_data)
+        latest = self._observed(self.estimator.measure(self.plant.mj_data))
         self.measurement, self._latest = (self._latest, latest) if self.latency else (latest, latest)
+
+    def _offset(self) -> np.ndarray:
+        """The CoM offset estimate (2,) [m] (zeros without an observer)."""
+        return np.zeros(2) if self.com_offset is None else self.com_offset.applied.copy()
+
+    def _observed(self, measurement: Measurement) -> Measurement:
+        """``measurement`` (as read) into the CoM offset observer, and moved by the offset it applies
+        (:func:`shifted_com`); unchanged without an observer."""
+        if self.com_offset is None:
+            return measurement
+        if measurement.contacts.cop is not None:
+            self.com_offset.update(measurement.com, measurement.contacts.cop)
+        return shifted_com(measurement, self.com_offset.applied)
 
     def summary(
         self, wall: float, certificate_holds: bool, turning_certified: tuple[float, ...] | None = None
@@ -266,3 +293,11 @@ class WalkingController:
             turning=(sorted(self.planner.increments_used), self.yaw_clipped),
             turning_certified=turning_certified,
         )
+
+
+def shifted_com(measurement: Measurement, offset: np.ndarray) -> Measurement:
+    """``measurement`` with its CoM moved by the horizontal ``offset`` (2,) [m] (the CoM offset
+    observer's: the robot's CoM estimated from its model's)."""
+    com = measurement.com.copy()
+    com[:2] += offset
+    return dataclasses.replace(measurement, com=com)

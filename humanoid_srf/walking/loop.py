@@ -92,6 +92,8 @@ def walk(
     summary.interrupted = interrupted
     summary.command_clipped = controller.command_clipped
     summary.applied_command = [float(v) for v in controller.timeline.entries[-1].velocity]
+    if controller.com_offset is not None:
+        summary.com_offset_m = [float(v) for v in controller.com_offset.applied]
     summary.pushes = [
         {
             "time_s": p.time,

@@ -63,7 +63,8 @@ class WalkSummary:
     D); ``velocity_estimate_gap_max_mps``: the largest gap, per axis, between the measured CoM velocity
     and the velocity the MPC planned from while walking (0 unless the velocity observer filters it,
     ``WalkSettings.velocity_observer_gain``): the certificate covers the estimate, the robot is within
-    this gap of it.
+    this gap of it; ``com_offset_m``: the (x, y) offset of the robot's CoM from its model's that the
+    CoM offset observer applied last (zeros without one, ``WalkSettings.com_offset_window``).
 
     Turning: ``heading_change_rad`` is the change of the heading (the circular mean of the measured
     sole yaws, unwrapped tick by tick) over the walk, ``mean_yaw_rate_radps`` that change over
@@ -126,6 +127,7 @@ class WalkSummary:
     yaw_command_clipped: bool = False
     turning_certificate: str = ""
     velocity_estimate_gap_max_mps: float = 0.0
+    com_offset_m: list[float] = field(default_factory=lambda: [0.0, 0.0])
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)

@@ -9,7 +9,7 @@ import numpy as np
 
 from humanoid_srf.mpc import StepCommitment
 from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
-from humanoid_srf.params.gains import StabilizerGains, check_bound, check_share
+from humanoid_srf.params.gains import StabilizerGains, check_bound, check_count, check_share
 from humanoid_srf.params.spec import WalkTuning
 from humanoid_srf.simulation import lateral_step_gain
 from humanoid_srf.tolerances import RATIO_TOL, TIME_TOL
@@ -187,6 +187,12 @@ class WalkSettings:
             random timelines of seeds 7, 21 and 33 (of 599 each) 7-8 / 2-6 / 0-1 / 0, the command
             followed 0 / 47-67 / 99-141 / 147-170 mm/s (rms) from the timeline's; 0.3 m/s reached 3 s
             after the start with 0.1 (``docs/walking.md``, Following the command).
+        com_offset_window: the window [steps] of the CoM offset observer
+            (:class:`~humanoid_srf.walking.com_offset.ComOffsetObserver`), which estimates how far the
+            robot's CoM is from its model's (a payload, link masses): the MPC plans and the stabilizer
+            regulates the corrected CoM, and the IK is sent the offset less; 0: no observer (the
+            model's CoM is the robot's); None (the default): the robot spec's
+            ``walk.com_offset_window`` (Talos 2, one gait cycle; G1 0).
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.
@@ -223,6 +229,7 @@ class WalkSettings:
     landing_commitment_samples: int | None = None
     velocity_observer_gain: float | None = None
     command_acceleration: float | None = None
+    com_offset_window: int | None = None
 
     def timeline(self) -> CommandTimeline:
         """The command timeline of this walk (the constant ``(speed, lateral)`` unless ``commands``)."""
@@ -250,6 +257,11 @@ class WalkSettings:
         """``command_acceleration`` [m/s^2], or the robot's (``walk``: its spec's tuning) when None."""
         bound = self.command_acceleration
         return walk.command_acceleration if bound is None else bound
+
+    def com_offset_steps(self, walk: WalkTuning) -> int:
+        """``com_offset_window`` [steps], or the robot's (``walk``: its spec's tuning) when None."""
+        steps = self.com_offset_window
+        return walk.com_offset_window if steps is None else steps
 
     def observer_gain(self, walk: WalkTuning) -> float:
         """``velocity_observer_gain``, or the robot's (``walk``: its spec's tuning) when None."""
@@ -308,6 +320,8 @@ class WalkSettings:
             check_share(self.velocity_observer_gain, "walk.velocity_observer_gain")
         if self.command_acceleration is not None:
             check_bound(self.command_acceleration, "walk.command_acceleration")
+        if self.com_offset_window is not None:
+            check_count(self.com_offset_window, "walk.com_offset_window")
         if self.measured_acceleration is not None and not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"

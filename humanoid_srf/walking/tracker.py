@@ -281,6 +281,8 @@ class Tracker:
         self._landed_yaw: dict[Side, float | None] = {Side.LEFT: None, Side.RIGHT: None}
         #: Measured CoM minus the IK model's CoM at the last MPC sample (servo lag and compliance).
         self.lag = np.zeros(2)
+        #: The CoM offset estimate [m] (MPC world): the IK's model CoM is sent this far from the plan's.
+        self.com_offset = np.zeros(2)
         self.velocity_integral = VelocityIntegral(
             settings.velocity_integral_gain, settings.max_velocity_correction, settings.velocity_integral_leak
         )
@@ -346,8 +348,10 @@ class Tracker:
         self.settle = SettleStart(t, measurement.com[:2].copy(), measurement.com_velocity[:2].copy(), goal)
 
     def update_lag(self, measured_com: np.ndarray, ik_com: np.ndarray) -> None:
-        """Re-measure the servo lag from the measured CoM and the IK model's CoM (3,)."""
-        self.lag = measured_com[:2] - np.array(self.world.to_mpc(float(ik_com[0]), float(ik_com[1])))
+        """Re-measure the servo lag from the measured CoM (corrected by :attr:`com_offset`) and the IK
+        model's CoM (3,)."""
+        ik = np.array(self.world.to_mpc(float(ik_com[0]), float(ik_com[1])))
+        self.lag = measured_com[:2] - self.com_offset - ik
 
     def velocity_reference(
         self, command: np.ndarray, measured_velocity: np.ndarray, stopping: bool, yaw: float = 0.0
@@ -427,7 +431,8 @@ class Tracker:
         # CoP (9) element by element in Python floats.
         x, (cx, cy, cz) = x_ref.tolist(), com_ref.tolist()
         lag_x, lag_y = self.lag.tolist()
-        ik_x, ik_y = self.world.to_ik(cx - lag_weight * lag_x, cy - lag_weight * lag_y)
+        offset_x, offset_y = self.com_offset.tolist()
+        ik_x, ik_y = self.world.to_ik(cx - lag_weight * lag_x - offset_x, cy - lag_weight * lag_y - offset_y)
         vx, vy = self.world.turn_to_ik(x[1], x[4])
         omega2 = self.config.robot.omega**2
         targets = IKTargets(

@@ -1,7 +1,7 @@
 <mujoco model="g1_walk">
   <compiler angle="radian" meshdir="EXAMPLE_ROBOT_DATA_ROBOTS"/>
 
-  <option integrator="implicitfast"/>
+  <option integrator="implicitfast" cone="elliptic"/>
 
   <size nkey="1"/>
 
