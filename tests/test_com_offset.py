@@ -11,6 +11,7 @@ from humanoid_srf.params import ConfigError, builtin_spec, talos
 from humanoid_srf.params.spec import check_walkable
 from humanoid_srf.walking.com_offset import ComOffsetObserver
 from humanoid_srf.walking.loop import walk
+from humanoid_srf.walking.metrics import WalkSummary
 from humanoid_srf.walking.model_errors import ModelErrors
 from humanoid_srf.walking.plant import RobotPlant
 from humanoid_srf.walking.settings import WalkSettings
@@ -94,8 +95,9 @@ def _true_offset(errors: ModelErrors) -> np.ndarray:
 
 def test_with_a_payload_the_walk_estimates_its_offset_and_stays_closer_to_the_plan() -> None:
     """10 kg 10 cm in front of the torso: the observer finds the CoM's offset (MuJoCo's, to 3 mm), and
-    the walk that plans the corrected CoM has fewer one-step errors outside D than the one that takes
-    the model's CoM for the robot's."""
+    the walk that plans the corrected CoM needs a smaller multiple of D, its x position errors between
+    the switches (where the payload's drift shows) the smaller, than the one that takes the model's CoM
+    for the robot's."""
     errors = ModelErrors(payload_mass=10.0, payload_offset=(0.1, 0.0, 0.1))
     true = _true_offset(errors)
     assert true[0] > 0.005
@@ -105,4 +107,9 @@ def test_with_a_payload_the_walk_estimates_its_offset_and_stays_closer_to_the_pl
     assert not observed.fell and not unobserved.fell
     np.testing.assert_allclose(observed.com_offset_m, true, atol=0.003)
     assert unobserved.com_offset_m == [0.0, 0.0]
-    assert observed.samples_outside_disturbance < unobserved.samples_outside_disturbance
+    assert observed.disturbance_scale_needed < 0.9 * unobserved.disturbance_scale_needed
+
+    def x_position_between_switches(summary: WalkSummary) -> float:
+        return max(box["x"][0] for box in summary.disturbance_max_by_sample[1:])
+
+    assert x_position_between_switches(observed) < 0.8 * x_position_between_switches(unobserved)

@@ -244,7 +244,7 @@ def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_fi
     config = preset("talos")
     data = tomllib.loads(to_toml(config))
     assert data["disturbance"]["switch"] == {
-        "x": [0.0075, 0.005, 0.0],
+        "x": [0.0085, 0.0055, 0.0],
         "y": [0.0095, 0.0055, 0.0],
         "design": [1.01, 1.26],
     }
@@ -265,8 +265,8 @@ def test_the_switch_box_round_trips_is_optional_and_its_bad_values_name_their_fi
 
 
 def test_the_robust_check_of_a_switch_uses_the_switch_box():
-    """At a foot switch the corners are those of the switch box (its x position 7.5 mm against D's
-    3.1 mm), elsewhere those of D; the certified radius scales both."""
+    """At a foot switch the corners are those of the switch box (its x position 8.5 mm against D's
+    5.5 mm), elsewhere those of D; the certified radius scales both."""
     config = preset("talos")
     switch, ordinary = Phase(7, Side.RIGHT, 2), Phase(3, Side.RIGHT, 2)
     cert = certify(config, disturbance=config.disturbance, phases=[switch, ordinary], proof="vertices")
@@ -274,7 +274,7 @@ def test_the_robust_check_of_a_switch_uses_the_switch_box():
     assert boxes[switch.label()] == config.disturbance.at_transition(True)
     assert boxes[ordinary.label()] == config.disturbance.at_transition(False)
     corners = next(t for t in cert.transitions if t.phase == switch).robust.blocks[0].corners
-    assert np.max(np.abs(corners[:, 0])) == pytest.approx(config.disturbance.switch.x[0]) == 0.0075
+    assert np.max(np.abs(corners[:, 0])) == pytest.approx(config.disturbance.switch.x[0]) == 0.0085
     assert DisturbanceBox.parse("c=0.001").scaled(2.0).switch is None
     assert config.disturbance.scaled(2.0).switch == config.disturbance.switch.scaled(2.0)
 

@@ -48,7 +48,7 @@ def test_a_configuration_without_yaw_has_the_default_theta_and_keeps_its_hashes(
     assert turned.to_dict()["yaw"]["levels"] == [-0.15, 0.0, 0.15]
     assert turned.certificate_hash() == config.certificate_hash()
     assert turned.parameter_hash() != config.parameter_hash()
-    assert talos().with_yaw(NARROW).certificate_hash().startswith("ffc6a91447d0")  # Theta is not in it
+    assert talos().with_yaw(NARROW).certificate_hash().startswith("3577db9ae1c9")  # Theta is not in it
 
 
 def test_the_yaw_table_round_trips_through_toml(tmp_path):

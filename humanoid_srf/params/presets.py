@@ -84,24 +84,28 @@ def _renamed(config: WalkingConfig, name: str) -> WalkingConfig:
 #: The disturbance box of :func:`talos` [m, m/s, m/s^2 per axis: c, c', c''], with a box of
 #: its own for the transitions at a foot switch (whose error holds the landing error of the new
 #: foot).  Sized from the one-step errors of walks (``humanoid-srf walk --preset talos --summary
-#: s.json``: ``switch_disturbance_max``, ``disturbance_max_by_sample``): 20 s at 0.3 m/s, 0.45 m/s
-#: (saturated), (0.3, 0.1) m/s, (0.3, -0.15) m/s and 0.15 m/s sideways both ways, and three 60 s
-#: random timelines with yaw (seeds 7, 21, 33), with the loop's velocity observer (Talos's gain
-#: 0.05) and command acceleration (0.1 m/s^2): largest |w| after a switch x 7.3 mm, 2.4 mm/s, y
-#: 9.4 mm, 2.7 mm/s; at the other samples x 2.7 mm, 1.4 mm/s, y 4.2 mm, 1.8 mm/s (c'' 0: the loop
-#: plans from the plan's own acceleration).  A position error costs the MPC more than a velocity error
-#: (it moves the CoP of the next plan's first sample, p = c - c''/omega^2, which no control can move
-#: back); the velocity half-widths keep room for the sensor noise the observer passes (0.05 of it per
-#: sample: 5 mm/s for the 30 mm/s of the model-error campaign's noisiest cases), and the position ones
-#: are as large as turning allows: 3.3 mm along y leaves two samples of those walks outside (3.4 and
-#: 4.2 mm, one or two samples after a turned switch).  The tightening of the box is designed for 1.6 y
-#: (``design``): the slack the robust proof of a turned step entering the horizon needs is absolute;
-#: the switch box, whose transitions all hold at 1.01 (its design), keeps 1.26.  Certified radius
-#: 1.01 at all 802 transitions of turning.  ``docs/robust.md``, Sizing D.
+#: s.json``: ``switch_disturbance_max``, ``disturbance_max_by_sample``; 20 s at 0.3 and 0.45 m/s,
+#: (0.3, +-0.1 / -0.15) m/s, 0.15 m/s sideways, three 60 s random timelines with yaw, seeds 7, 21,
+#: 33) and of the model-error campaign (``campaign --preset talos --cases 200 --duration 10 --seed
+#: 0``: payload, masses, gains, friction, velocity noise, latency), with the loop's velocity observer
+#: (Talos's gain 0.05), CoM offset observer (4 steps) and command acceleration (0.1 m/s^2).  c'' is 0:
+#: the loop plans from the plan's own acceleration.  A position error costs the MPC more than a
+#: velocity error (it moves the CoP of the next plan's first sample, p = c - c''/omega^2, which no
+#: control can move back); the velocity half-widths keep room for the sensor noise the observer
+#: passes (0.05 of it per sample: 5 mm/s for the campaign's noisiest 30 mm/s), and the position ones
+#: for the campaign's model errors: a box of x (3.1 mm, 5 mm/s), y (3.3 mm, 5 mm/s), switch x (7.5
+#: mm, 5 mm/s), y (9.5 mm, 5.5 mm/s), which holds the walks alone but two timeline samples, holds the
+#: campaign's median case and needs 1.3 times itself for its 90th percentile.  y (5 mm, 5.5 mm/s)
+#: with a switch y velocity of 6 mm/s empties W at ``right:0/2`` turned by -0.3 then -0.2 rad: y is
+#: at the capacity of turning.
+#: The tightening of the box is designed for 1.6 y (``design``): the slack the robust proof of a
+#: turned step entering the horizon needs is absolute; the switch box, whose transitions all hold at
+#: 1.01 (its design), keeps 1.26.  Certified radius 1.01 at all 802 transitions of turning.
+#: ``docs/robust.md``, Sizing D.
 TALOS_DISTURBANCE = DisturbanceBox(
-    x=(0.0031, 0.005, 0.0),
-    y=(0.0033, 0.005, 0.0),
-    switch=DisturbanceBox(x=(0.0075, 0.005, 0.0), y=(0.0095, 0.0055, 0.0), design=(1.01, 1.26)),
+    x=(0.0055, 0.0055, 0.0),
+    y=(0.0046, 0.005, 0.0),
+    switch=DisturbanceBox(x=(0.0085, 0.0055, 0.0), y=(0.0095, 0.0055, 0.0), design=(1.01, 1.26)),
     design=(1.01, 1.6),
 )
 

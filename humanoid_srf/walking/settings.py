@@ -166,27 +166,27 @@ class WalkSettings:
             step is), samples outside D of 199 with 0 / 1 samples: 0.3 m/s 1 / 0, 0.45 m/s 6 / 23, the
             turn in place at 0.3 rad/s 0 / 8, the circle at (0.2 m/s, 0.2 rad/s) 14 / 11: 1 moves the
             errors, it does not remove them.
-        velocity_observer_gain: share [-] of the velocity innovation (the measured CoM velocity minus
-            the last plan's prediction (15)) that the MPC's initial state takes at each sample while
-            walking (:func:`~humanoid_srf.walking.estimator.observed_velocity`; standing after a stop:
-            the measured velocity); 1: the measured velocity; None (the default): the robot spec's
+        velocity_observer_gain: share [-] of the velocity innovation (the measured CoM velocity minus the last
+            plan's prediction (15)) that the MPC's initial state takes at each sample while walking
+            (:func:`~humanoid_srf.walking.estimator.observed_velocity`; standing after a stop: the measured
+            velocity); 1: the measured velocity; None (the default): the robot spec's
             ``walk.velocity_observer_gain`` (Talos 0.05, G1 1).  The certificate covers the state the MPC
-            plans from, the estimate; the summary's ``velocity_estimate_gap_max_mps`` says how far it
-            was from the measured velocity.  Sensitivity, ``talos`` (its D sized with 0.05), 0.2 /
-            0.1 / 0.05: samples outside D of the 60 s random timelines of seeds 7, 21 and 33 (of 599
-            each) 10-30 / 1 / 0-1; the model-error campaign's first 30 cases inside D 0 / 5 / 17; 15 s
-            at 0.3 m/s with 20 mm/s of velocity noise, the estimate's rms error to the true velocity
-            8.1 / 8.1 / 8.4 mm/s (measured: 19.2) (``docs/walking.md``, The velocity observer).
-        command_acceleration: the fastest [m/s^2] the velocity command is followed (the norm of its
-            change per second; :class:`~humanoid_srf.walking.commands.RateLimitedCommand`): a change of
-            command (a timeline's entry, the ramp from rest) reaches the MPC no faster, a stop at once;
-            ``inf``: as commanded; None (the default): the robot spec's ``walk.command_acceleration``
-            (Talos 0.1, G1 ``inf``).  The MPC replans its steps from the command: a fast change moves
-            the landing step late and drives the whole body off the LIPM for a step.  Sensitivity,
-            ``talos`` (its D sized with 0.1), inf / 0.2 / 0.1 / 0.05: samples outside D of the 60 s
-            random timelines of seeds 7, 21 and 33 (of 599 each) 7-8 / 2-6 / 0-1 / 0, the command
-            followed 0 / 47-67 / 99-141 / 147-170 mm/s (rms) from the timeline's; 0.3 m/s reached 3 s
-            after the start with 0.1 (``docs/walking.md``, Following the command).
+            plans from, the estimate; the summary's ``velocity_estimate_gap_max_mps`` says how far it was from
+            the measured velocity.  Sensitivity, ``talos`` (with a box D sized with 0.05 on the walks alone,
+            ``docs/walking.md``), 0.2 / 0.1 / 0.05: samples outside D of the 60 s random timelines of seeds 7,
+            21 and 33 (of 599 each) 10-30 / 1 / 0-1; the model-error campaign's first 30 cases inside D 0 / 5
+            / 17; 15 s at 0.3 m/s with 20 mm/s of velocity noise, the estimate's rms error to the true
+            velocity 8.1 / 8.1 / 8.4 mm/s (measured: 19.2) (``docs/walking.md``, The velocity observer).
+        command_acceleration: the fastest [m/s^2] the velocity command is followed (the norm of its change per
+            second; :class:`~humanoid_srf.walking.commands.RateLimitedCommand`): a change of command (a
+            timeline's entry, the ramp from rest) reaches the MPC no faster, a stop at once; ``inf``: as
+            commanded; None (the default): the robot spec's ``walk.command_acceleration`` (Talos 0.1, G1
+            ``inf``).  The MPC replans its steps from the command: a fast change moves the landing step late
+            and drives the whole body off the LIPM for a step.  Sensitivity, ``talos`` (with a box D sized
+            with 0.1 on the walks alone, ``docs/walking.md``), inf / 0.2 / 0.1 / 0.05: samples outside D of
+            the 60 s random timelines of seeds 7, 21 and 33 (of 599 each) 7-8 / 2-6 / 0-1 / 0, the command
+            followed 0 / 47-67 / 99-141 / 147-170 mm/s (rms) from the timeline's; 0.3 m/s reached 3 s after
+            the start with 0.1 (``docs/walking.md``, Following the command).
         com_offset_window: the window [steps] of the CoM offset observer
             (:class:`~humanoid_srf.walking.com_offset.ComOffsetObserver`), which estimates how far the
             robot's CoM is from its model's (a payload, link masses): the MPC plans and the stabilizer
