@@ -10,7 +10,8 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
     Tracker.reference(t, sub, plan, gait) ─► IK targets ─► Stabilizer.update (+ the ZMP shift) ─►
         stabilized_targets ─► WholeBodyIK ─► AngularMomentumFeedforward.update (the next tick's shift)
         ─► RobotPlant.actuate (physics)
-    StateEstimator.measure ─► Measurement ─► WalkMetrics, fall_reason, frame record
+    StateEstimator.measure ─► ComOffsetObserver (the robot's CoM for the model's; latched at a switch)
+        ─► Measurement ─► WalkMetrics, fall_reason, frame record
 """
 
 from __future__ import annotations
