@@ -193,7 +193,7 @@ class WalkTuning:
             ``WalkSettings.command_acceleration``, where its meaning is.  Default ``inf`` (as
             commanded, G1); Talos 0.1 (its ``robot.toml`` gives the reason).
         com_offset_window: the window [steps] of the CoM offset observer, >= 0 (0: none): the default
-            of ``WalkSettings.com_offset_window``, where its meaning is.  Default 0 (G1); Talos 2 (its
+            of ``WalkSettings.com_offset_window``, where its meaning is.  Default 0 (G1); Talos 4 (its
             ``robot.toml`` gives the reason).
         stabilizer: the stabilizer's gains (:class:`~humanoid_srf.params.gains.StabilizerGains`).
     """

@@ -29,9 +29,9 @@ class ComOffsetObserver:
     """Moving-window estimate [m] of the horizontal offset of the robot's CoM from its model's (module
     docstring), updated once per control period ``period`` [s] from the model CoM and the CoP.
 
-    ``window`` [s] > 0: the window's length, whole gait cycles (two steps).  Until the window fills the
-    estimate is the mean over the periods seen (from the first :meth:`update`: standing, ``delta = p -
-    c_m``)."""
+    ``window`` [s] > 0: the window's length, whole gait cycles (of two steps each).  Until the window
+    fills, the estimate is over the periods seen (from the first :meth:`update`: standing, ``delta =
+    p - c_m``)."""
 
     def __init__(self, omega: float, period: float, window: float) -> None:
         if not window >= period > 0.0:

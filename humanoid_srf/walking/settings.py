@@ -192,7 +192,7 @@ class WalkSettings:
             robot's CoM is from its model's (a payload, link masses): the MPC plans and the stabilizer
             regulates the corrected CoM, and the IK is sent the offset less; 0: no observer (the
             model's CoM is the robot's); None (the default): the robot spec's
-            ``walk.com_offset_window`` (Talos 2, one gait cycle; G1 0).
+            ``walk.com_offset_window`` (Talos 4, two gait cycles; G1 0).
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.
