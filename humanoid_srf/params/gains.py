@@ -47,6 +47,13 @@ def check_share(value: object, field: str) -> float:
     return share
 
 
+def check_fraction(value: object, field: str) -> float:
+    """``value`` as a finite number in [0, 1], else a :class:`ConfigError` naming ``field``."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not 0.0 <= value <= 1.0:
+        raise ConfigError(field, f"must be a number in [0, 1], got {value!r}")
+    return float(value)
+
+
 def check_bound(value: object, field: str) -> float:
     """``value`` as a bound > 0 that may be ``inf`` (no bound), else a :class:`ConfigError` naming
     ``field``."""

@@ -30,6 +30,7 @@ from humanoid_srf.params.gains import (
     StabilizerGains,
     check_bound,
     check_count,
+    check_fraction,
     check_non_negative,
     check_positive,
     check_share,
@@ -195,6 +196,9 @@ class WalkTuning:
         com_offset_window: the window [steps] of the CoM offset observer, >= 0 (0: none): the default
             of ``WalkSettings.com_offset_window``, where its meaning is.  Default 0 (G1); Talos 4 (its
             ``robot.toml`` gives the reason).
+        gravity_compensation: the share [-] of the static joint torques sent through the position
+            servos, in [0, 1] (0: none): the default of ``WalkSettings.gravity_compensation``, where its
+            meaning is.  Default 0 (G1); Talos 0.5 (its ``robot.toml`` gives the reason).
         stabilizer: the stabilizer's gains (:class:`~humanoid_srf.params.gains.StabilizerGains`).
     """
 
@@ -204,6 +208,7 @@ class WalkTuning:
     velocity_observer_gain: float = 1.0
     command_acceleration: float = math.inf
     com_offset_window: int = 0
+    gravity_compensation: float = 0.0
     stabilizer: StabilizerGains = field(default_factory=StabilizerGains)
 
 
@@ -311,6 +316,7 @@ class RobotSpec:
         check_share(self.walk.velocity_observer_gain, "walk.velocity_observer_gain")
         check_bound(self.walk.command_acceleration, "walk.command_acceleration")
         check_count(self.walk.com_offset_window, "walk.com_offset_window")
+        check_fraction(self.walk.gravity_compensation, "walk.gravity_compensation")
         self.walk.stabilizer.validate()
         self.fall.validate()
         self.geometry().validate()

@@ -9,7 +9,7 @@ Per tick (``t`` the walking time, ``sub`` the tick within the MPC sample)::
               Measurement ─► lipm_state ─► PlannerStep.solve(state, Tracker.velocity_reference) ─► plan
     Tracker.reference(t, sub, plan, gait) ─► IK targets ─► Stabilizer.update (+ the ZMP shift) ─►
         stabilized_targets ─► WholeBodyIK ─► AngularMomentumFeedforward.update (the next tick's shift)
-        ─► RobotPlant.actuate (physics)
+        ─► GravityCompensation.targets ─► RobotPlant.actuate (physics)
     StateEstimator.measure ─► ComOffsetObserver (the robot's CoM for the model's; latched at a switch)
         ─► Measurement ─► WalkMetrics, fall_reason, frame record
 """
@@ -19,10 +19,12 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+import pinocchio as pin
 
 from humanoid_srf.envelope import CommandEnvelope
 from humanoid_srf.gait import GaitState
 from humanoid_srf.params import WalkingConfig
+from humanoid_srf.robot.gravity import GravityCompensation
 from humanoid_srf.robot.ik import IKTargets, WholeBodyIK
 from humanoid_srf.schedule import Phase, Side
 from humanoid_srf.walking.com_offset import ComOffsetObserver
@@ -66,6 +68,8 @@ class WalkingController:
         # stays in the cache instead of three (``model.createData()`` also costs more than a tick).
         self.kinematics = plant.sensors.data
         self.ik = WholeBodyIK(plant.robot, self.ik_dt, data=self.kinematics)
+        self.gravity = gravity_compensation(plant, settings, self.kinematics)
+        """The servo targets that hold the IK's configuration against gravity (None: the IK's own)."""
         errors = settings.model_errors
         noise = (errors.velocity_noise, errors.noise_seed) if errors is not None else (0.0, 0)
         self.estimator = StateEstimator(plant.sensors, *noise)
@@ -77,6 +81,8 @@ class WalkingController:
         self.measurement = self._observed(self.estimator.measure(plant.mj_data))
         self._latest = self.measurement
         self.q = plant.robot.q_ref.copy()
+        self._servo_target = self.q
+        """The servos' target of the last control period (the IK's configuration, compensated)."""
         self.base_start = plant.base_position()[:2]
         left, right = self.measurement.left_sole, self.measurement.right_sole
         gait = GaitState(Phase(0, Side.RIGHT, config.mpc.steps), right.copy())
@@ -252,13 +258,16 @@ class WalkingController:
             self.com_offset.latch()
 
     def _actuate(self, targets: IKTargets) -> None:
-        """IK step to ``targets``, one control period of physics, then measure."""
+        """IK step to ``targets``, one control period of physics (the servos sent the IK's configuration,
+        compensated for gravity), then measure."""
         q_previous = self.q
         self.q, _, info = self.ik.solve(self.q, targets)
         if self.momentum.share > 0.0:
             self.momentum.update(q_previous, self.q)
         self.metrics.ik_ms.append(info.solve_time * 1e3)
-        self.plant.actuate(q_previous, self.q)
+        target = self.q if self.gravity is None else self.gravity.targets(self.q, targets)
+        self.plant.actuate(self._servo_target, target)
+        self._servo_target = target
         self.simulated += self.ik_dt
         latest = self._observed(self.estimator.measure(self.plant.mj_data))
         self.measurement, self._latest = (self._latest, latest) if self.latency else (latest, latest)
@@ -294,6 +303,15 @@ class WalkingController:
             turning=(sorted(self.planner.increments_used), self.yaw_clipped),
             turning_certified=turning_certified,
         )
+
+
+def gravity_compensation(
+    plant: RobotPlant, settings: WalkSettings, data: pin.Data | None = None
+) -> GravityCompensation | None:
+    """The gravity compensation of ``settings`` (its share, or the robot spec's) on the servos of
+    ``plant``, computed in ``data``; None when its share is 0."""
+    share = settings.gravity_share(plant.robot.spec.walk)
+    return GravityCompensation(plant.robot, plant.servo_stiffness, share, data) if share else None
 
 
 def shifted_com(measurement: Measurement, offset: np.ndarray) -> Measurement:

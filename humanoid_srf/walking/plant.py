@@ -66,6 +66,9 @@ class RobotPlant:
     body_names: tuple[str, ...]
     body_ids: np.ndarray
     pushed_body: int
+    #: The servos' nominal stiffness kp per velocity index (nv,) [N m/rad] (the spec's, before model
+    #: errors; ``inf`` where no servo acts, the floating base).
+    servo_stiffness: np.ndarray
     #: Why the simulation diverged ("" while it has not): the state is the last one before it.
     divergence: str = field(default="", init=False)
     #: MuJoCo's counters of the :data:`DIVERGED` warnings: views of ``mj_data``, fetched once.
@@ -85,12 +88,15 @@ class RobotPlant:
         if mujoco.get_mju_user_warning() is not _warning:
             mujoco.set_mju_user_warning(_warning)
         mj_data = mujoco.MjData(mj_model)
+        stiffness = -mj_model.actuator_biasprm[:, 1].copy()  # kp of each position servo, as specified
         if errors is not None:
             apply_to_model(mj_model, errors, spec)
             mujoco.mj_setConst(mj_model, mj_data)
         mujoco.mj_resetDataKeyframe(mj_model, mj_data, 0)
         mujoco.mj_forward(mj_model, mj_data)
         joint_map = JointMap.from_models(robot, mj_model)
+        servo_stiffness = np.full(robot.model.nv, np.inf)
+        servo_stiffness[joint_map.ctrl_pin_v_idx] = stiffness
         body_ids = np.arange(1, mj_model.nbody)
         names = tuple(mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_BODY, int(i)) for i in body_ids)
         return cls(
@@ -103,6 +109,7 @@ class RobotPlant:
             body_names=names,
             body_ids=body_ids,
             pushed_body=mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_BODY, spec.frames.pushed),
+            servo_stiffness=servo_stiffness,
         )
 
     def actuate(self, q_previous: np.ndarray, q: np.ndarray) -> None:

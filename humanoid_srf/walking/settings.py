@@ -9,7 +9,13 @@ import numpy as np
 
 from humanoid_srf.mpc import StepCommitment
 from humanoid_srf.params import ConfigError, WalkingConfig, YawParameters
-from humanoid_srf.params.gains import StabilizerGains, check_bound, check_count, check_share
+from humanoid_srf.params.gains import (
+    StabilizerGains,
+    check_bound,
+    check_count,
+    check_fraction,
+    check_share,
+)
 from humanoid_srf.params.spec import WalkTuning
 from humanoid_srf.simulation import lateral_step_gain
 from humanoid_srf.tolerances import RATIO_TOL, TIME_TOL
@@ -193,6 +199,14 @@ class WalkSettings:
             regulates the corrected CoM, and the IK is sent the offset less; 0: no observer (the
             model's CoM is the robot's); None (the default): the robot spec's
             ``walk.com_offset_window`` (Talos 4, two gait cycles; G1 0).
+        gravity_compensation: the share [-] of the static joint torques of the IK's configuration sent
+            through the position servos as target offsets (``tau / kp``, the spec's nominal stiffness;
+            :class:`~humanoid_srf.robot.gravity.GravityCompensation`), in [0, 1]; 0: the servos are sent
+            the IK's configuration and sag under the load; None (the default): the robot spec's
+            ``walk.gravity_compensation`` (Talos 0.5, G1 0).  Sensitivity, ``talos``, 0 / 0.25 / 0.5 /
+            0.75 / 1: the worst of the six 60 s random timelines of ``docs/walking.md`` needs 1.04 /
+            0.99 / 0.89 / 1.02 / 1.25 D; the model-error campaign (200 cases, seed 0) has 183 / 190 /
+            185 / 160 of them inside D.
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.
@@ -230,6 +244,7 @@ class WalkSettings:
     velocity_observer_gain: float | None = None
     command_acceleration: float | None = None
     com_offset_window: int | None = None
+    gravity_compensation: float | None = None
 
     def timeline(self) -> CommandTimeline:
         """The command timeline of this walk (the constant ``(speed, lateral)`` unless ``commands``)."""
@@ -257,6 +272,11 @@ class WalkSettings:
         """``command_acceleration`` [m/s^2], or the robot's (``walk``: its spec's tuning) when None."""
         bound = self.command_acceleration
         return walk.command_acceleration if bound is None else bound
+
+    def gravity_share(self, walk: WalkTuning) -> float:
+        """``gravity_compensation`` [-], or the robot's (``walk``: its spec's tuning) when None."""
+        share = self.gravity_compensation
+        return walk.gravity_compensation if share is None else share
 
     def com_offset_steps(self, walk: WalkTuning) -> int:
         """``com_offset_window`` [steps], or the robot's (``walk``: its spec's tuning) when None."""
@@ -322,6 +342,8 @@ class WalkSettings:
             check_bound(self.command_acceleration, "walk.command_acceleration")
         if self.com_offset_window is not None:
             check_count(self.com_offset_window, "walk.com_offset_window")
+        if self.gravity_compensation is not None:
+            check_fraction(self.gravity_compensation, "walk.gravity_compensation")
         if self.measured_acceleration is not None and not 0.0 <= self.measured_acceleration <= 1.0:
             raise ConfigError(
                 "walk.measured_acceleration", f"must be in [0, 1], got {self.measured_acceleration}"
