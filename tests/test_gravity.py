@@ -3,6 +3,8 @@ sag they take out of the simulated Talos."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -65,11 +67,18 @@ def test_the_static_torques_hold_the_floating_base_on_the_soles(robot, sides: tu
         assert (energy[0] - energy[1]) / (2 * eps) == pytest.approx(tau[j], rel=1e-4, abs=1e-3)
 
 
-def test_a_share_outside_0_1_is_refused(robot) -> None:  # type: ignore[no-untyped-def]
-    with pytest.raises(ValueError, match="share"):
-        GravityCompensation(robot, np.full(robot.model.nv, 1e4), 1.5)
+@pytest.mark.parametrize("share", [-0.1, 1.5, float("nan"), True, "0.5"])
+def test_a_share_outside_0_1_is_refused(robot, share: object) -> None:  # type: ignore[no-untyped-def]
+    """By the settings and by the robot spec, naming the field."""
     with pytest.raises(ConfigError, match=r"walk\.gravity_compensation"):
-        WalkSettings(gravity_compensation=-0.1).validate(talos())
+        WalkSettings(gravity_compensation=share).validate(talos())  # type: ignore[arg-type]
+    spec = builtin_spec("talos")
+    bad = dataclasses.replace(spec, walk=dataclasses.replace(spec.walk, gravity_compensation=share))
+    with pytest.raises(ConfigError, match=r"walk\.gravity_compensation"):
+        bad.validate()
+    if isinstance(share, float):
+        with pytest.raises(ValueError, match="share"):
+            GravityCompensation(robot, np.full(robot.model.nv, 1e4), share)
 
 
 def test_no_share_sends_the_ik_configuration_unchanged(robot) -> None:  # type: ignore[no-untyped-def]

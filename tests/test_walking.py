@@ -76,14 +76,14 @@ def test_short_walk_makes_progress_without_falling(short_walk) -> None:
 #: controller that moves these is a behaviour change: re-record them in the same commit and say so
 #: (the values of earlier versions of the controller are in CHANGELOG.md).
 GOLDEN_4S = {
-    "distance_m": (0.7072596, 1e-3),
-    "lateral_m": (-0.0301343, 1e-3),
-    "cop_tracking_median_m": (0.0212750, 1e-4),
-    "cop_tracking_p95_m": (0.0488612, 1e-4),
-    "tracked_cop_median_m": (0.0088454, 1e-4),
-    "tracked_cop_p95_m": (0.0228475, 1e-4),
-    "max_com_error_m": (0.0020736, 1e-4),
-    "final_com_speed_mps": (0.4484888, 1e-3),
+    "distance_m": (0.7034458, 1e-3),
+    "lateral_m": (-0.0290963, 1e-3),
+    "cop_tracking_median_m": (0.0220971, 1e-4),
+    "cop_tracking_p95_m": (0.0452929, 1e-4),
+    "tracked_cop_median_m": (0.0087869, 1e-4),
+    "tracked_cop_p95_m": (0.0197262, 1e-4),
+    "max_com_error_m": (0.0019152, 1e-4),
+    "final_com_speed_mps": (0.4381217, 1e-3),
 }
 
 

@@ -198,7 +198,7 @@ class WalkTuning:
             ``robot.toml`` gives the reason).
         gravity_compensation: the share [-] of the static joint torques sent through the position
             servos, in [0, 1] (0: none): the default of ``WalkSettings.gravity_compensation``, where its
-            meaning is.  Default 0 (G1); Talos 0.5 (its ``robot.toml`` gives the reason).
+            meaning is.  Default 0 (G1); Talos 0.25 (its ``robot.toml`` gives the reason).
         stabilizer: the stabilizer's gains (:class:`~humanoid_srf.params.gains.StabilizerGains`).
     """
 

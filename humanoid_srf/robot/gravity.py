@@ -2,9 +2,9 @@
 sent as target offsets.
 
 A position servo applies ``tau = kp (q_target - q) - kv q'``: held still under a load ``tau_g``, the
-joint sits ``tau_g / kp`` from its target.  On a walking humanoid that sag is largest in the stance
-leg's hip and ankle rolls, and it tilts the whole body about the stance sole: the swing foot of Talos
-lands up to 13 mm inside its footstep.  :class:`GravityCompensation` moves each target by
+joint sits ``tau_g / kp`` from its target.  On a walking humanoid the stance leg's joints sag under
+the weight and tilt the whole body about the stance sole: the swing foot of Talos lands up to 13 mm
+inside its footstep.  :class:`GravityCompensation` moves each target by
 ``share * tau_g / kp``, with ``tau_g`` the static joint torques of the IK's configuration
 (:func:`static_joint_torques`: in double support the soles' wrenches of least norm) and ``kp`` the
 servos' nominal stiffness (the spec's, not the simulated robot's: a gain error stays an error).

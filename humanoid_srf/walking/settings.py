@@ -203,10 +203,10 @@ class WalkSettings:
             through the position servos as target offsets (``tau / kp``, the spec's nominal stiffness;
             :class:`~humanoid_srf.robot.gravity.GravityCompensation`), in [0, 1]; 0: the servos are sent
             the IK's configuration and sag under the load; None (the default): the robot spec's
-            ``walk.gravity_compensation`` (Talos 0.5, G1 0).  Sensitivity, ``talos``, 0 / 0.25 / 0.5 /
+            ``walk.gravity_compensation`` (Talos 0.25, G1 0).  Sensitivity, ``talos``, 0 / 0.25 / 0.5 /
             0.75 / 1: the worst of the six 60 s random timelines of ``docs/walking.md`` needs 1.04 /
-            0.99 / 0.89 / 1.02 / 1.25 D; the model-error campaign (200 cases, seed 0) has 183 / 190 /
-            185 / 160 of them inside D.
+            0.96 / 0.87 / 1.02 / 1.25 D; the model-error campaign (200 cases) has 183 / 190 / 185 /
+            159 of them inside D with seed 0, 187 / 192 / 182 with seed 1.
         model_errors: how the simulated robot and its sensing differ from the controller's models
             (:class:`~humanoid_srf.walking.model_errors.ModelErrors`: payload, masses, friction, gains,
             velocity noise, latency); None: none, the nominal walk.
