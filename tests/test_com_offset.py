@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 import numpy as np
 import pytest
 
-from humanoid_srf.params import ConfigError, builtin_spec, talos
+from humanoid_srf.params import talos
 from humanoid_srf.params.spec import check_walkable
 from humanoid_srf.walking.com_offset import ComOffsetObserver
 from humanoid_srf.walking.loop import walk
@@ -77,13 +78,10 @@ def test_a_window_shorter_than_a_period_is_refused() -> None:
 
 
 @pytest.mark.parametrize("window", [-1, 1.5, True, "4"])
-def test_a_com_offset_window_that_is_not_a_whole_number_of_steps_is_refused(window: object) -> None:
-    with pytest.raises(ConfigError, match=r"walk\.com_offset_window"):
-        WalkSettings(com_offset_window=window).validate(talos())  # type: ignore[arg-type]
-    spec = builtin_spec("talos")
-    bad = dataclasses.replace(spec, walk=dataclasses.replace(spec.walk, com_offset_window=window))
-    with pytest.raises(ConfigError, match=r"walk\.com_offset_window"):
-        bad.validate()
+def test_a_com_offset_window_that_is_not_a_whole_number_of_steps_is_refused(
+    window: object, walk_tuning_refused: Callable[[str, object], None]
+) -> None:
+    walk_tuning_refused("com_offset_window", window)
 
 
 def _true_offset(errors: ModelErrors) -> np.ndarray:

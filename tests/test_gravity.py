@@ -3,19 +3,16 @@ sag they take out of the simulated Talos."""
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from humanoid_srf.params import ConfigError, builtin_spec, talos
+from humanoid_srf.params import builtin_spec, talos
 from humanoid_srf.params.spec import check_walkable
 from humanoid_srf.robot.gravity import GravityCompensation, static_joint_torques
 from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.robot.model import load_robot_model
 from humanoid_srf.walking.plant import RobotPlant
-from humanoid_srf.walking.settings import WalkSettings
 
 
 @pytest.fixture(scope="module")
@@ -68,14 +65,9 @@ def test_the_static_torques_hold_the_floating_base_on_the_soles(robot, sides: tu
 
 
 @pytest.mark.parametrize("share", [-0.1, 1.5, float("nan"), True, "0.5"])
-def test_a_share_outside_0_1_is_refused(robot, share: object) -> None:  # type: ignore[no-untyped-def]
+def test_a_share_outside_0_1_is_refused(robot, share: object, walk_tuning_refused) -> None:  # type: ignore[no-untyped-def]
     """By the settings and by the robot spec, naming the field."""
-    with pytest.raises(ConfigError, match=r"walk\.gravity_compensation"):
-        WalkSettings(gravity_compensation=share).validate(talos())  # type: ignore[arg-type]
-    spec = builtin_spec("talos")
-    bad = dataclasses.replace(spec, walk=dataclasses.replace(spec.walk, gravity_compensation=share))
-    with pytest.raises(ConfigError, match=r"walk\.gravity_compensation"):
-        bad.validate()
+    walk_tuning_refused("gravity_compensation", share)
     if isinstance(share, float):
         with pytest.raises(ValueError, match="share"):
             GravityCompensation(robot, np.full(robot.model.nv, 1e4), share)

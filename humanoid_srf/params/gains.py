@@ -48,10 +48,12 @@ def check_share(value: object, field: str) -> float:
 
 
 def check_fraction(value: object, field: str) -> float:
-    """``value`` as a finite number in [0, 1], else a :class:`ConfigError` naming ``field``."""
-    if isinstance(value, bool) or not isinstance(value, int | float) or not 0.0 <= value <= 1.0:
-        raise ConfigError(field, f"must be a number in [0, 1], got {value!r}")
-    return float(value)
+    """``value`` as a finite fraction in [0, 1] (:func:`check_non_negative`, and at most 1), else a
+    :class:`ConfigError` naming ``field``."""
+    fraction = check_non_negative(value, field)
+    if fraction > 1.0:
+        raise ConfigError(field, f"must be in [0, 1], got {value!r}")
+    return fraction
 
 
 def check_bound(value: object, field: str) -> float:

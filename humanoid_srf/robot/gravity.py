@@ -12,11 +12,10 @@ servos' nominal stiffness (the spec's, not the simulated robot's: a gain error s
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pinocchio as pin
 
+from humanoid_srf.params.gains import check_fraction
 from humanoid_srf.robot.ik import IKTargets
 from humanoid_srf.robot.model import RobotModel
 
@@ -46,15 +45,15 @@ class GravityCompensation:
         robot: the IK's model.
         stiffness: the servos' nominal ``kp`` per velocity index (nv,) [N m/rad]; ``inf`` where no
             servo acts (the floating base).
-        share: the share of the static torques compensated [-], in [0, 1] (0: none).
+        share: the share of the static torques compensated [-], in [0, 1] (0: none; else a
+            :class:`~humanoid_srf.params.types.ConfigError` naming ``share``).
         data: the Pinocchio data to compute in (overwritten; a new one when None).
     """
 
     def __init__(
         self, robot: RobotModel, stiffness: np.ndarray, share: float, data: pin.Data | None = None
     ) -> None:
-        if not 0.0 <= share <= 1.0 or not math.isfinite(share):
-            raise ValueError(f"share must be in [0, 1], got {share}")
+        share = check_fraction(share, "share")
         if robot.model.nq != robot.model.nv + 1:
             raise ValueError("the model must be a free flyer and 1-dof joints")
         self.robot = robot
